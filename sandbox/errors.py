@@ -1,0 +1,54 @@
+"""The exception tree of the sandbox.
+
+Every error a caller can trigger is a :class:`SandboxError`; the ones about bad
+values also subclass :class:`ValueError` so that generic handlers still work.
+The CLI turns any ``SandboxError`` into one line on stderr and exit code 2.
+
+Failures that are *results* (an unreachable IK target, a trajectory that
+violates its limits) are returned as data, not raised.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "SandboxError",
+    "TableError",
+    "ShapeError",
+    "NoClosedForm",
+    "BulletError",
+    "TrajectoryError",
+    "MatlabError",
+    "GradingError",
+]
+
+
+class SandboxError(Exception):
+    """Base class of every error raised on purpose by the sandbox."""
+
+
+class TableError(SandboxError, ValueError):
+    """A DH table (file or in-memory) is malformed: names file, link, field."""
+
+
+class ShapeError(SandboxError, ValueError):
+    """An array has the wrong shape, dtype or non-finite values."""
+
+
+class NoClosedForm(SandboxError):
+    """The arm's geometry has no closed-form IK implemented here."""
+
+
+class BulletError(SandboxError, RuntimeError):
+    """PyBullet refused a model or a session could not be used."""
+
+
+class TrajectoryError(SandboxError, ValueError):
+    """Waypoints or limits are invalid, or the path cannot be parameterized."""
+
+
+class MatlabError(SandboxError, ValueError):
+    """A MATLAB definition uses a construct outside the supported subset."""
+
+
+class GradingError(SandboxError):
+    """A student file cannot be graded (missing, syntax error, timeout)."""

@@ -1,0 +1,403 @@
+"""DH table files (TOML): reading with precise errors, and writing.
+
+Owns the file format of DESIGN.md section 4 and the built-in arms in
+``sandbox/robots/``.  Values are converted to metres and radians here, at the
+boundary, through ``sandbox.units``; a :class:`~sandbox.dh.DHRobot` never sees
+a millimetre or a degree.
+
+Every problem is a :class:`~sandbox.errors.TableError` that names the file,
+the link, the field, what was expected and what was found.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+import sys
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+from scipy.spatial.transform import Rotation
+
+from sandbox._io import atomic_write_text
+from sandbox.dh import CONVENTIONS, JOINT_KINDS, DHLink, DHRobot
+from sandbox.errors import TableError
+from sandbox.units import (
+    ANGLE_UNITS,
+    LENGTH_UNITS,
+    m_from_length,
+    parse_pi,
+    rad_from_angle,
+)
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised on Python 3.10 only
+    import tomli as tomllib
+
+__all__ = [
+    "list_robots",
+    "load_robot",
+    "loads",
+    "dumps",
+    "save",
+    "pose_from_xyz_rpy",
+    "xyz_rpy_from_pose",
+]
+
+_TOP_KEYS = ("name", "convention", "source", "units", "links", "tool", "base")
+_LINK_KEYS = ("a", "alpha", "d", "theta", "type", "qlim", "vmax", "amax")
+_UNIT_KEYS = ("length", "angle")
+_POSE_KEYS = ("xyz", "rpy")
+
+
+# -- built-ins -------------------------------------------------------------------
+def _robot_files() -> dict[str, Any]:
+    folder = resources.files("sandbox.robots")
+    return {
+        entry.name[: -len(".toml")]: entry
+        for entry in folder.iterdir()
+        if entry.name.endswith(".toml")
+    }
+
+
+def list_robots() -> list[str]:
+    """Names of the built-in arms, sorted.
+
+    Examples
+    --------
+    >>> "ur5" in list_robots()
+    True
+    """
+    return sorted(_robot_files())
+
+
+def load_robot(robot: str | os.PathLike[str]) -> DHRobot:
+    """Load a built-in arm by name, or a table file by path.
+
+    Parameters
+    ----------
+    robot : str or path
+        A name from :func:`list_robots` (``"ur5"``) or a ``.toml`` file.
+
+    Raises
+    ------
+    TableError
+        Unknown name, missing file, or a malformed table.
+
+    Examples
+    --------
+    >>> load_robot("ur5").n
+    6
+    """
+    text = os.fspath(robot)
+    builtins = _robot_files()
+    if text in builtins:
+        return loads(builtins[text].read_text(encoding="utf-8"), f"robots/{text}.toml")
+    path = Path(text)
+    if path.is_file():
+        try:
+            content = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError:
+            raise TableError(
+                f"{text}: not a text file (expected a TOML DH table)"
+            ) from None
+        except OSError as exc:
+            raise TableError(f"{text}: cannot read the file ({exc.strerror})") from None
+        return loads(content, text)
+    if path.is_dir():
+        raise TableError(
+            f"{text}: is a folder, expected a built-in name or a .toml file"
+        )
+    if path.suffix or os.sep in text or "/" in text:
+        raise TableError(f"{text}: no such file")
+    close = difflib.get_close_matches(text.lower(), builtins, n=1)
+    hint = f" Did you mean {close[0]!r}?" if close else ""
+    raise TableError(
+        f"unknown robot {text!r}: expected a built-in name ({', '.join(sorted(builtins))})"
+        f" or a path to a .toml table.{hint}"
+    )
+
+
+# -- reading -----------------------------------------------------------------------
+class _Reader:
+    """Converts one parsed table, remembering where it is for the messages."""
+
+    def __init__(self, where: str) -> None:
+        self.where = where
+
+    def fail(self, field: str, message: str) -> TableError:
+        return TableError(f"{self.where}, {field}: {message}")
+
+    def check_keys(self, table: Any, allowed: tuple[str, ...], field: str) -> None:
+        if not isinstance(table, dict):
+            raise self.fail(field, f"expected a table, got {table!r}")
+        for key in table:
+            if key not in allowed:
+                close = difflib.get_close_matches(key, allowed, n=1)
+                hint = f" Did you mean {close[0]!r}?" if close else ""
+                raise self.fail(
+                    f"{field}.{key}" if field else key,
+                    f"unknown key; expected one of {', '.join(allowed)}.{hint}",
+                )
+
+    def number(self, value: Any, field: str, unit: str, angle: bool) -> float:
+        """A value in the declared unit (scaled to SI) or a pi string (radians)."""
+        if isinstance(value, str):
+            if not angle:
+                raise self.fail(
+                    field, f"expected a number in the length unit, got {value!r}"
+                )
+            try:
+                return parse_pi(value)
+            except ValueError as exc:
+                raise self.fail(field, str(exc)) from None
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            kind = "a number or a pi expression such as 'pi/2'" if angle else "a number"
+            raise self.fail(field, f"expected {kind}, got {value!r}")
+        if not math.isfinite(value):
+            raise self.fail(field, f"expected a finite number, got {value!r}")
+        return (
+            rad_from_angle(float(value), unit)
+            if angle
+            else m_from_length(float(value), unit)
+        )
+
+    def pose(
+        self, table: Any, field: str, lunit: str, aunit: str
+    ) -> npt.NDArray[np.float64]:
+        self.check_keys(table, _POSE_KEYS, field)
+        parts = []
+        for key, unit, angle in (("xyz", lunit, False), ("rpy", aunit, True)):
+            value = table.get(key, [0, 0, 0])
+            if not isinstance(value, list) or len(value) != 3:
+                raise self.fail(
+                    f"{field}.{key}", f"expected a list of 3 numbers, got {value!r}"
+                )
+            parts.append(
+                [
+                    self.number(v, f"{field}.{key}[{i}]", unit, angle)
+                    for i, v in enumerate(value)
+                ]
+            )
+        return pose_from_xyz_rpy(parts[0], parts[1])
+
+
+def loads(text: str, where: str = "<table>") -> DHRobot:
+    """Build a robot from the text of a TOML DH table.
+
+    Parameters
+    ----------
+    text : str
+        The file content.
+    where : str
+        The file name to put in error messages.
+
+    Raises
+    ------
+    TableError
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise TableError(f"{where}: TOML syntax error: {exc}") from None
+    rd = _Reader(where)
+    rd.check_keys(data, _TOP_KEYS, "")
+
+    units = data.get("units", {})
+    rd.check_keys(units, _UNIT_KEYS, "units")
+    length_unit = units.get("length", "m")
+    angle_unit = units.get("angle", "rad")
+    if length_unit not in LENGTH_UNITS:
+        raise rd.fail("units.length", f"expected 'm' or 'mm', got {length_unit!r}")
+    if angle_unit not in ANGLE_UNITS:
+        raise rd.fail("units.angle", f"expected 'rad' or 'deg', got {angle_unit!r}")
+    lu, au = length_unit, angle_unit
+
+    convention = data.get("convention", "standard")
+    if convention not in CONVENTIONS:
+        raise rd.fail(
+            "convention", f"expected 'standard' or 'modified', got {convention!r}"
+        )
+    for key in ("name", "source"):
+        if not isinstance(data.get(key, ""), str):
+            raise rd.fail(key, f"expected a string, got {data[key]!r}")
+
+    rows = data.get("links")
+    if rows is None:
+        raise rd.fail("links", "missing; add one [[links]] table per joint")
+    if not isinstance(rows, list) or not rows:
+        raise rd.fail("links", f"expected at least one [[links]] table, got {rows!r}")
+
+    links = []
+    for i, row in enumerate(rows):
+        field = f"links[{i}] (joint {i + 1})"
+        rd.check_keys(row, _LINK_KEYS, field)
+        kind = row.get("type", "revolute")
+        if kind not in JOINT_KINDS:
+            raise rd.fail(
+                f"{field}.type", f"expected 'revolute' or 'prismatic', got {kind!r}"
+            )
+        for key in ("a", "alpha", "d"):
+            if key not in row:
+                raise rd.fail(
+                    f"{field}.{key}", "missing; every link needs a, alpha and d"
+                )
+        a = rd.number(row["a"], f"{field}.a", lu, False)
+        alpha = rd.number(row["alpha"], f"{field}.alpha", au, True)
+        d = rd.number(row["d"], f"{field}.d", lu, False)
+        theta = rd.number(row.get("theta", 0.0), f"{field}.theta", au, True)
+        # Joint quantities are in the joint's own unit: angle for revolute, length for prismatic.
+        junit, jangle = (lu, False) if kind == "prismatic" else (au, True)
+        qlim = None
+        if "qlim" in row:
+            value = row["qlim"]
+            if not isinstance(value, list) or len(value) != 2:
+                raise rd.fail(f"{field}.qlim", f"expected [low, high], got {value!r}")
+            low, high = (
+                rd.number(v, f"{field}.qlim[{j}]", junit, jangle)
+                for j, v in enumerate(value)
+            )
+            if low > high:
+                raise rd.fail(
+                    f"{field}.qlim",
+                    f"low must not exceed high, got {value!r}. Are the limits reversed?",
+                )
+            qlim = (low, high)
+        limits = {}
+        for key in ("vmax", "amax"):
+            if key in row:
+                value = rd.number(row[key], f"{field}.{key}", junit, jangle)
+                if value <= 0:
+                    raise rd.fail(
+                        f"{field}.{key}",
+                        f"expected a positive number, got {row[key]!r}",
+                    )
+                limits[key] = value
+        links.append(
+            DHLink(a=a, alpha=alpha, d=d, theta=theta, kind=kind, qlim=qlim, **limits)
+        )
+
+    poses = {
+        key: rd.pose(data[key], key, lu, au) if key in data else None
+        for key in ("base", "tool")
+    }
+    return DHRobot(
+        links,
+        convention=convention,
+        name=data.get("name", Path(where).stem),
+        base=poses["base"],
+        tool=poses["tool"],
+        source=data.get("source", ""),
+    )
+
+
+# -- poses ---------------------------------------------------------------------------
+def pose_from_xyz_rpy(
+    xyz: npt.ArrayLike, rpy: npt.ArrayLike
+) -> npt.NDArray[np.float64]:
+    """Homogeneous transform from a translation [m] and roll-pitch-yaw [rad].
+
+    Roll, pitch and yaw turn about the *fixed* x, y and z axes in that order,
+    ``R = Rz(yaw) Ry(pitch) Rx(roll)``, as in URDF.
+
+    Examples
+    --------
+    >>> pose_from_xyz_rpy([1, 2, 3], [0, 0, 0])[:3, 3]
+    array([1., 2., 3.])
+    """
+    T = np.eye(4)
+    T[:3, :3] = Rotation.from_euler(
+        "xyz", np.asarray(rpy, dtype=np.float64)
+    ).as_matrix()
+    T[:3, 3] = np.asarray(xyz, dtype=np.float64)
+    return T
+
+
+def xyz_rpy_from_pose(
+    T: npt.ArrayLike,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Inverse of :func:`pose_from_xyz_rpy`: ``(xyz [m], rpy [rad])``."""
+    T = np.asarray(T, dtype=np.float64)
+    return T[:3, 3].copy(), Rotation.from_matrix(T[:3, :3]).as_euler("xyz")
+
+
+# -- writing -------------------------------------------------------------------------
+def _angle_text(value: float) -> str:
+    """A float as a pi expression when that reads back exactly, else repr."""
+    if value == 0.0:
+        return "0.0"
+    for den in (1, 2, 3, 4, 6, 8, 12):
+        num = value * den / math.pi
+        k = round(num)
+        if k != 0 and abs(num - k) < 1e-12:
+            sign = "-" if k < 0 else ""
+            k = abs(k)
+            text = f"{sign}{'' if k == 1 else f'{k}*'}pi{'' if den == 1 else f'/{den}'}"
+            if parse_pi(text) == value:
+                return f'"{text}"'
+    return repr(float(value))
+
+
+def _num(value: float) -> str:
+    return repr(float(value))
+
+
+def _string(text: str) -> str:
+    escaped = text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n")
+    return f'"{escaped}"'
+
+
+def dumps(robot: DHRobot) -> str:
+    """The TOML text of a robot, in metres and radians; :func:`loads` reads it back.
+
+    Floats are written with ``repr`` (17 significant digits where needed) so
+    that saving and loading gives exactly the same links.  Base and tool go
+    through xyz/rpy, which reproduces them to about 1e-16.
+    """
+    lines = [
+        f"name = {_string(robot.name)}",
+        f"convention = {_string(robot.convention)}",
+    ]
+    if robot.source:
+        lines.append(f"source = {_string(robot.source)}")
+    lines += ["", "[units]", 'length = "m"', 'angle = "rad"']
+    for link in robot.links:
+        joint_text = _num if link.is_prismatic else _angle_text
+        lines += [
+            "",
+            "[[links]]",
+            f"a = {_num(link.a)}",
+            f"alpha = {_angle_text(link.alpha)}",
+            f"d = {_num(link.d)}",
+            f"theta = {_angle_text(link.theta)}",
+            f"type = {_string(link.kind)}",
+        ]
+        if link.qlim is not None:
+            lines.append(
+                f"qlim = [{joint_text(link.qlim[0])}, {joint_text(link.qlim[1])}]"
+            )
+        for key in ("vmax", "amax"):
+            value = getattr(link, key)
+            if value is not None:
+                lines.append(f"{key} = {_num(value)}")
+    for key in ("base", "tool"):
+        T = getattr(robot, key)
+        if not np.array_equal(T, np.eye(4)):
+            xyz, rpy = xyz_rpy_from_pose(T)
+            lines += [
+                "",
+                f"[{key}]",
+                f"xyz = [{', '.join(_num(v) for v in xyz)}]",
+                f"rpy = [{', '.join(_angle_text(v) for v in rpy)}]",
+            ]
+    return "\n".join(lines) + "\n"
+
+
+def save(robot: DHRobot, path: str | os.PathLike[str]) -> Path:
+    """Write ``robot`` as a TOML table file (atomically); return the path."""
+    return atomic_write_text(path, dumps(robot))

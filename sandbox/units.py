@@ -1,0 +1,218 @@
+"""Units at the boundary: the only module that knows about mm, degrees and counts.
+
+Inside the sandbox every length is in metres and every angle in radians.  Data
+entering or leaving (table files, CLI flags such as ``--deg``, encoder counts)
+is converted here and nowhere else.
+
+Owns: the declared-unit tables, a safe parser for expressions in ``pi``
+(``"pi/2"``, ``"-3*pi/4"``) built on :mod:`ast` with a whitelist, and the
+encoder-count converter.  Does not own: reading files (``sandbox.tables``).
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+import operator
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "LENGTH_UNITS",
+    "ANGLE_UNITS",
+    "m_from_length",
+    "rad_from_angle",
+    "parse_pi",
+    "rad_from_deg",
+    "deg_from_rad",
+    "looks_like_degrees",
+    "EncoderConverter",
+]
+
+#: Declared length units per metre (division is correctly rounded, so
+#: 150.05 mm reads as 0.15005 m, not 0.15005000000000002 m).
+LENGTH_UNITS: dict[str, float] = {"m": 1.0, "mm": 1000.0}
+#: Radians per declared angle unit.
+ANGLE_UNITS: dict[str, float] = {"rad": 1.0, "deg": math.pi / 180.0}
+
+
+def m_from_length(value: float, unit: str) -> float:
+    """A length in a declared unit (``"m"``, ``"mm"``) in metres."""
+    return value / LENGTH_UNITS[unit]
+
+
+def rad_from_angle(value: float, unit: str) -> float:
+    """An angle in a declared unit (``"rad"``, ``"deg"``) in radians."""
+    return value * ANGLE_UNITS[unit]
+
+
+_BINARY: dict[type, Callable[[float, float], float]] = {
+    ast.Add: operator.add,
+    ast.Sub: operator.sub,
+    ast.Mult: operator.mul,
+    ast.Div: operator.truediv,
+    ast.Pow: operator.pow,
+}
+_UNARY: dict[type, Callable[[float], float]] = {
+    ast.UAdd: operator.pos,
+    ast.USub: operator.neg,
+}
+
+
+def parse_pi(text: str) -> float:
+    """Read a number or an arithmetic expression in ``pi``; never evaluates code.
+
+    Only numbers, the name ``pi``, ``+ - * / **`` and parentheses are allowed.
+
+    Parameters
+    ----------
+    text : str
+        For example ``"pi/2"``, ``"-3*pi/4"``, ``"2*pi"``, ``"0.089159"``.
+
+    Returns
+    -------
+    value : float
+
+    Raises
+    ------
+    ValueError
+        When the text is not such an expression, or its value is not finite.
+
+    Examples
+    --------
+    >>> round(parse_pi("-3*pi/4"), 6)
+    -2.356194
+    """
+    try:
+        tree = ast.parse(text.strip(), mode="eval")
+    except SyntaxError:
+        raise ValueError(
+            f"expected a number or a pi expression such as 'pi/2', got {text!r}"
+        ) from None
+
+    def walk(node: ast.AST) -> float:
+        if isinstance(node, ast.Expression):
+            return walk(node.body)
+        if isinstance(node, ast.Constant) and type(node.value) in (int, float):
+            return float(node.value)
+        if isinstance(node, ast.Name) and node.id == "pi":
+            return math.pi
+        if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
+            left, right = walk(node.left), walk(node.right)
+            if isinstance(node.op, ast.Pow) and abs(right) > 64:
+                raise ValueError(f"exponent too large in {text!r}")
+            try:
+                return _BINARY[type(node.op)](left, right)
+            except ZeroDivisionError:
+                raise ValueError(f"division by zero in {text!r}") from None
+        if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
+            return _UNARY[type(node.op)](walk(node.operand))
+        raise ValueError(
+            f"expected a number or a pi expression such as 'pi/2', got {text!r}"
+        )
+
+    try:
+        value = walk(tree)
+    except OverflowError:
+        raise ValueError(f"value of {text!r} overflows") from None
+    if isinstance(value, complex) or not math.isfinite(value):
+        raise ValueError(f"value of {text!r} is not a finite real number")
+    return float(value)
+
+
+def rad_from_deg(angle_deg: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """Convert degrees to radians (array in, float64 array out)."""
+    return np.asarray(angle_deg, dtype=np.float64) * ANGLE_UNITS["deg"]
+
+
+def deg_from_rad(angle_rad: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """Convert radians to degrees (array in, float64 array out)."""
+    return np.asarray(angle_rad, dtype=np.float64) / ANGLE_UNITS["deg"]
+
+
+def looks_like_degrees(q: npt.ArrayLike, revolute: npt.ArrayLike) -> bool:
+    """Tell whether revolute joint values look like degrees fed as radians.
+
+    A revolute value beyond 2*pi in magnitude is almost always a degree value;
+    the check is a hint for the CLI, not a rule.
+    """
+    q = np.asarray(q, dtype=np.float64)
+    mask = np.broadcast_to(np.asarray(revolute, dtype=bool), q.shape)
+    return bool(np.any(np.abs(q[mask]) > 2 * math.pi + 1e-9))
+
+
+@dataclass(frozen=True)
+class EncoderConverter:
+    """Joint values <-> integer encoder counts, per joint, vectorized.
+
+    The encoder sits on the motor, so one joint revolution is
+    ``counts_per_rev * gear_ratio`` counts.  For a prismatic joint give
+    ``lead`` (metres of joint travel per motor revolution); one metre is then
+    ``counts_per_rev / lead`` counts.
+
+    Counts are rounded to the *nearest* integer.  ``int()`` truncates toward
+    zero, which pulls every negative angle up and every positive angle down:
+    a bias of up to one count that always points at zero.
+
+    Parameters
+    ----------
+    counts_per_rev : array_like, shape (n,) or scalar
+        Encoder counts per motor revolution (after quadrature).
+    gear_ratio : array_like, shape (n,) or scalar
+        Motor revolutions per joint revolution.
+    lead : array_like, shape (n,) or scalar, optional
+        Metres per motor revolution for prismatic joints; ``nan`` (default) for
+        revolute joints.
+
+    Examples
+    --------
+    >>> enc = EncoderConverter(counts_per_rev=4096, gear_ratio=100)
+    >>> int(enc.counts_from_q(-0.001))
+    -65
+    >>> round(float(enc.q_from_counts(-65)), 7)
+    -0.000997
+    """
+
+    counts_per_rev: npt.ArrayLike
+    gear_ratio: npt.ArrayLike = 1.0
+    lead: npt.ArrayLike = math.nan
+
+    def __post_init__(self) -> None:
+        cpr = np.asarray(self.counts_per_rev, dtype=np.float64)
+        gear = np.asarray(self.gear_ratio, dtype=np.float64)
+        lead = np.asarray(self.lead, dtype=np.float64)
+        if np.any(~np.isfinite(cpr)) or np.any(cpr <= 0):
+            raise ValueError(
+                f"counts_per_rev must be positive and finite, got {self.counts_per_rev!r}"
+            )
+        if np.any(~np.isfinite(gear)) or np.any(gear == 0):
+            raise ValueError(
+                f"gear_ratio must be finite and nonzero, got {self.gear_ratio!r}"
+            )
+        if np.any(lead[np.isfinite(lead)] <= 0) or np.any(np.isinf(lead)):
+            raise ValueError(
+                f"lead must be positive (m per motor rev), got {self.lead!r}"
+            )
+
+    @property
+    def counts_per_unit(self) -> npt.NDArray[np.float64]:
+        """Counts per radian (revolute) or per metre (prismatic), shape (n,)."""
+        cpr = np.asarray(self.counts_per_rev, dtype=np.float64)
+        gear = np.asarray(self.gear_ratio, dtype=np.float64)
+        lead = np.asarray(self.lead, dtype=np.float64)
+        revolute = cpr * gear / (2 * math.pi)
+        return np.where(
+            np.isnan(lead), revolute, cpr / np.where(np.isnan(lead), 1, lead)
+        )
+
+    def counts_from_q(self, q: npt.ArrayLike) -> npt.NDArray[np.int64]:
+        """Joint values (rad, m) -> nearest integer counts, shape of ``q``."""
+        scaled = np.asarray(q, dtype=np.float64) * self.counts_per_unit
+        return np.rint(scaled).astype(np.int64)
+
+    def q_from_counts(self, counts: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Integer counts -> joint values (rad, m), shape of ``counts``."""
+        return np.asarray(counts, dtype=np.float64) / self.counts_per_unit

@@ -1,0 +1,26 @@
+"""Named tolerances for the test suite, each with its unit and its reason.
+
+Every comparison with an oracle states which oracle (and which reading of it)
+a tolerance is for; see DESIGN.md section 3.
+"""
+
+#: [m] FK position against a double-precision oracle (roboticstoolbox-python,
+#: pytransform3d, PyBullet's exact COM fields): a 6-link chain of products
+#: accumulates a few ulps of metre-sized numbers.
+FK_ATOL_M = 1e-12
+#: [rad, or unitless rotation-matrix entries] same oracles, rotation part.
+ROT_ATOL_RAD = 1e-12
+#: [m] PyBullet's getLinkState link-frame fields (4, 5) are rounded to single
+#: precision: float32 spacing near 1 m is 6e-8, so 1e-6 bounds a chain of them.
+BULLET_F32_ATOL_M = 1e-6
+#: [rad] the same, for orientations read from the float32 quaternion.
+BULLET_F32_ATOL_RAD = 1e-6
+#: [m or rad] central finite differences with step FD_STEP: truncation error
+#: O(h^2) ~ 1e-12 plus rounding O(eps/h) ~ 1e-10 per metre of reach.
+JACOBIAN_FD_ATOL = 1e-7
+#: [rad or m] finite-difference step for the Jacobian check.
+FD_STEP = 1e-6
+#: [m] IK: FK of every returned closed-form solution reproduces the target.
+IK_ATOL_M = 1e-10
+#: [rad] same, rotation.
+IK_ATOL_RAD = 1e-10
