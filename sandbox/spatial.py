@@ -1,0 +1,149 @@
+"""Rigid-body helpers: pose errors, orthonormalization, quaternions, random poses.
+
+A thin layer over :mod:`scipy.spatial.transform`.  Owns the *definitions* the
+rest of the sandbox measures with: the position error is a Euclidean distance
+in metres and the rotation error is the angle of the relative rotation in
+radians (the norm of the log map), so "1e-10 rad" means the same thing in IK,
+comparisons and lessons.
+
+Quaternions are always named by their order: ``quat_xyzw`` (PyBullet, scipy)
+or ``quat_wxyz`` (pytransform3d), never ``q`` (a joint vector).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+from scipy.spatial.transform import Rotation
+
+from sandbox._checks import check_rng
+
+__all__ = [
+    "rotation_angle",
+    "pose_error",
+    "pose_error_vector",
+    "orthonormalize",
+    "rotation_drift",
+    "quat_xyzw_from_matrix",
+    "matrix_from_quat_xyzw",
+    "pose_from_xyz_quat_xyzw",
+    "random_rotation",
+]
+
+
+def rotation_angle(R: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """Angle [rad] of rotation matrices, shape (...,), accurate near 0 and pi.
+
+    Uses ``atan2(|vee(R - R^T)| / 2, (trace R - 1) / 2)`` rather than
+    ``arccos((trace - 1) / 2)``, which loses half its digits near 0: for an
+    angle of 1e-9 rad the arccos form returns 0 or 2.1e-8.
+    """
+    R = np.asarray(R, dtype=np.float64)
+    skew = np.stack(
+        [R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]],
+        axis=-1,
+    )
+    sin = 0.5 * np.linalg.norm(skew, axis=-1)
+    cos = 0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0)
+    return np.arctan2(sin, cos)
+
+
+def pose_error(
+    T: npt.ArrayLike, T_target: npt.ArrayLike
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Position [m] and rotation [rad] error between poses, each shape (...,).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> T = np.eye(4); T[0, 3] = 0.003
+    >>> [float(e) for e in pose_error(T, np.eye(4))]
+    [0.003, 0.0]
+    """
+    T = np.asarray(T, dtype=np.float64)
+    T_target = np.asarray(T_target, dtype=np.float64)
+    pos = np.linalg.norm(T[..., :3, 3] - T_target[..., :3, 3], axis=-1)
+    R_rel = np.swapaxes(T[..., :3, :3], -1, -2) @ T_target[..., :3, :3]
+    return pos, rotation_angle(R_rel)
+
+
+def pose_error_vector(T: npt.ArrayLike, T_target: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """Twist-like error ``[dp; w]`` that takes ``T`` to ``T_target``, shape (..., 6).
+
+    ``dp`` is the position difference [m] and ``w`` the rotation vector [rad]
+    of ``R_target R^T``, both in the world frame, so that for a small step
+    ``J @ dq ~ pose_error_vector(fkine(q), T_target)`` (the log map used by
+    Newton / Levenberg-Marquardt IK).
+    """
+    T = np.asarray(T, dtype=np.float64)
+    T_target = np.asarray(T_target, dtype=np.float64)
+    dp = T_target[..., :3, 3] - T[..., :3, 3]
+    R_err = T_target[..., :3, :3] @ np.swapaxes(T[..., :3, :3], -1, -2)
+    flat = R_err.reshape(-1, 3, 3)
+    w = Rotation.from_matrix(flat).as_rotvec().reshape(R_err.shape[:-2] + (3,))
+    return np.concatenate([dp, w], axis=-1)
+
+
+def orthonormalize(R: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """The nearest rotation matrix (Frobenius norm), shape of ``R``.
+
+    Through the SVD ``R = U S V^T`` the nearest orthogonal matrix is ``U V^T``
+    (the orthogonal polar factor).  If that has det = -1 (a reflection: the
+    input was closer to a mirror image than to any rotation) the singular
+    vector of the smallest singular value is flipped, which gives the nearest
+    matrix with det = +1.  Gram-Schmidt, by contrast, favours the first column
+    and is not the nearest rotation.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> R = orthonormalize(np.eye(3) + 1e-3)
+    >>> bool(np.allclose(R.T @ R, np.eye(3)))
+    True
+    """
+    R = np.asarray(R, dtype=np.float64)
+    U, _, Vt = np.linalg.svd(R)
+    det = np.linalg.det(U @ Vt)
+    D = np.ones(R.shape[:-2] + (3,))
+    D[..., 2] = np.sign(det) + (det == 0)
+    return (U * D[..., None, :]) @ Vt
+
+
+def rotation_drift(R: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """How far ``R`` is from orthonormal: ``max |R^T R - I|``, shape (...,)."""
+    R = np.asarray(R, dtype=np.float64)
+    return np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(axis=(-2, -1))
+
+
+def quat_xyzw_from_matrix(R: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """Rotation matrices (..., 3, 3) -> unit quaternions (..., 4), order x, y, z, w."""
+    R = np.asarray(R, dtype=np.float64)
+    quat = Rotation.from_matrix(R.reshape(-1, 3, 3)).as_quat()
+    return quat.reshape(R.shape[:-2] + (4,))
+
+
+def matrix_from_quat_xyzw(quat_xyzw: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """Quaternions (..., 4) in x, y, z, w order -> rotation matrices (..., 3, 3)."""
+    quat = np.asarray(quat_xyzw, dtype=np.float64)
+    R = Rotation.from_quat(quat.reshape(-1, 4)).as_matrix()
+    return R.reshape(quat.shape[:-1] + (3, 3))
+
+
+def pose_from_xyz_quat_xyzw(
+    xyz: npt.ArrayLike, quat_xyzw: npt.ArrayLike
+) -> npt.NDArray[np.float64]:
+    """Homogeneous transforms (..., 4, 4) from positions [m] and xyzw quaternions."""
+    xyz = np.asarray(xyz, dtype=np.float64)
+    R = matrix_from_quat_xyzw(quat_xyzw)
+    T = np.zeros(R.shape[:-2] + (4, 4))
+    T[..., :3, :3] = R
+    T[..., :3, 3] = xyz
+    T[..., 3, 3] = 1.0
+    return T
+
+
+def random_rotation(
+    rng: np.random.Generator | int | None = None, size: int | None = None
+) -> npt.NDArray[np.float64]:
+    """Uniformly distributed rotation matrices, shape (3, 3) or (size, 3, 3)."""
+    return Rotation.random(size, random_state=check_rng(rng)).as_matrix()
