@@ -360,8 +360,9 @@ def mdh_transform(
 
     Examples
     --------
-    >>> mdh_transform(0.5, 0.0, 0.1, 0.0)[:3, 3]
-    array([0.5, 0. , 0.1])
+    >>> import numpy as np
+    >>> mdh_transform(0.5, np.pi / 2, 0.1, 0.0)[:3, 3].round(6)
+    array([ 0.5, -0.1,  0. ])
     """
     a, alpha, d, theta = np.broadcast_arrays(
         *(np.asarray(v, dtype=np.float64) for v in (a, alpha, d, theta))

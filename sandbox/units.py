@@ -173,7 +173,7 @@ class EncoderConverter:
     >>> int(enc.counts_from_q(-0.001))
     -65
     >>> round(float(enc.q_from_counts(-65)), 7)
-    -0.000997
+    -0.0009971
     """
 
     counts_per_rev: npt.ArrayLike
