@@ -1,0 +1,78 @@
+"""Hypothesis strategies for DH arms and joint vectors.
+
+Link lengths are bounded to a metre so that FK errors are comparable with
+the absolute tolerances in ``tests/tolerances.py``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import strategies as st
+
+from sandbox.dh import DHLink, DHRobot
+from sandbox.tables import pose_from_xyz_rpy
+
+lengths = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False)
+angles = st.floats(-math.pi, math.pi, allow_nan=False, allow_infinity=False)
+#: Twists that real arms use, plus arbitrary ones.
+twists = st.one_of(st.sampled_from([0.0, math.pi / 2, -math.pi / 2, math.pi]), angles)
+
+
+@st.composite
+def dh_link(draw: st.DrawFn, prismatic: bool | None = None) -> DHLink:
+    """One link; prismatic with probability 1/4 unless fixed."""
+    kind_prismatic = (
+        draw(st.booleans().map(lambda b: b and draw(st.booleans())))
+        if prismatic is None
+        else prismatic
+    )
+    if kind_prismatic:
+        low = draw(st.floats(-0.5, 0.5))
+        return DHLink(
+            a=draw(lengths),
+            alpha=draw(twists),
+            d=draw(lengths),
+            theta=draw(angles),
+            kind="prismatic",
+            qlim=(low, low + 0.5),
+        )
+    return DHLink(
+        a=draw(lengths),
+        alpha=draw(twists),
+        d=draw(lengths),
+        theta=draw(angles),
+        kind="revolute",
+    )
+
+
+@st.composite
+def poses(draw: st.DrawFn) -> np.ndarray:
+    xyz = [draw(lengths) for _ in range(3)]
+    rpy = [draw(angles) for _ in range(3)]
+    return pose_from_xyz_rpy(xyz, rpy)
+
+
+@st.composite
+def dh_robot(
+    draw: st.DrawFn,
+    min_joints: int = 1,
+    max_joints: int = 8,
+    convention: str | None = None,
+) -> DHRobot:
+    """A random arm: 1..8 joints, either convention, prismatic joints, offsets,
+    and (half the time each) a base and a tool transform."""
+    n = draw(st.integers(min_joints, max_joints))
+    links = [draw(dh_link()) for _ in range(n)]
+    conv = convention or draw(st.sampled_from(["standard", "modified"]))
+    base = draw(st.one_of(st.none(), poses()))
+    tool = draw(st.one_of(st.none(), poses()))
+    return DHRobot(links, convention=conv, name=f"random{n}", base=base, tool=tool)
+
+
+@st.composite
+def q_within(draw: st.DrawFn, robot: DHRobot) -> np.ndarray:
+    """A joint vector inside the robot's limits."""
+    qlim = robot.qlim
+    return np.array([draw(st.floats(lo, hi)) for lo, hi in qlim])
