@@ -23,11 +23,7 @@ twists = st.one_of(st.sampled_from([0.0, math.pi / 2, -math.pi / 2, math.pi]), a
 @st.composite
 def dh_link(draw: st.DrawFn, prismatic: bool | None = None) -> DHLink:
     """One link; prismatic with probability 1/4 unless fixed."""
-    kind_prismatic = (
-        draw(st.booleans().map(lambda b: b and draw(st.booleans())))
-        if prismatic is None
-        else prismatic
-    )
+    kind_prismatic = draw(st.integers(0, 3)) == 0 if prismatic is None else prismatic
     if kind_prismatic:
         low = draw(st.floats(-0.5, 0.5))
         return DHLink(
