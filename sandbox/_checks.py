@@ -52,7 +52,7 @@ def check_q(
         bad = np.argwhere(~np.isfinite(arr))[0]
         raise ShapeError(
             f"{name} for {robot.name or 'the robot'!r} must be finite, got "
-            f"{arr[tuple(bad)]!r} at index {tuple(int(i) for i in bad)}"
+            f"{float(arr[tuple(bad)])!r} at index {tuple(int(i) for i in bad)}"
         )
     return arr
 

@@ -501,12 +501,17 @@ def jacobian(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
 def manipulability(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """Yoshikawa's manipulability ``sqrt(det(J J^T))``, shape (...,).
 
+    Computed as the product of the singular values of J, which is the same
+    number but stays accurate near a singularity: the determinant form loses
+    half the digits (1e-9 instead of 1e-17 at an exact UR5 wrist singularity).
     Zero at a singularity.  Linear and angular rows are mixed, so the value
     depends on the length unit; compare it along a path, not between arms.
     For arms with fewer than 6 joints ``J J^T`` is singular and this is 0.
     """
     J = jacobian(robot, q)
-    return np.sqrt(np.clip(np.linalg.det(J @ np.swapaxes(J, -1, -2)), 0.0, None))
+    if robot.n < 6:
+        return np.zeros(J.shape[:-2])
+    return np.prod(np.linalg.svd(J, compute_uv=False), axis=-1)
 
 
 def condition_number(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
