@@ -16,6 +16,7 @@ import math
 import operator
 from collections.abc import Callable
 from dataclasses import dataclass
+from decimal import Decimal
 
 import numpy as np
 import numpy.typing as npt
@@ -32,16 +33,25 @@ __all__ = [
     "EncoderConverter",
 ]
 
-#: Declared length units per metre (division is correctly rounded, so
-#: 150.05 mm reads as 0.15005 m, not 0.15005000000000002 m).
-LENGTH_UNITS: dict[str, float] = {"m": 1.0, "mm": 1000.0}
+#: Declared length units: the power of ten that takes them to metres.
+LENGTH_UNITS: dict[str, int] = {"m": 0, "mm": -3}
 #: Radians per declared angle unit.
 ANGLE_UNITS: dict[str, float] = {"rad": 1.0, "deg": math.pi / 180.0}
 
 
 def m_from_length(value: float, unit: str) -> float:
-    """A length in a declared unit (``"m"``, ``"mm"``) in metres."""
-    return value / LENGTH_UNITS[unit]
+    """A length in a declared unit (``"m"``, ``"mm"``) in metres.
+
+    The decimal point is shifted on the number as written, so 150.05 mm is
+    exactly the float 0.15005; ``150.05 * 1e-3`` and ``150.05 / 1000`` both
+    give 0.15005000000000002.
+
+    Examples
+    --------
+    >>> m_from_length(150.05, "mm")
+    0.15005
+    """
+    return float(Decimal(repr(float(value))).scaleb(LENGTH_UNITS[unit]))
 
 
 def rad_from_angle(value: float, unit: str) -> float:
