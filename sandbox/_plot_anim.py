@@ -1,0 +1,198 @@
+"""The moving arm (GIF) and the simulator's own picture next to ours.
+
+Private module behind :mod:`sandbox.plot`.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+from matplotlib.figure import Figure
+from PIL import Image
+
+from sandbox._checks import check_q
+from sandbox._io import atomic_write_bytes
+from sandbox._plot_arm import check_png_size
+from sandbox._plot_arm import robot as draw_robot
+from sandbox._plot_common import (
+    DPI,
+    FONT,
+    SERIES_COLOURS,
+    axes3d,
+    draw_arm,
+    draw_frame,
+    equal_3d,
+    finish,
+    format_q_deg,
+    new_figure,
+    reach,
+)
+from sandbox.dh import DHRobot
+from sandbox.errors import SandboxError, ShapeError
+
+#: Most frames a GIF holds; longer trajectories are subsampled evenly.
+MAX_FRAMES = 120
+#: Shortest frame duration [ms]: many viewers slow down faster GIFs anyway.
+MIN_FRAME_MS = 20
+
+
+def _frame_indices(m: int, max_frames: int) -> npt.NDArray[np.intp]:
+    k = min(m, max_frames)
+    return np.unique(np.round(np.linspace(0, m - 1, k)).astype(np.intp))
+
+
+def animation(
+    robot: DHRobot,
+    q: npt.ArrayLike,
+    path: str | os.PathLike[str],
+    *,
+    t: npt.ArrayLike | None = None,
+    max_frames: int = 40,
+    width: int = 480,
+    height: int = 480,
+) -> Path:
+    """Write an animated GIF of the arm following a joint trajectory."""
+    q = check_q(robot, q)
+    if q.ndim != 2 or len(q) < 2:
+        raise ShapeError(
+            f"q for {robot.name or 'the robot'!r} needs shape (m, {robot.n}) with "
+            f"m >= 2 samples, got {q.shape}"
+        )
+    path = Path(path)
+    if path.suffix.lower() != ".gif":
+        raise SandboxError(
+            f"animation file {str(path)!r}: expected a .gif name, got {path.suffix!r}"
+        )
+    if (
+        isinstance(max_frames, bool)
+        or not isinstance(max_frames, (int, np.integer))
+        or not 2 <= max_frames <= MAX_FRAMES
+    ):
+        raise SandboxError(
+            f"max_frames: expected a whole number from 2 to {MAX_FRAMES}, "
+            f"got {max_frames!r}"
+        )
+    width, height = check_png_size(width, height)
+    if t is None:
+        tt = np.arange(len(q), dtype=np.float64) * 0.1
+    else:
+        tt = np.asarray(t, dtype=np.float64)
+        if tt.shape != (len(q),) or not np.all(np.isfinite(tt)):
+            raise ShapeError(
+                f"t needs shape ({len(q)},) (one time per sample), got {tt.shape}"
+            )
+        if np.any(np.diff(tt) <= 0):
+            raise ShapeError("t must increase strictly from sample to sample")
+    idx = _frame_indices(len(q), int(max_frames))
+    frame_ms = max(
+        MIN_FRAME_MS, int(round(1000 * (tt[-1] - tt[0]) / max(len(idx) - 1, 1), -1))
+    )
+
+    fig = new_figure(width / DPI, height / DPI)
+    ax = axes3d(fig, 1, 1, 1)
+    fig.subplots_adjust(left=0.0, right=0.93, bottom=0.02, top=0.9)
+    s = 0.09 * reach(robot)
+    tool_p = robot.fkine(q)[:, :3, 3]
+    F = robot.fkine_all(q[idx])
+    equal_3d(ax, np.concatenate([F[:, :, :3, 3].reshape(-1, 3), tool_p]), zoom=0.88)
+    draw_frame(ax, robot.fkine_all(q[0])[0], s, "0", "base")
+    (trail,) = ax.plot([], [], [], color=SERIES_COLOURS[1], linewidth=2)
+    name = robot.name or "robot"
+    frames: list[Image.Image] = []
+    moving: list = []
+    for k, i in enumerate(idx):
+        for artist in moving:
+            artist.remove()
+        before = set(ax.lines) | set(ax.texts)
+        draw_arm(
+            ax,
+            robot,
+            q[i],
+            colour=SERIES_COLOURS[0],
+            label=None,
+            gid="arm",
+            frames=False,
+            linewidth=3.5,
+        )
+        draw_frame(ax, robot.fkine(q[i]), 0.8 * s, None, "tool", linewidth=2.5)
+        moving = [a for a in list(ax.lines) + list(ax.texts) if a not in before]
+        trail.set_data_3d(tool_p[: i + 1, 0], tool_p[: i + 1, 1], tool_p[: i + 1, 2])
+        ax.set_title(
+            f"{name}   t = {tt[i] - tt[0]:.2f} s   ({k + 1}/{len(idx)})",
+            fontsize=FONT["label"],
+        )
+        fig.canvas.draw()
+        rgba = np.asarray(fig.canvas.buffer_rgba())
+        frames.append(Image.fromarray(rgba[..., :3].copy()))
+    # One adaptive palette for all frames (from a few of them), no dithering:
+    # deterministic and free of flicker.
+    picks = frames[:: max(1, len(frames) // 4)][:4]
+    montage = Image.new("RGB", (width, height * len(picks)))
+    for j, im in enumerate(picks):
+        montage.paste(im, (0, height * j))
+    palette = montage.quantize(colors=255, method=Image.Quantize.MEDIANCUT)
+    gif = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in frames]
+    buf = io.BytesIO()
+    gif[0].save(
+        buf,
+        format="GIF",
+        save_all=True,
+        append_images=gif[1:],
+        duration=frame_ms,
+        loop=0,
+        optimize=False,
+        disposal=1,
+    )
+    return atomic_write_bytes(path, buf.getvalue())
+
+
+def simulator_view(
+    robot: DHRobot,
+    q: npt.ArrayLike,
+    *,
+    width: int = 480,
+    height: int = 480,
+    path: str | os.PathLike[str] | None = None,
+) -> Figure | Path:
+    """Our frame plot next to PyBullet's TinyRenderer picture of the same q."""
+    q = check_q(robot, q)
+    if q.ndim != 1:
+        raise ShapeError(
+            f"q for {robot.name or 'the robot'!r} needs shape ({robot.n},) here, "
+            f"got {q.shape}"
+        )
+    width, height = check_png_size(width, height)
+    try:
+        from sandbox.bullet import BulletArm
+    except ImportError as exc:
+        raise SandboxError(
+            "simulator_view needs sandbox.bullet and pybullet, which are not "
+            f"available ({exc}); use sandbox.plot.robot for our own frame plot"
+        ) from None
+    with tempfile.TemporaryDirectory() as tmp:
+        shot = Path(tmp) / "simulator.png"
+        with BulletArm(robot) as sim:
+            sim.snapshot(shot, q, width, height)
+        with Image.open(shot) as im:
+            pixels = np.asarray(im.convert("RGB"))
+    fig = new_figure(15.0, 7.8)
+    ax3 = axes3d(fig, 1, 2, 1)
+    draw_robot(robot, q, ax=ax3, title="our DH frames (fkine_all)")
+    ax2 = fig.add_subplot(1, 2, 2)
+    ax2.imshow(pixels, interpolation="nearest")
+    ax2.set_axis_off()
+    ax2.set_title(
+        f"what the simulator sees: PyBullet TinyRenderer, {width}x{height} px",
+        fontsize=FONT["label"] + 1,
+    )
+    fig.suptitle(
+        f"{robot.name or 'robot'} at q = {format_q_deg(robot, q)}",
+        fontsize=FONT["title"],
+    )
+    fig.subplots_adjust(left=0.01, right=0.98, bottom=0.03, top=0.88, wspace=0.05)
+    return finish(fig, path)

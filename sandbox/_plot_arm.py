@@ -1,0 +1,400 @@
+"""Figures of the arm itself: frames, conventions, IK galleries, tool paths.
+
+Private module behind :mod:`sandbox.plot` (which documents the public
+functions and re-exports them).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from sandbox._checks import check_pose, check_q
+from sandbox._plot_common import (
+    FONT,
+    SERIES_COLOURS,
+    axes3d,
+    axis_key,
+    convention_name,
+    draw_arm,
+    draw_frame,
+    equal_3d,
+    finish,
+    format_q_deg,
+    labels_or_default,
+    new_figure,
+    reach,
+)
+from sandbox.dh import DHRobot, convert
+from sandbox.errors import SandboxError, ShapeError
+
+#: Most configurations one figure shows (overlaid, side by side, IK branches).
+MAX_CONFIGURATIONS = 8
+
+
+def _configurations(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """``q`` as (k, n) with 1 <= k <= :data:`MAX_CONFIGURATIONS`."""
+    q = check_q(robot, q)
+    if q.ndim == 1:
+        q = q[None]
+    if q.ndim != 2:
+        raise ShapeError(
+            f"q for {robot.name or 'the robot'!r} needs shape (n,) or (k, n) to "
+            f"plot, got {q.shape}"
+        )
+    if not 1 <= len(q) <= MAX_CONFIGURATIONS:
+        raise ShapeError(
+            f"q for {robot.name or 'the robot'!r}: can plot 1 to "
+            f"{MAX_CONFIGURATIONS} configurations, got {len(q)}"
+        )
+    return q
+
+
+def _title(robot: DHRobot) -> str:
+    return f"{robot.name or 'robot'}: {convention_name(robot)}"
+
+
+def _legend(ax: Axes) -> None:
+    ax.legend(loc="upper left", fontsize=FONT["legend"], framealpha=0.85)
+
+
+def robot(
+    robot: DHRobot,
+    q: npt.ArrayLike,
+    *,
+    labels: Sequence[str] | None = None,
+    frames: bool = True,
+    title: str | None = None,
+    ax: Axes | None = None,
+    path: str | os.PathLike[str] | None = None,
+) -> Figure | Path:
+    """Draw the arm at one or more configurations overlaid in one 3D view."""
+    Q = _configurations(robot, q)
+    names = labels_or_default(labels, len(Q))
+    fig = new_figure(9.0, 8.0) if ax is None else ax.figure
+    if ax is None:
+        ax = axes3d(fig, 1, 1, 1)
+        fig.subplots_adjust(left=0.0, right=0.95, bottom=0.03, top=0.9)
+        if frames:
+            axis_key(fig)
+    points = []
+    for i, (qi, name) in enumerate(zip(Q, names, strict=True)):
+        entry = f"{name}: q = {format_q_deg(robot, qi)}"
+        points.append(
+            draw_arm(
+                ax,
+                robot,
+                qi,
+                colour=SERIES_COLOURS[i],
+                label=entry,
+                gid=f"arm{i}",
+                frames=frames,
+                frame_labels=True,
+                alpha=1.0 if i == 0 else 0.8,
+            )
+        )
+    equal_3d(ax, np.concatenate(points))
+    if title is None:
+        title = _title(robot)
+        if len(Q) == 1:
+            title += f"\nq = {format_q_deg(robot, Q[0])}"
+    ax.set_title(title, fontsize=FONT["title"])
+    if len(Q) > 1:
+        _legend(ax)
+    return finish(fig, path)
+
+
+def _grid(k: int) -> tuple[int, int]:
+    return (1, k) if k <= 4 else (2, math.ceil(k / 2))
+
+
+def _panels(
+    robot: DHRobot,
+    Q: npt.NDArray[np.float64],
+    titles: Sequence[str],
+    suptitle: str,
+    target: npt.NDArray[np.float64] | None = None,
+    panel_in: float = 4.4,
+) -> Figure:
+    """One small 3D arm per row of ``Q``, all with the same cube of limits."""
+    rows, cols = _grid(len(Q))
+    fig = new_figure(panel_in * cols, panel_in * rows + 0.9)
+    axes, points = [], []
+    for i, (qi, text) in enumerate(zip(Q, titles, strict=True)):
+        ax = axes3d(fig, rows, cols, i + 1)
+        points.append(
+            draw_arm(
+                ax,
+                robot,
+                qi,
+                colour=SERIES_COLOURS[0],
+                label=None,
+                gid=f"arm{i}",
+                frames=True,
+                frame_labels=len(Q) <= 4,
+                linewidth=3.0,
+            )
+        )
+        if target is not None:
+            points.append(
+                draw_frame(
+                    ax,
+                    target,
+                    0.16 * reach(robot),
+                    "target",
+                    f"arm{i}:target",
+                    linewidth=1.5,
+                    alpha=0.6,
+                )
+            )
+        ax.set_title(text, fontsize=FONT["label"] - (1 if rows > 1 else 0))
+        axes.append(ax)
+    allpts = np.concatenate(points)
+    for ax in axes:
+        equal_3d(ax, allpts)
+    fig.suptitle(suptitle, fontsize=FONT["title"])
+    axis_key(fig)
+    fig.subplots_adjust(
+        left=0.01,
+        right=0.97,
+        bottom=0.02,
+        top=1 - 0.9 / fig.get_figheight(),
+        wspace=0.12,
+        hspace=0.18,
+    )
+    return fig
+
+
+def configurations(
+    robot: DHRobot,
+    q: npt.ArrayLike,
+    *,
+    labels: Sequence[str] | None = None,
+    title: str | None = None,
+    path: str | os.PathLike[str] | None = None,
+) -> Figure | Path:
+    """Draw up to 8 configurations side by side, each in its own panel."""
+    Q = _configurations(robot, q)
+    names = labels_or_default(labels, len(Q))
+    titles = [
+        f"{name}\nq = {format_q_deg(robot, qi, digits=0)}"
+        for name, qi in zip(names, Q, strict=True)
+    ]
+    fig = _panels(
+        robot, Q, titles, title or _title(robot), panel_in=6.0 if len(Q) <= 2 else 4.4
+    )
+    return finish(fig, path)
+
+
+def conventions(
+    robot: DHRobot,
+    q: npt.ArrayLike,
+    *,
+    path: str | os.PathLike[str] | None = None,
+) -> Figure | Path:
+    """Draw the SDH and MDH frames of the same arm at ``q`` side by side."""
+    q = check_q(robot, q)
+    if q.ndim != 1:
+        raise ShapeError(
+            f"q for {robot.name or 'the robot'!r} needs shape ({robot.n},) here, "
+            f"got {q.shape}"
+        )
+    sdh, mdh = convert(robot, "standard"), convert(robot, "modified")
+    fig = new_figure(15.0, 7.8)
+    points, axes = [], []
+    for i, (r, gid, text) in enumerate(
+        (
+            (sdh, "sdh", "standard DH (SDH): joint i turns about z(i-1)"),
+            (mdh, "mdh", "modified DH (MDH): joint i turns about z(i)"),
+        )
+    ):
+        ax = axes3d(fig, 1, 2, i + 1)
+        points.append(draw_arm(ax, r, q, colour=SERIES_COLOURS[0], label=None, gid=gid))
+        ax.set_title(text, fontsize=FONT["label"] + 1)
+        axes.append(ax)
+    axis_key(fig)
+    allpts = np.concatenate(points)
+    for ax in axes:
+        equal_3d(ax, allpts)
+    fig.suptitle(
+        f"{robot.name or 'robot'}: the same arm in both conventions, "
+        f"q = {format_q_deg(robot, q)}\n"
+        "same tool pose, different intermediate frames",
+        fontsize=FONT["title"],
+    )
+    fig.subplots_adjust(left=0.01, right=0.97, bottom=0.02, top=0.86, wspace=0.08)
+    return finish(fig, path)
+
+
+def branch_labels(robot: DHRobot, solutions: npt.ArrayLike) -> list[str]:
+    """Name each IK solution of a 6R arm by its branch.
+
+    ``front``/``back``: the wrist point lies ahead of or behind the shoulder
+    along x of SDH frame 1; ``elbow up``/``down``: the elbow lies above or
+    below the shoulder-wrist line (world z); ``wrist +``/``-``: the sign of
+    sin(q5 + theta5).  Other arms get ``solution i``.
+    """
+    Q = np.asarray(solutions, dtype=np.float64)
+    if Q.ndim != 2 or Q.shape[1] != robot.n:
+        raise ShapeError(
+            f"solutions for {robot.name or 'the robot'!r} need shape (k, "
+            f"{robot.n}), got {Q.shape}"
+        )
+    if robot.n != 6 or robot.is_prismatic.any():
+        return [f"solution {i + 1}" for i in range(len(Q))]
+    sdh = convert(robot, "standard")
+    F = sdh.fkine_all(Q)
+    shoulder, elbow, wrist = F[:, 1, :3, 3], F[:, 2, :3, 3], F[:, 4, :3, 3]
+    x1 = F[:, 1, :3, 0]
+    front = np.einsum("ki,ki->k", wrist - shoulder, x1) >= 0
+    line = wrist - shoulder
+    t = np.einsum("ki,ki->k", elbow - shoulder, line) / np.maximum(
+        np.einsum("ki,ki->k", line, line), 1e-12
+    )
+    on_line = shoulder + t[:, None] * line
+    up = elbow[:, 2] >= on_line[:, 2]
+    flip = np.sin(Q[:, 4] + sdh.links[4].theta) >= 0
+    return [
+        f"{i + 1}: {'front' if f else 'back'}, elbow {'up' if u else 'down'}, "
+        f"wrist {'+' if w else '-'}"
+        for i, (f, u, w) in enumerate(zip(front, up, flip, strict=True))
+    ]
+
+
+def ik_solutions(
+    robot: DHRobot,
+    T: npt.ArrayLike,
+    solutions: npt.ArrayLike,
+    *,
+    labels: Sequence[str] | None = None,
+    path: str | os.PathLike[str] | None = None,
+) -> Figure | Path:
+    """Draw every IK solution for one target, one small arm per branch."""
+    T = check_pose(T)
+    if T.shape != (4, 4):
+        raise ShapeError(f"T needs shape (4, 4), got {T.shape}")
+    Q = np.asarray(solutions, dtype=np.float64)
+    if Q.ndim != 2 or Q.shape[1] != robot.n:
+        raise ShapeError(
+            f"solutions for {robot.name or 'the robot'!r} need shape (k, "
+            f"{robot.n}), got {Q.shape}"
+        )
+    xyz = ", ".join(f"{v:.3f}" for v in T[:3, 3])
+    head = f"{robot.name or 'robot'}: IK solutions for the target at [{xyz}] m"
+    if len(Q) == 0:
+        fig = new_figure(9.0, 8.0)
+        ax = axes3d(fig, 1, 1, 1)
+        pts = draw_arm(
+            ax,
+            robot,
+            np.zeros(robot.n),
+            colour=SERIES_COLOURS[6],
+            label=None,
+            gid="arm0",
+            frames=False,
+            alpha=0.5,
+        )
+        pts = np.concatenate(
+            [pts, draw_frame(ax, T, 0.16 * reach(robot), "target", "target")]
+        )
+        equal_3d(ax, pts)
+        ax.set_title(
+            head + "\nno solution: the target is unreachable (arm shown at q = 0)",
+            fontsize=FONT["title"],
+        )
+        return finish(fig, path)
+    Q = _configurations(robot, Q)
+    names = (
+        branch_labels(robot, Q) if labels is None else labels_or_default(labels, len(Q))
+    )
+    err = np.linalg.norm(robot.fkine(Q)[:, :3, 3] - T[:3, 3], axis=-1)
+    titles = [f"{name}\n|dp| = {e:.1e} m" for name, e in zip(names, err, strict=True)]
+    fig = _panels(
+        robot, Q, titles, f"{head}: {len(Q)} branches", target=T, panel_in=4.0
+    )
+    return finish(fig, path)
+
+
+def tool_path(
+    robot: DHRobot,
+    q: npt.ArrayLike,
+    *,
+    title: str | None = None,
+    ax: Axes | None = None,
+    path: str | os.PathLike[str] | None = None,
+) -> Figure | Path:
+    """Draw the tool-point path of a joint trajectory ``q`` (m, n) in 3D."""
+    q = check_q(robot, q)
+    if q.ndim != 2 or len(q) < 2:
+        raise ShapeError(
+            f"q for {robot.name or 'the robot'!r} needs shape (m, {robot.n}) with "
+            f"m >= 2 samples, got {q.shape}"
+        )
+    fig = new_figure(9.0, 8.0) if ax is None else ax.figure
+    if ax is None:
+        ax = axes3d(fig, 1, 1, 1)
+        fig.subplots_adjust(left=0.0, right=0.95, bottom=0.03, top=0.9)
+    p = robot.fkine(q)[:, :3, 3]
+    pts = [p]
+    for i, (qi, name) in enumerate(((q[0], "start"), (q[-1], "end"))):
+        pts.append(
+            draw_arm(
+                ax,
+                robot,
+                qi,
+                colour=SERIES_COLOURS[6 if i == 0 else 0],
+                label=f"arm at {name}",
+                gid=f"arm{i}",
+                frames=False,
+                alpha=0.45 if i == 0 else 0.9,
+                linewidth=3.0,
+            )
+        )
+    (line,) = ax.plot(
+        p[:, 0],
+        p[:, 1],
+        p[:, 2],
+        color=SERIES_COLOURS[1],
+        linewidth=2.5,
+        label=f"tool path ({len(p)} samples)",
+    )
+    line.set_gid("tool-path")
+    ax.plot(
+        *p[0],
+        marker="o",
+        color="#2ca02c",
+        markersize=9,
+        label="start",
+        linestyle="none",
+    )
+    ax.plot(
+        *p[-1], marker="s", color="#d62728", markersize=9, label="end", linestyle="none"
+    )
+    equal_3d(ax, np.concatenate(pts))
+    length = float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
+    ax.set_title(
+        title or f"{robot.name or 'robot'}: tool path, length {length:.3f} m",
+        fontsize=FONT["title"],
+    )
+    _legend(ax)
+    return finish(fig, path)
+
+
+def check_png_size(width: int, height: int) -> tuple[int, int]:
+    for name, v in (("width", width), ("height", height)):
+        if (
+            isinstance(v, bool)
+            or not isinstance(v, (int, np.integer))
+            or not (16 <= v <= 4096)
+        ):
+            raise SandboxError(
+                f"{name}: expected a whole number of pixels from 16 to 4096, got {v!r}"
+            )
+    return int(width), int(height)

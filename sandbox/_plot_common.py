@@ -1,0 +1,322 @@
+"""Shared pieces of the figures: sizes, colours, saving, 3D frames and arms.
+
+Private helpers of :mod:`sandbox.plot`.  Everything is built on
+``matplotlib.figure.Figure`` with an explicit ``FigureCanvasAgg``; nothing
+here imports ``matplotlib.pyplot``.
+
+pytransform3d's frame artist (``pytransform3d.plot_utils.Frame``) cannot be
+used: importing anything from ``pytransform3d.plot_utils`` imports
+``matplotlib.pyplot`` (its package ``__init__`` does, in pytransform3d 3.x).
+:func:`draw_frame` draws the same triad the same way (x red, y green, z blue,
+label offset along the diagonal of the triad) with plain ``Line3D`` artists.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
+from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers "3d")
+
+from sandbox._io import atomic_write_bytes
+from sandbox.dh import DHRobot
+from sandbox.errors import SandboxError
+from sandbox.units import deg_from_rad
+
+#: Dots per inch of every figure (size in pixels = size in inches * DPI).
+DPI = 100
+#: Font sizes chosen to stay legible on a classroom projector.
+FONT = {"title": 15, "label": 13, "tick": 11, "legend": 11, "frame": 11}
+#: Triad axis colours, as pytransform3d draws them.
+AXIS_COLOURS = ("#d62728", "#2ca02c", "#1f77b4")
+#: Colours of successive configurations / series.
+SERIES_COLOURS = (
+    "#222222",
+    "#ff7f0e",
+    "#9467bd",
+    "#17becf",
+    "#8c564b",
+    "#e377c2",
+    "#7f7f7f",
+    "#bcbd22",
+)
+#: PNG metadata: no software version, no time stamp, so bytes are repeatable.
+PNG_METADATA = {"Software": None}
+
+
+def new_figure(width_in: float, height_in: float) -> Figure:
+    """A Figure of a fixed size with an Agg canvas attached (no pyplot)."""
+    fig = Figure(figsize=(width_in, height_in), dpi=DPI, layout=None)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def png_bytes(fig: Figure) -> bytes:
+    """Render ``fig`` to PNG bytes at its own size and :data:`DPI`."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI, metadata=PNG_METADATA)
+    return buf.getvalue()
+
+
+def save(fig: Figure, path: str | os.PathLike[str]) -> Path:
+    """Write ``fig`` as a PNG to ``path`` atomically; return the path."""
+    path = Path(path)
+    if path.suffix.lower() != ".png":
+        raise SandboxError(
+            f"figure file {str(path)!r}: expected a .png name, got {path.suffix!r}"
+        )
+    return atomic_write_bytes(path, png_bytes(fig))
+
+
+def finish(fig: Figure, path: str | os.PathLike[str] | None) -> Figure | Path:
+    """Return the figure, or write it and return the path."""
+    if path is None:
+        return fig
+    return save(fig, path)
+
+
+def format_q_deg(robot: DHRobot, q: npt.ArrayLike, digits: int = 1) -> str:
+    """``[0, 90, -45] deg`` for revolute joints, metres for prismatic ones."""
+    q = np.asarray(q, dtype=np.float64)
+    parts = [
+        f"{v:.{digits + 2}f} m" if p else f"{float(deg_from_rad(v)):.{digits}f}"
+        for v, p in zip(q, robot.is_prismatic, strict=True)
+    ]
+    unit = " deg" if not robot.is_prismatic.all() else ""
+    return "[" + ", ".join(parts) + "]" + unit
+
+
+def convention_name(robot: DHRobot) -> str:
+    return (
+        "standard DH (SDH)" if robot.convention == "standard" else ("modified DH (MDH)")
+    )
+
+
+def reach(robot: DHRobot) -> float:
+    """A length scale of the arm [m]: sum of |a|, |d|, prismatic travel, tool."""
+    total = float(np.sum(np.abs(robot._a)) + np.sum(np.abs(robot._d)))
+    total += float(np.sum(np.abs(robot.qlim[robot.is_prismatic]).max(axis=-1)))
+    total += float(np.linalg.norm(robot.tool[:3, 3]))
+    return max(total, 1e-3)
+
+
+def axes3d(fig: Figure, *args: int) -> Axes:
+    """A 3D axes with units on the axes and legible ticks."""
+    ax = fig.add_subplot(*args, projection="3d")
+    for set_label, name in (
+        (ax.set_xlabel, "x [m]"),
+        (ax.set_ylabel, "y [m]"),
+        (ax.set_zlabel, "z [m]"),
+    ):
+        set_label(name, fontsize=FONT["label"], labelpad=6)
+    ax.tick_params(labelsize=FONT["tick"] - 1)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(nbins=5))
+    return ax
+
+
+def axis_key(fig: Figure) -> None:
+    """A one-line key to the triad colours, bottom left of the figure."""
+    fig.text(
+        0.01,
+        0.99,
+        "frame axes: x red, y green, z blue",
+        fontsize=FONT["tick"],
+        color="#333333",
+        ha="left",
+        va="top",
+    )
+
+
+def equal_3d(
+    ax: Axes, points: npt.ArrayLike, margin: float = 0.08, zoom: float = 1.0
+) -> None:
+    """Cube limits around ``points`` (k, 3) and a 1:1:1 box: equal scaling."""
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    centre = (lo + hi) / 2
+    half = max(float((hi - lo).max()) / 2, 1e-3) * (1 + margin)
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_box_aspect((1, 1, 1), zoom=zoom)
+
+
+def draw_frame(
+    ax: Axes,
+    T: npt.NDArray[np.float64],
+    s: float,
+    label: str | None,
+    gid: str,
+    linewidth: float = 2.0,
+    alpha: float = 1.0,
+    text_colour: str = "#111111",
+) -> npt.NDArray[np.float64]:
+    """Draw the x/y/z triad of pose ``T`` with axis length ``s``.
+
+    The three lines get gids ``f"{gid}:x"``, ``:y``, ``:z`` so that tests can
+    find them.  Returns the end points of the three axes, shape (3, 3).
+    """
+    p = T[:3, 3]
+    ends = p + s * T[:3, :3].T  # row k: end of axis k
+    for k, (name, colour) in enumerate(zip("xyz", AXIS_COLOURS, strict=True)):
+        (line,) = ax.plot(
+            [p[0], ends[k, 0]],
+            [p[1], ends[k, 1]],
+            [p[2], ends[k, 2]],
+            color=colour,
+            linewidth=linewidth,
+            alpha=alpha,
+            solid_capstyle="round",
+        )
+        line.set_gid(f"{gid}:{name}")
+    if label is not None:
+        pos = p + 0.55 * s * T[:3, :3].sum(axis=1)
+        ax.text(
+            pos[0],
+            pos[1],
+            pos[2],
+            label,
+            fontsize=FONT["frame"],
+            color=text_colour,
+            alpha=alpha,
+            ha="center",
+            va="center",
+            gid=f"{gid}:label",
+        )
+    return ends
+
+
+def draw_arm(
+    ax: Axes,
+    robot: DHRobot,
+    q: npt.NDArray[np.float64],
+    *,
+    colour: str,
+    label: str | None,
+    gid: str,
+    frames: bool = True,
+    frame_labels: bool = True,
+    scale: float | None = None,
+    linewidth: float = 4.0,
+    alpha: float = 1.0,
+) -> npt.NDArray[np.float64]:
+    """Draw one configuration: skeleton, joints, DH frames, base and tool.
+
+    The skeleton (gid ``f"{gid}:skeleton"``) runs through the origins of
+    ``robot.fkine_all(q)``, exactly; the tool link (``f"{gid}:tool-link"``)
+    joins frame n to the tool point.  Returns every point drawn, (k, 3), for
+    the axis limits.
+    """
+    frames_T = robot.fkine_all(q)
+    T_tool = robot.fkine(q)
+    origins = frames_T[:, :3, 3]
+    s = 0.09 * reach(robot) if scale is None else scale
+    (skel,) = ax.plot(
+        origins[:, 0],
+        origins[:, 1],
+        origins[:, 2],
+        color=colour,
+        linewidth=linewidth,
+        alpha=0.85 * alpha,
+        marker="o",
+        markersize=6,
+        label=label,
+        solid_capstyle="round",
+    )
+    skel.set_gid(f"{gid}:skeleton")
+    tool_p = T_tool[:3, 3]
+    (tool_line,) = ax.plot(
+        [origins[-1, 0], tool_p[0]],
+        [origins[-1, 1], tool_p[1]],
+        [origins[-1, 2], tool_p[2]],
+        color=colour,
+        linewidth=linewidth / 2,
+        alpha=0.85 * alpha,
+        linestyle=(0, (2, 1)),
+    )
+    tool_line.set_gid(f"{gid}:tool-link")
+    points = [origins, tool_p[None]]
+    if frames:
+        n = robot.n
+        tool_is_n = np.allclose(robot.tool, np.eye(4))
+        names = ["0 base"] + [str(i) for i in range(1, n + 1)]
+        if tool_is_n:
+            names[n] = f"{n} tool"
+        texts = _merged_labels(origins, names) if frame_labels else [None] * (n + 1)
+        for i in range(n + 1):
+            ends = draw_frame(
+                ax,
+                frames_T[i],
+                s,
+                texts[i],
+                f"{gid}:frame{i}",
+                alpha=alpha,
+                text_colour=colour,
+            )
+            points.append(ends)
+        if not tool_is_n:
+            ends = draw_frame(
+                ax,
+                T_tool,
+                0.8 * s,
+                "tool" if frame_labels else None,
+                f"{gid}:tool",
+                linewidth=2.5,
+                alpha=alpha,
+                text_colour=colour,
+            )
+            points.append(ends)
+        if not np.allclose(robot.base, np.eye(4)):
+            ends = draw_frame(
+                ax,
+                np.eye(4),
+                s,
+                "world" if frame_labels else None,
+                f"{gid}:world",
+                alpha=alpha,
+            )
+            points.append(ends)
+    return np.concatenate(points, axis=0)
+
+
+def _merged_labels(
+    origins: npt.NDArray[np.float64], names: list[str], tol: float = 1e-6
+) -> list[str | None]:
+    """One label per group of coincident origins (``"4,5,6 tool"``)."""
+    out: list[str | None] = [None] * len(names)
+    taken = np.zeros(len(names), dtype=bool)
+    for i in range(len(names)):
+        if taken[i]:
+            continue
+        same = np.flatnonzero(
+            ~taken & (np.linalg.norm(origins - origins[i], axis=1) <= tol)
+        )
+        taken[same] = True
+        words = [names[j] for j in same]
+        nums = ",".join(w.split()[0] for w in words)
+        tags = " ".join(w.split(" ", 1)[1] for w in words if " " in w)
+        out[i] = f"{nums} {tags}".strip()
+    return out
+
+
+def labels_or_default(
+    labels: Sequence[str] | None, k: int, stem: str = "q"
+) -> list[str]:
+    """``labels`` checked to be ``k`` long, or ``["q 1", "q 2", ...]``."""
+    if labels is None:
+        return [f"{stem} {i + 1}" for i in range(k)] if k > 1 else [stem]
+    labels = [str(v) for v in labels]
+    if len(labels) != k:
+        raise SandboxError(
+            f"labels: expected {k} (one per configuration), got {len(labels)}"
+        )
+    return labels
