@@ -1,0 +1,487 @@
+"""Handwritten FK against independent oracles: statistics and reports.
+
+Owns the agreement statistics between :meth:`DHRobot.fkine` /
+:meth:`DHRobot.fkine_all` and
+
+* PyBullet on the URDF from :func:`sandbox.urdf.to_urdf`, through either
+  reading of ``getLinkState`` (exact centre-of-mass fields 0/1, or the
+  single-precision link-frame fields 4/5; see :mod:`sandbox.bullet`);
+* pytransform3d's ``UrdfTransformManager`` on the same URDF (double
+  precision, a different parser and a different chain product);
+* a *vendor* URDF whose frames differ from the DH frames by constant
+  transforms (:func:`compare_vendor`): this is how a published DH table is
+  checked against a manufacturer's model.
+
+Does not own the sessions (:mod:`sandbox.bullet`) or the CLI
+(:mod:`sandbox.cli.compare`).  Every result says which oracle and which
+reading it used, and carries its own tolerance and verdict.
+
+Reproduce the numbers quoted here with ``sandbox compare ROBOT --samples N``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+
+from sandbox._checks import check_rng
+from sandbox.dh import DHRobot, random_q
+from sandbox.errors import SandboxError
+from sandbox.spatial import orthonormalize, pose_error
+
+__all__ = [
+    "FKAgreement",
+    "VendorComparison",
+    "fk_vs_bullet",
+    "fk_vs_pytransform3d",
+    "fk_agreement",
+    "compare_vendor",
+    "format_agreement",
+    "format_vendor",
+    "READINGS",
+]
+
+#: What each reading is, in the words a report prints.
+READINGS = {
+    "bullet-exact": "PyBullet getLinkState COM fields 0/1 (double; COM = link frame)",
+    "bullet-f32": "PyBullet getLinkState link-frame fields 4/5 (single precision)",
+    "pytransform3d": "pytransform3d UrdfTransformManager (double)",
+}
+
+#: Verdict tolerances [m, rad] per reading.  Double-precision oracles agree
+#: with our FK to about 1e-15 on the built-in arms (``sandbox compare``), so
+#: 1e-12 leaves three orders of margin and still catches any real mistake;
+#: float32 fields are rounded to about 3e-8 m / 3.5e-7 rad, bounded by 1e-6.
+TOLERANCES = {
+    "bullet-exact": (1e-12, 1e-12),
+    "bullet-f32": (1e-6, 1e-6),
+    "pytransform3d": (1e-12, 1e-12),
+}
+
+#: [m, rad] a vendor URDF matches a DH table when, after removing the constant
+#: base/tool offsets, every frame agrees to this: vendor files write numbers
+#: such as pi/2 with 12 digits (1.57079632679, off by 5e-12) and may be read
+#: through float32 fields.
+VENDOR_TOL = (1e-6, 1e-6)
+
+
+def _samples(robot: DHRobot, samples: int, rng: np.random.Generator) -> npt.NDArray:
+    if not isinstance(samples, (int, np.integer)) or isinstance(samples, bool):
+        raise SandboxError(f"samples: expected a positive integer, got {samples!r}")
+    if samples < 1:
+        raise SandboxError(f"samples: expected a positive integer, got {samples!r}")
+    return random_q(robot, rng, size=int(samples))
+
+
+@dataclass(frozen=True)
+class FKAgreement:
+    """How well our FK agrees with one oracle over random configurations.
+
+    Positions are compared in metres, orientations by the angle of the
+    relative rotation in radians, over frames 1..n and the tool at every
+    sample.
+    """
+
+    robot: str
+    reading: str  # a key of READINGS
+    samples: int
+    pos_max: float  # m
+    pos_median: float  # m
+    rot_max: float  # rad
+    rot_median: float  # rad
+    worst_q: tuple[float, ...]  # configuration of the largest position error
+    worst_frame: str  # "link3", "tool0"
+    pos_tol: float  # m
+    rot_tol: float  # rad
+
+    @property
+    def passed(self) -> bool:
+        """True when both maxima are within the tolerances."""
+        return self.pos_max <= self.pos_tol and self.rot_max <= self.rot_tol
+
+    @property
+    def description(self) -> str:
+        return READINGS[self.reading]
+
+    def to_dict(self) -> dict:
+        out = asdict(self)
+        out.update(passed=self.passed, description=self.description)
+        return out
+
+
+def _ours(robot: DHRobot, Q: npt.NDArray) -> npt.NDArray:
+    """Frames 1..n and the tool for every sample, shape (m, n+1, 4, 4)."""
+    return np.concatenate([robot.fkine_all(Q)[:, 1:], robot.fkine(Q)[:, None]], axis=1)
+
+
+def _agreement(
+    robot: DHRobot, reading: str, Q: npt.NDArray, theirs: npt.NDArray
+) -> FKAgreement:
+    pos, rot = pose_error(theirs, _ours(robot, Q))  # (m, n+1) each
+    k, f = np.unravel_index(int(np.argmax(pos)), pos.shape)
+    names = [f"link{i}" for i in range(1, robot.n + 1)] + ["tool0"]
+    pos_tol, rot_tol = TOLERANCES[reading]
+    return FKAgreement(
+        robot=robot.name,
+        reading=reading,
+        samples=len(Q),
+        pos_max=float(pos.max()),
+        pos_median=float(np.median(pos)),
+        rot_max=float(rot.max()),
+        rot_median=float(np.median(rot)),
+        worst_q=tuple(float(v) for v in Q[k]),
+        worst_frame=names[f],
+        pos_tol=pos_tol,
+        rot_tol=rot_tol,
+    )
+
+
+def fk_vs_bullet(
+    robot: DHRobot,
+    samples: int = 100,
+    rng: np.random.Generator | int | None = None,
+    exact: bool = True,
+) -> FKAgreement:
+    """Our FK against PyBullet on the generated URDF.
+
+    Parameters
+    ----------
+    robot : DHRobot
+        The arm.
+    samples : int
+        Number of random configurations inside ``robot.qlim``.
+    rng : Generator, int or None
+        Random source or seed.
+    exact : bool
+        True: COM fields 0/1 (``"bullet-exact"``); False: the single-precision
+        link-frame fields 4/5 (``"bullet-f32"``).
+
+    Returns
+    -------
+    FKAgreement
+        Over frames 1..n and ``tool0``.
+
+    Examples
+    --------
+    >>> import sandbox
+    >>> res = fk_vs_bullet(sandbox.load_robot("ur5"), samples=5, rng=0)
+    >>> res.passed, res.pos_max < 1e-14
+    (True, True)
+    """
+    from sandbox.bullet import BulletArm
+
+    Q = _samples(robot, samples, check_rng(rng))
+    with BulletArm(robot) as arm:
+        theirs = np.stack(
+            [
+                np.concatenate(
+                    [arm.link_frames(q, exact), arm.fk(q, exact=exact)[None]]
+                )
+                for q in Q
+            ]
+        )
+    return _agreement(robot, "bullet-exact" if exact else "bullet-f32", Q, theirs)
+
+
+def fk_vs_pytransform3d(
+    robot: DHRobot, samples: int = 100, rng: np.random.Generator | int | None = None
+) -> FKAgreement:
+    """Our FK against pytransform3d's ``UrdfTransformManager`` on our URDF.
+
+    Same parameters as :func:`fk_vs_bullet`.  pytransform3d clips joint values
+    to the URDF limits; the samples lie inside them.
+    """
+    from pytransform3d.urdf import UrdfTransformManager
+
+    from sandbox.urdf import to_urdf
+
+    Q = _samples(robot, samples, check_rng(rng))
+    tm = UrdfTransformManager()
+    tm.load_urdf(to_urdf(robot))
+    names = [f"link{i}" for i in range(1, robot.n + 1)] + ["tool0"]
+    theirs = np.empty((len(Q), robot.n + 1, 4, 4))
+    for k, q in enumerate(Q):
+        for i, value in enumerate(q):
+            tm.set_joint(f"j{i + 1}", float(value))
+        for f, name in enumerate(names):
+            theirs[k, f] = tm.get_transform(name, "base_link")
+    return _agreement(robot, "pytransform3d", Q, theirs)
+
+
+def fk_agreement(
+    robot: DHRobot, samples: int = 100, rng: np.random.Generator | int | None = None
+) -> list[FKAgreement]:
+    """All three readings on the same configurations (one seed for all)."""
+    seed = int(check_rng(rng).integers(2**63))
+    return [
+        fk_vs_bullet(robot, samples, seed, exact=True),
+        fk_vs_bullet(robot, samples, seed, exact=False),
+        fk_vs_pytransform3d(robot, samples, seed),
+    ]
+
+
+def format_agreement(rows: list[FKAgreement]) -> str:
+    """A text table of agreement rows, with the verdict of each."""
+    name = rows[0].robot if rows else ""
+    samples = rows[0].samples if rows else 0
+    lines = [
+        f"{name}: handwritten FK vs oracles, {samples} random configurations, "
+        "frames 1..n and tool0",
+        f"{'oracle / reading':<66} {'pos max [m]':>11} {'pos med':>9} "
+        f"{'rot max [rad]':>13} {'rot med':>9} {'tol':>7}  verdict",
+    ]
+    for r in rows:
+        lines.append(
+            f"{r.description:<66} {r.pos_max:>11.2e} {r.pos_median:>9.1e} "
+            f"{r.rot_max:>13.2e} {r.rot_median:>9.1e} {r.pos_tol:>7.0e}  "
+            f"{'ok' if r.passed else 'FAIL'}"
+        )
+    for r in rows:
+        if not r.passed:
+            q = ", ".join(f"{v:.6f}" for v in r.worst_q)
+            lines.append(f"  worst ({r.reading}): {r.worst_frame} at q = [{q}]")
+    return "\n".join(lines)
+
+
+# -- a vendor URDF against a DH table ----------------------------------------------
+def _inv(T: npt.NDArray) -> npt.NDArray:
+    R, t = T[..., :3, :3], T[..., :3, 3]
+    out = np.zeros(T.shape)
+    out[..., :3, :3] = np.swapaxes(R, -1, -2)
+    out[..., :3, 3] = -np.einsum("...ji,...j->...i", R, t)
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def _mean_pose(T: npt.NDArray) -> npt.NDArray:
+    """The chordal mean of poses, shape (4, 4) from (m, 4, 4)."""
+    out = np.eye(4)
+    out[:3, :3] = orthonormalize(T[:, :3, :3].mean(axis=0))
+    out[:3, 3] = T[:, :3, 3].mean(axis=0)
+    return out
+
+
+def hand_eye(A: npt.NDArray, D: npt.NDArray) -> npt.NDArray:
+    """Solve ``D_i X = X A_i`` for the constant pose X (Park & Martin 1994).
+
+    Parameters
+    ----------
+    A, D : ndarray, shape (m, 4, 4)
+        Relative motions seen in the two frames (m >= 2, non-parallel axes).
+
+    Returns
+    -------
+    X : ndarray, shape (4, 4)
+
+    Notes
+    -----
+    Rotation: ``R_X a_i = d_i`` for the rotation vectors ``a_i, d_i`` of
+    ``A_i, D_i``, solved by Kabsch (SVD).  Translation: the stacked linear
+    system ``(R_Di - I) t_X = R_X t_Ai - t_Di`` by least squares.
+
+    References
+    ----------
+    F. C. Park and B. J. Martin, "Robot sensor calibration: solving AX = XB on
+    the Euclidean group", IEEE Trans. Robotics and Automation 10(5), 1994.
+    """
+    from scipy.spatial.transform import Rotation
+
+    a = Rotation.from_matrix(A[:, :3, :3]).as_rotvec()
+    d = Rotation.from_matrix(D[:, :3, :3]).as_rotvec()
+    H = d.T @ a  # sum of d_i a_i^T
+    U, _, Vt = np.linalg.svd(H)
+    S = np.diag([1.0, 1.0, np.sign(np.linalg.det(U @ Vt)) or 1.0])
+    R = U @ S @ Vt
+    lhs = (D[:, :3, :3] - np.eye(3)).reshape(-1, 3)
+    rhs = (np.einsum("ij,mj->mi", R, A[:, :3, 3]) - D[:, :3, 3]).reshape(-1)
+    t = np.linalg.lstsq(lhs, rhs, rcond=None)[0]
+    X = np.eye(4)
+    X[:3, :3], X[:3, 3] = R, t
+    return X
+
+
+@dataclass(frozen=True)
+class VendorComparison:
+    """A DH table against a vendor URDF, up to constant base and tool offsets.
+
+    The model is ``T_vendor_ee(q) = T_base @ robot.fkine(q) @ T_tool`` and,
+    for the child link of vendor joint k, ``T_vendor_k(q) = T_base @
+    fkine_all(q)[k] @ frame_offsets[k-1]``, with the same joint values.
+    """
+
+    robot: str
+    urdf: str
+    ee_link: str
+    reading: str
+    samples: int
+    frame_names: tuple[str, ...]
+    raw_pos_max: float  # m, ee before removing any offset
+    raw_rot_max: float  # rad
+    T_base: npt.NDArray[np.float64] = field(repr=False)  # (4, 4)
+    T_tool: npt.NDArray[np.float64] = field(repr=False)  # (4, 4)
+    frame_offsets: npt.NDArray[np.float64] = field(repr=False)  # (n, 4, 4)
+    ee_pos_spread: float  # m, max after removing the offsets
+    ee_rot_spread: float  # rad
+    frame_pos_spread: tuple[float, ...]  # m, per frame
+    frame_rot_spread: tuple[float, ...]  # rad
+    pos_tol: float = VENDOR_TOL[0]
+    rot_tol: float = VENDOR_TOL[1]
+
+    @property
+    def passed(self) -> bool:
+        """True when the ee and every frame agree after removing the offsets."""
+        pos = max((self.ee_pos_spread, *self.frame_pos_spread))
+        rot = max((self.ee_rot_spread, *self.frame_rot_spread))
+        return pos <= self.pos_tol and rot <= self.rot_tol
+
+    def to_dict(self) -> dict:
+        out = asdict(self)
+        out.update(passed=self.passed, description=READINGS[self.reading])
+        return out
+
+
+def compare_vendor(
+    robot: DHRobot,
+    urdf: str | Path,
+    ee_link: str,
+    samples: int = 50,
+    rng: np.random.Generator | int | None = None,
+    exact: bool = False,
+) -> VendorComparison:
+    """Check a DH table against a vendor URDF with a named end-effector link.
+
+    Parameters
+    ----------
+    robot : DHRobot
+        The DH table, with the same joint count, order, zero and direction as
+        the URDF's movable joints between its root and ``ee_link``.
+    urdf : str or Path
+        The vendor file (``pybullet_data:`` prefix accepted).
+    ee_link : str
+        The URDF link compared with ``robot.fkine`` (e.g. ``"panda_link8"``).
+    samples : int
+        Random configurations used for the spread (the offsets are estimated
+        on as many separate small motions).
+    rng : Generator, int or None
+        Random source or seed.
+    exact : bool
+        Read PyBullet's exact COM fields with the inertial frame removed
+        (True) or the single-precision link-frame fields (False, default: the
+        reading every URDF reader can reproduce).
+
+    Returns
+    -------
+    VendorComparison
+
+    Raises
+    ------
+    SandboxError
+        When the joint counts differ.
+
+    Notes
+    -----
+    The base and tool offsets come from the hand-eye equation: with
+    ``D_i = T_d(q_i)^-1 T_d(q_i')`` and ``A_i`` the same for the vendor pose,
+    ``D_i T_tool = T_tool A_i`` (:func:`hand_eye`); then ``T_base`` is the
+    mean of ``T_v T_tool^-1 T_d^-1``.  With ``T_base`` known, each frame's
+    offset is the mean of ``fkine_all^-1 T_base^-1 T_v``.  The *spread* is
+    the largest pose error left after removing them: zero up to rounding when
+    the table describes the same kinematics, large when a joint turns the
+    other way (an alpha sign) or has another zero.
+    """
+    from sandbox.bullet import BulletArm
+
+    rng = check_rng(rng)
+    Q = _samples(robot, samples, rng)
+    Qa = _samples(robot, samples, rng)
+    Qb = Qa + rng.uniform(-0.4, 0.4, size=Qa.shape)
+    with BulletArm.from_urdf(urdf, ee_link=ee_link) as arm:
+        if arm.n != robot.n:
+            raise SandboxError(
+                f"URDF {str(urdf)!r} has {arm.n} movable joints up to {ee_link!r}, "
+                f"expected {robot.n} as in {robot.name!r}. Is ee_link right?"
+            )
+        names = tuple(arm.link_names[i + 1] for i in arm.frame_indices)
+        reading = "bullet-exact" if exact else "bullet-f32"
+
+        def vendor(QQ: npt.NDArray) -> tuple[npt.NDArray, npt.NDArray]:
+            ee = np.stack([arm.fk(q, exact=exact) for q in QQ])
+            frames = np.stack([arm.link_frames(q, exact=exact) for q in QQ])
+            return ee, frames
+
+        Va, _ = vendor(Qa)
+        Vb, _ = vendor(Qb)
+        V, Vf = vendor(Q)
+    Td, Tdf = robot.fkine(Q), robot.fkine_all(Q)[:, 1:]
+    raw_pos, raw_rot = pose_error(V, Td)
+    T_tool = hand_eye(_inv(Va) @ Vb, _inv(robot.fkine(Qa)) @ robot.fkine(Qb))
+    T_base = _mean_pose(V @ _inv(T_tool) @ _inv(Td))
+    ee_pos, ee_rot = pose_error(T_base @ Td @ T_tool, V)
+    offsets = np.stack(
+        [_mean_pose(_inv(T_base @ Tdf[:, k]) @ Vf[:, k]) for k in range(robot.n)]
+    )
+    f_pos, f_rot = pose_error(T_base @ Tdf @ offsets, Vf)  # (m, n)
+    return VendorComparison(
+        robot=robot.name,
+        urdf=str(urdf),
+        ee_link=ee_link,
+        reading=reading,
+        samples=len(Q),
+        frame_names=names,
+        raw_pos_max=float(raw_pos.max()),
+        raw_rot_max=float(raw_rot.max()),
+        T_base=T_base,
+        T_tool=T_tool,
+        frame_offsets=offsets,
+        ee_pos_spread=float(ee_pos.max()),
+        ee_rot_spread=float(ee_rot.max()),
+        frame_pos_spread=tuple(float(v) for v in f_pos.max(axis=0)),
+        frame_rot_spread=tuple(float(v) for v in f_rot.max(axis=0)),
+    )
+
+
+def _xyz_rpy_text(T: npt.NDArray) -> str:
+    from sandbox.urdf import rpy_from_matrix
+
+    def clean(v: float) -> float:
+        return 0.0 if abs(v) < 5e-10 else float(v)  # no "-0.000000" in print
+
+    xyz = ", ".join(f"{clean(v):.6f}" for v in T[:3, 3])
+    rpy = ", ".join(f"{math.degrees(clean(v)):.3f}" for v in rpy_from_matrix(T[:3, :3]))
+    return f"xyz = [{xyz}] m, rpy = [{rpy}] deg"
+
+
+def format_vendor(v: VendorComparison) -> str:
+    """A text report of :func:`compare_vendor`."""
+    lines = [
+        f"{v.robot} (DH table) vs {v.urdf} up to {v.ee_link!r}, {v.samples} random "
+        "configurations",
+        f"reading: {READINGS[v.reading]}",
+        f"before removing offsets: ee differs by up to {v.raw_pos_max:.3e} m, "
+        f"{v.raw_rot_max:.3e} rad",
+        "constant base offset T_base (URDF world <- DH base): "
+        + _xyz_rpy_text(v.T_base),
+        f"constant tool offset T_tool (DH tool <- {v.ee_link}): "
+        + _xyz_rpy_text(v.T_tool),
+        f"{'frame':<8} {'URDF link':<22} {'offset (DH frame <- URDF link)':<68} "
+        f"{'spread [m]':>10} {'[rad]':>10}",
+    ]
+    for k, name in enumerate(v.frame_names):
+        lines.append(
+            f"{k + 1:<8} {name:<22} {_xyz_rpy_text(v.frame_offsets[k]):<68} "
+            f"{v.frame_pos_spread[k]:>10.2e} {v.frame_rot_spread[k]:>10.2e}"
+        )
+    lines.append(
+        f"{'tool':<8} {v.ee_link:<22} {'(T_tool above)':<68} "
+        f"{v.ee_pos_spread:>10.2e} {v.ee_rot_spread:>10.2e}"
+    )
+    verdict = "agree" if v.passed else "DO NOT agree"
+    lines.append(
+        f"verdict: after removing constant offsets the frames {verdict} "
+        f"(tolerance {v.pos_tol:.0e} m, {v.rot_tol:.0e} rad)"
+    )
+    return "\n".join(lines)
