@@ -23,8 +23,9 @@ at q = 0 (MATLAB's ``offset``).  Everything is in metres and radians.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -183,11 +184,12 @@ class DHRobot:
     array([1., 1., 0.])
     """
 
-    links: tuple[DHLink, ...]
+    links: Sequence[DHLink]  # stored as a tuple
     convention: Convention = "standard"
     name: str = ""
-    base: npt.NDArray[np.float64] | None = None
-    tool: npt.NDArray[np.float64] | None = None
+    # Accept any (4, 4) array-like or None; stored as read-only float64 arrays.
+    base: Any = None
+    tool: Any = None
     source: str = ""
     # Columns of the table as read-only arrays, derived once.
     _a: npt.NDArray[np.float64] = field(init=False, repr=False)
@@ -273,11 +275,11 @@ class DHRobot:
         return fkine(self, q)
 
     def fkine_all(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
-        """Base frame then DH frames 1..n, shape (..., n+1, 4, 4); see :func:`fkine_all`."""
+        """Base frame, then DH frames 1..n: (..., n+1, 4, 4); see :func:`fkine_all`."""
         return fkine_all(self, q)
 
     def jacobian(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
-        """Geometric Jacobian at the tool point, shape (..., 6, n); see :func:`jacobian`."""
+        """Geometric Jacobian at the tool point, (..., 6, n); see :func:`jacobian`."""
         return jacobian(self, q)
 
 

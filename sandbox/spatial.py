@@ -40,7 +40,11 @@ def rotation_angle(R: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """
     R = np.asarray(R, dtype=np.float64)
     skew = np.stack(
-        [R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]],
+        [
+            R[..., 2, 1] - R[..., 1, 2],
+            R[..., 0, 2] - R[..., 2, 0],
+            R[..., 1, 0] - R[..., 0, 1],
+        ],
         axis=-1,
     )
     sin = 0.5 * np.linalg.norm(skew, axis=-1)
@@ -67,7 +71,9 @@ def pose_error(
     return pos, rotation_angle(R_rel)
 
 
-def pose_error_vector(T: npt.ArrayLike, T_target: npt.ArrayLike) -> npt.NDArray[np.float64]:
+def pose_error_vector(
+    T: npt.ArrayLike, T_target: npt.ArrayLike
+) -> npt.NDArray[np.float64]:
     """Twist-like error ``[dp; w]`` that takes ``T`` to ``T_target``, shape (..., 6).
 
     ``dp`` is the position difference [m] and ``w`` the rotation vector [rad]

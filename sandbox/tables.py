@@ -118,8 +118,8 @@ def load_robot(robot: str | os.PathLike[str]) -> DHRobot:
     close = difflib.get_close_matches(text.lower(), builtins, n=1)
     hint = f" Did you mean {close[0]!r}?" if close else ""
     raise TableError(
-        f"unknown robot {text!r}: expected a built-in name ({', '.join(sorted(builtins))})"
-        f" or a path to a .toml table.{hint}"
+        f"unknown robot {text!r}: expected a built-in name "
+        f"({', '.join(sorted(builtins))}) or a path to a .toml table.{hint}"
     )
 
 
@@ -251,7 +251,7 @@ def loads(text: str, where: str = "<table>") -> DHRobot:
         alpha = rd.number(row["alpha"], f"{field}.alpha", au, True)
         d = rd.number(row["d"], f"{field}.d", lu, False)
         theta = rd.number(row.get("theta", 0.0), f"{field}.theta", au, True)
-        # Joint quantities are in the joint's own unit: angle for revolute, length for prismatic.
+        # Joint quantities use the joint's unit: angle if revolute, length if prismatic.
         junit, jangle = (lu, False) if kind == "prismatic" else (au, True)
         qlim = None
         if "qlim" in row:
@@ -265,7 +265,8 @@ def loads(text: str, where: str = "<table>") -> DHRobot:
             if low > high:
                 raise rd.fail(
                     f"{field}.qlim",
-                    f"low must not exceed high, got {value!r}. Are the limits reversed?",
+                    f"low must not exceed high, got {value!r}. "
+                    "Are the limits reversed?",
                 )
             qlim = (low, high)
         limits = {}

@@ -106,8 +106,9 @@ def parse_pi(text: str) -> float:
     def walk(node: ast.AST) -> float:
         if isinstance(node, ast.Expression):
             return walk(node.body)
-        if isinstance(node, ast.Constant) and type(node.value) in (int, float):
-            return float(node.value)
+        if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)):
+            if not isinstance(node.value, bool):
+                return float(node.value)
         if isinstance(node, ast.Name) and node.id == "pi":
             return math.pi
         if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
@@ -196,7 +197,8 @@ class EncoderConverter:
         lead = np.asarray(self.lead, dtype=np.float64)
         if np.any(~np.isfinite(cpr)) or np.any(cpr <= 0):
             raise ValueError(
-                f"counts_per_rev must be positive and finite, got {self.counts_per_rev!r}"
+                "counts_per_rev must be positive and finite, "
+                f"got {self.counts_per_rev!r}"
             )
         if np.any(~np.isfinite(gear)) or np.any(gear == 0):
             raise ValueError(

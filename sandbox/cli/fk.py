@@ -56,6 +56,7 @@ def run(args: argparse.Namespace) -> int:
         print("  " + "  ".join(f"{v:>10.6f}" for v in row))
     print(f"xyz = [{', '.join(f'{v:.6f}' for v in shown[:3, 3])}] m")
     print(
-        f"rpy = [{', '.join(f'{v:.4f}' for v in deg_from_rad(rpy))}] deg  (fixed x-y-z, as URDF)"
+        f"rpy = [{', '.join(f'{v:.4f}' for v in deg_from_rad(rpy))}] deg"
+        "  (fixed x-y-z, as URDF)"
     )
     return 0

@@ -65,8 +65,10 @@ def run_robots(args: argparse.Namespace) -> int:
 
 
 FORMULA = {
-    "standard": "SDH: A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)   (row i = a_i, alpha_i, d_i, theta_i)",
-    "modified": "MDH: A_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)   (row i = a_{i-1}, alpha_{i-1}, d_i, theta_i)",
+    "standard": "SDH: A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)"
+    "   (row i = a_i, alpha_i, d_i, theta_i)",
+    "modified": "MDH: A_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)"
+    "   (row i = a_{i-1}, alpha_{i-1}, d_i, theta_i)",
 }
 
 
@@ -107,7 +109,8 @@ def run_show(args: argparse.Namespace) -> int:
         print(f"source: {robot.source}")
     print(FORMULA[robot.convention])
     print(
-        "joint value: revolute angle = q + theta, prismatic offset = q + d   (metres, radians)"
+        "joint value: revolute angle = q + theta, prismatic offset = q + d"
+        "   (metres, radians)"
     )
     print()
     print(
