@@ -447,11 +447,12 @@ def compare_vendor(
 def _xyz_rpy_text(T: npt.NDArray) -> str:
     from sandbox.urdf import rpy_from_matrix
 
-    def clean(v: float) -> float:
-        return 0.0 if abs(v) < 5e-10 else float(v)  # no "-0.000000" in print
+    def clean(v: float, digits: int) -> str:
+        text = f"{v:.{digits}f}"  # no "-0.000000" in print
+        return text[1:] if text.startswith("-") and float(text) == 0 else text
 
-    xyz = ", ".join(f"{clean(v):.6f}" for v in T[:3, 3])
-    rpy = ", ".join(f"{math.degrees(clean(v)):.3f}" for v in rpy_from_matrix(T[:3, :3]))
+    xyz = ", ".join(clean(v, 6) for v in T[:3, 3])
+    rpy = ", ".join(clean(math.degrees(v), 3) for v in rpy_from_matrix(T[:3, :3]))
     return f"xyz = [{xyz}] m, rpy = [{rpy}] deg"
 
 

@@ -208,6 +208,13 @@ def _movable(
     ]
 
 
+def _d_drawn(robot: DHRobot, i: int) -> float:
+    """Length of the d offset drawn for joint i: ``d``, or ``d + q_low`` (the
+    shortest extension) for a prismatic joint, whose visual cannot stretch."""
+    link = robot.links[i]
+    return link.d + float(robot.qlim[i, 0]) if link.is_prismatic else link.d
+
+
 def _sizes(robot: DHRobot) -> tuple[float, float, float]:
     """Joint radius, joint length and link radius [m], scaled to the arm."""
     reach = sum(abs(lk.a) + abs(lk.d) for lk in robot.links)
@@ -262,6 +269,7 @@ def to_urdf(robot: DHRobot) -> str:
     lines += _link("base_link", moving=False)
     lines += _fixed("base_joint", "base_link", "link0", robot.base)
     links = robot.links
+    base_vis = _cylinder([0, 0, -0.1 * l_joint], [0, 0, 0], 2 * r_joint, "joint")
 
     def seg(start: list[float], end: list[float], mat: str = "link") -> list[list[str]]:
         if np.linalg.norm(np.subtract(end, start)) < _SEGMENT_MIN:
@@ -272,23 +280,25 @@ def to_urdf(robot: DHRobot) -> str:
         # link0 carries a_0 (along x_0); link i carries its joint, d_i along z_i
         # (ending at the origin) and a_i of the next row along x_i.
         lines += _link(
-            "link0", moving=False, visuals=seg([0, 0, 0], [links[0].a, 0, 0])
+            "link0",
+            moving=False,
+            visuals=[base_vis] + seg([0, 0, 0], [links[0].a, 0, 0]),
         )
         for i, lk in enumerate(links):
             A = mdh_transform(lk.a, lk.alpha, lk.d, lk.theta)
             lines += _movable(robot, i, f"link{i}", f"link{i + 1}", A)
             a_next = links[i + 1].a if i + 1 < robot.n else 0.0
-            vis = [joint_vis] + seg([0, 0, -lk.d], [0, 0, 0])
+            vis = [joint_vis] + seg([0, 0, -_d_drawn(robot, i)], [0, 0, 0])
             vis += seg([0, 0, 0], [a_next, 0, 0])
             lines += _link(f"link{i + 1}", moving=True, visuals=vis)
     else:
-        lines += _link("link0", moving=False)
+        lines += _link("link0", moving=False, visuals=[base_vis])
         for i, lk in enumerate(links):
             axis = f"link{i + 1}_axis"
             lines += _movable(
                 robot, i, f"link{i}", axis, sdh_transform(0.0, 0.0, lk.d, lk.theta)
             )
-            vis = [joint_vis] + seg([0, 0, -lk.d], [0, 0, 0])
+            vis = [joint_vis] + seg([0, 0, -_d_drawn(robot, i)], [0, 0, 0])
             vis += seg([0, 0, 0], [lk.a, 0, 0])
             lines += _link(axis, moving=True, visuals=vis)
             lines += _fixed(

@@ -25,6 +25,11 @@
       <mass value="0.01"/>
       <inertia ixx="1e-05" ixy="0" ixz="0" iyy="1e-05" iyz="0" izz="1e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.007835" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.1044" length="0.01567"/></geometry>
+      <material name="joint"/>
+    </visual>
   </link>
   <joint name="j1" type="revolute">
     <parent link="link0"/>

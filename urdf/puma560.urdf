@@ -25,6 +25,11 @@
       <mass value="0.01"/>
       <inertia ixx="1e-05" ixy="0" ixz="0" iyy="1e-05" iyz="0" izz="1e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.0062050000000000004" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0828" length="0.012410000000000001"/></geometry>
+      <material name="joint"/>
+    </visual>
   </link>
   <joint name="j1" type="revolute">
     <parent link="link0"/>

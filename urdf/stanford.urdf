@@ -25,6 +25,11 @@
       <mass value="0.01"/>
       <inertia ixx="1e-05" ixy="0" ixz="0" iyy="1e-05" iyz="0" izz="1e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.0033950000000000004" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0452" length="0.006790000000000001"/></geometry>
+      <material name="joint"/>
+    </visual>
   </link>
   <joint name="j1" type="revolute">
     <parent link="link0"/>
@@ -115,6 +120,11 @@
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><cylinder radius="0.0226" length="0.0679"/></geometry>
       <material name="joint"/>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.1524" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0085" length="0.3048"/></geometry>
+      <material name="link"/>
     </visual>
   </link>
   <joint name="link3_dh" type="fixed">

@@ -25,6 +25,11 @@
       <mass value="0.01"/>
       <inertia ixx="1e-05" ixy="0" ixz="0" iyy="1e-05" iyz="0" izz="1e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.0053300000000000005" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.071" length="0.010660000000000001"/></geometry>
+      <material name="joint"/>
+    </visual>
   </link>
   <joint name="j1" type="revolute">
     <parent link="link0"/>

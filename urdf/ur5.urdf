@@ -25,6 +25,11 @@
       <mass value="0.01"/>
       <inertia ixx="1e-05" ixy="0" ixz="0" iyy="1e-05" iyz="0" izz="1e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.007155000000000001" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0954" length="0.014310000000000002"/></geometry>
+      <material name="joint"/>
+    </visual>
   </link>
   <joint name="j1" type="revolute">
     <parent link="link0"/>
