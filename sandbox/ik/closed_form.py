@@ -1,0 +1,605 @@
+"""Closed-form inverse kinematics: every solution, for two families of 6R arms.
+
+Owns :func:`analytic` (one target, the contract's ``(k, n)`` array),
+:func:`analytic_info` (the same with the number of solutions dropped by joint
+limits), :func:`analytic_batch` (many targets, vectorized) and
+:func:`classify_singularity`.  The family of an arm is decided from its
+geometry by :func:`sandbox.ik._geometry.closed_form_family`, never from its
+name; numeric IK lives in :mod:`sandbox.ik.numerical`.
+
+Both families split the six joints into an *arm* that places a point and a
+*wrist* that turns the tool about it (Pieper 1968):
+
+* **Spherical wrist** (Puma 560, ABB IRB 140, KUKA KR): axes 4, 5, 6 meet in
+  the wrist centre ``W``, so ``W`` depends on joints 1-3 only.  Joint 1 comes
+  from the constant distance ``h`` of ``W`` along axis 2 (two roots:
+  shoulder left/right), joints 2-3 from a planar 2R arm (elbow up/down), and
+  joints 4-6 are Euler-like angles of ``R_3_6`` (wrist flip).  Craig,
+  *Introduction to Robotics*, ch. 4; Siciliano et al., *Robotics: Modelling,
+  Planning and Control*, sec. 2.12.
+* **UR layout** (UR3/5/10, e-series): axes 2, 3, 4 are parallel.  The point
+  ``o5`` where axes 5 and 6 meet lies at the constant distance ``h`` along
+  them (joint 1), the tool z axis makes the angle ``theta5`` with them
+  (joint 5), the direction of the parallel axes seen from the tool gives
+  joint 6, and what is left is a planar 3R arm (joints 2, 3, 4).  Hawkins,
+  *Analytic Inverse Kinematics for the Universal Robots UR-5/UR-10 Arms*,
+  2013.
+
+Every angle is a two-argument arctangent of quantities that are exact in the
+target, so that nothing is lost near singularities (``arccos(1 - 1e-17)``
+would be).  Singular targets give valid representatives: the free angle is
+whatever the arctangent of the (zero) arguments returns, and the remaining
+angles are solved for it.
+
+Branch order: ``index = 4 i_shoulder + 2 i_1 + i_2`` with
+``(i_1, i_2) = (i_elbow, i_wrist)`` for the spherical wrist and
+``(i_wrist, i_elbow)`` for the UR layout, ``i = 0`` for the ``+`` root.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from types import SimpleNamespace
+from typing import NamedTuple
+
+import numpy as np
+import numpy.typing as npt
+
+from sandbox._checks import ORTHONORMAL_ATOL, check_pose, check_q
+from sandbox.dh import DHRobot
+from sandbox.errors import ShapeError
+from sandbox.ik._geometry import Geometry, closed_form_family, geometry
+
+__all__ = [
+    "analytic",
+    "analytic_info",
+    "analytic_batch",
+    "AnalyticIK",
+    "AnalyticBatch",
+    "closed_form_family",
+    "classify_singularity",
+    "MAX_SOLUTIONS",
+]
+
+#: A 6R arm of these families has at most 8 inverse-kinematics solutions.
+MAX_SOLUTIONS = 8
+
+TAU = 2.0 * math.pi
+
+#: [unitless] how far past +-1 the cosine of the elbow angle, or how far below
+#: zero the shoulder discriminant (relative to r^2 + h^2), may be and still
+#: count as reachable (then clamped).  Rounding of a reachable target
+#: produces about 1e-16; clamping 1e-12 moves the tool by under 1e-12 m.
+REACH_RTOL = 1e-12
+#: [rad] two solutions whose joints all agree to this (modulo 2 pi) are one.
+DUPLICATE_ATOL = 1e-9
+#: [rad] a solution this far outside a joint limit is clipped onto it.
+LIMIT_SLACK = 1e-12
+
+_MATH = SimpleNamespace(
+    sin=math.sin,
+    cos=math.cos,
+    atan2=math.atan2,
+    hypot=math.hypot,
+    sqrt=math.sqrt,
+    maximum=max,
+    abs=abs,
+    clip=lambda x, lo, hi: min(max(x, lo), hi),
+)
+_NUMPY = SimpleNamespace(
+    sin=np.sin,
+    cos=np.cos,
+    atan2=np.arctan2,
+    hypot=np.hypot,
+    sqrt=np.sqrt,
+    maximum=np.maximum,
+    abs=np.abs,
+    clip=np.clip,
+)
+
+# Each step below works on Python floats (``xp = _MATH``, the fast single
+# call) and on broadcasting numpy arrays (``xp = _NUMPY``, the batch), so the
+# derivation is written once.  Signs ``k = +-1`` pick the branch.
+
+
+# -- shared steps -----------------------------------------------------------
+def _shoulder(g: Geometry, xp, px, py, k1):
+    """Joint 1 from the point that stays at distance ``h`` along axis 2.
+
+    The point ``p`` (wrist centre, or ``o5`` for the UR layout) seen in
+    ``Rz(theta1)^T`` has y component ``-sa1 h``: ``-px sin(t1) + py cos(t1) =
+    -sa1 h``.  With ``r^2 = px^2 + py^2`` its x component is ``u = +-sqrt(r^2 -
+    h^2)``, and ``theta1 = atan2(py, px) - atan2(-sa1 h, u)`` (Hawkins eq. 8;
+    Siciliano eq. 2.95 for h = 0).  Unreachable when ``r < |h|``; ``u = 0`` is
+    the shoulder singularity.
+    """
+    h = g.h
+    r2 = px * px + py * py
+    disc = r2 - h * h
+    ok = disc >= -REACH_RTOL * (r2 + h * h)
+    u = k1 * xp.sqrt(xp.maximum(disc, 0.0))
+    return xp.atan2(py, px) - xp.atan2(-g.sa1 * h, u), ok
+
+
+def _planar_2r(g: Geometry, xp, X, Y, k3):
+    """Joints 2 and 3 of the planar arm ``(X, Y) = Rz(t2)[(a2, 0) + Rz(b)(L3, 0)]``.
+
+    Law of cosines for ``beta`` (Craig eq. 4.14; Siciliano eq. 2.86), then
+    ``theta2`` is the direction to the point minus the inner angle.  ``beta``
+    is ``ca2 theta3 + phi3`` (``phi3`` tilts the forearm when ``d4`` is not
+    along it, as for the Puma's ``a3``).  Unreachable when the cosine is
+    beyond +-1; ``beta = 0`` or ``pi`` is the elbow singularity.
+    """
+    a2, L3 = g.a[1], g.L3
+    c = (X * X + Y * Y - a2 * a2 - L3 * L3) / (2.0 * a2 * L3)
+    ok = xp.abs(c) <= 1.0 + REACH_RTOL
+    c = xp.clip(c, -1.0, 1.0)
+    s = k3 * xp.sqrt(xp.maximum(1.0 - c * c, 0.0))
+    beta = xp.atan2(s, c)
+    theta2 = xp.atan2(Y, X) - xp.atan2(L3 * s, a2 + L3 * c)
+    theta3 = g.ca2 * (beta - g.phi3)
+    return theta2, theta3, ok
+
+
+# -- the spherical wrist (Pieper) -----------------------------------------------
+def _sw_arm(g: Geometry, xp, p, theta1):
+    """The planar coordinates of the wrist centre in frame 1.
+
+    ``Rz(theta1)^T (W - o1)`` with ``o1 = (a1 cos t1, a1 sin t1, d1)``, then
+    ``Rx(alpha1)^T`` turns ``(x, y, z)`` into ``(x, sa1 z, -sa1 y)``.
+    """
+    c1, s1 = xp.cos(theta1), xp.sin(theta1)
+    X = p[0] * c1 + p[1] * s1 - g.a[0]
+    Y = g.sa1 * (p[2] - g.d[0])
+    return X, Y, c1, s1
+
+
+def _sw_wrist(g: Geometry, xp, R, c1, s1, theta2, theta3, k5):
+    """Joints 4-6 from ``R_3_6 = R_0_3^T R = Rz(t4) Rx(a4) Rz(t5) Rx(a5) Rz(t6)``.
+
+    With ``cos alpha4 = cos alpha5 = 0`` the z column of ``R_3_6`` is
+    ``Rz(t4) (sa5 sin t5, 0, -sa4 sa5 cos t5)``: ``theta5`` from its length in
+    the xy plane and its z, ``theta4`` from its direction (Craig eq. 4.80 for
+    the ZYZ wrist).  ``theta6`` is then read from what remains of the x
+    column, ``Rz(t6)`` alone, which stays exact when ``sin t5 = 0`` (the wrist
+    singularity, where only ``t4 + t6`` matters).
+    """
+    sa1, sa4, sa5 = g.sa1, g.sa4, g.sa5
+    # R_0_3 = Rz(t1) Rx(alpha1) Rz(t2 + ca2 t3) Rx(alpha2 + alpha3); the last
+    # twist has cos = ca2 ca3 and sin = ca2 sa3 because alpha2 is 0 or pi.
+    t23 = theta2 + g.ca2 * theta3
+    c23, s23 = xp.cos(t23), xp.sin(t23)
+    cg, sg = g.ca2 * g.ca3, g.ca2 * g.sa3
+
+    def to_frame3(v):
+        x0 = v[0] * c1 + v[1] * s1
+        y0 = -v[0] * s1 + v[1] * c1
+        w0, w1, w2 = x0, sa1 * v[2], -sa1 * y0
+        u0, u1 = c23 * w0 + s23 * w1, -s23 * w0 + c23 * w1
+        return u0, cg * u1 + sg * w2, -sg * u1 + cg * w2
+
+    nx, ny, nz = to_frame3(R[2])  # z column of R_3_6
+    ex, ey, ez = to_frame3(R[0])  # x column of R_3_6
+    theta5 = xp.atan2(k5 * xp.hypot(nx, ny), -sa4 * sa5 * nz)
+    theta4 = xp.atan2(k5 * sa5 * ny, k5 * sa5 * nx)
+    c4, s4, c5, s5 = xp.cos(theta4), xp.sin(theta4), xp.cos(theta5), xp.sin(theta5)
+    # x column through Rz(t4)^T, Rx(alpha4)^T, Rz(t5)^T, Rx(alpha5)^T = Rz(t6) e1
+    t0, t1, t2 = c4 * ex + s4 * ey, -s4 * ex + c4 * ey, ez
+    theta6 = xp.atan2(-sa5 * sa4 * t1, c5 * t0 + s5 * sa4 * t2)
+    return theta4, theta5, theta6
+
+
+# -- the UR layout (Hawkins 2013) ----------------------------------------------
+def _ur_wrist(g: Geometry, xp, R, p, theta1, k5):
+    """Joints 5 and 6, then the planar problem left for joints 2, 3, 4.
+
+    Seen in ``Rz(theta1)^T`` the parallel axes point along ``-sa1 y``.  The
+    tool z axis ``n`` (axis 6) makes the angle ``theta5`` with them:
+    ``cos t5 = sa1 ca2 ca3 sa4 sa5 n_y`` and ``|sin t5| = hypot(n_x, n_z)``
+    (Hawkins eq. 10).  Seen from the tool, the parallel axes are ``(sa4 sin
+    t5 cos t6, -sa4 sin t5 sin t6, .)``, which gives ``theta6`` (Hawkins eq.
+    16; free when ``sin t5 = 0``, the wrist singularity).  Knowing t5 and t6,
+    axis 5 is ``z4 = sa5 (sin t6 x + cos t6 y)`` and ``x4 = cos t5 (cos t6 x -
+    sin t6 y) + sa5 sin t5 n``; walking back ``o3 = o5 - d5 z4 - d4 z3 - a4
+    x4`` leaves the planar 3R arm of joints 2-4 (Hawkins eq. 18-20).
+    """
+    sa1, sa5 = g.sa1, g.sa5
+    a, d = g.a, g.d
+    c1, s1 = xp.cos(theta1), xp.sin(theta1)
+    x, y, n = R
+    nbx, nby = n[0] * c1 + n[1] * s1, -n[0] * s1 + n[1] * c1
+    theta5 = xp.atan2(k5 * xp.hypot(nbx, n[2]), sa1 * g.ca2 * g.ca3 * g.sa4 * sa5 * nby)
+    K = k5 * g.ca2 * g.ca3 * sa1 * g.sa4
+    xby, yby = -x[0] * s1 + x[1] * c1, -y[0] * s1 + y[1] * c1
+    theta6 = xp.atan2(K * yby, -K * xby)
+    c5, s5, c6, s6 = xp.cos(theta5), xp.sin(theta5), xp.cos(theta6), xp.sin(theta6)
+    # axes of frame 4 in frame 0
+    z4 = [sa5 * (s6 * x[i] + c6 * y[i]) for i in range(3)]
+    x4 = [c5 * (c6 * x[i] - s6 * y[i]) + sa5 * s5 * n[i] for i in range(3)]
+    # z3 is the direction of the parallel axes: ca2 ca3 sa1 (sin t1, -cos t1, 0)
+    kz = g.ca2 * g.ca3 * sa1 * d[3]
+    o3 = [p[i] - d[4] * z4[i] - a[3] * x4[i] for i in range(3)]
+    o3[0] = o3[0] - kz * s1
+    o3[1] = o3[1] + kz * c1
+    X = o3[0] * c1 + o3[1] * s1 - a[0]
+    Y = sa1 * (o3[2] - d[0])
+    # direction of x4 in frame 1: phi = theta2 + ca2 theta3 + ca2 ca3 theta4
+    phi = xp.atan2(sa1 * x4[2], x4[0] * c1 + x4[1] * s1)
+    return theta5, theta6, X, Y, phi
+
+
+def _ur_theta4(g: Geometry, phi, theta2, theta3):
+    return g.ca2 * g.ca3 * (phi - theta2 - g.ca2 * theta3)
+
+
+# -- drivers ------------------------------------------------------------------------
+_SIGNS = (1.0, -1.0)
+
+
+def _theta_scalar(g: Geometry, M: list[list[float]]):
+    """All 8 branches for one stripped target, with Python floats."""
+    xp = _MATH
+    R = ([M[0][0], M[1][0], M[2][0]], [M[0][1], M[1][1], M[2][1]],
+         [M[0][2], M[1][2], M[2][2]])  # fmt: skip
+    p = (M[0][3], M[1][3], M[2][3])
+    rows: list[tuple[float, ...] | None] = []
+    for k1 in _SIGNS:
+        theta1, ok1 = _shoulder(g, xp, p[0], p[1], k1)
+        if not ok1:
+            return [None] * MAX_SOLUTIONS
+        if g.family == "ur":
+            for k5 in _SIGNS:
+                t5, t6, X, Y, phi = _ur_wrist(g, xp, R, p, theta1, k5)
+                for k3 in _SIGNS:
+                    t2, t3, ok = _planar_2r(g, xp, X, Y, k3)
+                    t4 = _ur_theta4(g, phi, t2, t3)
+                    rows.append((theta1, t2, t3, t4, t5, t6) if ok else None)
+        else:
+            X, Y, c1, s1 = _sw_arm(g, xp, p, theta1)
+            for k3 in _SIGNS:
+                t2, t3, ok = _planar_2r(g, xp, X, Y, k3)
+                if not ok:
+                    rows.extend((None, None))
+                    continue
+                for k5 in _SIGNS:
+                    t4, t5, t6 = _sw_wrist(g, xp, R, c1, s1, t2, t3, k5)
+                    rows.append((theta1, t2, t3, t4, t5, t6))
+    return rows
+
+
+def _theta_batch(g: Geometry, M: npt.NDArray[np.float64]):
+    """All 8 branches for stripped targets (m, 4, 4): theta (m, 8, 6), ok (m, 8)."""
+    xp = _NUMPY
+    # components first, then the broadcast layout (m, shoulder, level 1, level 2)
+    col = np.moveaxis(M[:, :3, :], 0, -1)[..., None, None, None]
+    R = (col[:, 0], col[:, 1], col[:, 2])
+    p = col[:, 3]
+    kA = np.array(_SIGNS).reshape(2, 1, 1)
+    kB = np.array(_SIGNS).reshape(2, 1)
+    kC = np.array(_SIGNS)
+    theta1, ok1 = _shoulder(g, xp, p[0], p[1], kA)
+    if g.family == "ur":
+        t5, t6, X, Y, phi = _ur_wrist(g, xp, R, p, theta1, kB)
+        t2, t3, ok = _planar_2r(g, xp, X, Y, kC)
+        t4 = _ur_theta4(g, phi, t2, t3)
+    else:
+        X, Y, c1, s1 = _sw_arm(g, xp, p, theta1)
+        t2, t3, ok = _planar_2r(g, xp, X, Y, kB)
+        t4, t5, t6 = _sw_wrist(g, xp, R, c1, s1, t2, t3, kC)
+    m = M.shape[0]
+    shape = (m, 2, 2, 2)
+    theta = np.stack(
+        [np.broadcast_to(t, shape) for t in (theta1, t2, t3, t4, t5, t6)], -1
+    )
+    ok = np.broadcast_to(ok1 & ok, shape)
+    return theta.reshape(m, MAX_SOLUTIONS, 6), ok.reshape(m, MAX_SOLUTIONS)
+
+
+def _wrap(x):
+    """Angles into [-pi, pi]."""
+    return x - TAU * np.round(x / TAU)
+
+
+def _finish(g: Geometry, theta, ok):
+    """Offsets, joint limits and duplicates: (q, valid, dropped) for (m, 8, 6)."""
+    q = _wrap(theta - g.offset)
+    m = q.shape[0]
+    # Duplicates: two branches that differ only at one level (elbow, wrist or
+    # shoulder) and agree modulo 2 pi; the second of the pair goes.
+    unique = ok.copy()
+    qb = q.reshape(m, 2, 2, 2, 6)
+    ub = unique.reshape(m, 2, 2, 2)
+    for axis in (3, 2, 1):
+        first = np.take(qb, 0, axis=axis)
+        second = np.take(qb, 1, axis=axis)
+        same = np.all(np.abs(_wrap(first - second)) <= DUPLICATE_ATOL, axis=-1)
+        u_first = np.take(ub, 0, axis=axis)
+        idx = [slice(None)] * 4
+        idx[axis] = 1
+        ub[tuple(idx)] &= ~(same & u_first)
+    # Limits: the 2 pi-equivalent nearest to the wrapped value that fits.
+    lo, hi = g.qlim[:, 0], g.qlim[:, 1]
+    q = np.where(q < lo - LIMIT_SLACK, q + TAU * np.ceil((lo - q) / TAU), q)
+    q = np.where(q > hi + LIMIT_SLACK, q - TAU * np.ceil((q - hi) / TAU), q)
+    inside = np.all((q >= lo - LIMIT_SLACK) & (q <= hi + LIMIT_SLACK), axis=-1)
+    q = np.clip(q, lo, hi)
+    valid = unique & inside
+    dropped = np.count_nonzero(unique & ~inside, axis=-1)
+    return np.where(valid[..., None], q, 0.0), valid, dropped
+
+
+# -- input ---------------------------------------------------------------------------
+def _rigid_rows(T: npt.NDArray[np.float64]) -> list[list[float]] | None:
+    """``T`` as nested lists if it is a finite rigid transform, else None.
+
+    A pure-Python version of :func:`sandbox._checks.check_pose` (which costs
+    about 35 us); on any doubt the caller falls back to it for the message.
+    """
+    rows = T.tolist()
+    r0, r1, r2, r3 = rows
+    c = [(r0[j], r1[j], r2[j]) for j in range(3)]
+    tol = ORTHONORMAL_ATOL
+    for i in range(3):
+        for j in range(i, 3):
+            dot = c[i][0] * c[j][0] + c[i][1] * c[j][1] + c[i][2] * c[j][2]
+            if not abs(dot - (i == j)) <= tol:
+                return None
+    det = (
+        c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1])
+        - c[0][1] * (c[1][0] * c[2][2] - c[1][2] * c[2][0])
+        + c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0])
+    )
+    last = abs(r3[0]) + abs(r3[1]) + abs(r3[2]) + abs(r3[3] - 1.0)
+    if not (det > 0 and last <= tol and math.isfinite(r0[3] + r1[3] + r2[3])):
+        return None
+    return rows
+
+
+def _single_target(T: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    try:
+        arr = np.asarray(T, dtype=np.float64)
+    except (TypeError, ValueError):
+        arr = None
+    if arr is not None and arr.shape != (4, 4) and arr.ndim >= 2:
+        raise ShapeError(
+            f"T for analytic needs shape (4, 4), got {arr.shape}. "
+            "Use analytic_batch for many targets."
+        )
+    if arr is None or _rigid_rows(arr) is None:
+        arr = check_pose(T)  # raises the precise message
+    return arr
+
+
+# -- public API -------------------------------------------------------------------------
+@dataclass(frozen=True)
+class AnalyticIK:
+    """Every closed-form solution of one target, and what the limits removed.
+
+    Attributes
+    ----------
+    q : ndarray, shape (k, 6)
+        Solutions within the joint limits [rad], ``k <= 8``; ``k = 0`` when
+        the target is unreachable or every solution is outside the limits.
+    dropped : int
+        Distinct solutions removed because no 2 pi-equivalent of some joint
+        fits its limits.
+    family : str
+        ``"spherical-wrist"`` or ``"ur"``.
+    """
+
+    q: npt.NDArray[np.float64]
+    dropped: int
+    family: str
+
+
+class AnalyticBatch(NamedTuple):
+    """Closed-form solutions of many targets, in fixed branch slots.
+
+    Attributes
+    ----------
+    q : ndarray, shape (..., 8, 6)
+        Slot ``j`` holds branch ``j`` [rad] (module docstring) where
+        ``valid[..., j]``; other slots hold 0.0 and mean nothing.
+    valid : ndarray of bool, shape (..., 8)
+        The slot is a solution: reachable, not a duplicate of an earlier
+        slot, within the joint limits.
+    dropped : ndarray of int, shape (...,)
+        Distinct solutions removed by the joint limits.
+    """
+
+    q: npt.NDArray[np.float64]
+    valid: npt.NDArray[np.bool_]
+    dropped: npt.NDArray[np.int64]
+
+
+def analytic_info(robot: DHRobot, T: npt.ArrayLike) -> AnalyticIK:
+    """Every closed-form IK solution of one target, with the dropped count.
+
+    Parameters
+    ----------
+    robot : DHRobot
+        An arm of a closed-form family (:func:`closed_form_family`).
+    T : array_like, shape (4, 4)
+        Target pose ``T_world_tool``, as :meth:`DHRobot.fkine` returns it
+        (base and tool included).
+
+    Returns
+    -------
+    AnalyticIK
+        ``.q`` (k, 6) [rad], ``.dropped``, ``.family``.
+
+    Raises
+    ------
+    NoClosedForm
+        When the arm's geometry is in neither family (the message says why).
+    ShapeError
+        When ``T`` is not one rigid transform.
+
+    See Also
+    --------
+    analytic : the same, just the array.
+    analytic_batch : many targets at once.
+    """
+    g = geometry(robot)
+    arr = _single_target(T)
+    M = (g.pre @ arr @ g.post).tolist()
+    rows = _theta_scalar(g, M)
+    ok = np.array([r is not None for r in rows])
+    theta = np.array([r if r is not None else (0.0,) * 6 for r in rows])
+    q, valid, dropped = _finish(g, theta[None], ok[None])
+    return AnalyticIK(q=q[0][valid[0]], dropped=int(dropped[0]), family=g.family)
+
+
+def analytic(robot: DHRobot, T: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """Every closed-form IK solution of one target pose.
+
+    Parameters
+    ----------
+    robot : DHRobot
+        A 6R arm with a spherical wrist (Pieper) or the UR layout, in either
+        DH convention, with any theta offsets, twist signs, base and tool.
+    T : array_like, shape (4, 4)
+        Target pose ``T_world_tool``, as :meth:`DHRobot.fkine` returns it.
+
+    Returns
+    -------
+    q : ndarray, shape (k, 6)
+        Joint vectors [rad], ``k <= 8``, each within the joint limits (the 2
+        pi-equivalent that fits), no two equal; ``k = 0`` if unreachable.
+
+    Raises
+    ------
+    NoClosedForm
+        For any other geometry, naming the condition that fails.
+    ShapeError
+        When ``T`` is not a (4, 4) rigid transform.
+
+    See Also
+    --------
+    analytic_info : also says how many solutions the joint limits removed.
+    analytic_batch : many targets, vectorized.
+
+    Examples
+    --------
+    >>> import numpy as np, sandbox
+    >>> ur5 = sandbox.load_robot("ur5")
+    >>> q = np.array([0.1, -1.2, 1.4, -0.3, 1.5, 0.2])
+    >>> Q = analytic(ur5, ur5.fkine(q))
+    >>> Q.shape
+    (8, 6)
+    >>> bool(np.any(np.all(np.abs(Q - q) < 1e-9, axis=1)))
+    True
+    """
+    return analytic_info(robot, T).q
+
+
+def analytic_batch(robot: DHRobot, T: npt.ArrayLike) -> AnalyticBatch:
+    """Every closed-form IK solution of many targets, vectorized.
+
+    Parameters
+    ----------
+    robot : DHRobot
+        As for :func:`analytic`.
+    T : array_like, shape (..., 4, 4)
+        Target poses ``T_world_tool``.
+
+    Returns
+    -------
+    AnalyticBatch
+        ``q`` (..., 8, 6) [rad], ``valid`` (..., 8), ``dropped`` (...,).
+        ``q[i][valid[i]]`` equals ``analytic(robot, T[i])`` up to rounding.
+
+    Raises
+    ------
+    NoClosedForm, ShapeError
+        As for :func:`analytic`.
+
+    Examples
+    --------
+    >>> import numpy as np, sandbox
+    >>> puma = sandbox.load_robot("puma560")
+    >>> T = puma.fkine(np.zeros((3, 6)) + [0.0, 0.5, -0.5, 0.2, 0.7, 0.1])
+    >>> out = analytic_batch(puma, T)
+    >>> out.q.shape, out.valid.sum(axis=-1).tolist()
+    ((3, 8, 6), [8, 8, 8])
+    """
+    g = geometry(robot)
+    arr = check_pose(T)
+    lead = arr.shape[:-2]
+    M = g.pre @ arr.reshape(-1, 4, 4) @ g.post
+    theta, ok = _theta_batch(g, M)
+    q, valid, dropped = _finish(g, theta, ok)
+    return AnalyticBatch(
+        q=q.reshape(lead + (MAX_SOLUTIONS, 6)),
+        valid=valid.reshape(lead + (MAX_SOLUTIONS,)),
+        dropped=dropped.reshape(lead),
+    )
+
+
+#: [m for "shoulder", unitless sine for "elbow" and "wrist"] default distance
+#: from a singularity that still counts as on it.
+SINGULAR_ATOL = 1e-6
+
+
+def classify_singularity(
+    robot: DHRobot, q: npt.ArrayLike, atol: float = SINGULAR_ATOL
+) -> tuple[str, ...]:
+    """Name the singularities of a closed-form arm at one configuration.
+
+    Parameters
+    ----------
+    robot : DHRobot
+        An arm of a closed-form family.
+    q : array_like, shape (6,)
+        Joint angles [rad].
+    atol : float
+        How close counts: metres for the shoulder test, the sine of the angle
+        for the elbow and wrist tests.
+
+    Returns
+    -------
+    names : tuple of str
+        A subset of ``("shoulder", "elbow", "wrist")`` in that order, empty
+        away from singularities.  **shoulder**: the point the arm places (wrist
+        centre, or ``o5`` for the UR layout) has ``u = 0`` (:func:`_shoulder`):
+        the two shoulder branches meet.  **elbow**: the planar 2R arm is
+        stretched or folded, ``sin(beta) = 0``.  **wrist**: ``sin(theta5) =
+        0``, axes 4 and 6 (spherical wrist) or axis 6 and the parallel axes
+        (UR) line up.
+
+    Examples
+    --------
+    >>> import sandbox
+    >>> classify_singularity(sandbox.load_robot("puma560"), [0, 0.3, 0.2, 0, 0, 0])
+    ('wrist',)
+    """
+    g = geometry(robot)
+    q = check_q(robot, q)
+    if q.shape != (6,):
+        raise ShapeError(
+            f"q for classify_singularity needs shape (6,), got {q.shape}. "
+            "Classify one configuration at a time."
+        )
+    theta = (q + g.offset).tolist()
+    t1, t2, t3, t4, t5, t6 = theta
+    names = []
+    # Re-run the forward chain of the solver: the point p and u.
+    T = robot.fkine(q)
+    M = g.pre @ T @ g.post
+    p = M[:3, 3]
+    c1, s1 = math.cos(t1), math.sin(t1)
+    if g.family == "ur":
+        # u of o5 is the x component of p in Rz(theta1)^T
+        u = p[0] * c1 + p[1] * s1
+        beta = g.ca2 * t3
+    else:
+        u = p[0] * c1 + p[1] * s1
+        beta = g.ca2 * t3 + g.phi3
+    if abs(u) <= atol:
+        names.append("shoulder")
+    if abs(math.sin(beta)) <= atol:
+        names.append("elbow")
+    if abs(math.sin(t5)) <= atol:
+        names.append("wrist")
+    return tuple(names)
