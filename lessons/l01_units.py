@@ -29,7 +29,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 import sandbox
-from sandbox import spatial, tables, units
+from sandbox import plot, spatial, tables, units
 from sandbox.lesson import Narrator
 
 ROBOT = "ur5"
@@ -44,16 +44,6 @@ COUNTS_PER_REV = 4096
 GEAR_RATIO = 100.0
 #: The [units] block of a table file: its header line up to the next table.
 UNITS_BLOCK = re.compile(r"^\[units\]\n(?:[^\[\n].*\n|\n)*", re.MULTILINE)
-
-
-def _draw_arm(ax, frames, colour, label):
-    """Joint origins as a polyline and the tool triad (until sandbox.plot)."""
-    p = frames[:, :3, 3]
-    ax.plot(p[:, 0], p[:, 1], p[:, 2], "-o", color=colour, lw=3, ms=5, label=label)
-    R, o = frames[-1, :3, :3], frames[-1, :3, 3]
-    for k, c in enumerate(("#d62728", "#2ca02c", "#1f77b4")):
-        tip = o + 0.1 * R[:, k]
-        ax.plot(*np.stack([o, tip]).T, color=c, lw=2)
 
 
 def step_1_units_at_the_boundary(nr: Narrator) -> None:
@@ -99,6 +89,9 @@ def step_2_degrees_fed_as_radians(nr: Narrator) -> None:
         different one. Wrapped to (-180, 180] the joint
         angles the arm actually used were:"""
     )
+    nr.show_value(
+        f"{q_deg[1]:g} read as radians, in degrees", units.deg_from_rad(q_deg[1]), "deg"
+    )
     wrapped = units.deg_from_rad(np.angle(np.exp(1j * q_deg)))
     nr.show_value("joint angles used", wrapped, "deg")
     nr.show_value("tool position error", 1000 * pos_err, "mm")
@@ -121,23 +114,12 @@ def step_2_degrees_fed_as_radians(nr: Narrator) -> None:
         "over random configurations the median error exceeds 10 cm",
     )
 
-    fig = Figure(figsize=(7, 6))
-    ax = fig.add_subplot(projection="3d")
-    _draw_arm(ax, robot.fkine_all(q), "#222222", "q in radians (right)")
-    _draw_arm(ax, robot.fkine_all(q_deg), "#ff7f0e", "the same numbers read as radians")
-    ax.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]")
-    pts = np.concatenate([robot.fkine_all(q), robot.fkine_all(q_deg)])[:, :3, 3]
-    centre, half = pts.mean(axis=0), 0.6 * np.ptp(pts, axis=0).max() + 0.1
-    ax.set(
-        xlim=(centre[0] - half, centre[0] + half),
-        ylim=(centre[1] - half, centre[1] + half),
-        zlim=(centre[2] - half, centre[2] + half),
-    )
-    ax.set_box_aspect((1, 1, 1))
-    ax.legend(loc="upper left")
-    ax.set_title(
-        f"{robot.name} at q = {list(Q_READY_DEG)} deg:\n"
-        f"tool {1000 * pos_err:.0f} mm and {units.deg_from_rad(rot_err):.0f} deg away"
+    fig = plot.robot(
+        robot,
+        np.stack([q, q_deg]),
+        labels=["converted to radians (right)", "degrees fed as radians"],
+        title=f"{robot.name}: the same six numbers, {1000 * pos_err:.0f} mm and "
+        f"{float(units.deg_from_rad(rot_err)):.0f} deg apart at the tool",
     )
     nr.save(fig, "degrees_as_radians.png", caption="Degrees fed as radians: two arms")
 

@@ -65,8 +65,6 @@ __all__ = [
 DEFAULT_SEED = 20261214
 #: Width of the printed narrative.
 WIDTH = 88
-#: Resolution of saved figures [dots per inch].
-DPI = 110
 #: Name of the per-lesson record read back by the runner and the index.
 SUMMARY_FILE = "summary.json"
 TRANSCRIPT_FILE = "transcript.txt"
@@ -227,7 +225,7 @@ class Narrator:
             path (as returned by a ``sandbox.plot`` function given
             :meth:`path`) is recorded as it is.
         name : str
-            File name, such as ``"frames.png"``.
+            File name, such as ``"frames.png"`` (figures are written as PNG).
         caption : str
             One sentence for the index; default: the current step's title.
 
@@ -244,7 +242,9 @@ class Narrator:
                 atomic_write_bytes(target, source.read_bytes())
         else:
             buffer = io.BytesIO()
-            fig.savefig(buffer, format=target.suffix.lstrip(".") or "png", dpi=DPI)
+            # The figure's own dpi (sandbox.plot fixes it), no time stamp or
+            # software version: the same figure gives the same bytes.
+            fig.savefig(buffer, format="png", dpi="figure", metadata={"Software": None})
             atomic_write_bytes(target, buffer.getvalue())
         self.images.append(
             {"file": name, "caption": caption or self._step_title, "step": self._step}
