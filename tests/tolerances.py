@@ -24,3 +24,13 @@ FD_STEP = 1e-6
 IK_ATOL_M = 1e-10
 #: [rad] same, rotation.
 IK_ATOL_RAD = 1e-10
+#: [m or rad] the other side of BULLET_F32_ATOL_M: PyBullet's link-frame fields
+#: (4, 5) of a built-in arm miss our FK by MORE than this somewhere over 20
+#: configurations (measured 3.8e-8 m on UR5), which shows they are rounded to
+#: float32; a double-precision reading misses by ~1e-15.
+BULLET_F32_VISIBLE = 1e-10
+#: [m, rad, or rotation-matrix entries] a vendor URDF read through PyBullet's
+#: exact COM fields with the inertial frame removed: vendor files write pi/2
+#: as 1.57079632679 (off by 4.9e-12 per joint); franka_panda/panda.urdf
+#: measured 1.7e-11 against the panda table over 50 configurations.
+VENDOR_EXACT_ATOL = 1e-10
