@@ -1,0 +1,550 @@
+"""Joint trajectories: a spline through waypoints, timed with toppra.
+
+Owns: checking waypoints and limits, the geometric path (a cubic spline
+through every waypoint, parameterized by chord length), its time-optimal
+parameterization with toppra under per-joint velocity and acceleration limits
+(rest at both ends), the :class:`Trajectory` value (sampling, limit report)
+and the verification of the limits at dense samples after planning.
+Baselines (quintic and trapezoidal, stopping at every waypoint), CSV
+input/output and Cartesian lines live in ``sandbox._baselines``,
+``sandbox._traj_io`` and ``sandbox._cartesian`` and are re-exported here.
+
+How the limits are made to hold *between* toppra's grid points
+-----------------------------------------------------------------
+toppra enforces the constraints only at its grid points.  With its default
+spline parametrizer the sampled trajectory exceeds them between grid points
+(REFERENCE.md: 1.003 x vmax and 1.089 x amax).  Here:
+
+* the parametrizer is ``ParametrizeConstAccel`` (path acceleration constant
+  on each grid interval, so the timing between grid points is exactly the one
+  toppra's discretization assumes);
+* the grid holds every waypoint and :data:`GRID_PER_SEGMENT` intervals per
+  segment (at least :data:`GRID_MIN` in all);
+* toppra plans with the limits shrunk by a safety margin
+  (:data:`MARGIN_V`, :data:`MARGIN_A`);
+* after planning the trajectory is evaluated at :data:`CHECK_PER_INTERVAL`
+  points on *every* grid interval, both ends included, so both sides of each
+  jump in acceleration are checked; if a ratio exceeds ``1 + VEL_TOL`` or
+  ``1 + ACC_TOL`` the margin is widened to what was observed and the grid
+  refined, up to :data:`MAX_ATTEMPTS` plans.
+
+A margin m costs at most a factor ``1 / min(1 - m_v, sqrt(1 - m_a))`` in
+duration (scaling the limits scales the time-optimal timing), which
+:attr:`LimitReport.optimality` reports.
+
+toppra is imported inside the planning function: ``import toppra`` imports
+``matplotlib.pyplot`` (toppra 0.6.10), which ``import sandbox.trajectory``
+should not.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import math
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+from scipy.interpolate import CubicSpline
+
+from sandbox._baselines import Baseline, quintic, trapezoid
+from sandbox._traj_cartesian import CartesianPath, cartesian_line
+from sandbox._traj_common import (
+    ACC_TOL,
+    QLIM_TOL,
+    VEL_TOL,
+    LimitReport,
+    check_limits,
+    check_waypoints,
+    limit_usage,
+    sample_times,
+)
+from sandbox._traj_io import read_waypoints, write_csv
+from sandbox.errors import TrajectoryError
+
+if TYPE_CHECKING:
+    from sandbox.dh import DHRobot
+
+__all__ = [
+    "Trajectory",
+    "LimitReport",
+    "check_waypoints",
+    "check_limits",
+    "plan",
+    "limit_usage",
+    "Baseline",
+    "quintic",
+    "trapezoid",
+    "read_waypoints",
+    "write_csv",
+    "cartesian_line",
+    "CartesianPath",
+    "bench_cases",
+]
+
+logger = logging.getLogger(__name__)
+
+#: [fraction] first safety margin on the velocity limits given to toppra.
+MARGIN_V = 5e-4
+#: [fraction] first safety margin on the acceleration limits.
+MARGIN_A = 2e-3
+#: [fraction] shape points of the spline, on each chord at this fraction from
+#: both ends (chosen by measurement: 0.1 to 0.5 tried, see the report).
+AUX_FRACTION = 0.45
+#: grid intervals per waypoint segment (waypoints are always grid points).
+GRID_PER_SEGMENT = 160
+#: minimum number of grid intervals on the whole path.
+GRID_MIN = 200
+#: grid intervals above which the per-segment count is lowered (long paths).
+GRID_MAX = 6000
+#: evaluations per grid interval in the post-check (both ends included).
+CHECK_PER_INTERVAL = 9
+#: plans tried (margin widened, grid doubled) before giving up.
+MAX_ATTEMPTS = 4
+
+
+# -- the trajectory value ---------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """A time-parameterized joint path: toppra's timing of a spline.
+
+    Sample it with :meth:`sample` (a fixed rate) or :meth:`at` (given times).
+    Built by :func:`plan`; do not construct directly.
+
+    Attributes
+    ----------
+    waypoints : ndarray, shape (m, n)
+        The waypoints (rad or m), passed in order.
+    vmax, amax : ndarray, shape (n,)
+        The limits it was planned for (SI).
+    duration : float
+        [s], from rest to rest.
+    waypoint_times : ndarray, shape (m,)
+        [s] when each waypoint is passed.
+    report : LimitReport
+        Verified at dense samples after planning.
+    gridpoints : ndarray, shape (N,)
+        toppra's grid in the path parameter (chord length, rad or m).
+    attempts : int
+        Plans made (more than one when the post-check widened the margin).
+    plan_seconds : float
+        Wall time of planning, post-check included.
+    toppra_seconds : float
+        Wall time inside toppra (``compute_parameterization``), summed.
+    """
+
+    waypoints: npt.NDArray[np.float64]
+    vmax: npt.NDArray[np.float64]
+    amax: npt.NDArray[np.float64]
+    duration: float
+    waypoint_times: npt.NDArray[np.float64]
+    report: LimitReport
+    gridpoints: npt.NDArray[np.float64]
+    attempts: int
+    plan_seconds: float
+    toppra_seconds: float
+    _spline: CubicSpline = field(repr=False)
+    _sd: npt.NDArray[np.float64] = field(repr=False)
+    _ts: npt.NDArray[np.float64] = field(repr=False)
+    _us: npt.NDArray[np.float64] = field(repr=False)
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return int(self.waypoints.shape[1])
+
+    def at(self, times: npt.ArrayLike) -> tuple[npt.NDArray[np.float64], ...]:
+        """Evaluate at given times.
+
+        Parameters
+        ----------
+        times : array_like, shape (k,)
+            [s]; clipped to ``[0, duration]``.
+
+        Returns
+        -------
+        t : ndarray, shape (k,)
+        q, qd, qdd : ndarray, shape (k, n)
+            rad, rad/s, rad/s^2 (m, m/s, m/s^2 for prismatic joints).
+        """
+        t = np.clip(np.asarray(times, dtype=np.float64).reshape(-1), 0, self.duration)
+        idx = np.clip(
+            np.searchsorted(self._ts, t, side="right") - 1, 0, self._us.size - 1
+        )
+        return (t, *_evaluate(self, idx, t - self._ts[idx]))
+
+    def sample(self, rate: float = 100.0) -> tuple[npt.NDArray[np.float64], ...]:
+        """Sample at a fixed rate, the final rest sample included.
+
+        Parameters
+        ----------
+        rate : float
+            [Hz], positive.
+
+        Returns
+        -------
+        t : ndarray, shape (k,)
+            ``0, 1/rate, 2/rate, ...`` and ``duration`` as the last sample.
+        q, qd, qdd : ndarray, shape (k, n)
+        """
+        return self.at(sample_times(self.duration, rate))
+
+
+def _evaluate(
+    traj: Trajectory, idx: npt.NDArray[np.intp], dt: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], ...]:
+    """q, qd, qdd at ``dt`` seconds into grid interval ``idx`` (constant sdd)."""
+    return _eval_const_accel(traj._spline, traj.gridpoints, traj._sd, traj._us, idx, dt)
+
+
+def _eval_const_accel(
+    spline: CubicSpline,
+    ss: npt.NDArray[np.float64],
+    sd: npt.NDArray[np.float64],
+    us: npt.NDArray[np.float64],
+    idx: npt.NDArray[np.intp],
+    dt: npt.NDArray[np.float64],
+) -> tuple[npt.NDArray[np.float64], ...]:
+    s_dot = sd[idx] + us[idx] * dt
+    s = np.clip(ss[idx] + sd[idx] * dt + 0.5 * us[idx] * dt**2, ss[0], ss[-1])
+    p, dp, ddp = spline(s), spline(s, 1), spline(s, 2)
+    qd = dp * s_dot[:, None]
+    qdd = ddp * (s_dot**2)[:, None] + dp * us[idx][:, None]
+    return p, qd, qdd
+
+
+# -- planning ---------------------------------------------------------------------
+def _path(
+    wp: npt.NDArray[np.float64],
+) -> tuple[npt.NDArray[np.float64], CubicSpline]:
+    """Waypoint path positions and the spline through the waypoints.
+
+    The path parameter is the length of the polygon through the waypoints
+    (chord length).  The natural cubic spline passes through every waypoint
+    and through two shape points per segment, on the chord at
+    :data:`AUX_FRACTION` from each end; they keep the curve close to the
+    polygon (no overshoot past the segment's ends, a path barely longer than
+    the chords) while it stays C2 and never has to stop at a waypoint.
+
+    Returns
+    -------
+    s_waypoints : ndarray, shape (m,)
+        Path position of each waypoint.
+    spline : CubicSpline
+        ``q(s)``, shape (n,) per ``s``.
+    """
+    step = np.diff(wp, axis=0)
+    length = np.linalg.norm(step, axis=1)
+    s_wp = np.concatenate([[0.0], np.cumsum(length)])
+    f = AUX_FRACTION
+    knots = np.concatenate(
+        [np.stack([s_wp[:-1], s_wp[:-1] + f * length, s_wp[:-1] + (1 - f) * length], 1)
+         .reshape(-1), s_wp[-1:]]
+    )  # fmt: skip
+    points = np.concatenate(
+        [np.stack([wp[:-1], wp[:-1] + f * step, wp[:-1] + (1 - f) * step], 1)
+         .reshape(-1, wp.shape[1]), wp[-1:]]
+    )  # fmt: skip
+    return s_wp, CubicSpline(knots, points, bc_type="natural")
+
+
+def _grid(s_wp: npt.NDArray[np.float64], per_segment: int) -> npt.NDArray[np.float64]:
+    """Grid holding every waypoint: ``per_segment`` equal intervals per segment.
+
+    ``per_segment`` is lowered to keep at most about ``GRID_MAX`` intervals,
+    raised to at least ``GRID_MIN`` in all, and rounded up to a multiple of
+    20 so that the shape points at 0.45 and 0.55 of each segment are grid
+    points too.
+    """
+    m = s_wp.size - 1
+    k = max(min(per_segment, GRID_MAX // m), math.ceil(GRID_MIN / m))
+    k = 20 * math.ceil(k / 20)
+    parts = [np.linspace(s_wp[i], s_wp[i + 1], k + 1)[:-1] for i in range(m)]
+    return np.concatenate([*parts, s_wp[-1:]])
+
+
+class _DropToppraFailure(logging.Filter):
+    """Drop toppra's "Fail to parametrize" warning: it becomes our exception."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return record.levelno > logging.WARNING
+
+
+@contextlib.contextmanager
+def _quiet_toppra() -> Iterator[None]:
+    names = (
+        "toppra.algorithm.algorithm",
+        "toppra.algorithm.reachabilitybased.reachability_algorithm",
+    )
+    loggers = [logging.getLogger(n) for n in names]
+    flt = _DropToppraFailure()
+    for lg in loggers:
+        lg.addFilter(flt)
+    try:
+        yield
+    finally:
+        for lg in loggers:
+            lg.removeFilter(flt)
+
+
+def _solve(
+    spline: CubicSpline,
+    ss: npt.NDArray[np.float64],
+    grid: npt.NDArray[np.float64],
+    vlim: npt.NDArray[np.float64],
+    alim: npt.NDArray[np.float64],
+) -> tuple[npt.NDArray[np.float64] | None, Any]:
+    """Path velocities sd at the grid points from toppra (None on failure)."""
+    import toppra
+    import toppra.algorithm
+    import toppra.constraint
+
+    path = toppra.SplineInterpolator(spline.x, spline(spline.x))
+    # Use our own spline object (same knots, same data, same boundary type).
+    path.cspl, path.cspld, path.cspldd = (
+        spline,
+        spline.derivative(),
+        spline.derivative(2),
+    )
+    constraints = [
+        toppra.constraint.JointVelocityConstraint(np.c_[-vlim, vlim]),
+        toppra.constraint.JointAccelerationConstraint(np.c_[-alim, alim]),
+    ]
+    inst = toppra.algorithm.TOPPRA(
+        constraints, path, gridpoints=grid, parametrizer="ParametrizeConstAccel"
+    )
+    with _quiet_toppra():
+        inst.compute_parameterization(0.0, 0.0)
+    data = inst.problem_data
+    ok = data.return_code == toppra.algorithm.ParameterizationReturnCode.Ok
+    return (np.asarray(data.sd_vec, dtype=np.float64) if ok else None), data
+
+
+def _failure(
+    data: Any, grid: npt.NDArray[np.float64], ss: npt.NDArray[np.float64]
+) -> TrajectoryError:
+    """Say where toppra found the path infeasible."""
+    K = getattr(data, "K", None)
+    where = ""
+    if K is not None:
+        K = np.asarray(K)
+        bad = np.flatnonzero(np.isnan(K).any(axis=1) | (K[:, 1] < K[:, 0]))
+        if bad.size:
+            i = int(bad[-1])
+            seg = int(
+                np.clip(np.searchsorted(ss, grid[i], side="right") - 1, 0, ss.size - 2)
+            )
+            where = (
+                f" at grid point {i} of {grid.size} (path position {grid[i]:.4g}, "
+                f"between waypoints {seg} and {seg + 1})"
+            )
+    return TrajectoryError(
+        f"toppra could not parameterize the path ({data.return_code}): no "
+        f"path velocity satisfies the velocity and acceleration limits{where}"
+    )
+
+
+def plan(
+    robot: DHRobot,
+    waypoints: npt.ArrayLike,
+    vmax: npt.ArrayLike | None = None,
+    amax: npt.ArrayLike | None = None,
+    *,
+    grid_per_segment: int = GRID_PER_SEGMENT,
+    margin_v: float = MARGIN_V,
+    margin_a: float = MARGIN_A,
+    check_qlim: bool = True,
+) -> Trajectory:
+    """Time-optimal rest-to-rest trajectory through every waypoint.
+
+    A cubic spline (not-a-knot; natural for 2 or 3 waypoints) through the
+    waypoints, parameterized by chord length, is timed by toppra with
+    ``ParametrizeConstAccel`` under per-joint limits shrunk by a margin; the
+    result is then checked at dense samples and re-planned with a wider
+    margin and a finer grid until within ``VEL_TOL`` / ``ACC_TOL``.
+
+    Parameters
+    ----------
+    robot : DHRobot
+    waypoints : array_like, shape (m, n)
+        rad or m, ``m >= 2``, within ``robot.qlim``.
+    vmax, amax : array_like, shape () or (n,), optional
+        rad/s and rad/s^2 (m/s, m/s^2); default the table's.
+    grid_per_segment : int
+        toppra grid intervals per waypoint segment.
+    margin_v, margin_a : float
+        First safety margins (fractions of the limits).
+    check_qlim : bool
+        Raise when the spline leaves the joint limits between waypoints.
+
+    Returns
+    -------
+    Trajectory
+
+    Raises
+    ------
+    TrajectoryError
+        Bad waypoints or limits (see :func:`check_waypoints`,
+        :func:`check_limits`), a spline leaving the joint limits, a toppra
+        failure (naming where), or limits still exceeded after
+        ``MAX_ATTEMPTS`` plans.
+
+    Examples
+    --------
+    >>> import sandbox
+    >>> robot = sandbox.load_robot("ur5")
+    >>> traj = plan(robot, [[0, 0, 0, 0, 0, 0], [1, -1, 1, 0, 0.5, 0]],
+    ...             vmax=1.0, amax=2.0)
+    >>> round(traj.duration, 2), traj.report.within()
+    (1.5, True)
+    """
+    t_start = time.perf_counter()
+    wp = check_waypoints(robot, waypoints)
+    vlim, alim = check_limits(robot, vmax, amax)
+    if not (isinstance(grid_per_segment, int) and grid_per_segment >= 1):
+        raise TrajectoryError(
+            f"grid_per_segment must be a positive integer, got {grid_per_segment!r}"
+        )
+    for name, m in (("margin_v", margin_v), ("margin_a", margin_a)):
+        if not (0 <= m < 0.5):
+            raise TrajectoryError(f"{name} must be in [0, 0.5), got {m!r}")
+    ss, spline = _path(wp)
+    toppra_seconds = 0.0
+    per_seg = grid_per_segment
+    for attempt in range(1, MAX_ATTEMPTS + 1):
+        grid = _grid(ss, per_seg)
+        t0 = time.perf_counter()
+        sd, data = _solve(
+            spline, ss, grid, vlim * (1 - margin_v), alim * (1 - margin_a)
+        )
+        toppra_seconds += time.perf_counter() - t0
+        if sd is None:
+            raise _failure(data, grid, ss)
+        sd = np.maximum(sd, 0.0)
+        ds = np.diff(grid)
+        us = 0.5 * (sd[1:] ** 2 - sd[:-1] ** 2) / ds
+        ts = np.concatenate([[0.0], np.cumsum(2 * ds / (sd[:-1] + sd[1:]))])
+        # Dense post-check: every interval at CHECK_PER_INTERVAL points.
+        frac = np.linspace(0.0, 1.0, CHECK_PER_INTERVAL)
+        idx = np.repeat(np.arange(us.size), frac.size)
+        dt = (np.diff(ts)[:, None] * frac[None, :]).reshape(-1)
+        q, qd, qdd = _eval_const_accel(spline, grid, sd, us, idx, dt)
+        t_check = ts[idx] + dt
+        optimality = min(1 - margin_v, math.sqrt(1 - margin_a))
+        report = limit_usage(
+            t_check, qd, qdd, vlim, alim,
+            margin_v=margin_v, margin_a=margin_a, optimality=optimality,
+        )  # fmt: skip
+        if check_qlim:
+            _check_spline_qlim(robot, q, t_check, ts, grid, ss)
+        if report.within():
+            break
+        # Widen each margin to the observed excess (plus the first margin) and
+        # refine the grid.
+        rv, ra = report.max_vel_ratio, report.max_acc_ratio
+        logger.debug("attempt %d: vel %.5f acc %.5f; re-planning", attempt, rv, ra)
+        if rv > 1 + VEL_TOL:
+            margin_v = min(0.4, 1 - (1 - margin_v) / rv + MARGIN_V)
+        if ra > 1 + ACC_TOL:
+            margin_a = min(0.4, 1 - (1 - margin_a) / ra + MARGIN_A)
+        per_seg *= 2
+    else:
+        raise TrajectoryError(
+            f"limits still exceeded after {MAX_ATTEMPTS} plans (max |qd|/vmax "
+            f"= {report.max_vel_ratio:.4f}, max |qdd|/amax = "
+            f"{report.max_acc_ratio:.4f}); "
+            "add waypoints where the path bends sharply"
+        )
+    wp_times = np.interp(ss, grid, ts)
+    return Trajectory(
+        waypoints=wp,
+        vmax=vlim,
+        amax=alim,
+        duration=float(ts[-1]),
+        waypoint_times=wp_times,
+        report=report,
+        gridpoints=grid,
+        attempts=attempt,
+        plan_seconds=time.perf_counter() - t_start,
+        toppra_seconds=toppra_seconds,
+        _spline=spline,
+        _sd=sd,
+        _ts=ts,
+        _us=us,
+    )
+
+
+def _check_spline_qlim(
+    robot: DHRobot,
+    q: npt.NDArray[np.float64],
+    t: npt.NDArray[np.float64],
+    ts: npt.NDArray[np.float64],
+    grid: npt.NDArray[np.float64],
+    ss: npt.NDArray[np.float64],
+) -> None:
+    qlim = robot.qlim
+    over = (q < qlim[:, 0] - QLIM_TOL) | (q > qlim[:, 1] + QLIM_TOL)
+    if not over.any():
+        return
+    k, j = (int(v) for v in np.argwhere(over)[0])
+    s = np.interp(t[k], ts, grid)
+    seg = int(np.clip(np.searchsorted(ss, s, side="right") - 1, 0, ss.size - 2))
+    raise TrajectoryError(
+        f"the spline through the waypoints leaves the limits of joint {j + 1} "
+        f"between waypoints {seg} and {seg + 1} (q{j + 1} = {q[k, j]:.6g}, limits "
+        f"[{qlim[j, 0]:.6g}, {qlim[j, 1]:.6g}]); add a waypoint there or move "
+        "the waypoints away from the limit"
+    )
+
+
+# -- what the benchmark times ------------------------------------------------------
+def bench_cases(
+    quick: bool = False,
+) -> list[tuple[str, Any]]:
+    """Named zero-argument callables for ``sandbox bench`` to time.
+
+    Each case plans a rest-to-rest trajectory for a 6-joint arm (UR5 table,
+    |qd| <= pi rad/s, |qdd| <= 2 pi rad/s^2) through seeded random waypoints:
+    ``plan/m=<waypoints>/grid=<intervals per segment>`` is the whole of
+    :func:`plan` (checks, toppra, dense post-check, re-plans);
+    ``toppra/...`` is the bare toppra call on the same path and grid, so the
+    difference is this module's overhead.
+
+    Parameters
+    ----------
+    quick : bool
+        Fewer, smaller cases.
+
+    Returns
+    -------
+    list of (str, callable)
+    """
+    from sandbox.tables import load_robot
+
+    robot = load_robot("ur5")
+    vlim, alim = np.full(6, math.pi), np.full(6, 2 * math.pi)
+    sizes = (
+        [(5, 30), (5, 60)]
+        if quick
+        else [(5, 30), (5, 60), (5, 120), (20, 60), (50, 60)]
+    )
+    rng = np.random.default_rng(5)
+    cases: list[tuple[str, Any]] = []
+    for m, per_seg in sizes:
+        wp = rng.uniform(-2.0, 2.0, (m, 6))
+        ss, spline = _path(wp)
+        grid = _grid(ss, per_seg)
+
+        def full(wp=wp, per_seg=per_seg) -> Trajectory:
+            return plan(robot, wp, vlim, alim, grid_per_segment=per_seg)
+
+        def raw(spline=spline, ss=ss, grid=grid) -> Any:
+            return _solve(spline, ss, grid, vlim, alim)
+
+        cases.append((f"plan/m={m}/grid={per_seg}", full))
+        cases.append((f"toppra/m={m}/grid={per_seg}", raw))
+    return cases
