@@ -1,0 +1,111 @@
+"""Run a student's function on the grading cases, inside a child process.
+
+This file is executed by path (``python -B _worker.py ...``) by
+``sandbox.grading.runner``, never imported by the sandbox: it needs only the
+standard library and numpy, so the child starts fast and the student's code
+cannot reach the grader's state.  Usage::
+
+    python -B _worker.py STUDENT_FILE FUNCTION CASES.json RESULT.json
+
+It writes one JSON object to RESULT.json:
+
+* ``{"status": "ok", "outputs": [{"value": ..., "error": ...}, ...]}``: one
+  entry per case; ``value`` is the returned array as nested lists (or null),
+  ``error`` a one-line message when the call raised or returned no numbers;
+* ``{"status": "import-error" | "missing-function", "message": ...}``.
+
+The student's file is only read: bytecode writing is off (``-B``).
+"""
+
+import importlib.util
+import json
+import sys
+import traceback
+
+
+def _one_line(exc: BaseException, path: str) -> str:
+    """``ExcType: message (line N)``, the line taken in the student's file."""
+    if isinstance(exc, SyntaxError) and exc.filename == path:
+        return f"SyntaxError: {exc.msg} (line {exc.lineno})"
+    line = None
+    for frame in traceback.extract_tb(exc.__traceback__):
+        if frame.filename == path:
+            line = frame.lineno
+    where = f" (line {line})" if line is not None else ""
+    text = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+    text = text if len(text) <= 200 else text[:197] + "..."
+    return (
+        f"{type(exc).__name__}: {text}{where}"
+        if text
+        else (f"{type(exc).__name__}{where}")
+    )
+
+
+def _write(path: str, obj: dict) -> None:
+    with open(path, "w", encoding="utf-8") as fh:
+        json.dump(obj, fh)
+
+
+def _value(result, np):
+    """The returned object as nested float lists, or raise TypeError."""
+    if result is None:
+        raise TypeError("returned None: is a 'return' statement missing?")
+    try:
+        arr = np.asarray(result, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise TypeError(
+            f"returned a {type(result).__name__} that is not an array of numbers"
+        ) from None
+    return arr.tolist() if arr.ndim else float(arr)
+
+
+def main(argv: list[str]) -> int:
+    student, function, cases_path, result_path = argv
+    with open(cases_path, encoding="utf-8") as fh:
+        cases = json.load(fh)
+    # The student's folder, not the grader's, is where their imports resolve.
+    sys.path[0] = student.rsplit("/", 1)[0] if "/" in student else "."
+    try:
+        spec = importlib.util.spec_from_file_location("student_solution", student)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    except BaseException as exc:  # a SystemExit at import is a verdict too
+        _write(
+            result_path, {"status": "import-error", "message": _one_line(exc, student)}
+        )
+        return 0
+    fn = getattr(module, function, None)
+    if not callable(fn):
+        names = sorted(
+            n
+            for n, v in vars(module).items()
+            if callable(v)
+            and not n.startswith("_")
+            and getattr(v, "__module__", None) == "student_solution"
+        )
+        _write(
+            result_path,
+            {
+                "status": "missing-function",
+                "message": (
+                    f"no function {function!r} in the file"
+                    + (f" (it defines {', '.join(names)})" if names else "")
+                ),
+            },
+        )
+        return 0
+    import numpy as np
+
+    outputs = []
+    for args in cases:
+        try:
+            value = _value(fn(*args), np)
+            outputs.append({"value": value, "error": None})
+        except Exception as exc:
+            outputs.append({"value": None, "error": _one_line(exc, student)})
+    _write(result_path, {"status": "ok", "outputs": outputs})
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

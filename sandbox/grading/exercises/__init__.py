@@ -1,0 +1,49 @@
+"""The exercise registry: one module per exercise, ``exNN_<topic>.py``.
+
+Each module defines ``SPEC``, an :class:`~sandbox.grading.spec.ExerciseSpec`;
+the template a student fills in is ``lessons/exercises/<same file name>``.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from sandbox.errors import GradingError
+from sandbox.grading.spec import ExerciseSpec
+
+__all__ = ["exercise_names", "get_exercise", "all_exercises"]
+
+_MODULES = (
+    "ex01_link_sdh",
+    "ex02_link_mdh",
+    "ex03_fkine",
+)
+
+
+def all_exercises() -> list[ExerciseSpec]:
+    """Every exercise, in course order."""
+    return [
+        importlib.import_module(f"sandbox.grading.exercises.{m}").SPEC for m in _MODULES
+    ]
+
+
+def exercise_names() -> list[str]:
+    """Exercise names as ``sandbox grade`` takes them, in course order."""
+    return [spec.name for spec in all_exercises()]
+
+
+def get_exercise(name: str) -> ExerciseSpec:
+    """The spec of an exercise by name.
+
+    Raises
+    ------
+    GradingError
+        When there is no exercise of that name.
+    """
+    for spec in all_exercises():
+        if spec.name == name:
+            return spec
+    raise GradingError(
+        f"unknown exercise {name!r}; expected one of "
+        f"{', '.join(exercise_names())} (see 'sandbox grade --list')"
+    )

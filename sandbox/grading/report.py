@@ -1,0 +1,206 @@
+"""The grade a student gets: a dataclass, and its rendering as text or JSON.
+
+Owns :class:`GradeReport` (what the CLI prints, what ``--json`` writes) and
+the number and matrix formatting a student reads.  The grader builds reports
+and never prints; ``sandbox.cli.grade`` renders them.
+"""
+
+from __future__ import annotations
+
+import math
+import textwrap
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+__all__ = ["Check", "Finding", "Failure", "GradeReport", "format_value"]
+
+
+@dataclass(frozen=True)
+class Check:
+    """One graded case: its label, whether it passed, a short detail."""
+
+    label: str
+    passed: bool
+    detail: str = ""
+
+
+@dataclass(frozen=True)
+class Finding:
+    """A recognised mistake: code, what it equals, the fix, the lesson."""
+
+    code: str
+    sentence: str
+    fix: str
+    lesson: str
+    lesson_number: int
+
+
+@dataclass(frozen=True)
+class Failure:
+    """The first failing case, as shown to the student."""
+
+    index: int
+    label: str
+    inputs: str
+    expected: Any
+    got: Any
+    error: str | None
+    worst: str
+
+
+@dataclass(frozen=True)
+class GradeReport:
+    """The result of grading one file.
+
+    Parameters
+    ----------
+    exercise : str
+        Exercise name (``"link-sdh"``).
+    file : str
+        The graded file, as given.
+    passed : bool
+        Every case matched the reference.
+    score : float
+        Fraction of cases that matched, 0..1.
+    checks : tuple of Check
+        One per case, in order.
+    diagnosis : tuple of str
+        Codes of the recognised mistakes; empty when none (or passed).
+    message : str
+        A short summary in plain words.
+    findings : tuple of Finding
+        The explanation behind each code.
+    failure : Failure or None
+        The first failing case.
+    hint : str
+        Extra advice when no known mistake matched (may be empty).
+    """
+
+    exercise: str
+    file: str
+    passed: bool
+    score: float
+    checks: tuple[Check, ...]
+    diagnosis: tuple[str, ...]
+    message: str
+    findings: tuple[Finding, ...] = field(default_factory=tuple)
+    failure: Failure | None = None
+    hint: str = ""
+
+    @property
+    def n_passed(self) -> int:
+        """Number of cases that matched."""
+        return sum(c.passed for c in self.checks)
+
+    def to_json(self) -> dict[str, Any]:
+        """The contract's JSON object (plus ``file``, ``checks``, ``failure``)."""
+        failure = None
+        if self.failure is not None:
+            f = self.failure
+            failure = {
+                "case": f.index + 1,
+                "label": f.label,
+                "inputs": f.inputs,
+                "expected": f.expected,
+                "got": f.got,
+                "error": f.error,
+                "worst": f.worst,
+            }
+        return {
+            "exercise": self.exercise,
+            "passed": self.passed,
+            "score": self.score,
+            "diagnosis": list(self.diagnosis),
+            "message": self.message,
+            "file": self.file,
+            "lessons": [f.lesson for f in self.findings],
+            "checks": [
+                {"label": c.label, "passed": c.passed, "detail": c.detail}
+                for c in self.checks
+            ],
+            "failure": failure,
+        }
+
+    def render(self) -> str:
+        """The report as a student reads it (plain text, 79 columns)."""
+        total = len(self.checks)
+        verdict = "PASSED" if self.passed else "FAILED"
+        lines = [
+            f"{self.exercise}: {verdict}  score {self.score:.2f} "
+            f"({self.n_passed} of {total} cases right)",
+            *([f"file: {self.file}"] if self.file else []),
+            "",
+            *_wrap(self.message),
+        ]
+        for f in self.findings:
+            lines += [
+                "",
+                *_wrap(
+                    f"Diagnosis [{f.code}]: your function equals the reference "
+                    f"{f.sentence}."
+                ),
+                *_wrap(f"Fix:  {f.fix}", "  ", "        "),
+                *_wrap(
+                    f"Read: {f.lesson}, 'sandbox lesson {f.lesson_number}'",
+                    "  ",
+                    "        ",
+                ),
+            ]
+        if self.hint:
+            lines += ["", *_wrap(self.hint)]
+        if self.failure is not None:
+            f = self.failure
+            lines += [
+                "",
+                *_wrap(f"First failing case ({f.index + 1} of {total}): {f.label}"),
+            ]
+            lines += _wrap("inputs:   " + f.inputs, "  ", " " * 12)
+            lines += _block("expected", f.expected)
+            if f.error is not None:
+                lines += [f"  got:      raised {f.error}"]
+            else:
+                lines += _block("got", f.got)
+            if f.worst:
+                lines += ["  " + f.worst]
+        return "\n".join(lines)
+
+
+def _wrap(text: str, first: str = "", rest: str = "") -> list[str]:
+    return textwrap.wrap(
+        text,
+        width=79,
+        initial_indent=first,
+        subsequent_indent=rest,
+        break_on_hyphens=False,
+    )
+
+
+def _num(x: float) -> str:
+    if x is None or not math.isfinite(x):
+        return f"{x}"
+    x = 0.0 if abs(x) < 5e-10 else x
+    return f"{x:.6f}"
+
+
+def format_value(value: Any) -> list[str]:
+    """Numbers as aligned lines: a scalar, a vector, or a matrix."""
+    if value is None:
+        return ["None"]
+    arr = np.asarray(value, dtype=np.float64)
+    if arr.ndim == 0:
+        return [_num(float(arr))]
+    if arr.ndim == 1:
+        return ["[" + ", ".join(_num(float(v)) for v in arr) + "]"]
+    if arr.ndim == 2:
+        return ["  ".join(f"{_num(float(v)):>10}" for v in row) for row in arr]
+    return [repr(arr.tolist())]
+
+
+def _block(name: str, value: Any) -> list[str]:
+    body = format_value(value)
+    head = f"  {name + ':':<10}"
+    if len(body) == 1:
+        return [head + body[0]]
+    return [head.rstrip()] + ["    " + line for line in body]

@@ -1,0 +1,6 @@
+"""Loops forever inside the function."""
+
+
+def link_transform(a, alpha, d, theta):
+    while True:
+        pass

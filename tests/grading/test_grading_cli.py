@@ -1,0 +1,244 @@
+"""``sandbox grade`` and the runner: exit codes, JSON, errors, folders."""
+
+from __future__ import annotations
+
+import csv
+import json
+import shutil
+import time
+from pathlib import Path
+
+import pytest
+
+from sandbox.cli import main
+from sandbox.errors import GradingError
+from sandbox.grading import get_exercise, grade, grade_folder
+from sandbox.grading.runner import run_student
+
+HERE = Path(__file__).parent
+BROKEN = HERE / "broken"
+RIGHT = HERE / "right"
+WRONG = HERE / "wrong"
+TEMPLATES = Path(__file__).parents[2] / "lessons" / "exercises"
+
+#: A student file with a syntax error on line 4 (written at test time, so that
+#: linters of the repository do not trip on it).
+SYNTAX_ERROR = (
+    '"""A student file with a syntax error on line 4."""\n\n\n'
+    "def link_transform(a, alpha, d, theta)\n"
+    "    return None\n"
+)
+
+
+@pytest.fixture
+def syntax_error(tmp_path):
+    path = tmp_path / "syntax_error.py"
+    path.write_text(SYNTAX_ERROR)
+    return path
+
+
+def _run(capsys, *argv):
+    code = main(["grade", *map(str, argv)])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_json_pass_exit_0(capsys):
+    code, out, err = _run(capsys, "link-sdh", RIGHT / "link-sdh.py", "--json")
+    data = json.loads(out)
+    assert code == 0
+    assert {"exercise", "passed", "score", "diagnosis", "message"} <= set(data)
+    assert data["exercise"] == "link-sdh"
+    assert data["passed"] is True and data["score"] == 1.0 and data["diagnosis"] == []
+
+
+def test_json_fail_exit_1_names_the_mistake(capsys):
+    code, out, _ = _run(
+        capsys, "fkine", WRONG / "fkine" / "theta-offset-ignored.py", "--json"
+    )
+    data = json.loads(out)
+    assert code == 1
+    assert data["passed"] is False and 0 <= data["score"] < 1
+    assert data["diagnosis"] == ["theta-offset-ignored"]
+    assert data["lessons"] == ["lesson 2 (SDH vs MDH)"]
+    assert data["failure"]["expected"] != data["failure"]["got"]
+
+
+def test_text_report_reads_well(capsys):
+    code, out, _ = _run(
+        capsys, "link-sdh", WRONG / "link-sdh" / "degrees-for-radians.py"
+    )
+    assert code == 1
+    assert out.startswith("link-sdh: FAILED  score 0.07 (1 of 14 cases right)")
+    flat = " ".join(out.split())
+    assert (
+        "Diagnosis [degrees-for-radians]: your function equals the reference "
+        "with alpha and theta read as degrees." in flat
+    )
+    assert "Read: lesson 1 (radians and units), 'sandbox lesson 1'" in flat
+    assert "inputs: a = 0.3, alpha = pi/2, d = 0.1, theta = 0.5" in flat
+    assert "worst element [2, 2]: expected 0.000000, got 0.999624" in flat
+    assert max(len(line) for line in out.splitlines()) <= 79
+
+
+@pytest.mark.parametrize(
+    ("file", "match"),
+    [
+        (
+            "missing_function.py",
+            r"no function 'link_transform' in the file "
+            r"\(it defines link_transfrom\)",
+        ),
+        (
+            "import_error.py",
+            r"ModuleNotFoundError: No module named 'numpyy' "
+            r"\(line 3\)",
+        ),
+        ("hard_exit.py", r"exited with code 3 before answering"),
+        ("not_there.py", r"not_there\.py: no such file"),
+    ],
+)
+def test_ungradable_files_raise(file, match):
+    with pytest.raises(GradingError, match=match):
+        grade("link-sdh", BROKEN / file)
+
+
+def test_endless_loop_is_stopped_exit_2_one_line(capsys):
+    start = time.perf_counter()
+    code, out, err = _run(
+        capsys, "link-sdh", BROKEN / "endless_loop.py", "--timeout", "1.5"
+    )
+    assert time.perf_counter() - start < 15
+    assert code == 2 and out == ""
+    assert err == (
+        "sandbox grade: error: endless_loop.py: stopped after 1.5 s (time "
+        "limit); look for an endless loop\n"
+    )
+
+
+@pytest.mark.slow
+def test_endless_loop_default_timeout_under_15_s(capsys):
+    start = time.perf_counter()
+    code, _, err = _run(capsys, "fkine", BROKEN / "endless_loop.py")
+    assert code == 2 and err.count("\n") == 1
+    assert time.perf_counter() - start < 15
+
+
+def test_syntax_error_exit_2_one_line(capsys, syntax_error):
+    with pytest.raises(
+        GradingError,
+        match=r"syntax_error\.py: cannot be imported: SyntaxError: expected ':' "
+        r"\(line 4\)",
+    ):
+        grade("link-sdh", syntax_error)
+    code, out, err = _run(capsys, "link-sdh", syntax_error)
+    assert code == 2 and out == "" and err.count("\n") == 1
+
+
+def test_exit_2_with_json_still_prints_json(capsys, syntax_error):
+    code, out, err = _run(capsys, "link-sdh", syntax_error, "--json")
+    assert code == 2 and err.count("\n") == 1
+    data = json.loads(out)
+    assert data["passed"] is False and data["gradable"] is False
+    assert "SyntaxError" in data["message"]
+
+
+def test_unknown_exercise_and_missing_arguments(capsys):
+    with pytest.raises(GradingError, match=r"unknown exercise 'link-dh'; expected"):
+        get_exercise("link-dh")
+    code, _, err = _run(capsys, "link-dh", RIGHT / "link-sdh.py")
+    assert code == 2 and "unknown exercise 'link-dh'" in err
+    code, _, err = _run(capsys)
+    assert code == 2
+    assert "expected EXERCISE and STUDENT_FILE" in err
+
+
+def test_bad_timeout_raises():
+    with pytest.raises(GradingError, match=r"timeout must be positive seconds, got 0"):
+        run_student(RIGHT / "link-sdh.py", "link_transform", [], timeout=0)
+
+
+def test_list(capsys):
+    code, out, _ = _run(capsys, "--list")
+    assert code == 0
+    for name in ("link-sdh", "link-mdh", "fkine"):
+        assert name in out
+    code, out, _ = _run(capsys, "--list", "--json")
+    names = [e["exercise"] for e in json.loads(out)]
+    assert names[:3] == ["link-sdh", "link-mdh", "fkine"]
+
+
+def test_function_errors_are_a_verdict_not_exit_2():
+    report = grade("link-sdh", BROKEN / "raises_sometimes.py")
+    assert not report.passed and 0 < report.score < 1
+    assert "ValueError: negative theta (line 8)" in report.message
+    report = grade("link-sdh", BROKEN / "returns_none.py")
+    assert report.score == 0 and "is a 'return' statement missing?" in report.message
+
+
+def test_unknown_mistake_is_said_honestly():
+    for name in ("two_mistakes.py", "wrong_entry.py"):
+        report = grade("link-sdh", BROKEN / name)
+        assert report.diagnosis == ()
+        assert "No known mistake explains your outputs" in report.message
+
+
+@pytest.mark.parametrize("spec_name", ["link-sdh", "link-mdh", "fkine"])
+def test_templates_raise_not_implemented(spec_name):
+    spec = get_exercise(spec_name)
+    report = grade(spec, TEMPLATES / spec.template)
+    assert report.score == 0 and report.diagnosis == ()
+    assert "The template is not filled in yet" in report.message
+
+
+def test_student_file_is_not_modified(tmp_path):
+    student = tmp_path / "mine.py"
+    shutil.copy(RIGHT / "fkine.py", student)
+    before = (student.read_bytes(), student.stat().st_mtime_ns)
+    assert grade("fkine", student).passed
+    assert (student.read_bytes(), student.stat().st_mtime_ns) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.py"]
+
+
+def test_folder_table_and_csv(tmp_path, capsys):
+    syntax = tmp_path / "carol.py"
+    syntax.write_text(SYNTAX_ERROR)
+    shutil.copy(RIGHT / "link-mdh.py", tmp_path / "alice.py")
+    shutil.copy(WRONG / "link-mdh" / "convention-swapped.py", tmp_path / "bob.py")
+    (tmp_path / "dave").mkdir()
+    shutil.copy(
+        WRONG / "link-mdh" / "alpha-sign.py", tmp_path / "dave" / "ex02_link_mdh.py"
+    )
+    code, out, _ = _run(capsys, "link-mdh", tmp_path, "--jobs", "2")
+    assert code == 1
+    lines = out.splitlines()
+    assert lines[0].split() == ["file", "score", "diagnosis"]
+    assert lines[1].split() == ["alice.py", "1.00", "-"]
+    assert lines[2].split()[:3] == ["bob.py", "0.07", "convention-swapped"]
+    assert lines[3].startswith("carol.py") and "ungradable" in lines[3]
+    assert lines[4].split() == ["dave/ex02_link_mdh.py", "0.21", "alpha-sign"]
+    csv_path = tmp_path / "grades_link-mdh.csv"
+    assert lines[5] == f"1 of 4 passed; CSV written to {csv_path}"
+    with csv_path.open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["file"] for r in rows] == [
+        "alice.py",
+        "bob.py",
+        "carol.py",
+        "dave/ex02_link_mdh.py",
+    ]
+    assert rows[1]["diagnosis"] == "convention-swapped"
+    assert rows[2]["status"] == "ungradable" and rows[2]["score"] == "0.000"
+    # Grading again does not pick up the CSV, and --csv moves it.
+    other = tmp_path / "out" / "grades.csv"
+    result = grade_folder("link-mdh", tmp_path, csv_path=other)
+    assert len(result.rows) == 4 and other.is_file()
+
+
+def test_folder_errors(tmp_path):
+    with pytest.raises(GradingError, match=r"no submissions \(expected \.py files"):
+        grade_folder("fkine", tmp_path)
+    with pytest.raises(GradingError, match=r"nope: no such folder"):
+        grade_folder("fkine", tmp_path / "nope")
+    with pytest.raises(GradingError, match=r"jobs must be at least 1, got 0"):
+        grade_folder("fkine", tmp_path, jobs=0)
