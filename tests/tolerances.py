@@ -34,3 +34,12 @@ BULLET_F32_VISIBLE = 1e-10
 #: as 1.57079632679 (off by 4.9e-12 per joint); franka_panda/panda.urdf
 #: measured 1.7e-11 against the panda table over 50 configurations.
 VENDOR_EXACT_ATOL = 1e-10
+#: [rad or m] a planned trajectory passes each waypoint: the waypoint is a
+#: grid point, so q(waypoint_time) is the spline at its knot (a few ulps).
+TRAJ_WAYPOINT_ATOL = 1e-9
+#: [rad/s or m/s] qd against central differences of the sampled q with step
+#: TRAJ_FD_STEP: q is C1 in time, qdd jumps at toppra's grid points, so a
+#: stencil across a jump errs by up to h * |jump| / 2 ~ 1e-6 * 40 / 2 = 2e-5.
+TRAJ_FD_ATOL = 5e-5
+#: [s] time step of those central differences.
+TRAJ_FD_STEP = 1e-6
