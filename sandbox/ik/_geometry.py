@@ -81,6 +81,10 @@ class Geometry:
     pre: npt.NDArray[np.float64]
     post: npt.NDArray[np.float64]
     qlim: npt.NDArray[np.float64]  # shape (6, 2)
+    limited: tuple[int, ...]  # joints whose limits do not hold all of [-pi, pi]
+    offset_list: tuple[float, ...]  # the same as Python floats, for speed
+    qlim_list: tuple[tuple[float, float], ...]
+    pre_is_identity: bool
     scale: float  # sum of |a| + |d| [m], for relative tolerances
 
 
@@ -191,6 +195,12 @@ def _build(robot: DHRobot, sdh: DHRobot, family: str) -> Geometry:
         pre=_rigid_inverse(np.asarray(sdh.base)),
         post=_rigid_inverse(C6 @ np.asarray(sdh.tool)),
         qlim=robot.qlim,
+        limited=tuple(
+            j for j, (lo, hi) in enumerate(robot.qlim) if lo > -math.pi or hi < math.pi
+        ),
+        offset_list=tuple(lk.theta for lk in links),
+        qlim_list=tuple((float(lo), float(hi)) for lo, hi in robot.qlim),
+        pre_is_identity=bool(np.array_equal(sdh.base, np.eye(4))),
         scale=sum(abs(x) for x in a + d) or 1.0,
     )
 

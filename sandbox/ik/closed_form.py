@@ -122,24 +122,31 @@ def _shoulder(g: Geometry, xp, px, py, k1):
     return xp.atan2(py, px) - xp.atan2(-g.sa1 * h, u), ok
 
 
-def _planar_2r(g: Geometry, xp, X, Y, k3):
-    """Joints 2 and 3 of the planar arm ``(X, Y) = Rz(t2)[(a2, 0) + Rz(b)(L3, 0)]``.
+def _elbow(g: Geometry, xp, X, Y):
+    """Cosine of the elbow angle ``beta`` of the planar 2R arm, and reachability.
 
-    Law of cosines for ``beta`` (Craig eq. 4.14; Siciliano eq. 2.86), then
-    ``theta2`` is the direction to the point minus the inner angle.  ``beta``
-    is ``ca2 theta3 + phi3`` (``phi3`` tilts the forearm when ``d4`` is not
-    along it, as for the Puma's ``a3``).  Unreachable when the cosine is
-    beyond +-1; ``beta = 0`` or ``pi`` is the elbow singularity.
+    ``(X, Y) = Rz(t2) [(a2, 0) + Rz(beta) (L3, 0)]``, so by the law of cosines
+    ``X^2 + Y^2 = a2^2 + L3^2 + 2 a2 L3 cos(beta)`` (Craig eq. 4.14; Siciliano
+    eq. 2.86).  Unreachable when the cosine is beyond +-1; ``beta = 0`` or
+    ``pi`` (arm stretched or folded) is the elbow singularity.
     """
     a2, L3 = g.a[1], g.L3
     c = (X * X + Y * Y - a2 * a2 - L3 * L3) / (2.0 * a2 * L3)
-    ok = xp.abs(c) <= 1.0 + REACH_RTOL
-    c = xp.clip(c, -1.0, 1.0)
+    return xp.clip(c, -1.0, 1.0), xp.abs(c) <= 1.0 + REACH_RTOL
+
+
+def _planar_2r(g: Geometry, xp, X, Y, c, k3):
+    """Joints 2 and 3 for the elbow branch ``sin(beta) = k3 sqrt(1 - c^2)``.
+
+    ``theta2`` is the direction to the point minus the inner angle of the
+    triangle; ``beta = ca2 theta3 + phi3`` (``phi3`` tilts the forearm when
+    ``d4`` is not along it, as the Puma's ``a3`` does).
+    """
+    a2, L3 = g.a[1], g.L3
     s = k3 * xp.sqrt(xp.maximum(1.0 - c * c, 0.0))
-    beta = xp.atan2(s, c)
     theta2 = xp.atan2(Y, X) - xp.atan2(L3 * s, a2 + L3 * c)
-    theta3 = g.ca2 * (beta - g.phi3)
-    return theta2, theta3, ok
+    theta3 = g.ca2 * (xp.atan2(s, c) - g.phi3)
+    return theta2, theta3
 
 
 # -- the spherical wrist (Pieper) -----------------------------------------------
@@ -215,17 +222,18 @@ def _ur_wrist(g: Geometry, xp, R, p, theta1, k5):
     theta6 = xp.atan2(K * yby, -K * xby)
     c5, s5, c6, s6 = xp.cos(theta5), xp.sin(theta5), xp.cos(theta6), xp.sin(theta6)
     # axes of frame 4 in frame 0
-    z4 = [sa5 * (s6 * x[i] + c6 * y[i]) for i in range(3)]
-    x4 = [c5 * (c6 * x[i] - s6 * y[i]) + sa5 * s5 * n[i] for i in range(3)]
-    # z3 is the direction of the parallel axes: ca2 ca3 sa1 (sin t1, -cos t1, 0)
+    z4x, z4y, z4z = (sa5 * (s6 * x[i] + c6 * y[i]) for i in range(3))
+    x4x, x4y, x4z = (c5 * (c6 * x[i] - s6 * y[i]) + sa5 * s5 * n[i] for i in range(3))
+    # o3 = o5 - d5 z4 - a4 x4 - d4 z3, with z3 (the direction of the parallel
+    # axes) = ca2 ca3 sa1 (sin t1, -cos t1, 0)
     kz = g.ca2 * g.ca3 * sa1 * d[3]
-    o3 = [p[i] - d[4] * z4[i] - a[3] * x4[i] for i in range(3)]
-    o3[0] = o3[0] - kz * s1
-    o3[1] = o3[1] + kz * c1
-    X = o3[0] * c1 + o3[1] * s1 - a[0]
-    Y = sa1 * (o3[2] - d[0])
+    o3x = p[0] - d[4] * z4x - a[3] * x4x - kz * s1
+    o3y = p[1] - d[4] * z4y - a[3] * x4y + kz * c1
+    o3z = p[2] - d[4] * z4z - a[3] * x4z
+    X = o3x * c1 + o3y * s1 - a[0]
+    Y = sa1 * (o3z - d[0])
     # direction of x4 in frame 1: phi = theta2 + ca2 theta3 + ca2 ca3 theta4
-    phi = xp.atan2(sa1 * x4[2], x4[0] * c1 + x4[1] * s1)
+    phi = xp.atan2(sa1 * x4z, x4x * c1 + x4y * s1)
     return theta5, theta6, X, Y, phi
 
 
@@ -233,12 +241,16 @@ def _ur_theta4(g: Geometry, phi, theta2, theta3):
     return g.ca2 * g.ca3 * (phi - theta2 - g.ca2 * theta3)
 
 
-# -- drivers ------------------------------------------------------------------------
+# -- drivers ---------------------------------------------------------------
 _SIGNS = (1.0, -1.0)
 
 
 def _theta_scalar(g: Geometry, M: list[list[float]]):
-    """All 8 branches for one stripped target, with Python floats."""
+    """All 8 branches for one stripped target, with Python floats.
+
+    Returns a list of 8 tuples ``(theta1, .., theta6)``, None where the branch
+    is unreachable.
+    """
     xp = _MATH
     R = ([M[0][0], M[1][0], M[2][0]], [M[0][1], M[1][1], M[2][1]],
          [M[0][2], M[1][2], M[2][2]])  # fmt: skip
@@ -246,22 +258,27 @@ def _theta_scalar(g: Geometry, M: list[list[float]]):
     rows: list[tuple[float, ...] | None] = []
     for k1 in _SIGNS:
         theta1, ok1 = _shoulder(g, xp, p[0], p[1], k1)
-        if not ok1:
+        if not ok1:  # r < |h|: no shoulder branch reaches
             return [None] * MAX_SOLUTIONS
         if g.family == "ur":
             for k5 in _SIGNS:
                 t5, t6, X, Y, phi = _ur_wrist(g, xp, R, p, theta1, k5)
+                c, ok = _elbow(g, xp, X, Y)
                 for k3 in _SIGNS:
-                    t2, t3, ok = _planar_2r(g, xp, X, Y, k3)
+                    if not ok:
+                        rows.append(None)
+                        continue
+                    t2, t3 = _planar_2r(g, xp, X, Y, c, k3)
                     t4 = _ur_theta4(g, phi, t2, t3)
-                    rows.append((theta1, t2, t3, t4, t5, t6) if ok else None)
+                    rows.append((theta1, t2, t3, t4, t5, t6))
         else:
             X, Y, c1, s1 = _sw_arm(g, xp, p, theta1)
+            c, ok = _elbow(g, xp, X, Y)
             for k3 in _SIGNS:
-                t2, t3, ok = _planar_2r(g, xp, X, Y, k3)
                 if not ok:
                     rows.extend((None, None))
                     continue
+                t2, t3 = _planar_2r(g, xp, X, Y, c, k3)
                 for k5 in _SIGNS:
                     t4, t5, t6 = _sw_wrist(g, xp, R, c1, s1, t2, t3, k5)
                     rows.append((theta1, t2, t3, t4, t5, t6))
@@ -271,7 +288,7 @@ def _theta_scalar(g: Geometry, M: list[list[float]]):
 def _theta_batch(g: Geometry, M: npt.NDArray[np.float64]):
     """All 8 branches for stripped targets (m, 4, 4): theta (m, 8, 6), ok (m, 8)."""
     xp = _NUMPY
-    # components first, then the broadcast layout (m, shoulder, level 1, level 2)
+    # components first, then the layout (m, shoulder, level 1, level 2)
     col = np.moveaxis(M[:, :3, :], 0, -1)[..., None, None, None]
     R = (col[:, 0], col[:, 1], col[:, 2])
     p = col[:, 3]
@@ -281,97 +298,169 @@ def _theta_batch(g: Geometry, M: npt.NDArray[np.float64]):
     theta1, ok1 = _shoulder(g, xp, p[0], p[1], kA)
     if g.family == "ur":
         t5, t6, X, Y, phi = _ur_wrist(g, xp, R, p, theta1, kB)
-        t2, t3, ok = _planar_2r(g, xp, X, Y, kC)
+        c, ok = _elbow(g, xp, X, Y)
+        t2, t3 = _planar_2r(g, xp, X, Y, c, kC)
         t4 = _ur_theta4(g, phi, t2, t3)
     else:
         X, Y, c1, s1 = _sw_arm(g, xp, p, theta1)
-        t2, t3, ok = _planar_2r(g, xp, X, Y, kB)
+        c, ok = _elbow(g, xp, X, Y)
+        t2, t3 = _planar_2r(g, xp, X, Y, c, kB)
         t4, t5, t6 = _sw_wrist(g, xp, R, c1, s1, t2, t3, kC)
     m = M.shape[0]
     shape = (m, 2, 2, 2)
-    theta = np.stack(
-        [np.broadcast_to(t, shape) for t in (theta1, t2, t3, t4, t5, t6)], -1
-    )
+    theta = np.empty(shape + (6,))
+    for j, t in enumerate((theta1, t2, t3, t4, t5, t6)):
+        theta[..., j] = t
     ok = np.broadcast_to(ok1 & ok, shape)
     return theta.reshape(m, MAX_SOLUTIONS, 6), ok.reshape(m, MAX_SOLUTIONS)
 
 
+# Which joint tells the two branches of a level apart (shoulder: theta1,
+# elbow: theta3, wrist: theta5), per slot axis of the (m, 2, 2, 2) layout.
+_LEVEL_JOINT = {"ur": (0, 4, 2), "spherical-wrist": (0, 2, 4)}
+
+
 def _wrap(x):
-    """Angles into [-pi, pi]."""
-    return x - TAU * np.round(x / TAU)
+    """Angles into [-pi, pi)."""
+    return np.remainder(x + math.pi, TAU) - math.pi
+
+
+def _fit_limits(g: Geometry, q):
+    """Move wrapped angles (..., 6) to the 2 pi-equivalent that fits the limits.
+
+    Returns the moved angles and whether every joint fits, shape (...,).
+    Joints whose limits hold all of [-pi, pi] (``g.limited`` excludes them)
+    keep their wrapped value.
+    """
+    if not g.limited:
+        return q, np.ones(q.shape[:-1], dtype=bool)
+    j = list(g.limited)
+    lo, hi = g.qlim[j, 0], g.qlim[j, 1]
+    qj = q[..., j]
+    # below the limit: the smallest equivalent above lo; above: the largest below hi
+    qj = np.where(qj < lo - LIMIT_SLACK, qj + TAU * np.ceil((lo - qj) / TAU), qj)
+    qj = np.where(qj > hi + LIMIT_SLACK, qj - TAU * np.ceil((qj - hi) / TAU), qj)
+    inside = np.all((qj >= lo - LIMIT_SLACK) & (qj <= hi + LIMIT_SLACK), axis=-1)
+    q[..., j] = np.clip(qj, lo, hi)
+    return q, inside
 
 
 def _finish(g: Geometry, theta, ok):
-    """Offsets, joint limits and duplicates: (q, valid, dropped) for (m, 8, 6)."""
-    q = _wrap(theta - g.offset)
-    m = q.shape[0]
-    # Duplicates: two branches that differ only at one level (elbow, wrist or
-    # shoulder) and agree modulo 2 pi; the second of the pair goes.
+    """Offsets, duplicates, joint limits: (q, valid, dropped) for (m, 8, 6).
+
+    A branch is a duplicate when it agrees (modulo 2 pi, to
+    :data:`DUPLICATE_ATOL`) with a valid branch of lower index that differs
+    from it at one level only (its sibling); only siblings can meet, at the
+    singularity of their level.
+    """
+    m = theta.shape[0]
     unique = ok.copy()
-    qb = q.reshape(m, 2, 2, 2, 6)
+    tb = theta.reshape(m, 2, 2, 2, 6)
     ub = unique.reshape(m, 2, 2, 2)
-    for axis in (3, 2, 1):
-        first = np.take(qb, 0, axis=axis)
-        second = np.take(qb, 1, axis=axis)
-        same = np.all(np.abs(_wrap(first - second)) <= DUPLICATE_ATOL, axis=-1)
-        u_first = np.take(ub, 0, axis=axis)
-        idx = [slice(None)] * 4
-        idx[axis] = 1
-        ub[tuple(idx)] &= ~(same & u_first)
-    # Limits: the 2 pi-equivalent nearest to the wrapped value that fits.
-    lo, hi = g.qlim[:, 0], g.qlim[:, 1]
-    q = np.where(q < lo - LIMIT_SLACK, q + TAU * np.ceil((lo - q) / TAU), q)
-    q = np.where(q > hi + LIMIT_SLACK, q - TAU * np.ceil((q - hi) / TAU), q)
-    inside = np.all((q >= lo - LIMIT_SLACK) & (q <= hi + LIMIT_SLACK), axis=-1)
-    q = np.clip(q, lo, hi)
+    okb = ok.reshape(m, 2, 2, 2)
+    for level, joint in enumerate(_LEVEL_JOINT[g.family]):
+        axis = level + 1
+        first, second = np.take(tb, 0, axis=axis), np.take(tb, 1, axis=axis)
+        both = np.take(okb, 0, axis=axis) & np.take(okb, 1, axis=axis)
+        # screen on the joint that tells them apart, then compare in full
+        gap = np.abs(_wrap(first[..., joint] - second[..., joint]))
+        near = both & (gap <= DUPLICATE_ATOL)
+        if near.any():
+            same = np.all(np.abs(_wrap(first - second)) <= DUPLICATE_ATOL, axis=-1)
+            idx = [slice(None)] * 4
+            idx[axis] = 1
+            ub[tuple(idx)] &= ~(near & same)
+    q, inside = _fit_limits(g, _wrap(theta - g.offset))
     valid = unique & inside
     dropped = np.count_nonzero(unique & ~inside, axis=-1)
-    return np.where(valid[..., None], q, 0.0), valid, dropped
+    q[~valid] = 0.0
+    return q, valid, dropped
 
 
-# -- input ---------------------------------------------------------------------------
+def _same(u, v) -> bool:
+    return all(
+        abs(math.remainder(x - y, TAU)) <= DUPLICATE_ATOL
+        for x, y in zip(u, v, strict=True)
+    )
+
+
+def _finish_rows(g: Geometry, rows):
+    """The single-target :func:`_finish`: (q (k, 6), dropped)."""
+    rem = math.remainder
+    screen = tuple(zip((4, 2, 1), _LEVEL_JOINT[g.family], strict=True))
+    keep = []
+    for idx, row in enumerate(rows):
+        if row is None:
+            continue
+        for bit, j in screen:  # siblings with a lower index
+            other = rows[idx ^ bit] if idx & bit else None
+            if (
+                other is not None
+                and abs(rem(row[j] - other[j], TAU)) <= DUPLICATE_ATOL
+                and _same(row, other)
+            ):
+                break
+        else:
+            keep.append(row)
+    if not keep:
+        return np.empty((0, 6)), 0
+    q, inside = _fit_limits(g, _wrap(np.array(keep) - g.offset))
+    if g.limited:
+        return q[inside], int(np.count_nonzero(~inside))
+    return q, 0
+
+
+# -- input -----------------------------------------------------------------
 def _rigid_rows(T: npt.NDArray[np.float64]) -> list[list[float]] | None:
-    """``T`` as nested lists if it is a finite rigid transform, else None.
+    """``T`` (4, 4) as nested lists if it is a finite rigid transform, else None.
 
     A pure-Python version of :func:`sandbox._checks.check_pose` (which costs
     about 35 us); on any doubt the caller falls back to it for the message.
     """
     rows = T.tolist()
-    r0, r1, r2, r3 = rows
-    c = [(r0[j], r1[j], r2[j]) for j in range(3)]
+    (x0, y0, z0, p0), (x1, y1, z1, p1), (x2, y2, z2, p2), r3 = rows
     tol = ORTHONORMAL_ATOL
-    for i in range(3):
-        for j in range(i, 3):
-            dot = c[i][0] * c[j][0] + c[i][1] * c[j][1] + c[i][2] * c[j][2]
-            if not abs(dot - (i == j)) <= tol:
-                return None
-    det = (
-        c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1])
-        - c[0][1] * (c[1][0] * c[2][2] - c[1][2] * c[2][0])
-        + c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0])
+    gram = (
+        abs(x0 * x0 + x1 * x1 + x2 * x2 - 1.0)
+        + abs(y0 * y0 + y1 * y1 + y2 * y2 - 1.0)
+        + abs(z0 * z0 + z1 * z1 + z2 * z2 - 1.0)
+        + abs(x0 * y0 + x1 * y1 + x2 * y2)
+        + abs(x0 * z0 + x1 * z1 + x2 * z2)
+        + abs(y0 * z0 + y1 * z1 + y2 * z2)
     )
+    # det = x . (y cross z)
+    det = x0 * (y1 * z2 - y2 * z1) - x1 * (y0 * z2 - y2 * z0) + x2 * (y0 * z1 - y1 * z0)
     last = abs(r3[0]) + abs(r3[1]) + abs(r3[2]) + abs(r3[3] - 1.0)
-    if not (det > 0 and last <= tol and math.isfinite(r0[3] + r1[3] + r2[3])):
-        return None
-    return rows
+    if gram <= tol and det > 0 and last <= tol and math.isfinite(p0 + p1 + p2):
+        return rows
+    return None
 
 
-def _single_target(T: npt.ArrayLike) -> npt.NDArray[np.float64]:
+def _stripped_target(g: Geometry, T: npt.ArrayLike) -> list[list[float]]:
+    """``M = pre @ T @ post`` as nested lists, after checking ``T`` (4, 4).
+
+    ``pre`` and ``post`` are rigid, so ``M`` is rigid exactly when ``T`` is:
+    checking ``M`` checks ``T``.
+    """
     try:
         arr = np.asarray(T, dtype=np.float64)
     except (TypeError, ValueError):
         arr = None
-    if arr is not None and arr.shape != (4, 4) and arr.ndim >= 2:
+    if arr is not None and arr.shape == (4, 4):
+        M = arr @ g.post if g.pre_is_identity else g.pre @ arr @ g.post
+        rows = _rigid_rows(M)
+        if rows is not None:
+            return rows
+    if arr is not None and arr.ndim >= 2 and arr.shape != (4, 4):
         raise ShapeError(
             f"T for analytic needs shape (4, 4), got {arr.shape}. "
             "Use analytic_batch for many targets."
         )
-    if arr is None or _rigid_rows(arr) is None:
-        arr = check_pose(T)  # raises the precise message
-    return arr
+    check_pose(T)  # raises the precise message
+    return (g.pre @ np.asarray(T, dtype=np.float64) @ g.post).tolist()
 
 
-# -- public API -------------------------------------------------------------------------
+# -- public API ------------------------------------------------------------
 @dataclass(frozen=True)
 class AnalyticIK:
     """Every closed-form solution of one target, and what the limits removed.
@@ -442,13 +531,8 @@ def analytic_info(robot: DHRobot, T: npt.ArrayLike) -> AnalyticIK:
     analytic_batch : many targets at once.
     """
     g = geometry(robot)
-    arr = _single_target(T)
-    M = (g.pre @ arr @ g.post).tolist()
-    rows = _theta_scalar(g, M)
-    ok = np.array([r is not None for r in rows])
-    theta = np.array([r if r is not None else (0.0,) * 6 for r in rows])
-    q, valid, dropped = _finish(g, theta[None], ok[None])
-    return AnalyticIK(q=q[0][valid[0]], dropped=int(dropped[0]), family=g.family)
+    q, dropped = _finish_rows(g, _theta_scalar(g, _stripped_target(g, T)))
+    return AnalyticIK(q=q, dropped=dropped, family=g.family)
 
 
 def analytic(robot: DHRobot, T: npt.ArrayLike) -> npt.NDArray[np.float64]:
