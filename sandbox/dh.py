@@ -30,6 +30,7 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 
+from sandbox import _chain as _fast
 from sandbox._checks import check_pose, check_q, check_rng
 from sandbox.errors import TableError
 
@@ -197,6 +198,8 @@ class DHRobot:
     _d: npt.NDArray[np.float64] = field(init=False, repr=False)
     _theta: npt.NDArray[np.float64] = field(init=False, repr=False)
     _prismatic: npt.NDArray[np.bool_] = field(init=False, repr=False)
+    _tool_is_identity: bool = field(init=False, repr=False)
+    _link_constants: tuple = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         links = tuple(self.links)
@@ -229,6 +232,8 @@ class DHRobot:
         prismatic = np.array([lk.is_prismatic for lk in links])
         prismatic.setflags(write=False)
         set_(self, "_prismatic", prismatic)
+        set_(self, "_tool_is_identity", bool(np.array_equal(self.tool, np.eye(4))))
+        set_(self, "_link_constants", _fast.link_constants(links))
 
     # -- description ---------------------------------------------------------
     @property
@@ -416,15 +421,28 @@ def link_transforms(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]
     return _LINK_TRANSFORM[robot.convention](robot._a, robot._alpha, d, theta)
 
 
-def _chain(robot: DHRobot, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """``base @ A_1 @ ... @ A_i`` for i = 0..n, shape (..., n+1, 4, 4)."""
-    d, theta = _joint_dh(robot, q)
-    A = _LINK_TRANSFORM[robot.convention](robot._a, robot._alpha, d, theta)
+def _chain_by_matrices(
+    robot: DHRobot, q: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """``base @ A_1 @ ... @ A_i`` for i = 0..n, shape (..., n+1, 4, 4).
+
+    The chain as the textbook writes it.  :func:`fkine` and friends compute
+    the same product faster in ``sandbox._chain`` (a test keeps them equal to
+    1e-15); this version stays as the readable definition.
+    """
+    A = link_transforms(robot, q)
     frames = np.empty(q.shape[:-1] + (robot.n + 1, 4, 4))
     frames[..., 0, :, :] = robot.base
     for i in range(robot.n):
         frames[..., i + 1, :, :] = frames[..., i, :, :] @ A[..., i, :, :]
     return frames
+
+
+def _chain(robot: DHRobot, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Frames 0..n, (..., n+1, 4, 4), through the fast evaluation."""
+    if q.ndim == 1:
+        return np.array([_fast.as_matrix(row) for row in _fast.frames_single(robot, q)])
+    return _fast.frames_batch(robot, q, all_frames=True)
 
 
 def fkine_all(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -460,7 +478,10 @@ def fkine(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
         Pose of the tool in the world (base) frame.
     """
     q = check_q(robot, q)
-    return _chain(robot, q)[..., -1, :, :] @ robot.tool
+    if q.ndim == 1:
+        last = _fast.frames_single(robot, q)[-1]
+        return _fast.as_matrix(_fast.tool_single(robot, last))
+    return _fast.tool_batch(robot, _fast.frames_batch(robot, q, all_frames=False))
 
 
 def jacobian(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -486,7 +507,7 @@ def jacobian(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """
     q = check_q(robot, q)
     frames = _chain(robot, q)
-    p_tool = (frames[..., -1, :, :] @ robot.tool)[..., :3, 3]
+    p_tool = _fast.tool_batch(robot, frames[..., -1, :, :])[..., :3, 3]
     axis_frames = (
         frames[..., :-1, :, :]
         if robot.convention == "standard"

@@ -307,3 +307,25 @@ def test_q_errors_name_the_robot_and_the_shape():
         ur5.fkine([0, 0, math.nan, 0, 0, 0])
     with pytest.raises(ShapeError, match="q for 'UR5' must be numbers"):
         ur5.jacobian(["a"] * 6)
+
+
+@given(robot=dh_robot(), seed=st.integers(0, 2**32 - 1))
+def test_fast_chain_equals_the_product_of_link_matrices(robot, seed):
+    """sandbox._chain reorganises the product; it must not change it."""
+    q = dh.random_q(robot, seed, 7)
+    want = dh._chain_by_matrices(robot, q)
+    np.testing.assert_allclose(robot.fkine_all(q), want, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(
+        robot.fkine(q), want[:, -1] @ robot.tool, rtol=0, atol=1e-14
+    )
+    for i in range(len(q)):
+        np.testing.assert_array_equal(robot.fkine(q[i]), robot.fkine(q)[i])
+        np.testing.assert_array_equal(robot.fkine_all(q[i]), robot.fkine_all(q)[i])
+
+
+def test_large_batches_are_chunked_consistently():
+    robot = sandbox.load_robot("ur5")
+    q = dh.random_q(robot, 3, sandbox._chain.CHUNK + 5)
+    T = robot.fkine(q)
+    np.testing.assert_array_equal(T[-5:], robot.fkine(q[-5:]))
+    np.testing.assert_array_equal(T[:3], robot.fkine(q[:3]))

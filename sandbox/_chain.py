@@ -1,0 +1,214 @@
+"""The FK chain, computed fast: elementary transforms applied to frame columns.
+
+``sandbox.dh`` defines the chain as a product of 4x4 link matrices, which is
+how the textbook writes it and how :func:`sandbox.dh.link_transforms` builds
+them.  Multiplying 4x4 matrices wastes most of its work on the zeros and ones
+of rigid transforms, so this module evaluates the same product differently:
+a pose is kept as its three axis columns ``x, y, z`` and origin ``p``, and
+post-multiplying by an elementary transform changes only what it must:
+
+* ``T @ Rz(theta)``:  ``x, y <- c x + s y,  c y - s x``  (z and p unchanged)
+* ``T @ Tz(d)``:      ``p <- p + d z``
+* ``T @ Tx(a)``:      ``p <- p + a x``
+* ``T @ Rx(alpha)``:  ``y, z <- ca y + sa z,  ca z - sa y``
+
+SDH applies Rz, Tz, Tx, Rx in that order; MDH applies Rx, Tx, Rz, Tz.  Terms
+with an exactly zero ``a``, ``d`` or ``alpha`` are skipped.
+
+Two code paths share the same operations in the same order, so a batch and
+the loop over its elements agree to the last bit: Python floats for one
+configuration (numpy's per-call overhead would dominate), and ``(N, 3)``
+arrays for batches, processed in chunks of :data:`CHUNK` rows so that the
+temporaries stay in cache (REFERENCE.md: one-shot N = 1e6 is 3x slower per
+configuration than 8192-row chunks).  Sines and cosines come from numpy in
+both paths.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    from sandbox.dh import DHRobot
+
+#: Rows per chunk for batches: 4 state arrays of 8192 x 3 doubles (768 KiB)
+#: plus temporaries stay within a typical L2/L3 cache.
+CHUNK = 8192
+
+
+def _joint_angles_offsets(
+    robot: DHRobot, q: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """cos(theta), sin(theta) and d of every link, shape (..., n) each."""
+    prismatic = robot.is_prismatic
+    theta = np.where(prismatic, robot._theta, q + robot._theta)
+    d = np.where(prismatic, q + robot._d, robot._d)
+    return np.cos(theta), np.sin(theta), d
+
+
+def link_constants(links: tuple) -> tuple[tuple[float, float, float, bool, bool], ...]:
+    """(a, cos alpha, sin alpha, has_twist, has_z_offset) per link, as floats.
+
+    ``has_z_offset`` is False only for a revolute joint with d = 0: then
+    Tz(d) is the identity and is skipped.
+    """
+    return tuple(
+        (
+            lk.a,
+            float(np.cos(lk.alpha)),
+            float(np.sin(lk.alpha)),
+            lk.alpha != 0.0,
+            lk.is_prismatic or lk.d != 0.0,
+        )
+        for lk in links
+    )
+
+
+# -- one configuration, Python floats ---------------------------------------------
+def frames_single(robot: DHRobot, q: npt.NDArray[np.float64]) -> list[list[float]]:
+    """Frames 0..n of one configuration, q of shape (n,).
+
+    Returns n+1 rows of 12 floats, ``[x0 y0 z0 p0 x1 y1 z1 p1 x2 y2 z2 p2]``
+    (the top three rows of each 4x4 frame); see :func:`as_matrix`.
+    """
+    c_all, s_all, d_all = (v.tolist() for v in _joint_angles_offsets(robot, q))
+    B = robot.base
+    x0, x1, x2 = float(B[0, 0]), float(B[1, 0]), float(B[2, 0])
+    y0, y1, y2 = float(B[0, 1]), float(B[1, 1]), float(B[2, 1])
+    z0, z1, z2 = float(B[0, 2]), float(B[1, 2]), float(B[2, 2])
+    p0, p1, p2 = float(B[0, 3]), float(B[1, 3]), float(B[2, 3])
+    out = [[x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2]]
+    standard = robot.convention == "standard"
+    for (a, ca, sa, twist, z_offset), c, s, d in zip(
+        robot._link_constants, c_all, s_all, d_all, strict=True
+    ):
+        if not standard and twist:  # MDH: Rx(alpha) Tx(a) first
+            y0, y1, y2, z0, z1, z2 = (
+                ca * y0 + sa * z0, ca * y1 + sa * z1, ca * y2 + sa * z2,
+                ca * z0 - sa * y0, ca * z1 - sa * y1, ca * z2 - sa * y2,
+            )  # fmt: skip
+        if not standard and a != 0.0:
+            p0, p1, p2 = p0 + a * x0, p1 + a * x1, p2 + a * x2
+        # Rz(theta)
+        x0, x1, x2, y0, y1, y2 = (
+            c * x0 + s * y0, c * x1 + s * y1, c * x2 + s * y2,
+            c * y0 - s * x0, c * y1 - s * x1, c * y2 - s * x2,
+        )  # fmt: skip
+        if z_offset:  # Tz(d)
+            p0, p1, p2 = p0 + d * z0, p1 + d * z1, p2 + d * z2
+        if standard and a != 0.0:  # SDH: Tx(a) Rx(alpha) last
+            p0, p1, p2 = p0 + a * x0, p1 + a * x1, p2 + a * x2
+        if standard and twist:
+            y0, y1, y2, z0, z1, z2 = (
+                ca * y0 + sa * z0, ca * y1 + sa * z1, ca * y2 + sa * z2,
+                ca * z0 - sa * y0, ca * z1 - sa * y1, ca * z2 - sa * y2,
+            )  # fmt: skip
+        out.append([x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2])
+    return out
+
+
+# -- batches, (N, 3) columns ------------------------------------------------------
+def _chain_block(
+    robot: DHRobot,
+    c_all: npt.NDArray[np.float64],
+    s_all: npt.NDArray[np.float64],
+    d_all: npt.NDArray[np.float64],
+    out: npt.NDArray[np.float64],
+    all_frames: bool,
+) -> None:
+    """Write frames of one chunk into ``out``: (N, n+1, 4, 4) or (N, 4, 4).
+
+    Columns are held as (3, N) arrays and joint values as contiguous (N,)
+    rows, so every operation broadcasts along the fast axis.
+    """
+    N = c_all.shape[0]
+    B = robot.base
+    x, y, z, p = (np.repeat(B[:3, k, None], N, axis=1) for k in range(4))
+    c_all, s_all, d_all = (np.ascontiguousarray(v.T) for v in (c_all, s_all, d_all))
+    standard = robot.convention == "standard"
+    if all_frames:
+        out[:, 0] = B
+    for i, (a, ca, sa, twist, z_offset) in enumerate(robot._link_constants):
+        c, s, d = c_all[i], s_all[i], d_all[i]
+        if not standard and twist:
+            y, z = ca * y + sa * z, ca * z - sa * y
+        if not standard and a != 0.0:
+            p = p + a * x
+        x, y = c * x + s * y, c * y - s * x
+        if z_offset:
+            p = p + d * z
+        if standard and a != 0.0:
+            p = p + a * x
+        if standard and twist:
+            y, z = ca * y + sa * z, ca * z - sa * y
+        if all_frames:
+            frame = out[:, i + 1]
+            _store(frame, x, y, z, p)
+    if not all_frames:
+        _store(out, x, y, z, p)
+
+
+def _store(frame: npt.NDArray[np.float64], *columns: npt.NDArray[np.float64]) -> None:
+    """Write (3, N) columns x, y, z, p into frames of shape (N, 4, 4)."""
+    for k, col in enumerate(columns):
+        frame[:, :3, k] = col.T
+    frame[:, 3, 3] = 1.0
+
+
+def frames_batch(
+    robot: DHRobot, q: npt.NDArray[np.float64], all_frames: bool
+) -> npt.NDArray[np.float64]:
+    """Frames 0..n, (..., n+1, 4, 4), or frame n only, (..., 4, 4)."""
+    lead = q.shape[:-1]
+    flat = q.reshape(-1, robot.n)
+    N = flat.shape[0]
+    shape = (N, robot.n + 1, 4, 4) if all_frames else (N, 4, 4)
+    out = np.zeros(shape)
+    for start in range(0, N, CHUNK):
+        block = slice(start, start + CHUNK)
+        c, s, d = _joint_angles_offsets(robot, flat[block])
+        _chain_block(robot, c, s, d, out[block], all_frames)
+    return out.reshape(lead + shape[1:])
+
+
+def tool_single(robot: DHRobot, row: list[float]) -> list[float]:
+    """``frame_n @ tool`` for one 12-float row (same operation order as batch)."""
+    if robot._tool_is_identity:
+        return row
+    t = robot.tool
+    out = []
+    for r in range(3):
+        x, y, z, p = row[4 * r : 4 * r + 4]
+        for k in range(3):
+            out.append(x * t[0, k] + y * t[1, k] + z * t[2, k])
+        out.append(x * t[0, 3] + y * t[1, 3] + z * t[2, 3] + p)
+    return [float(v) for v in out]
+
+
+def tool_batch(
+    robot: DHRobot, frame: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """``frame_n @ tool`` for frames (..., 4, 4) (same operation order as single)."""
+    if robot._tool_is_identity:
+        return frame
+    t = robot.tool
+    x, y, z, p = (
+        frame[..., :3, 0],
+        frame[..., :3, 1],
+        frame[..., :3, 2],
+        frame[..., :3, 3],
+    )
+    out = np.zeros(frame.shape)
+    for k in range(3):
+        out[..., :3, k] = x * t[0, k] + y * t[1, k] + z * t[2, k]
+    out[..., :3, 3] = x * t[0, 3] + y * t[1, 3] + z * t[2, 3] + p
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def as_matrix(row: list[float]) -> npt.NDArray[np.float64]:
+    """A 12-float row of :func:`frames_single` as a 4x4 array."""
+    return np.array([row[0:4], row[4:8], row[8:12], [0.0, 0.0, 0.0, 1.0]])
