@@ -1,0 +1,993 @@
+"""Whitelist evaluator for the MATLAB subset: values, operators, builtins.
+
+Package-private helper of :mod:`sandbox.matlab`.  Owns walking the syntax
+tree of :mod:`sandbox._matlab_parse`: numeric matrices (always 2-D float64,
+as in MATLAB), text, indexing (1-based, ``end``, ``:``), assignment, ``for``
+and ``if``, and a table of allowed functions.  Robot objects (links, arms,
+rigid bodies) are defined in :mod:`sandbox.matlab` and plugged in through
+:class:`MObject` and the ``functions`` table.  Nothing is ever passed to
+Python's ``eval`` or ``exec``.
+
+Every failure is a :class:`~sandbox.errors.MatlabError` naming the file and
+line.  A step budget and a size limit bound the time any input can take.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from sandbox._matlab_parse import Node
+from sandbox.errors import MatlabError
+
+__all__ = [
+    "COLON",
+    "MAX_ELEMENTS",
+    "MAX_STEPS",
+    "Interpreter",
+    "MObject",
+    "MString",
+    "num",
+    "scalar",
+    "BUILTINS",
+]
+
+#: Statements and loop iterations one file may run.
+MAX_STEPS = 100_000
+#: Largest matrix (elements) a file may build.
+MAX_ELEMENTS = 100_000
+
+
+class MString(str):
+    """A double-quoted MATLAB ``string`` (``+`` concatenates)."""
+
+
+class _Colon:
+    def __repr__(self) -> str:
+        return "':'"
+
+
+#: A bare ``:`` in an index.
+COLON = _Colon()
+
+
+class MObject:
+    """Base of the robot objects: fields, methods and (for arrays) indexing."""
+
+    #: Name shown in messages.
+    kind = "object"
+
+    def get(self, name: str, ip: Interpreter, line: int) -> Any:
+        raise ip.fail(line, f"{self.kind} has no property {name!r}")
+
+    def set(self, name: str, value: Any, ip: Interpreter, line: int) -> None:
+        raise ip.fail(line, f"cannot set property {name!r} of a {self.kind}")
+
+    def method(self, name: str, args: list[Any], ip: Interpreter, line: int) -> Any:
+        """Call ``obj.name(args)``; return NotImplemented if no such method."""
+        return NotImplemented
+
+    def length(self) -> int:
+        return 1
+
+    def index(self, idx: list[Any], ip: Interpreter, line: int) -> Any:
+        if all(_is_one(i) for i in idx):
+            return self
+        raise ip.fail(line, f"a {self.kind} cannot be indexed")
+
+    def set_index(self, idx: list[Any], value: Any, ip: Interpreter, line: int) -> Any:
+        raise ip.fail(line, f"a {self.kind} cannot be assigned by index")
+
+    def set_index_new(self, idx: list[Any], ip: Interpreter, line: int) -> Any:
+        """``X(idx) = self`` where X is new: the array to store in X."""
+        if all(_is_one(i) for i in idx):
+            return self
+        raise ip.fail(line, f"a {self.kind} cannot be stored in an array")
+
+    def concat(self, items: list[Any], ip: Interpreter, line: int) -> Any:
+        """``[self, ...]``: the concatenation of ``items`` (self is first)."""
+        if len(items) == 1:
+            return self
+        raise ip.fail(line, f"a {self.kind} cannot be put in '[...]' with other values")
+
+
+def _is_one(i: Any) -> bool:
+    return isinstance(i, np.ndarray) and i.size == 1 and i.item() == 1.0
+
+
+def num(value: float | list[Any] | np.ndarray) -> np.ndarray:
+    """A MATLAB numeric value: a 2-D float64 array."""
+    arr = np.array(value, dtype=np.float64)
+    if arr.ndim == 0:
+        arr = arr.reshape(1, 1)
+    elif arr.ndim == 1:
+        arr = arr.reshape(1, -1)
+    return arr
+
+
+def scalar(value: Any, ip: Interpreter, line: int, what: str) -> float:
+    """A real finite scalar, or a MatlabError naming ``what``."""
+    if not isinstance(value, np.ndarray) or value.size != 1:
+        raise ip.fail(line, f"{what}: expected a number, got {describe(value)}")
+    out = float(value.item())
+    if not math.isfinite(out):
+        raise ip.fail(line, f"{what}: expected a finite number, got {out!r}")
+    return out
+
+
+def describe(value: Any) -> str:
+    """A short description of a value for messages."""
+    if isinstance(value, np.ndarray):
+        if value.size == 1:
+            return f"the number {float(value.item())!r}"
+        return f"a {value.shape[0]}x{value.shape[1]} matrix"
+    if isinstance(value, str):
+        return f"the text {str(value)!r}"
+    if isinstance(value, MObject):
+        return f"a {value.kind}"
+    return type(value).__name__
+
+
+def _check_size(ip: Interpreter, line: int, count: float) -> None:
+    if count > MAX_ELEMENTS:
+        raise ip.fail(
+            line,
+            f"a matrix of {int(count)} elements is larger than this reader "
+            f"allows ({MAX_ELEMENTS})",
+        )
+
+
+#: Functions the reader refuses by name, with the reason.
+REFUSED = {
+    "eval": "eval(...) runs arbitrary code; the reader does not",
+    "evalin": "evalin(...) runs arbitrary code; the reader does not",
+    "evalc": "evalc(...) runs arbitrary code; the reader does not",
+    "feval": "feval(...) calls functions by name; the reader does not",
+    "assignin": "assignin(...) is not supported",
+    "str2func": "str2func(...) builds function handles; not supported",
+    "run": "run(...) executes another script; not supported",
+    "system": "system(...) runs shell commands; not supported",
+    "load": "load(...) reads data files; write the values in the file",
+    "input": "input(...) asks for input; write the values in the file",
+    "inputname": "inputname(...) is not supported",
+    "exist": "exist(...) is not supported",
+    "cellfun": "cellfun(...) is not supported",
+    "arrayfun": "arrayfun(...) is not supported",
+    "struct": "struct(...) is not supported",
+    "cell": "cell arrays are not supported",
+    "syms": "symbolic variables are not supported",
+    "sym": "symbolic variables are not supported",
+}
+
+
+class Interpreter:
+    """Run statement nodes in a workspace of variables.
+
+    Parameters
+    ----------
+    where : str
+        File name for messages.
+    functions : dict
+        Name -> ``f(ip, args, line)``; names may be dotted
+        (``"robotics.RigidBody"``).
+    """
+
+    def __init__(self, where: str, functions: dict[str, Callable[..., Any]]) -> None:
+        self.where = where
+        self.functions = {**BUILTINS, **functions}
+        self.vars: dict[str, Any] = {}
+        self.steps = 0
+        self.notes: list[str] = []
+        self.warnings: list[str] = []
+        self._end: list[tuple[Any, int, int]] = []
+
+    # -- messages ------------------------------------------------------------
+    def fail(self, line: int, message: str) -> MatlabError:
+        return MatlabError(f"{self.where}, line {line}: {message}")
+
+    def note(self, line: int, message: str) -> None:
+        text = f"{self.where}, line {line}: {message}"
+        if text not in self.notes:
+            self.notes.append(text)
+
+    def warn(self, line: int, message: str) -> None:
+        self.warnings.append(f"{self.where}, line {line}: {message}")
+
+    def tick(self, line: int) -> None:
+        self.steps += 1
+        if self.steps > MAX_STEPS:
+            raise self.fail(
+                line, f"the file runs more than {MAX_STEPS} steps; is a loop too long?"
+            )
+
+    # -- statements ----------------------------------------------------------
+    def run(self, body: list[Node] | tuple[Node, ...]) -> None:
+        for node in body:
+            self.tick(node.line)
+            self.statement(node)
+
+    def statement(self, node: Node) -> None:
+        kind = node.kind
+        if kind == "assign":
+            target, expr = node.args
+            self.assign(target, self.eval(expr), node.line)
+        elif kind == "expr":
+            self.eval(node.args[0], statement=True)
+        elif kind == "for":
+            var, rng, body = node.args
+            values = self.eval(rng)
+            if isinstance(values, np.ndarray):
+                columns = [num(values[:, [k]]) for k in range(values.shape[1])]
+                if values.shape[0] == 1:
+                    columns = [num(values[0, k]) for k in range(values.shape[1])]
+            elif isinstance(values, MObject):
+                columns = [
+                    values.index([num(k + 1)], self, node.line)
+                    for k in range(values.length())
+                ]
+            else:
+                raise self.fail(
+                    node.line, f"'for' over {describe(values)} is not supported"
+                )
+            for value in columns:
+                self.tick(node.line)
+                self.vars[var] = value
+                self.run(body)
+        elif kind == "if":
+            clauses, orelse = node.args
+            for cond, body in clauses:
+                if self.truth(self.eval(cond), cond.line):
+                    self.run(body)
+                    break
+            else:
+                self.run(orelse)
+        elif kind == "command":
+            word, words = node.args
+            if (
+                word == "clear"
+                and words
+                and not any(w in ("all", "variables") for w in words)
+            ):
+                for name in words:
+                    self.vars.pop(name, None)
+            elif word == "clear":
+                self.vars.clear()
+        else:  # pragma: no cover - the parser makes no other kinds
+            raise self.fail(node.line, f"unsupported statement {kind!r}")
+
+    def truth(self, value: Any, line: int) -> bool:
+        if isinstance(value, np.ndarray):
+            return bool(value.size) and bool(np.all(value != 0))
+        raise self.fail(line, f"a condition must be a number, got {describe(value)}")
+
+    # -- assignment ----------------------------------------------------------
+    def assign(self, target: Node, value: Any, line: int) -> None:
+        if target.kind == "name":
+            name = target.args[0]
+            if (
+                name in self.functions
+                and name not in self.vars
+                and name not in ("i", "j")
+            ):
+                self.note(line, f"variable {name!r} hides the function of that name")
+            self.vars[name] = value
+        elif target.kind == "field":
+            base = self.eval(target.args[0])
+            if not isinstance(base, MObject):
+                raise self.fail(
+                    line,
+                    f"cannot set field {target.args[1]!r} of {describe(base)} "
+                    "(structs are not supported)",
+                )
+            base.set(target.args[1], value, self, line)
+        elif target.kind == "call":
+            holder, arg_nodes = target.args
+            current = self.lookup_target(holder)
+            idx = self.indices(current, arg_nodes)
+            if isinstance(current, MObject):
+                new = current.set_index(idx, value, self, line)
+            elif isinstance(value, MObject) and (
+                current is None
+                or (isinstance(current, np.ndarray) and current.size == 0)
+            ):
+                new = value.set_index_new(idx, self, line)
+            else:
+                new = self.set_numeric(current, idx, value, line)
+            self.assign(holder, new, line)
+        else:  # pragma: no cover - the parser only allows the three kinds
+            raise self.fail(line, "cannot assign to this expression")
+
+    def lookup_target(self, node: Node) -> Any:
+        if node.kind == "name":
+            return self.vars.get(node.args[0])
+        return self.eval(node)
+
+    def set_numeric(
+        self, current: Any, idx: list[Any], value: Any, line: int
+    ) -> np.ndarray:
+        if current is None:
+            current = num(np.zeros((0, 0)))
+        if not isinstance(current, np.ndarray) or not isinstance(value, np.ndarray):
+            raise self.fail(
+                line,
+                f"cannot assign {describe(value)} into {describe(current)} by index",
+            )
+        arr = current.copy()
+        if len(idx) == 1:
+            flat_vector = arr.shape[0] <= 1
+            pos = self.positions(idx[0], arr.size, line, grow=True)
+            need = max(pos) + 1 if pos else 0
+            if need > arr.size:
+                if arr.size and min(arr.shape) > 1:
+                    raise self.fail(line, "cannot grow a matrix by a linear index")
+                _check_size(self, line, need)
+                grown = np.zeros(need)
+                grown[: arr.size] = arr.ravel(order="F")
+                arr = grown.reshape(1, -1) if flat_vector else grown.reshape(-1, 1)
+            flat = arr.ravel(order="F")
+            if value.size == 1:
+                flat[pos] = value.item()
+            elif value.size == len(pos):
+                flat[pos] = value.ravel(order="F")
+            else:
+                raise self.fail(
+                    line, f"cannot put {describe(value)} into {len(pos)} elements"
+                )
+            return flat.reshape(arr.shape, order="F")
+        if len(idx) == 2:
+            rows = self.positions(idx[0], arr.shape[0], line, grow=True)
+            cols = self.positions(idx[1], arr.shape[1], line, grow=True)
+            if idx[0] is COLON and arr.shape[0] == 0:
+                rows = list(range(value.shape[0]))
+            if idx[1] is COLON and arr.shape[1] == 0:
+                cols = list(range(value.shape[1]))
+            shape = (
+                max([arr.shape[0] - 1, *rows]) + 1,
+                max([arr.shape[1] - 1, *cols]) + 1,
+            )
+            _check_size(self, line, shape[0] * shape[1])
+            if shape != arr.shape:
+                grown = np.zeros(shape)
+                grown[: arr.shape[0], : arr.shape[1]] = arr
+                arr = grown
+            if value.size == 1:
+                arr[np.ix_(rows, cols)] = value.item()
+            elif value.size == len(rows) * len(cols):
+                arr[np.ix_(rows, cols)] = (
+                    value.reshape(len(rows), len(cols), order="F")
+                    if (value.shape != (len(rows), len(cols)))
+                    else value
+                )
+            else:
+                raise self.fail(
+                    line,
+                    f"cannot put {describe(value)} into a {len(rows)}x{len(cols)} block",
+                )
+            return arr
+        raise self.fail(line, "indexing with more than two subscripts is not supported")
+
+    # -- indexing ------------------------------------------------------------
+    def indices(self, holder: Any, arg_nodes: tuple[Node, ...]) -> list[Any]:
+        out = []
+        for k, arg in enumerate(arg_nodes):
+            if arg.kind == "colon":
+                out.append(COLON)
+                continue
+            self._end.append((holder, k, len(arg_nodes)))
+            try:
+                out.append(self.eval(arg))
+            finally:
+                self._end.pop()
+        return out
+
+    def positions(
+        self, index: Any, extent: int, line: int, grow: bool = False
+    ) -> list[int]:
+        """0-based positions from a 1-based MATLAB subscript."""
+        if index is COLON:
+            return list(range(extent))
+        if not isinstance(index, np.ndarray):
+            raise self.fail(line, f"an index must be a number, got {describe(index)}")
+        out = []
+        for v in index.ravel(order="F"):
+            if not (math.isfinite(v) and v == int(v) and v >= 1):
+                raise self.fail(line, f"index {v!r} is not a positive integer")
+            k = int(v) - 1
+            if k >= extent and not grow:
+                raise self.fail(line, f"index {k + 1} exceeds the {extent} elements")
+            if k >= MAX_ELEMENTS:
+                _check_size(self, line, k + 1)
+            out.append(k)
+        return out
+
+    def index_value(self, value: Any, idx: list[Any], line: int) -> Any:
+        if isinstance(value, MObject):
+            return value.index(idx, self, line)
+        if isinstance(value, str):
+            raise self.fail(line, "indexing into text is not supported")
+        arr = value
+        if len(idx) == 0:
+            return arr
+        if len(idx) == 1:
+            if idx[0] is COLON:
+                return arr.reshape(-1, 1, order="F")
+            pos = self.positions(idx[0], arr.size, line)
+            picked = arr.ravel(order="F")[pos]
+            if arr.shape[0] == 1 and isinstance(idx[0], np.ndarray):
+                return picked.reshape(1, -1)
+            if arr.shape[1] == 1:
+                return picked.reshape(-1, 1)
+            return picked.reshape(idx[0].shape, order="F")
+        if len(idx) == 2:
+            rows = self.positions(idx[0], arr.shape[0], line)
+            cols = self.positions(idx[1], arr.shape[1], line)
+            return arr[np.ix_(rows, cols)]
+        raise self.fail(line, "indexing with more than two subscripts is not supported")
+
+    # -- expressions ---------------------------------------------------------
+    def eval(self, node: Node, statement: bool = False) -> Any:
+        kind = node.kind
+        line = node.line
+        if kind == "num":
+            return num(node.args[0])
+        if kind == "str":
+            text, dq = node.args
+            return MString(text) if dq else text
+        if kind == "paren":
+            return self.eval(node.args[0])
+        if kind == "name":
+            return self.name(node.args[0], [], line, statement)
+        if kind == "end":
+            if not self._end:
+                raise self.fail(line, "'end' used outside an index")
+            holder, k, count = self._end[-1]
+            if holder is None:
+                return num(0)
+            if isinstance(holder, MObject):
+                return num(holder.length())
+            if isinstance(holder, np.ndarray):
+                return num(
+                    holder.size if count == 1 else (holder.shape[k] if k < 2 else 1)
+                )
+            raise self.fail(line, f"'end' inside an index of {describe(holder)}")
+        if kind == "matrix":
+            return self.matrix(node)
+        if kind == "unop":
+            op, operand = node.args
+            return unary(self, op, self.eval(operand), line)
+        if kind == "binop":
+            op, left, right = node.args
+            if op in ("&&", "||"):
+                lhs = self.truth(self.eval(left), line)
+                if op == "&&" and not lhs:
+                    return num(0)
+                if op == "||" and lhs:
+                    return num(1)
+                return num(float(self.truth(self.eval(right), line)))
+            return binary(self, op, self.eval(left), self.eval(right), line)
+        if kind == "range":
+            return self.range_(node)
+        if kind == "transpose":
+            value = self.eval(node.args[0])
+            if not isinstance(value, np.ndarray):
+                raise self.fail(line, f"cannot transpose {describe(value)}")
+            return value.T.copy()
+        if kind == "field":
+            base_node, fname = node.args
+            qualified = _qualified(base_node, fname)
+            if (
+                qualified
+                and qualified in self.functions
+                and (base_node.args[0] not in self.vars)
+            ):
+                return self.functions[qualified](self, [], line)
+            base = self.eval(base_node)
+            if isinstance(base, MObject):
+                result = base.method(fname, [], self, line)
+                if result is not NotImplemented:
+                    return result
+                return base.get(fname, self, line)
+            raise self.fail(line, f"{describe(base)} has no field {fname!r}")
+        if kind == "call":
+            return self.call(node, statement)
+        if kind == "colon":
+            raise self.fail(line, "':' can only be used as an index")
+        raise self.fail(line, f"unsupported expression {kind!r}")  # pragma: no cover
+
+    def name(
+        self, name: str, args: list[Any], line: int, statement: bool = False
+    ) -> Any:
+        if name in self.vars:
+            return self.vars[name]
+        if name in self.functions:
+            return self.functions[name](self, args, line)
+        if name in REFUSED:
+            raise self.fail(line, REFUSED[name])
+        raise self.fail(line, _unknown(name))
+
+    def call(self, node: Node, statement: bool) -> Any:
+        target, arg_nodes = node.args
+        line = node.line
+        if target.kind == "name":
+            name = target.args[0]
+            if name in self.vars:
+                holder = self.vars[name]
+                return self.index_value(holder, self.indices(holder, arg_nodes), line)
+            if name in REFUSED:
+                raise self.fail(line, REFUSED[name])
+            if name not in self.functions:
+                raise self.fail(line, _unknown(name))
+            args = [self.eval(a) if a.kind != "colon" else COLON for a in arg_nodes]
+            return self.functions[name](self, args, line)
+        if target.kind == "field":
+            base_node, fname = target.args
+            qualified = _qualified(base_node, fname)
+            if (
+                qualified
+                and qualified in self.functions
+                and (base_node.args[0] not in self.vars)
+            ):
+                args = [self.eval(a) for a in arg_nodes if a.kind != "colon"]
+                return self.functions[qualified](self, args, line)
+            base = self.eval(base_node)
+            if isinstance(base, MObject):
+                args = [self.eval(a) for a in arg_nodes if a.kind != "colon"]
+                result = base.method(fname, args, self, line)
+                if result is not NotImplemented:
+                    return result
+                holder = base.get(fname, self, line)
+                return self.index_value(holder, self.indices(holder, arg_nodes), line)
+            raise self.fail(line, f"{describe(base)} has no field {fname!r}")
+        holder = self.eval(target)
+        return self.index_value(holder, self.indices(holder, arg_nodes), line)
+
+    def matrix(self, node: Node) -> Any:
+        line = node.line
+        rows = []
+        for row_nodes in node.args[0]:
+            items = [self.eval(n) for n in row_nodes]
+            rows.append(items)
+        flat = [v for row in rows for v in row]
+        if not flat:
+            return num(np.zeros((0, 0)))
+        if any(isinstance(v, MObject) for v in flat):
+            if not all(isinstance(v, MObject) for v in flat):
+                raise self.fail(line, "cannot mix robot objects and numbers in '[...]'")
+            return flat[0].concat(flat, self, line)
+        if any(isinstance(v, str) for v in flat):
+            if len(rows) == 1 and all(isinstance(v, str) for v in flat):
+                text = "".join(flat)
+                return (
+                    MString(text) if any(isinstance(v, MString) for v in flat) else text
+                )
+            raise self.fail(line, "text in '[...]' can only be joined with other text")
+        out_rows = []
+        for items in rows:
+            items = [v for v in items if v.size]
+            if not items:
+                continue
+            heights = {v.shape[0] for v in items}
+            if len(heights) != 1:
+                raise self.fail(
+                    line, "the elements of a row in '[...]' have different heights"
+                )
+            out_rows.append(np.hstack(items))
+        if not out_rows:
+            return num(np.zeros((0, 0)))
+        widths = {r.shape[1] for r in out_rows}
+        if len(widths) != 1:
+            raise self.fail(
+                line,
+                "the rows of '[...]' have different lengths: "
+                + ", ".join(str(r.shape[1]) for r in out_rows),
+            )
+        out = np.vstack(out_rows)
+        _check_size(self, line, out.size)
+        return out
+
+    def range_(self, node: Node) -> np.ndarray:
+        first, step, last = node.args
+        line = node.line
+        a = scalar(self.eval(first), self, line, "range start")
+        s = 1.0 if step is None else scalar(self.eval(step), self, line, "range step")
+        b = scalar(self.eval(last), self, line, "range end")
+        if s == 0 or (b - a) / s < 0:
+            return num(np.zeros((1, 0)))
+        count = math.floor((b - a) / s + 1e-10) + 1
+        _check_size(self, line, count)
+        return num(a + s * np.arange(count))
+
+
+def _qualified(base: Node, fname: str) -> str | None:
+    if base.kind == "name":
+        return f"{base.args[0]}.{fname}"
+    return None
+
+
+def _unknown(name: str) -> str:
+    if name.startswith("mdl_"):
+        return (
+            f"{name} loads one of the toolbox's own models, which this reader "
+            "cannot run; use sandbox.load_robot with a built-in name, or write "
+            "the DH table in this file"
+        )
+    return f"unknown function or variable {name!r}"
+
+
+# -- operators -------------------------------------------------------------------
+def unary(ip: Interpreter, op: str, value: Any, line: int) -> Any:
+    if not isinstance(value, np.ndarray):
+        raise ip.fail(line, f"cannot apply unary {op!r} to {describe(value)}")
+    if op == "-":
+        return -value
+    if op == "+":
+        return value.copy()
+    return (value == 0).astype(np.float64)
+
+
+def binary(ip: Interpreter, op: str, left: Any, right: Any, line: int) -> Any:
+    if op == "+" and (isinstance(left, MString) or isinstance(right, MString)):
+        return MString(_text(ip, left, line) + _text(ip, right, line))
+    for value in (left, right):
+        if not isinstance(value, np.ndarray):
+            hint = " (use strcmp to compare text)" if isinstance(value, str) else ""
+            raise ip.fail(line, f"cannot apply {op!r} to {describe(value)}{hint}")
+    scalar_side = left.size == 1 or right.size == 1
+    with np.errstate(all="ignore"):
+        if op == "*" and not scalar_side:
+            if left.shape[1] != right.shape[0]:
+                raise ip.fail(
+                    line,
+                    f"matrix product of {left.shape[0]}x{left.shape[1]} and "
+                    f"{right.shape[0]}x{right.shape[1]}: inner dimensions differ",
+                )
+            _check_size(ip, line, left.shape[0] * right.shape[1])
+            return left @ right
+        if op in ("/",) and right.size != 1:
+            raise ip.fail(line, "matrix right division '/' is not supported")
+        if op in ("\\",) and left.size != 1:
+            raise ip.fail(line, "matrix left division '\\' is not supported")
+        if op == "^" and not (left.size == 1 and right.size == 1):
+            raise ip.fail(line, "matrix power '^' is not supported; use '.^'")
+        try:
+            shape = np.broadcast_shapes(left.shape, right.shape)
+        except ValueError:
+            raise ip.fail(
+                line,
+                f"{op!r} of {left.shape[0]}x{left.shape[1]} and "
+                f"{right.shape[0]}x{right.shape[1]}: sizes do not agree",
+            ) from None
+        _check_size(ip, line, shape[0] * shape[1])
+        if op in ("+",):
+            return left + right
+        if op == "-":
+            return left - right
+        if op in ("*", ".*"):
+            return left * right
+        if op in ("/", "./"):
+            return left / right
+        if op in ("\\", ".\\"):
+            return right / left
+        if op in ("^", ".^"):
+            return np.power(left, right)
+        compare = {
+            "==": np.equal,
+            "~=": np.not_equal,
+            "<": np.less,
+            "<=": np.less_equal,
+            ">": np.greater,
+            ">=": np.greater_equal,
+        }
+        if op in compare:
+            return compare[op](left, right).astype(np.float64)
+        if op == "&":
+            return ((left != 0) & (right != 0)).astype(np.float64)
+        if op == "|":
+            return ((left != 0) | (right != 0)).astype(np.float64)
+    raise ip.fail(line, f"operator {op!r} is not supported")  # pragma: no cover
+
+
+def _text(ip: Interpreter, value: Any, line: int) -> str:
+    if isinstance(value, str):
+        return str(value)
+    if isinstance(value, np.ndarray) and value.size == 1:
+        return _num2str(float(value.item()))
+    raise ip.fail(line, f"cannot join {describe(value)} to a string")
+
+
+def _num2str(v: float) -> str:
+    if v == int(v) and abs(v) < 1e15:
+        return str(int(v))
+    return f"{v:.5g}"
+
+
+# -- builtins --------------------------------------------------------------------
+def _args(
+    ip: Interpreter, args: list[Any], line: int, name: str, low: int, high: int
+) -> None:
+    if not low <= len(args) <= high:
+        want = str(low) if low == high else f"{low} to {high}"
+        raise ip.fail(line, f"{name}(...) takes {want} arguments, got {len(args)}")
+
+
+def _numeric(ip: Interpreter, value: Any, line: int, name: str) -> np.ndarray:
+    if not isinstance(value, np.ndarray):
+        raise ip.fail(line, f"{name}(...) needs numbers, got {describe(value)}")
+    return value
+
+
+def _const(value: float) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        if args:
+            return _filled(ip, args, line, "constant", value)
+        return num(value)
+
+    return f
+
+
+def _elementwise(
+    name: str, fn: Callable[[np.ndarray], np.ndarray]
+) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        _args(ip, args, line, name, 1, 1)
+        with np.errstate(all="ignore"):
+            return num(fn(_numeric(ip, args[0], line, name)))
+
+    return f
+
+
+def _binary_fn(
+    name: str, fn: Callable[[np.ndarray, np.ndarray], np.ndarray]
+) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        _args(ip, args, line, name, 2, 2)
+        a = _numeric(ip, args[0], line, name)
+        b = _numeric(ip, args[1], line, name)
+        try:
+            np.broadcast_shapes(a.shape, b.shape)
+        except ValueError:
+            raise ip.fail(line, f"{name}(...): sizes do not agree") from None
+        with np.errstate(all="ignore"):
+            return num(fn(a, b))
+
+    return f
+
+
+def _filled(
+    ip: Interpreter, args: list[Any], line: int, name: str, value: float
+) -> np.ndarray:
+    dims = [scalar(a, ip, line, f"{name}(...) size") for a in args[:2]]
+    if len(args) > 2 or any(d < 0 or d != int(d) for d in dims):
+        raise ip.fail(line, f"{name}(...) takes one or two non-negative integer sizes")
+    shape = (int(dims[0]), int(dims[0] if len(dims) == 1 else dims[1]))
+    _check_size(ip, line, shape[0] * shape[1])
+    return np.full(shape, value)
+
+
+def _eye(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    if not args:
+        return num(1)
+    shape = _filled(ip, args, line, "eye", 0.0).shape
+    return np.eye(*shape)
+
+
+def _size(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "size", 1, 2)
+    v = args[0]
+    shape = (
+        (1, v.length())
+        if isinstance(v, MObject)
+        else ((1, len(v)) if isinstance(v, str) else v.shape)
+    )
+    if len(args) == 2:
+        k = scalar(args[1], ip, line, "size(..., dim)")
+        if k not in (1, 2):
+            return num(1)
+        return num(shape[int(k) - 1])
+    return num(list(shape))
+
+
+def _length(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "length", 1, 1)
+    v = args[0]
+    if isinstance(v, MObject):
+        return num(v.length())
+    if isinstance(v, str):
+        return num(len(v))
+    return num(0 if v.size == 0 else max(v.shape))
+
+
+def _numel(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "numel", 1, 1)
+    v = args[0]
+    if isinstance(v, MObject):
+        return num(v.length())
+    return num(len(v) if isinstance(v, str) else v.size)
+
+
+def _isempty(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "isempty", 1, 1)
+    v = args[0]
+    if isinstance(v, MObject):
+        return num(float(v.length() == 0))
+    return num(float(len(v) == 0 if isinstance(v, str) else v.size == 0))
+
+
+def _reduce(name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        if name in ("min", "max") and len(args) == 2:
+            a = _numeric(ip, args[0], line, name)
+            b = _numeric(ip, args[1], line, name)
+            return binary_minmax(ip, name, a, b, line)
+        _args(ip, args, line, name, 1, 1)
+        a = _numeric(ip, args[0], line, name)
+        if a.size == 0:
+            raise ip.fail(line, f"{name}(...) of an empty matrix is not supported")
+        axis = 1 if a.shape[0] == 1 else 0
+        return num(np.atleast_2d(fn(a, axis=axis)))
+
+    return f
+
+
+def binary_minmax(
+    ip: Interpreter, name: str, a: np.ndarray, b: np.ndarray, line: int
+) -> np.ndarray:
+    try:
+        np.broadcast_shapes(a.shape, b.shape)
+    except ValueError:
+        raise ip.fail(line, f"{name}(...): sizes do not agree") from None
+    return num(np.minimum(a, b) if name == "min" else np.maximum(a, b))
+
+
+def _num2str_fn(ip: Interpreter, args: list[Any], line: int) -> str:
+    _args(ip, args, line, "num2str", 1, 1)
+    if isinstance(args[0], str):
+        return str(args[0])
+    v = _numeric(ip, args[0], line, "num2str")
+    if v.size != 1:
+        raise ip.fail(line, "num2str(...) of a matrix is not supported")
+    return _num2str(float(v.item()))
+
+
+_FORMAT = re.compile(r"%(-?\d*)(?:\.(\d+))?([disfgeu])|%%")
+
+
+def _sprintf(ip: Interpreter, args: list[Any], line: int) -> str:
+    if not args or not isinstance(args[0], str):
+        raise ip.fail(line, "sprintf(...) needs a format text first")
+    fmt = str(args[0]).replace("\\n", "\n").replace("\\t", "\t")
+    values = []
+    for a in args[1:]:
+        if isinstance(a, str):
+            values.append(str(a))
+        elif isinstance(a, np.ndarray):
+            values.extend(float(v) for v in a.ravel(order="F"))
+        else:
+            raise ip.fail(line, f"sprintf(...) cannot format {describe(a)}")
+    it = iter(values)
+    out = []
+    pos = 0
+    for m in _FORMAT.finditer(fmt):
+        out.append(fmt[pos : m.start()])
+        pos = m.end()
+        if m.group(0) == "%%":
+            out.append("%")
+            continue
+        try:
+            v = next(it)
+        except StopIteration:
+            break
+        width, prec, conv = m.group(1), m.group(2), m.group(3)
+        spec = width + (f".{prec}" if prec else "")
+        if conv == "s":
+            out.append(
+                format(v if isinstance(v, str) else _num2str(v), spec.replace(".", ""))
+            )
+        elif isinstance(v, str):
+            out.append(v)
+        elif conv in "diu":
+            if not math.isfinite(v):
+                out.append(str(v))
+            elif v == int(v):
+                out.append(format(int(v), width))
+            else:
+                out.append(format(v, "e"))
+        else:
+            out.append(format(v, spec + conv))
+    out.append(fmt[pos:])
+    return "".join(out)
+
+
+def _strcmp(name: str) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        _args(ip, args, line, name, 2, 2)
+        a, b = args
+        if not (isinstance(a, str) and isinstance(b, str)):
+            return num(0)
+        if name == "strcmpi":
+            return num(float(a.lower() == b.lower()))
+        return num(float(a == b))
+
+    return f
+
+
+def _ignored(name: str) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        ip.note(line, f"{name}(...) ignored: it does not change the arm")
+        return num(np.zeros((0, 0)))
+
+    return f
+
+
+def _mod(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.where(b == 0, a, a - np.floor(a / np.where(b == 0, 1, b)) * b)
+
+
+def _rem(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.where(b == 0, a, a - np.fix(a / np.where(b == 0, 1, b)) * b)
+
+
+BUILTINS: dict[str, Callable[..., Any]] = {
+    "pi": _const(math.pi),
+    "eps": _const(float(np.finfo(np.float64).eps)),
+    "Inf": _const(math.inf),
+    "inf": _const(math.inf),
+    "NaN": _const(math.nan),
+    "nan": _const(math.nan),
+    "true": _const(1.0),
+    "false": _const(0.0),
+    "zeros": lambda ip, args, line: _filled(ip, args or [num(1)], line, "zeros", 0.0),
+    "ones": lambda ip, args, line: _filled(ip, args or [num(1)], line, "ones", 1.0),
+    "eye": _eye,
+    "sin": _elementwise("sin", np.sin),
+    "cos": _elementwise("cos", np.cos),
+    "tan": _elementwise("tan", np.tan),
+    "asin": _elementwise("asin", np.arcsin),
+    "acos": _elementwise("acos", np.arccos),
+    "atan": _elementwise("atan", np.arctan),
+    "sind": _elementwise("sind", lambda v: np.sin(np.deg2rad(v))),
+    "cosd": _elementwise("cosd", lambda v: np.cos(np.deg2rad(v))),
+    "tand": _elementwise("tand", lambda v: np.tan(np.deg2rad(v))),
+    "sqrt": _elementwise("sqrt", np.sqrt),
+    "abs": _elementwise("abs", np.abs),
+    "exp": _elementwise("exp", np.exp),
+    "log": _elementwise("log", np.log),
+    "log10": _elementwise("log10", np.log10),
+    "floor": _elementwise("floor", np.floor),
+    "ceil": _elementwise("ceil", np.ceil),
+    "round": _elementwise("round", lambda v: np.sign(v) * np.floor(np.abs(v) + 0.5)),
+    "fix": _elementwise("fix", np.fix),
+    "sign": _elementwise("sign", np.sign),
+    "deg2rad": _elementwise("deg2rad", lambda v: v * (math.pi / 180.0)),
+    "rad2deg": _elementwise("rad2deg", lambda v: v * (180.0 / math.pi)),
+    "atan2": _binary_fn("atan2", np.arctan2),
+    "mod": _binary_fn("mod", _mod),
+    "rem": _binary_fn("rem", _rem),
+    "hypot": _binary_fn("hypot", np.hypot),
+    "sum": _reduce("sum", np.sum),
+    "prod": _reduce("prod", np.prod),
+    "min": _reduce("min", np.min),
+    "max": _reduce("max", np.max),
+    "size": _size,
+    "length": _length,
+    "numel": _numel,
+    "isempty": _isempty,
+    "num2str": _num2str_fn,
+    "int2str": _num2str_fn,
+    "sprintf": _sprintf,
+    "strcmp": _strcmp("strcmp"),
+    "strcmpi": _strcmp("strcmpi"),
+    "disp": _ignored("disp"),
+    "fprintf": _ignored("fprintf"),
+    "display": _ignored("display"),
+    "figure": _ignored("figure"),
+    "warning": _ignored("warning"),
+    "clc": _ignored("clc"),
+    "axis": _ignored("axis"),
+    "grid": _ignored("grid"),
+    "view": _ignored("view"),
+}
