@@ -1,0 +1,1008 @@
+"""Numeric IK: damped least squares / Levenberg-Marquardt on the full pose.
+
+Owns the general-purpose solver (:func:`numeric`, :func:`numeric_batch`) and,
+deliberately, two naive approaches for the lessons
+(:func:`position_only_slsqp`, :func:`pinv_newton_steps`).  Does not own the
+closed form (``sandbox.ik.closed_form``), choosing among solutions
+(``sandbox.ik.select``) or PyBullet (``sandbox.ik.pybullet_ik``).
+
+The method
+----------
+The error between the current tool pose ``T(q)`` and the target is the 6-vector
+``e = [p_t - p; log(R_t R^T)]`` (position in metres, rotation vector in
+radians, world frame), so that ``J(q) dq ~ e`` for the geometric Jacobian.
+Each iteration solves the Levenberg-Marquardt normal equations::
+
+    (J^T J + lambda I) dq = J^T e
+
+and accepts the step only if it lowers ``E = |e|^2 / 2``.  The damping
+``lambda`` adapts with the gain ratio (Madsen, Nielsen & Tingleff, *Methods
+for Non-Linear Least Squares Problems*, 2004, eq. 2.21 and Algorithm 3.16):
+small where the linear model is good (Gauss-Newton, quadratic convergence),
+large where it is not (short gradient steps, robust near singularities).
+Every candidate is projected into the joint limits: a revolute joint first
+tries a 2*pi-equivalent inside its limits, then it is clipped.
+
+Initial guesses matter more than anything else for speed.  For each arm a
+table of random configurations and their poses is built once (and cached);
+the first starts are the configurations whose poses are nearest to the target
+(a k-d tree over position and rotation), then uniformly random ones from the
+caller's seeded generator.  Rows of the batch solver are (target, start)
+pairs, so a single solve runs a few starts side by side at the cost of one.
+
+Internally FK and Jacobian use each link transform written as
+``cos(theta) Mc + sin(theta) Ms + M0 + d Md`` with constant 4x4 matrices taken
+from :func:`sandbox.dh.sdh_transform` / :func:`sandbox.dh.mdh_transform`; the
+errors reported in :class:`~sandbox.ik.result.IKResult` always come from the
+public :func:`sandbox.dh.fkine` and :func:`sandbox.spatial.pose_error`.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+from scipy.spatial import cKDTree
+
+from sandbox._checks import check_pose, check_q, check_rng
+from sandbox.dh import DHRobot, mdh_transform, sdh_transform
+from sandbox.errors import SandboxError
+from sandbox.ik.result import IKResult
+from sandbox.spatial import pose_error
+
+__all__ = [
+    "numeric",
+    "numeric_batch",
+    "reach_bound",
+    "position_only_slsqp",
+    "pinv_newton_steps",
+    "NewtonHistory",
+]
+
+#: Starting damping [m^2, i.e. units of J^T J] of every start.
+LAMBDA0 = 1e-3
+#: Smallest factor by which a very good step shrinks the damping (Nielsen's
+#: rule uses 1/3).
+SHRINK_MIN = 1.0 / 3.0
+#: Smallest damping [m^2]: keeps J^T J + lambda I invertible for a redundant
+#: arm (rank 6 < n) while leaving Gauss-Newton's quadratic convergence intact.
+LAMBDA_MIN = 1e-10
+#: Damping above which a start counts as stuck in a local minimum [same unit].
+LAMBDA_STUCK = 1e8
+#: Largest joint step per iteration [rad or m]: keeps a bad linearization from
+#: throwing the arm across the workspace before the damping has adapted.
+MAX_STEP = 1.0
+#: A start must halve E = |e|^2 / 2 every this many iterations, else it is
+#: taken to be stuck in a local minimum and the next start begins.
+PROGRESS_EVERY = 5
+#: Starts every target gets in the first, cheap phase of the batch solver.
+FIRST_PHASE_STARTS = 2
+#: Iterations per start in that first phase: a start from a good seed
+#: converges in about 8; the rest go to the second phase.
+FIRST_PHASE_ITER = 15
+#: Starts run side by side for the few targets left after the first phase.
+TAIL_PARALLEL = 8
+#: Below this E [m^2] (errors of about 1e-4) a start is close and may converge
+#: slowly (linearly, near a singular target) without being cut off.
+E_CLOSE = 1e-8
+#: A close start may run this many times ``max_iter`` before it is given up.
+CLOSE_ITER_FACTOR = 4
+#: Number of (q, pose) samples in the per-arm seed table.
+SEED_TABLE_SIZE = 8192
+#: How many nearest table entries are tried before random starts.
+NEAREST_SEEDS = 8
+#: Approximate nearest neighbours (within a factor 1 + eps of the nearest
+#: distance) are good enough for a start and about 3x cheaper to find.
+SEED_QUERY_EPS = 0.5
+#: Weight of rotation-matrix entries against metres in the seed look-up.
+SEED_ROT_WEIGHT = 0.25
+
+
+# -- the kinematics kernel (trusted inputs, (m, n) batches) ---------------------
+@dataclass(frozen=True)
+class _Kin:
+    """Constant matrices of the chain, so that FK is a few array operations."""
+
+    n: int
+    Mc: npt.NDArray[np.float64]  # (n, 4, 4)
+    Ms: npt.NDArray[np.float64]
+    M0: npt.NDArray[np.float64]
+    Md: npt.NDArray[np.float64]
+    theta0: npt.NDArray[np.float64]  # (n,)
+    d0: npt.NDArray[np.float64]
+    revolute: npt.NDArray[np.bool_]
+    base: npt.NDArray[np.float64]
+    tool: npt.NDArray[np.float64]
+    axis_first: bool  # SDH: joint i moves about z of frame i-1
+    lo: npt.NDArray[np.float64]
+    hi: npt.NDArray[np.float64]
+    mid: npt.NDArray[np.float64]
+    M_stack: npt.NDArray[np.float64]  # (n, 4, 16): rows Mc, Ms, Md, M0
+    any_prismatic: bool
+
+
+def _kin(robot: DHRobot) -> _Kin:
+    link = sdh_transform if robot.convention == "standard" else mdh_transform
+    a, alpha = robot._a, robot._alpha
+    d, theta = robot._d, robot._theta
+    revolute = ~robot.is_prismatic
+    zero = np.zeros_like(theta)
+    # revolute: A(theta) = cos Mc + sin Ms + M0 (exact trigonometric identity)
+    A_0 = link(a, alpha, d, zero)
+    A_90 = link(a, alpha, d, zero + math.pi / 2)
+    A_180 = link(a, alpha, d, zero + math.pi)
+    M0_r = 0.5 * (A_0 + A_180)
+    Mc_r = 0.5 * (A_0 - A_180)
+    Ms_r = A_90 - M0_r
+    # prismatic: A(d) = M0 + d Md at the fixed theta (linear in d)
+    P_0 = link(a, alpha, zero, theta)
+    Md_p = link(a, alpha, zero + 1.0, theta) - P_0
+    r = revolute[:, None, None]
+    qlim = robot.qlim
+    Mc = np.where(r, Mc_r, 0.0)
+    Ms = np.where(r, Ms_r, 0.0)
+    M0 = np.where(r, M0_r, P_0)
+    Md = np.where(r, 0.0, Md_p)
+    return _Kin(
+        n=robot.n,
+        Mc=Mc,
+        Ms=Ms,
+        M0=M0,
+        Md=Md,
+        M_stack=np.stack([Mc, Ms, Md, M0], axis=1).reshape(robot.n, 4, 16),
+        any_prismatic=bool(np.any(~revolute)),
+        theta0=np.where(revolute, theta, 0.0),
+        d0=np.where(revolute, 0.0, d),
+        revolute=revolute,
+        base=np.array(robot.base),
+        tool=np.array(robot.tool),
+        axis_first=robot.convention == "standard",
+        lo=qlim[:, 0].copy(),
+        hi=qlim[:, 1].copy(),
+        mid=qlim.mean(axis=1),
+    )
+
+
+def _fk_jac(
+    kin: _Kin, q: npt.NDArray[np.float64], want_jac: bool = True
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None]:
+    """Tool poses (m, 4, 4) and geometric Jacobians (m, 6, n) at q (m, n)."""
+    m, n = q.shape
+    ang = q + kin.theta0
+    coef = np.empty((m, n, 1, 4))
+    coef[..., 0, 0] = np.cos(ang)
+    coef[..., 0, 1] = np.sin(ang)
+    coef[..., 0, 2] = q + kin.d0
+    coef[..., 0, 3] = 1.0
+    A = (coef @ kin.M_stack).reshape(m, n, 4, 4)
+    frames = np.empty((m, n + 1, 4, 4))
+    frames[:, 0] = kin.base
+    for i in range(n):
+        frames[:, i + 1] = frames[:, i] @ A[:, i]
+    T = frames[:, n] @ kin.tool
+    if not want_jac:
+        return T, None
+    axes = frames[:, :n] if kin.axis_first else frames[:, 1:]
+    z = axes[:, :, :3, 2]  # (m, n, 3)
+    r = T[:, None, :3, 3] - axes[:, :, :3, 3]
+    J = np.empty((m, 6, n))
+    rev = kin.revolute
+    cross = np.stack(
+        [
+            z[..., 1] * r[..., 2] - z[..., 2] * r[..., 1],
+            z[..., 2] * r[..., 0] - z[..., 0] * r[..., 2],
+            z[..., 0] * r[..., 1] - z[..., 1] * r[..., 0],
+        ],
+        axis=1,
+    )  # (m, 3, n)
+    zt = np.swapaxes(z, 1, 2)
+    J[:, :3] = np.where(rev, cross, zt)
+    J[:, 3:] = np.where(rev, zt, 0.0)
+    return T, J
+
+
+def _log_error(
+    T: npt.NDArray[np.float64], Tt: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """``[p_t - p; log(R_t R^T)]``, shape (m, 6), accurate near 0 and pi."""
+    e = np.empty((T.shape[0], 6))
+    e[:, :3] = Tt[:, :3, 3] - T[:, :3, 3]
+    R = Tt[:, :3, :3] @ np.swapaxes(T[:, :3, :3], 1, 2)
+    v = 0.5 * np.stack(
+        [R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]],
+        axis=1,
+    )
+    s = np.sqrt(np.einsum("ij,ij->i", v, v))
+    c = 0.5 * (R[:, 0, 0] + R[:, 1, 1] + R[:, 2, 2] - 1.0)
+    angle = np.arctan2(s, c)
+    safe = np.where(s > 0.0, s, 1.0)
+    w = v * np.where(s > 0.0, angle / safe, 1.0)[:, None]
+    far = c < 0.0
+    if np.any(far):
+        # beyond pi/2, sin is a poor guide: (R + R^T)/2 - c I = (1 - c) a a^T
+        Rf, cf, vf = R[far], c[far], v[far]
+        S = 0.5 * (Rf + np.swapaxes(Rf, 1, 2)) - cf[:, None, None] * np.eye(3)
+        k = np.argmax(np.diagonal(S, axis1=1, axis2=2), axis=1)
+        col = S[np.arange(len(k)), :, k]
+        axis = col / np.linalg.norm(col, axis=1, keepdims=True)
+        sign = np.where(np.einsum("ij,ij->i", axis, vf) < 0.0, -1.0, 1.0)
+        w[far] = axis * (sign * angle[far])[:, None]
+    e[:, 3:] = w
+    return e
+
+
+def _project(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Into the limits: a 2*pi-equivalent for revolute joints, else clipped."""
+    outside = (q < kin.lo) | (q > kin.hi)
+    if not np.any(outside):
+        return q
+    wrapped = kin.mid + np.remainder(q - kin.mid + math.pi, 2 * math.pi) - math.pi
+    q = np.where(outside & kin.revolute, wrapped, q)
+    return np.clip(q, kin.lo, kin.hi)
+
+
+# -- per-arm preparation (cached) -----------------------------------------------
+@dataclass(frozen=True)
+class _Prepared:
+    kin: _Kin
+    reach: float
+    base_origin: npt.NDArray[np.float64]
+    seed_q: npt.NDArray[np.float64]  # (S, n)
+    tree: cKDTree
+
+
+def _robot_key(robot: DHRobot) -> tuple:
+    return (
+        robot.links,
+        robot.convention,
+        robot.base.tobytes(),
+        robot.tool.tobytes(),
+    )
+
+
+def _features(T: npt.NDArray[np.float64], scale: float) -> npt.NDArray[np.float64]:
+    m = T.shape[0]
+    return np.concatenate(
+        [T[:, :3, 3], (SEED_ROT_WEIGHT * scale) * T[:, :3, :3].reshape(m, 9)], axis=1
+    )
+
+
+@functools.lru_cache(maxsize=32)
+def _prepare_key(key: tuple) -> _Prepared:
+    links, convention, base, tool = key
+    robot = DHRobot(
+        links,
+        convention=convention,
+        base=np.frombuffer(base).reshape(4, 4),
+        tool=np.frombuffer(tool).reshape(4, 4),
+    )
+    kin = _kin(robot)
+    # A fixed generator: the table is part of the solver, not of the caller's
+    # random stream, and the same arm always gets the same table.
+    table_rng = np.random.default_rng(0x5EED)
+    seed_q = table_rng.uniform(kin.lo, kin.hi, size=(SEED_TABLE_SIZE, kin.n))
+    T, _ = _fk_jac(kin, seed_q, want_jac=False)
+    reach = reach_bound(robot)
+    tree = cKDTree(_features(T, max(reach, 1e-3)))
+    seed_q.setflags(write=False)
+    return _Prepared(kin, reach, np.array(robot.base[:3, 3]), seed_q, tree)
+
+
+def _prepare(robot: DHRobot) -> _Prepared:
+    return _prepare_key(_robot_key(robot))
+
+
+def reach_bound(robot: DHRobot) -> float:
+    """An upper bound [m] on the distance of the tool point from the base.
+
+    The sum of the translations of every link transform (``sqrt(a^2 + d^2)``,
+    with ``d`` at its farthest joint limit for a prismatic joint) plus the
+    tool offset: the triangle inequality along the chain.
+
+    Examples
+    --------
+    >>> import sandbox
+    >>> round(reach_bound(sandbox.load_robot("ur5")), 4)
+    1.1925
+    """
+    total = float(np.linalg.norm(robot.tool[:3, 3]))
+    for link, (lo, hi) in zip(robot.links, robot.qlim, strict=True):
+        d = max(abs(lo + link.d), abs(hi + link.d)) if link.is_prismatic else link.d
+        total += math.hypot(link.a, d)
+    return total
+
+
+# -- the solver -------------------------------------------------------------------
+def _solve(
+    prep: _Prepared,
+    Tt: npt.NDArray[np.float64],
+    q0: npt.NDArray[np.float64] | None,
+    rng: np.random.Generator,
+    tol_pos: float,
+    tol_rot: float,
+    max_iter: int,
+    restarts: int,
+    parallel: int,
+    first_start: int = 0,
+) -> tuple[
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.bool_],
+    npt.NDArray[np.int64],
+    npt.NDArray[np.int64],
+]:
+    """LM over (target, start) rows.
+
+    ``Tt`` (m, 4, 4) are trusted targets.  Each target runs starts
+    ``first_start .. restarts`` (0 is q0 if given, then the nearest
+    seed-table entries, then random ones), ``parallel`` at a time, and is
+    finished by the first start that meets both tolerances.
+
+    Returns the best q (m, n), its E, converged (m,), iterations (m,) and the
+    number of starts used (m,).
+    """
+    kin = prep.kin
+    n = kin.n
+    m = Tt.shape[0]
+    n_starts = 1 + restarts
+    k_near = min(NEAREST_SEEDS, n_starts)
+    _, idx = prep.tree.query(
+        _features(Tt, max(prep.reach, 1e-3)), k=k_near, eps=SEED_QUERY_EPS
+    )
+    near = prep.seed_q[np.asarray(idx).reshape(m, k_near)]  # (m, k_near, n)
+    if q0 is not None:
+        near = np.concatenate([_project(kin, q0)[:, None, :], near], axis=1)
+    n_listed = near.shape[1]
+
+    def seed_of(target, k):
+        out = np.empty((len(target), n))
+        listed = k < n_listed
+        out[listed] = near[target[listed], k[listed]]
+        rand = ~listed
+        if np.any(rand):
+            out[rand] = rng.uniform(kin.lo, kin.hi, size=(int(rand.sum()), n))
+        return out
+
+    best_q = near[:, 0].copy()
+    best_E = np.full(m, np.inf)
+    done = np.zeros(m, dtype=bool)
+    iters = np.zeros(m, dtype=np.int64)
+    used = np.zeros(m, dtype=np.int64)
+
+    # Row slot j of a target takes starts first + j, first + j + p, ...
+    p = max(1, min(parallel, n_starts - first_start))
+    tgt = np.repeat(np.arange(m), p)
+    k = first_start + np.tile(np.arange(p), m)
+    keep = k < n_starts
+    tgt, k = tgt[keep], k[keep]
+    np.maximum.at(used, tgt, k + 1)
+    q = seed_of(tgt, k)
+    rows = len(tgt)
+    lam = np.full(rows, LAMBDA0)
+    nu = np.full(rows, 2.0)
+    E = np.full(rows, np.inf)  # inf marks a fresh start, not yet evaluated
+    E_check = np.full(rows, np.inf)  # E at the last progress check
+    e = np.zeros((rows, 6))
+    J = np.zeros((rows, 6, n))
+    g = np.zeros((rows, n))
+    it = np.zeros(rows, dtype=np.int64)
+    fresh = np.ones(rows, dtype=bool)
+    cand = q
+    eye = np.eye(n)
+    tol_p2, tol_r2 = (0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2
+
+    while len(tgt):
+        # evaluate the candidates (fresh starts have E = inf: always accepted)
+        Tc, Jc = _fk_jac(kin, cand)
+        ec = _log_error(Tc, Tt[tgt])
+        Ec = 0.5 * np.einsum("ij,ij->i", ec, ec)
+        accept = Ec < E
+        # gain ratio: actual / predicted decrease (Madsen et al. eq. 2.21)
+        h = cand - q
+        pred = 0.5 * np.einsum("ij,ij->i", h, lam[:, None] * h + g)
+        ok = (pred > 0) & ~fresh
+        rho = np.where(ok, (np.where(ok, E, 0.0) - Ec) / np.where(ok, pred, 1.0), 0.0)
+        shrink = np.maximum(SHRINK_MIN, 1.0 - (2.0 * rho - 1.0) ** 3)
+        lam = np.where(accept, lam * shrink, lam * nu)
+        lam = np.where(fresh, LAMBDA0, np.maximum(lam, LAMBDA_MIN))
+        nu = np.where(accept, 2.0, 2.0 * nu)
+        q = np.where(accept[:, None], cand, q)
+        e = np.where(accept[:, None], ec, e)
+        J = np.where(accept[:, None, None], Jc, J)
+        E = np.where(accept, Ec, E)
+        it += ~fresh
+        conv = (np.einsum("ij,ij->i", e[:, :3], e[:, :3]) <= tol_p2) & (
+            np.einsum("ij,ij->i", e[:, 3:], e[:, 3:]) <= tol_r2
+        )
+        if np.any(conv):
+            done[tgt[conv]] = True
+            best_q[tgt[conv]] = q[conv]
+            best_E[tgt[conv]] = E[conv]
+        # a start is spent when out of iterations, stuck (damping huge), or
+        # not halving E every PROGRESS_EVERY iterations (a local minimum)
+        check = (it % PROGRESS_EVERY == 0) & ~fresh
+        slow = check & (E > 0.5 * E_check) & (E > E_CLOSE)
+        E_check = np.where(check | fresh, E, E_check)
+        close = E <= E_CLOSE
+        out_of_iter = (it >= max_iter) & ~close | (it >= CLOSE_ITER_FACTOR * max_iter)
+        spent = (out_of_iter | (lam > LAMBDA_STUCK) | slow) & ~conv
+        finished = done[tgt]
+        leaving = spent | finished
+        if np.any(leaving):
+            np.add.at(iters, tgt[leaving], it[leaving])
+            s = np.flatnonzero(spent & ~finished)
+            s = s[np.argsort(-E[s])]  # the lowest E is written last
+            better = E[s] < best_E[tgt[s]]
+            best_E[tgt[s[better]]] = E[s[better]]
+            best_q[tgt[s[better]]] = q[s[better]]
+            k = np.where(spent, k + p, k)
+            stay = ~finished & (k < n_starts)
+            sel = np.flatnonzero(stay)
+            tgt, k, q, lam, nu, E, E_check, e, J, it, spent = (
+                tgt[sel], k[sel], q[sel], lam[sel], nu[sel], E[sel],
+                E_check[sel], e[sel], J[sel], it[sel], spent[sel],
+            )  # fmt: skip
+            if not len(tgt):
+                break
+            if np.any(spent):
+                np.maximum.at(used, tgt[spent], k[spent] + 1)
+                q[spent] = seed_of(tgt[spent], k[spent])
+                E[spent], it[spent] = np.inf, 0
+        fresh = np.isinf(E)
+        # the LM step of every running row; fresh starts are evaluated as is
+        g = np.einsum("ikj,ik->ij", J, e)
+        H = np.swapaxes(J, 1, 2) @ J + lam[:, None, None] * eye
+        h = np.linalg.solve(H, g[..., None])[..., 0]
+        big = np.abs(h).max(axis=1)
+        h *= np.minimum(1.0, MAX_STEP / np.where(big > 0, big, 1.0))[:, None]
+        cand = _project(kin, q + h)
+        if np.any(fresh):
+            cand[fresh] = q[fresh]
+
+    return best_q, best_E, done, iters, used
+
+
+# -- one target: the same method, with scalar bookkeeping --------------------------
+def _fk_jac_one(
+    kin: _Kin, q: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """:func:`_fk_jac` for one configuration (n,), without batch overhead."""
+    n = kin.n
+    coef = np.empty((n, 1, 4))
+    ang = q + kin.theta0
+    coef[:, 0, 0] = np.cos(ang)
+    coef[:, 0, 1] = np.sin(ang)
+    coef[:, 0, 2] = q + kin.d0
+    coef[:, 0, 3] = 1.0
+    A = (coef @ kin.M_stack).reshape(n, 4, 4)
+    frames = np.empty((n + 1, 4, 4))
+    F = frames[0] = kin.base
+    for i in range(n):
+        F = frames[i + 1] = F @ A[i]
+    T = F @ kin.tool
+    axes = frames[:-1] if kin.axis_first else frames[1:]
+    z = axes[:, :3, 2].T  # (3, n)
+    r = T[:3, 3, None] - axes[:, :3, 3].T
+    J = np.empty((6, n))
+    J[0] = z[1] * r[2] - z[2] * r[1]
+    J[1] = z[2] * r[0] - z[0] * r[2]
+    J[2] = z[0] * r[1] - z[1] * r[0]
+    J[3:] = z
+    if kin.any_prismatic:
+        J[:3, ~kin.revolute] = z[:, ~kin.revolute]
+        J[3:, ~kin.revolute] = 0.0
+    return T, J
+
+
+def _log_error_one(
+    T: npt.NDArray[np.float64], Tt: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """:func:`_log_error` for one pose pair, shape (6,)."""
+    if (Tt[0, 0] * T[0, 0] + Tt[1, 1] * T[1, 1] + Tt[2, 2] * T[2, 2]) < -0.5:
+        return _log_error(T[None], Tt[None])[0]  # far from aligned: the careful way
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = (
+        Tt[:3, :3] @ T[:3, :3].T
+    ).tolist()
+    c = 0.5 * (r00 + r11 + r22 - 1.0)
+    if c < 0.0:
+        return _log_error(T[None], Tt[None])[0]
+    vx, vy, vz = 0.5 * (r21 - r12), 0.5 * (r02 - r20), 0.5 * (r10 - r01)
+    s = math.sqrt(vx * vx + vy * vy + vz * vz)
+    f = math.atan2(s, c) / s if s > 0.0 else 1.0
+    dp = Tt[:3, 3] - T[:3, 3]
+    return np.array([dp[0], dp[1], dp[2], f * vx, f * vy, f * vz])
+
+
+def _solve_one(
+    prep: _Prepared,
+    Tt: npt.NDArray[np.float64],
+    q0: npt.NDArray[np.float64] | None,
+    rng: np.random.Generator,
+    tol_pos: float,
+    tol_rot: float,
+    max_iter: int,
+    restarts: int,
+) -> tuple[npt.NDArray[np.float64], bool, int, int]:
+    """One target, starts one after another; returns q, converged, iterations, starts.
+
+    The same Levenberg-Marquardt iteration as :func:`_solve` (read that one
+    first); here each start is a plain Python loop over small arrays.
+    """
+    kin = prep.kin
+    n = kin.n
+    n_starts = 1 + restarts
+    k_near = min(NEAREST_SEEDS, n_starts)
+    _, idx = prep.tree.query(
+        _features(Tt[None], max(prep.reach, 1e-3))[0], k=k_near, eps=SEED_QUERY_EPS
+    )
+    seeds = list(prep.seed_q[np.atleast_1d(idx)])
+    if q0 is not None:
+        seeds.insert(0, _project(kin, q0))
+    tol_p2, tol_r2 = (0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2
+    eye = np.eye(n)
+    best_q, best_E = seeds[0], math.inf
+    total = 0
+    for start in range(n_starts):
+        q = seeds[start] if start < len(seeds) else rng.uniform(kin.lo, kin.hi)
+        T, J = _fk_jac_one(kin, q)
+        e = _log_error_one(T, Tt)
+        E = 0.5 * float(e @ e)
+        lam, nu, E_check = LAMBDA0, 2.0, E
+        it = 0
+        while True:
+            ep, er = e[:3], e[3:]
+            if float(ep @ ep) <= tol_p2 and float(er @ er) <= tol_r2:
+                return q, True, total + it, start + 1
+            if it >= CLOSE_ITER_FACTOR * max_iter or (it >= max_iter and E > E_CLOSE):
+                break
+            if lam > LAMBDA_STUCK:
+                break
+            if it and it % PROGRESS_EVERY == 0:
+                if E > 0.5 * E_check and E > E_CLOSE:
+                    break
+                E_check = E
+            it += 1
+            g = J.T @ e
+            h = np.linalg.solve(J.T @ J + lam * eye, g)
+            big = float(np.abs(h).max())
+            if big > MAX_STEP:
+                h *= MAX_STEP / big
+            cand = _project(kin, q + h)
+            Tc, Jc = _fk_jac_one(kin, cand)
+            ec = _log_error_one(Tc, Tt)
+            Ec = 0.5 * float(ec @ ec)
+            if Ec < E:
+                h = cand - q
+                pred = 0.5 * float(h @ (lam * h + g))
+                rho = (E - Ec) / pred if pred > 0 else 0.0
+                lam *= max(SHRINK_MIN, 1.0 - (2.0 * rho - 1.0) ** 3)
+                nu = 2.0
+                q, J, e, E = cand, Jc, ec, Ec
+            else:
+                lam *= nu
+                nu *= 2.0
+            lam = max(lam, LAMBDA_MIN)
+        total += it
+        if E < best_E:
+            best_q, best_E = q, E
+    return best_q, False, total, n_starts
+
+
+def _solve_phased(prep, Tt, q0, rng, tol_pos, tol_rot, max_iter, restarts, parallel):
+    """Cheap first starts for all targets, then many starts side by side.
+
+    Most targets are solved by one of their first starts; the few left over
+    would otherwise run their restarts one after another in a nearly empty
+    batch, so the second phase runs :data:`TAIL_PARALLEL` starts at a time.
+    """
+    first = min(restarts, FIRST_PHASE_STARTS - 1)
+    q, E, done, iters, used = _solve(
+        prep,
+        Tt,
+        q0,
+        rng,
+        tol_pos,
+        tol_rot,
+        min(max_iter, FIRST_PHASE_ITER),
+        first,
+        parallel,
+    )
+    left = np.flatnonzero(~done)
+    if len(left) and restarts > first:
+        q2, E2, d2, i2, u2 = _solve(
+            prep,
+            Tt[left],
+            None if q0 is None else q0[left],
+            rng,
+            tol_pos,
+            tol_rot,
+            max_iter,
+            restarts,
+            max(parallel, TAIL_PARALLEL),
+            first_start=first + 1,
+        )
+        better = d2 | (E2 < E[left])
+        q[left[better]] = q2[better]
+        done[left] = d2
+        iters[left] += i2
+        used[left] = u2
+    return q, done, iters, used
+
+
+def _reason(
+    prep: _Prepared,
+    q: npt.NDArray[np.float64],
+    pos_err: float,
+    rot_err: float,
+    tol_pos: float,
+    tol_rot: float,
+    starts: int,
+) -> str:
+    """A human reason for a failure (empty on success)."""
+    if pos_err <= tol_pos and rot_err <= tol_rot:
+        return ""
+    at_limit = np.flatnonzero(
+        np.isclose(q, prep.kin.lo, rtol=0, atol=1e-9)
+        | np.isclose(q, prep.kin.hi, rtol=0, atol=1e-9)
+    )
+    limits = (
+        "; joints " + ", ".join(str(int(i) + 1) for i in at_limit) + " at their limits"
+        if len(at_limit)
+        else ""
+    )
+    return (
+        f"no solution within {tol_pos:.0e} m / {tol_rot:.0e} rad after {starts} "
+        f"starts (best: {pos_err:.3g} m, {rot_err:.3g} rad{limits}); the target "
+        "may be outside the workspace or need joints beyond their limits"
+    )
+
+
+def _check_settings(tol_pos: float, tol_rot: float, max_iter: int, restarts: int):
+    for name, value in (("tol_pos", tol_pos), ("tol_rot", tol_rot)):
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise SandboxError(
+                f"numeric IK {name}: expected a positive number, got {value!r}"
+            )
+    for name, value, low in (("max_iter", max_iter, 1), ("restarts", restarts, 0)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+            raise SandboxError(
+                f"numeric IK {name}: expected an integer >= {low}, got {value!r}"
+            )
+        if value < low:
+            raise SandboxError(
+                f"numeric IK {name}: expected an integer >= {low}, got {value!r}"
+            )
+
+
+def numeric_batch(
+    robot: DHRobot,
+    T: npt.ArrayLike,
+    q0: npt.ArrayLike | None = None,
+    *,
+    rng: np.random.Generator | int | None = None,
+    tol_pos: float = 1e-10,
+    tol_rot: float = 1e-10,
+    max_iter: int = 30,
+    restarts: int = 40,
+    parallel: int = 1,
+) -> list[IKResult]:
+    """Solve many targets at once, vectorized over targets (and starts).
+
+    Parameters
+    ----------
+    robot : DHRobot
+    T : array_like, shape (m, 4, 4)
+        Target tool poses ``T_base_tool`` as :func:`sandbox.dh.fkine` returns
+        them (base and tool included).
+    q0 : array_like, shape (n,) or (m, n), optional
+        Current configuration(s), tried first (rad, m).
+    rng : Generator, int or None
+        Source of the random restarts.
+    tol_pos, tol_rot : float
+        Success tolerances [m] and [rad] on the position distance and the
+        rotation angle.
+    max_iter : int
+        Iterations per start.
+    restarts : int
+        Further starts after the first, per target.
+    parallel : int
+        Starts run side by side per target (1 is cheapest per target).
+
+    Returns
+    -------
+    results : list of IKResult, length m
+
+    Examples
+    --------
+    >>> import sandbox
+    >>> robot = sandbox.load_robot("panda")
+    >>> q = sandbox.dh.random_q(robot, rng=1, size=3)
+    >>> [r.success for r in numeric_batch(robot, robot.fkine(q), rng=2)]
+    [True, True, True]
+    """
+    _check_settings(tol_pos, tol_rot, max_iter, restarts)
+    T = check_pose(T)
+    if T.ndim != 3:
+        raise SandboxError(
+            f"numeric_batch T: expected shape (m, 4, 4), got {T.shape}. "
+            "Use sandbox.ik.numeric for one target."
+        )
+    m = T.shape[0]
+    prep = _prepare(robot)
+    rng = check_rng(rng)
+    q0_arr = None
+    if q0 is not None:
+        q0_arr = check_q(robot, q0, name="q0")
+        q0_arr = np.broadcast_to(q0_arr, (m, robot.n)).copy()
+    # targets beyond the reach bound fail at once
+    dist = np.linalg.norm(T[:, :3, 3] - prep.base_origin, axis=1)
+    far = dist > prep.reach + tol_pos
+    q = np.zeros((m, robot.n))
+    conv = np.zeros(m, dtype=bool)
+    iters = np.zeros(m, dtype=np.int64)
+    starts = np.zeros(m, dtype=np.int64)
+    q[far] = prep.kin.mid if q0_arr is None else q0_arr[far]
+    near = np.flatnonzero(~far)
+    if len(near):
+        q[near], conv[near], iters[near], starts[near] = _solve_phased(
+            prep,
+            T[near],
+            None if q0_arr is None else q0_arr[near],
+            rng,
+            tol_pos,
+            tol_rot,
+            max_iter,
+            restarts,
+            parallel,
+        )
+    pos, rot = pose_error(robot.fkine(q), T)
+    return [
+        _result(
+            robot,
+            prep,
+            q[i],
+            dist[i],
+            pos[i],
+            rot[i],
+            iters[i],
+            starts[i],
+            far[i],
+            tol_pos,
+            tol_rot,
+        )  # fmt: skip
+        for i in range(m)
+    ]
+
+
+def _result(robot, prep, q, dist, pos, rot, iters, starts, far, tol_pos, tol_rot):
+    if far:
+        reason = (
+            f"target {dist - prep.reach:.3g} m beyond reach ({dist:.3g} m "
+            f"from the base, reach at most {prep.reach:.3g} m)"
+        )
+    else:
+        reason = _reason(prep, q, pos, rot, tol_pos, tol_rot, starts)
+    return IKResult(
+        q=q,
+        success=not reason,
+        pos_err=float(pos),
+        rot_err=float(rot),
+        iterations=int(iters),
+        reason=reason,
+    )
+
+
+def numeric(
+    robot: DHRobot,
+    T: npt.ArrayLike,
+    q0: npt.ArrayLike | None = None,
+    *,
+    rng: np.random.Generator | int | None = None,
+    tol_pos: float = 1e-10,
+    tol_rot: float = 1e-10,
+    max_iter: int = 30,
+    restarts: int = 40,
+) -> IKResult:
+    """Solve one target by Levenberg-Marquardt on the full pose error.
+
+    Parameters
+    ----------
+    robot : DHRobot
+    T : array_like, shape (4, 4)
+        Target tool pose ``T_base_tool`` (base and tool included).
+    q0 : array_like, shape (n,), optional
+        Current configuration (rad, m), tried as the first start, so that the
+        answer tends to be the solution nearest to it.
+    rng : Generator, int or None
+        Source of the random restarts (seed it for reproducible answers).
+    tol_pos, tol_rot : float
+        Success tolerances: position distance [m] and rotation angle [rad].
+    max_iter : int
+        Iterations per start.
+    restarts : int
+        Further starts after the first (nearest seed-table entries, then
+        uniformly random within the limits), run one after another.
+
+    Returns
+    -------
+    IKResult
+        ``q`` within ``robot.qlim`` and finite; ``success`` when both errors
+        are within tolerance; otherwise ``reason`` says why.
+
+    See Also
+    --------
+    numeric_batch : many targets at once.
+    sandbox.ik.analytic : every closed-form solution, when the arm has one.
+
+    Examples
+    --------
+    >>> import numpy as np, sandbox
+    >>> robot = sandbox.load_robot("ur5")
+    >>> res = numeric(robot, robot.fkine([0.1, -1.0, 1.2, -0.5, 1.4, 0.3]), rng=0)
+    >>> res.success, res.pos_err < 1e-10, res.rot_err < 1e-10
+    (True, True, True)
+    >>> far = np.eye(4); far[0, 3] = 2.0
+    >>> numeric(robot, far).reason
+    'target 0.807 m beyond reach (2 m from the base, reach at most 1.19 m)'
+    """
+    T = check_pose(T)
+    if T.shape != (4, 4):
+        raise SandboxError(
+            f"numeric T: expected shape (4, 4), got {T.shape}. "
+            "Use sandbox.ik.numeric_batch for many targets."
+        )
+    if q0 is not None:
+        q0 = check_q(robot, q0, name="q0")
+        if q0.shape != (robot.n,):
+            raise SandboxError(
+                f"numeric q0: expected shape ({robot.n},), got {q0.shape}"
+            )
+    _check_settings(tol_pos, tol_rot, max_iter, restarts)
+    prep = _prepare(robot)
+    dist = float(np.linalg.norm(T[:3, 3] - prep.base_origin))
+    far = dist > prep.reach + tol_pos
+    if far:
+        q, iters, starts = (prep.kin.mid if q0 is None else q0), 0, 0
+    else:
+        q, _, iters, starts = _solve_one(
+            prep, T, q0, check_rng(rng), tol_pos, tol_rot, max_iter, restarts
+        )
+    pos, rot = pose_error(robot.fkine(q), T)
+    return _result(robot, prep, q, dist, pos, rot, iters, starts, far, tol_pos, tol_rot)
+
+
+# -- the naive approaches, kept for the lessons -------------------------------------
+def position_only_slsqp(
+    robot: DHRobot,
+    T: npt.ArrayLike,
+    q0: npt.ArrayLike,
+    *,
+    tol_pos: float = 1e-10,
+    tol_rot: float = 1e-10,
+) -> IKResult:
+    """Minimize only the position error with scipy's SLSQP (a naive approach).
+
+    The objective ``|p(q) - p_target|^2`` ignores orientation, so the answer
+    reaches the point with whatever orientation the optimizer ends at: the
+    rotation error is typically large (REFERENCE.md measured a median of
+    2.4 rad on UR5).  Kept as a named function so a lesson can show it.
+
+    Parameters
+    ----------
+    robot : DHRobot
+    T : array_like, shape (4, 4)
+        Target tool pose; only its position is used by the objective.
+    q0 : array_like, shape (n,)
+        Start (rad, m).
+    tol_pos, tol_rot : float
+        Tolerances [m], [rad] of the full-pose success test in the result.
+
+    Returns
+    -------
+    IKResult
+        ``success`` judged on the full pose, so usually False with a reason
+        naming the orientation error.
+    """
+    from scipy.optimize import minimize
+
+    T = check_pose(T)
+    q0 = check_q(robot, q0, name="q0")
+    p_t = T[:3, 3]
+    kin = _prepare(robot).kin
+
+    def cost(q: npt.NDArray[np.float64]) -> tuple[float, npt.NDArray[np.float64]]:
+        Tq, J = _fk_jac_one(kin, q)
+        dp = Tq[:3, 3] - p_t
+        return float(dp @ dp), 2.0 * (J[:3].T @ dp)
+
+    res = minimize(
+        cost,
+        _project(kin, q0),
+        jac=True,
+        method="SLSQP",
+        bounds=list(zip(kin.lo, kin.hi, strict=True)),
+        options={"ftol": 1e-24, "maxiter": 500},
+    )
+    q = np.clip(res.x, kin.lo, kin.hi)
+    pos, rot = (float(v) for v in pose_error(robot.fkine(q), T))
+    reason = ""
+    if pos > tol_pos or rot > tol_rot:
+        reason = (
+            f"position-only objective: position error {pos:.3g} m, but the "
+            f"orientation was never asked for and is off by {rot:.3g} rad"
+        )
+    return IKResult(q, not reason, pos, rot, int(res.nit), reason)
+
+
+@dataclass(frozen=True)
+class NewtonHistory:
+    """Every iterate of plain pseudo-inverse Newton steps.
+
+    Attributes
+    ----------
+    q : ndarray, shape (steps + 1, n)
+        Iterates, ``q[0]`` the start (rad, m); not kept within limits.
+    pos_err, rot_err : ndarray, shape (steps + 1,)
+        Position [m] and rotation [rad] error at each iterate.
+    step : ndarray, shape (steps,)
+        Largest joint change of each step [rad or m]: it blows up near a
+        singularity, where ``pinv(J)`` has huge entries.
+    cond : ndarray, shape (steps,)
+        Condition number of ``J`` where each step was taken.
+    """
+
+    q: npt.NDArray[np.float64]
+    pos_err: npt.NDArray[np.float64]
+    rot_err: npt.NDArray[np.float64]
+    step: npt.NDArray[np.float64]
+    cond: npt.NDArray[np.float64]
+
+
+def pinv_newton_steps(
+    robot: DHRobot, T: npt.ArrayLike, q0: npt.ArrayLike, steps: int
+) -> NewtonHistory:
+    """Take ``steps`` undamped Newton steps ``dq = pinv(J) e`` (a naive approach).
+
+    No damping, no step limit, no joint limits: near a singularity the
+    smallest singular value of ``J`` is tiny, ``pinv(J)`` divides by it and the
+    step explodes.  Compare :func:`numeric`, whose damping keeps the step
+    bounded.  Values stay finite (``pinv`` cuts singular values below its
+    ``rcond``), never NaN.
+
+    Parameters
+    ----------
+    robot : DHRobot
+    T : array_like, shape (4, 4)
+        Target tool pose.
+    q0 : array_like, shape (n,)
+        Start (rad, m).
+    steps : int
+        Number of steps (>= 0).
+
+    Returns
+    -------
+    NewtonHistory
+    """
+    T = check_pose(T)
+    q = check_q(robot, q0, name="q0").copy()
+    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 0:
+        raise SandboxError(
+            f"pinv_newton_steps steps: expected an integer >= 0, got {steps!r}"
+        )
+    kin = _prepare(robot).kin
+    qs, step, cond = [q.copy()], [], []
+    for _ in range(steps):
+        Tq, J = _fk_jac_one(kin, q)
+        e = _log_error_one(Tq, T)
+        s = np.linalg.svd(J, compute_uv=False)
+        cond.append(s[0] / s[-1] if s[-1] > 0 else math.inf)
+        dq = np.linalg.pinv(J) @ e
+        step.append(float(np.abs(dq).max()))
+        q = q + dq
+        qs.append(q.copy())
+    Q = np.array(qs)
+    pos, rot = pose_error(robot.fkine(Q), T)
+    return NewtonHistory(Q, pos, rot, np.array(step), np.array(cond))
