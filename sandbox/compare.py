@@ -175,7 +175,7 @@ def fk_vs_bullet(
     from sandbox.bullet import BulletArm
 
     Q = _samples(robot, samples, check_rng(rng))
-    with BulletArm(robot) as arm:
+    with BulletArm(robot, visuals=False) as arm:
         theirs = np.stack(
             [
                 np.concatenate(

@@ -97,6 +97,21 @@ def test_sdh_joint_turns_on_the_previous_z_axis() -> None:
     assert dh.find("origin").get("rpy") == f"{math.pi / 2!r} 0 0"
 
 
+def test_without_visuals_only_drops_visuals(builtin_robot: DHRobot) -> None:
+    full = ET.fromstring(to_urdf(builtin_robot))
+    bare = ET.fromstring(to_urdf(builtin_robot, visuals=False))
+    assert len(list(full.iter("visual"))) > builtin_robot.n
+    assert not list(bare.iter("visual"))
+    for elem in full.iter("link"):
+        for v in elem.findall("visual"):
+            elem.remove(v)
+
+    def tags(root: ET.Element) -> list[tuple[str, dict]]:
+        return [(e.tag, e.attrib) for e in root.iter()]
+
+    assert tags(full) == tags(bare)
+
+
 def test_name_is_escaped() -> None:
     robot = DHRobot([DHLink(a=1.0)], name='a "quoted" <arm> & co')
     root = ET.fromstring(to_urdf(robot))
