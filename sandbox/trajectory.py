@@ -293,7 +293,6 @@ def _quiet_toppra() -> Iterator[None]:
 
 def _solve(
     spline: CubicSpline,
-    ss: npt.NDArray[np.float64],
     grid: npt.NDArray[np.float64],
     vlim: npt.NDArray[np.float64],
     alim: npt.NDArray[np.float64],
@@ -335,9 +334,7 @@ def _failure(
         bad = np.flatnonzero(np.isnan(K).any(axis=1) | (K[:, 1] < K[:, 0]))
         if bad.size:
             i = int(bad[-1])
-            seg = int(
-                np.clip(np.searchsorted(ss, grid[i], side="right") - 1, 0, ss.size - 2)
-            )
+            seg = _segment(grid[i], ss)
             where = (
                 f" at grid point {i} of {grid.size} (path position {grid[i]:.4g}, "
                 f"between waypoints {seg} and {seg + 1})"
@@ -345,6 +342,27 @@ def _failure(
     return TrajectoryError(
         f"toppra could not parameterize the path ({data.return_code}): no "
         f"path velocity satisfies the velocity and acceleration limits{where}"
+    )
+
+
+def _segment(s: float, s_wp: npt.NDArray[np.float64]) -> int:
+    """Index i of the waypoint segment [i, i+1] holding path position s."""
+    return int(np.clip(np.searchsorted(s_wp, s, side="right") - 1, 0, s_wp.size - 2))
+
+
+def _stalled(
+    i: int,
+    grid: npt.NDArray[np.float64],
+    s_wp: npt.NDArray[np.float64],
+    vlim: npt.NDArray[np.float64],
+    alim: npt.NDArray[np.float64],
+) -> TrajectoryError:
+    seg = _segment(grid[i], s_wp)
+    return TrajectoryError(
+        f"toppra returned a zero path velocity at grid point {i} of {grid.size} "
+        f"(between waypoints {seg} and {seg + 1}), so the arm would never "
+        f"arrive; the limits (smallest vmax {vlim.min():.3g}, amax "
+        f"{alim.min():.3g}) are too small for toppra's numerics at this path scale"
     )
 
 
@@ -412,19 +430,20 @@ def plan(
     for name, m in (("margin_v", margin_v), ("margin_a", margin_a)):
         if not (0 <= m < 0.5):
             raise TrajectoryError(f"{name} must be in [0, 0.5), got {m!r}")
-    ss, spline = _path(wp)
+    s_wp, spline = _path(wp)
     toppra_seconds = 0.0
     per_seg = grid_per_segment
     for attempt in range(1, MAX_ATTEMPTS + 1):
-        grid = _grid(ss, per_seg)
+        grid = _grid(s_wp, per_seg)
         t0 = time.perf_counter()
-        sd, data = _solve(
-            spline, ss, grid, vlim * (1 - margin_v), alim * (1 - margin_a)
-        )
+        sd, data = _solve(spline, grid, vlim * (1 - margin_v), alim * (1 - margin_a))
         toppra_seconds += time.perf_counter() - t0
         if sd is None:
-            raise _failure(data, grid, ss)
+            raise _failure(data, grid, s_wp)
         sd = np.maximum(sd, 0.0)
+        stall = np.flatnonzero(sd[1:-1] <= 0.0)
+        if stall.size:
+            raise _stalled(int(stall[0]) + 1, grid, s_wp, vlim, alim)
         ds = np.diff(grid)
         us = 0.5 * (sd[1:] ** 2 - sd[:-1] ** 2) / ds
         ts = np.concatenate([[0.0], np.cumsum(2 * ds / (sd[:-1] + sd[1:]))])
@@ -440,7 +459,7 @@ def plan(
             margin_v=margin_v, margin_a=margin_a, optimality=optimality,
         )  # fmt: skip
         if check_qlim:
-            _check_spline_qlim(robot, q, t_check, ts, grid, ss)
+            _check_spline_qlim(robot, q, t_check, ts, grid, s_wp)
         if report.within():
             break
         # Widen each margin to the observed excess (plus the first margin) and
@@ -459,7 +478,7 @@ def plan(
             f"{report.max_acc_ratio:.4f}); "
             "add waypoints where the path bends sharply"
         )
-    wp_times = np.interp(ss, grid, ts)
+    wp_times = np.interp(s_wp, grid, ts)
     return Trajectory(
         waypoints=wp,
         vmax=vlim,
@@ -492,7 +511,7 @@ def _check_spline_qlim(
         return
     k, j = (int(v) for v in np.argwhere(over)[0])
     s = np.interp(t[k], ts, grid)
-    seg = int(np.clip(np.searchsorted(ss, s, side="right") - 1, 0, ss.size - 2))
+    seg = _segment(s, ss)
     raise TrajectoryError(
         f"the spline through the waypoints leaves the limits of joint {j + 1} "
         f"between waypoints {seg} and {seg + 1} (q{j + 1} = {q[k, j]:.6g}, limits "
@@ -542,8 +561,8 @@ def bench_cases(
         def full(wp=wp, per_seg=per_seg) -> Trajectory:
             return plan(robot, wp, vlim, alim, grid_per_segment=per_seg)
 
-        def raw(spline=spline, ss=ss, grid=grid) -> Any:
-            return _solve(spline, ss, grid, vlim, alim)
+        def raw(spline=spline, grid=grid) -> Any:
+            return _solve(spline, grid, vlim, alim)
 
         cases.append((f"plan/m={m}/grid={per_seg}", full))
         cases.append((f"toppra/m={m}/grid={per_seg}", raw))
