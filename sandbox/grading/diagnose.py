@@ -72,7 +72,9 @@ def _bad_last_row(got: np.ndarray | None, atol: float) -> bool:
     return got.shape == (4, 4) and not np.all(np.abs(got[3] - _LAST_ROW) <= atol)
 
 
-def _worst(got: np.ndarray | None, want: np.ndarray) -> str:
+def _worst(
+    got: np.ndarray | None, want: np.ndarray, names: tuple[str, ...] | None = None
+) -> str:
     if got is None:
         return ""
     if got.shape != want.shape:
@@ -83,6 +85,8 @@ def _worst(got: np.ndarray | None, want: np.ndarray) -> str:
     else:
         idx = np.unravel_index(int(np.argmax(diff)), got.shape)
     where = f" [{', '.join(str(int(i)) for i in idx)}]" if got.ndim else ""
+    if names is not None and got.ndim == 1 and len(names) == got.shape[0]:
+        where = f" {names[int(idx[0])]}"
     return (
         f"worst element{where}: expected {float(want[idx]):.6f}, "
         f"got {float(got[idx]):.6f} (off by {float(diff[idx]):.3g})"
@@ -127,7 +131,9 @@ def grade_outputs(
         Check(
             c.label,
             passed,
-            "" if passed else (f"raised {o.error}" if o.error else _worst(g, w)),
+            ""
+            if passed
+            else (f"raised {o.error}" if o.error else _worst(g, w, spec.element_names)),
         )
         for c, o, g, w, passed in zip(cases, outputs, got, want, ok, strict=True)
     )
@@ -151,7 +157,7 @@ def grade_outputs(
         want[first].tolist(),
         None if got[first] is None else got[first].tolist(),
         outputs[first].error,
-        _worst(got[first], want[first]),
+        _worst(got[first], want[first], spec.element_names),
     )
     errors = [o.error for o in outputs if o.error]
     if len(errors) == len(outputs):
@@ -169,7 +175,8 @@ def grade_outputs(
     findings: list[Finding] = []
     compare = list(got)
     reference = list(want)
-    if spec.homogeneous and any(_bad_last_row(g, spec.atol) for g in got):
+    projected = spec.homogeneous and any(_bad_last_row(g, spec.atol) for g in got)
+    if projected:
         findings.append(
             Finding(
                 "not-homogeneous",
@@ -192,7 +199,7 @@ def grade_outputs(
         failing = [i for i, passed in enumerate(ok) if not passed]
         for mistake in spec.mistakes:
             variant = _variant_outputs(mistake, cases)
-            if findings:
+            if projected:
                 variant = [_top(v) for v in variant]
             hits = [
                 _close(g, v, spec.atol) for g, v in zip(compare, variant, strict=True)

@@ -116,6 +116,9 @@ class ExerciseSpec:
         The lesson behind the exercise as a whole.
     fmt_args : callable, optional
         ``fmt_args(args) -> str``: a case's inputs as the report shows them.
+    element_names : tuple of str, optional
+        Names of the elements of a vector output (``("q", "qd", "qdd")``),
+        used in the report instead of indices.
     """
 
     name: str
@@ -131,6 +134,7 @@ class ExerciseSpec:
     mistakes: tuple[Mistake, ...] = field(default_factory=tuple)
     homogeneous: bool = False
     fmt_args: Callable[[tuple[Any, ...]], str] | None = None
+    element_names: tuple[str, ...] | None = None
 
     @property
     def codes(self) -> tuple[str, ...]:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import importlib.util
 import json
 import shutil
 import time
@@ -12,7 +13,7 @@ import pytest
 
 from sandbox.cli import main
 from sandbox.errors import GradingError
-from sandbox.grading import get_exercise, grade, grade_folder
+from sandbox.grading import all_exercises, get_exercise, grade, grade_folder
 from sandbox.grading.runner import run_student
 
 HERE = Path(__file__).parent
@@ -165,7 +166,7 @@ def test_list(capsys):
         assert name in out
     code, out, _ = _run(capsys, "--list", "--json")
     names = [e["exercise"] for e in json.loads(out)]
-    assert names[:3] == ["link-sdh", "link-mdh", "fkine"]
+    assert names == ["link-sdh", "link-mdh", "fkine", "jacobian", "encoder", "quintic"]
 
 
 def test_function_errors_are_a_verdict_not_exit_2():
@@ -183,12 +184,31 @@ def test_unknown_mistake_is_said_honestly():
         assert "No known mistake explains your outputs" in report.message
 
 
-@pytest.mark.parametrize("spec_name", ["link-sdh", "link-mdh", "fkine"])
-def test_templates_raise_not_implemented(spec_name):
-    spec = get_exercise(spec_name)
-    report = grade(spec, TEMPLATES / spec.template)
-    assert report.score == 0 and report.diagnosis == ()
-    assert "The template is not filled in yet" in report.message
+def test_templates_raise_not_implemented():
+    """Every template imports, defines the function, and raises exNN: ..."""
+    for spec in all_exercises():
+        report = grade(spec, TEMPLATES / spec.template)
+        assert report.score == 0 and report.diagnosis == (), spec.name
+        assert "The template is not filled in yet" in report.message
+        assert f"NotImplementedError: ex{spec.number:02d}: " in report.message
+
+
+def test_student_pytest_file(monkeypatch):
+    """lessons/exercises/test_exNN_*.py grades $SANDBOX_SOLUTION or the template."""
+    for spec in all_exercises():
+        assert (TEMPLATES / f"test_{spec.template}").is_file(), spec.name
+    path = TEMPLATES / "test_ex03_fkine.py"
+    loader = importlib.util.spec_from_file_location("student_test_ex03", path)
+    module = importlib.util.module_from_spec(loader)
+    loader.loader.exec_module(module)
+    monkeypatch.setenv("SANDBOX_SOLUTION", str(RIGHT / "fkine.py"))
+    module.test_fkine()  # passes silently
+    monkeypatch.setenv("SANDBOX_SOLUTION", str(WRONG / "fkine" / "reversed-order.py"))
+    with pytest.raises(pytest.fail.Exception, match=r"Diagnosis \[reversed-order\]"):
+        module.test_fkine()
+    monkeypatch.delenv("SANDBOX_SOLUTION")
+    with pytest.raises(pytest.fail.Exception, match="template is not filled in"):
+        module.test_fkine()
 
 
 def test_student_file_is_not_modified(tmp_path):

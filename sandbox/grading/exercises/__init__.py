@@ -17,6 +17,9 @@ _MODULES = (
     "ex01_link_sdh",
     "ex02_link_mdh",
     "ex03_fkine",
+    "ex04_jacobian",
+    "ex05_encoder",
+    "ex06_quintic",
 )
 
 

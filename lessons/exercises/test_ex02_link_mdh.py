@@ -1,0 +1,26 @@
+"""Grade exercise 2 (link-mdh) with pytest.
+
+    pytest lessons/exercises/test_ex02_link_mdh.py
+        grades ex02_link_mdh.py next to this file (edit it in place), or
+    SANDBOX_SOLUTION=path/to/mine.py pytest lessons/exercises/test_ex02_link_mdh.py
+        grades your own copy.
+
+The failure message is the grader's report: the mistake, the first failing
+case and the lesson to read.  Same verdict as 'sandbox grade link-mdh FILE'.
+"""
+
+import pytest
+
+from sandbox.errors import GradingError
+from sandbox.grading import grade
+from sandbox.grading.student import solution_path
+
+
+def test_link_mdh():
+    path = solution_path(__file__, "ex02_link_mdh.py")
+    try:
+        report = grade("link-mdh", path)
+    except GradingError as exc:
+        pytest.fail(f"cannot grade: {exc}", pytrace=False)
+    if not report.passed:
+        pytest.fail(report.render(), pytrace=False)

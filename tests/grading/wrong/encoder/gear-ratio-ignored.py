@@ -1,0 +1,7 @@
+"""Forgets the gearbox."""
+
+import math
+
+
+def counts_from_angle(q, counts_per_rev, gear_ratio):
+    return round(q * counts_per_rev / (2 * math.pi))

@@ -1,0 +1,7 @@
+"""int() truncates."""
+
+import math
+
+
+def counts_from_angle(q, counts_per_rev, gear_ratio):
+    return int(q * counts_per_rev * gear_ratio / (2 * math.pi))
