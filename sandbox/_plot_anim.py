@@ -9,10 +9,13 @@ import io
 import os
 import tempfile
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from mpl_toolkits.mplot3d.art3d import Line3D
 from PIL import Image
 
 from sandbox._checks import check_q
@@ -94,6 +97,7 @@ def animation(
     )
 
     fig = new_figure(width / DPI, height / DPI)
+    canvas = cast(FigureCanvasAgg, fig.canvas)
     ax = axes3d(fig, 1, 1, 1)
     fig.subplots_adjust(left=0.0, right=0.93, bottom=0.02, top=0.9)
     s = 0.09 * reach(robot)
@@ -101,10 +105,10 @@ def animation(
     F = robot.fkine_all(q[idx])
     equal_3d(ax, np.concatenate([F[:, :, :3, 3].reshape(-1, 3), tool_p]), zoom=0.88)
     draw_frame(ax, robot.fkine_all(q[0])[0], s, "0", "base")
-    (trail,) = ax.plot([], [], [], color=SERIES_COLOURS[1], linewidth=2)
+    trail = cast(Line3D, ax.plot([], [], [], color=SERIES_COLOURS[1], linewidth=2)[0])
     name = robot.name or "robot"
     frames: list[Image.Image] = []
-    moving: list = []
+    moving: list[Any] = []
     for k, i in enumerate(idx):
         for artist in moving:
             artist.remove()
@@ -126,8 +130,8 @@ def animation(
             f"{name}   t = {tt[i] - tt[0]:.2f} s   ({k + 1}/{len(idx)})",
             fontsize=FONT["label"],
         )
-        fig.canvas.draw()
-        rgba = np.asarray(fig.canvas.buffer_rgba())
+        canvas.draw()
+        rgba = np.asarray(canvas.buffer_rgba())
         frames.append(Image.fromarray(rgba[..., :3].copy()))
     # One adaptive palette for all frames (from a few of them), no dithering:
     # deterministic and free of flicker.

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
-from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from mpl_toolkits.mplot3d.axes3d import Axes3D
 
 from sandbox._checks import check_pose, check_q
 from sandbox._plot_common import (
@@ -26,6 +26,7 @@ from sandbox._plot_common import (
     draw_arm,
     draw_frame,
     equal_3d,
+    figure_of,
     finish,
     format_q_deg,
     labels_or_default,
@@ -61,7 +62,7 @@ def _title(robot: DHRobot) -> str:
     return f"{robot.name or 'robot'}: {convention_name(robot)}"
 
 
-def _legend(ax: Axes) -> None:
+def _legend(ax: Axes3D) -> None:
     ax.legend(loc="upper left", fontsize=FONT["legend"], framealpha=0.85)
 
 
@@ -72,13 +73,13 @@ def robot(
     labels: Sequence[str] | None = None,
     frames: bool = True,
     title: str | None = None,
-    ax: Axes | None = None,
+    ax: Axes3D | None = None,
     path: str | os.PathLike[str] | None = None,
 ) -> Figure | Path:
     """Draw the arm at one or more configurations overlaid in one 3D view."""
     Q = _configurations(robot, q)
     names = labels_or_default(labels, len(Q))
-    fig = new_figure(9.0, 8.0) if ax is None else ax.figure
+    fig = new_figure(9.0, 8.0) if ax is None else figure_of(ax)
     if ax is None:
         ax = axes3d(fig, 1, 1, 1)
         fig.subplots_adjust(left=0.0, right=0.95, bottom=0.03, top=0.9)
@@ -327,7 +328,7 @@ def tool_path(
     q: npt.ArrayLike,
     *,
     title: str | None = None,
-    ax: Axes | None = None,
+    ax: Axes3D | None = None,
     path: str | os.PathLike[str] | None = None,
 ) -> Figure | Path:
     """Draw the tool-point path of a joint trajectory ``q`` (m, n) in 3D."""
@@ -337,7 +338,7 @@ def tool_path(
             f"q for {robot.name or 'the robot'!r} needs shape (m, {robot.n}) with "
             f"m >= 2 samples, got {q.shape}"
         )
-    fig = new_figure(9.0, 8.0) if ax is None else ax.figure
+    fig = new_figure(9.0, 8.0) if ax is None else figure_of(ax)
     if ax is None:
         ax = axes3d(fig, 1, 1, 1)
         fig.subplots_adjust(left=0.0, right=0.95, bottom=0.03, top=0.9)

@@ -17,6 +17,7 @@ import io
 import os
 from collections.abc import Sequence
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import numpy.typing as npt
@@ -24,7 +25,7 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
-from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers "3d")
+from mpl_toolkits.mplot3d.axes3d import Axes3D  # also registers "3d"
 
 from sandbox._io import atomic_write_bytes
 from sandbox.dh import DHRobot
@@ -76,6 +77,11 @@ def save(fig: Figure, path: str | os.PathLike[str]) -> Path:
     return atomic_write_bytes(path, png_bytes(fig))
 
 
+def figure_of(ax: Axes) -> Figure:
+    """The (root) Figure an axes belongs to."""
+    return cast(Figure, ax.get_figure(root=True))
+
+
 def finish(fig: Figure, path: str | os.PathLike[str] | None) -> Figure | Path:
     """Return the figure, or write it and return the path."""
     if path is None:
@@ -108,9 +114,9 @@ def reach(robot: DHRobot) -> float:
     return max(total, 1e-3)
 
 
-def axes3d(fig: Figure, *args: int) -> Axes:
+def axes3d(fig: Figure, *args: int) -> Axes3D:
     """A 3D axes with units on the axes and legible ticks."""
-    ax = fig.add_subplot(*args, projection="3d")
+    ax = cast(Axes3D, fig.add_subplot(*args, projection="3d"))
     for set_label, name in (
         (ax.set_xlabel, "x [m]"),
         (ax.set_ylabel, "y [m]"),
@@ -137,7 +143,7 @@ def axis_key(fig: Figure) -> None:
 
 
 def equal_3d(
-    ax: Axes, points: npt.ArrayLike, margin: float = 0.08, zoom: float = 1.0
+    ax: Axes3D, points: npt.ArrayLike, margin: float = 0.08, zoom: float = 1.0
 ) -> None:
     """Cube limits around ``points`` (k, 3) and a 1:1:1 box: equal scaling."""
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
@@ -151,7 +157,7 @@ def equal_3d(
 
 
 def draw_frame(
-    ax: Axes,
+    ax: Axes3D,
     T: npt.NDArray[np.float64],
     s: float,
     label: str | None,
@@ -185,6 +191,7 @@ def draw_frame(
             pos[1],
             pos[2],
             label,
+            None,
             fontsize=FONT["frame"],
             color=text_colour,
             alpha=alpha,
@@ -196,7 +203,7 @@ def draw_frame(
 
 
 def draw_arm(
-    ax: Axes,
+    ax: Axes3D,
     robot: DHRobot,
     q: npt.NDArray[np.float64],
     *,

@@ -9,14 +9,16 @@ from __future__ import annotations
 import os
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import numpy.typing as npt
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.patches import Polygon
 
 from sandbox._checks import check_q
-from sandbox._plot_common import FONT, SERIES_COLOURS, finish, new_figure
+from sandbox._plot_common import FONT, SERIES_COLOURS, figure_of, finish, new_figure
 from sandbox.dh import DHRobot, condition_number, manipulability
 from sandbox.errors import SandboxError, ShapeError
 
@@ -152,7 +154,7 @@ def error_histograms(
     if hi_e <= lo_e:
         hi_e = lo_e + 1
     edges = np.logspace(lo_e, hi_e, bins + 1)
-    fig = new_figure(10.0, 7.5) if ax is None else ax.figure
+    fig = new_figure(10.0, 7.5) if ax is None else figure_of(ax)
     if ax is None:
         ax = fig.add_subplot(1, 1, 1)
         fig.subplots_adjust(
@@ -163,7 +165,7 @@ def error_histograms(
         note = f", {zeros} at or below {ERROR_FLOOR:.0e} (first bin)" if zeros else ""
         _, _, patches = ax.hist(
             clipped[label],
-            bins=edges,
+            bins=edges.tolist(),
             histtype="step",
             linewidth=2.2,
             color=SERIES_COLOURS[(i + 1) % len(SERIES_COLOURS)],
@@ -172,7 +174,7 @@ def error_histograms(
                 f"max {arr.max():.1e}{note}"
             ),
         )
-        for patch in patches:
+        for patch in cast(list[Polygon], patches):
             patch.set_gid(f"hist:{label}")
     ax.set_xscale("log")
     ax.set_xlabel(xlabel + " (log scale)", fontsize=FONT["label"])

@@ -9,12 +9,12 @@ from pathlib import Path
 import numpy as np
 
 from sandbox.cli._common import add_robot, joint_values, robot_from
-from sandbox.dh import convert
+from sandbox.dh import Convention, convert
 from sandbox.errors import SandboxError
 from sandbox.tables import pose_from_xyz_rpy
 from sandbox.units import rad_from_deg
 
-_FRAMES = {"sdh": "standard", "mdh": "modified"}
+_FRAMES: dict[str, Convention] = {"sdh": "standard", "mdh": "modified"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
