@@ -32,7 +32,7 @@ print(json.dumps({"code": code, "pyplot": "matplotlib.pyplot" in sys.modules}))
 def test_lessons_are_found_in_order() -> None:
     numbers = [info.number for info in LESSONS]
     assert numbers == sorted(numbers) and len(set(numbers)) == len(numbers)
-    assert {1, 2, 10} <= set(numbers)
+    assert {1, 2, 3, 10} <= set(numbers)
 
 
 @pytest.mark.parametrize("info", LESSONS, ids=[i.slug for i in LESSONS])
@@ -70,4 +70,6 @@ def test_lesson_runs_and_every_claim_holds(info, tmp_path: Path) -> None:
         data = (out / image["file"]).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, image
     assert (out / "transcript.txt").read_text().count("Step ") >= 3
-    assert proc.stderr == "", proc.stderr
+    # pybullet prints its build time on import; nothing else may appear
+    noise = [ln for ln in proc.stderr.splitlines() if "pybullet build time" not in ln]
+    assert not noise, proc.stderr
