@@ -112,8 +112,9 @@ def rpy_from_matrix(R: npt.ArrayLike) -> tuple[float, float, float]:
     Examples
     --------
     >>> import numpy as np
-    >>> [round(v, 6) for v in rpy_from_matrix(np.eye(3))]
-    [0.0, 0.0, 0.0]
+    >>> R = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+    >>> [round(v, 6) for v in rpy_from_matrix(R)]  # Ry(pi/2): gimbal lock
+    [0.0, 1.570796, 0.0]
     """
     R = np.asarray(R, dtype=np.float64)
     yaw = math.atan2(R[1, 0], R[0, 0])
@@ -122,7 +123,7 @@ def rpy_from_matrix(R: npt.ArrayLike) -> tuple[float, float, float]:
     M = Rz_t @ R
     roll = math.atan2(-M[1, 2], M[1, 1])
     pitch = math.atan2(-M[2, 0], M[0, 0])
-    return roll, pitch, yaw
+    return roll + 0.0, pitch + 0.0, yaw + 0.0  # + 0.0: no negative zeros
 
 
 def _origin(T: npt.ArrayLike) -> str:

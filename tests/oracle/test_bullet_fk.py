@@ -155,3 +155,30 @@ def test_iiwa_urdf_differs_from_the_table_by_constant_offsets() -> None:
     np.testing.assert_allclose(res.T_base, np.eye(4), rtol=0, atol=1e-6)
     assert res.passed, res
     assert max(res.frame_pos_spread) < BULLET_F32_ATOL_M
+
+
+def test_iiwa_offsets_exact_reading() -> None:
+    # Read exactly (COM fields with the inertial frame removed), the spread left
+    # is only the URDF's own rounding of pi/2 (1.57079632679).
+    from sandbox.compare import compare_vendor
+
+    robot = sandbox.load_robot("iiwa14")
+    res = compare_vendor(robot, IIWA_URDF, "lbr_iiwa_link_7", 20, rng=2, exact=True)
+    spread = max(
+        res.ee_pos_spread,
+        res.ee_rot_spread,
+        *res.frame_pos_spread,
+        *res.frame_rot_spread,
+    )
+    assert spread < VENDOR_EXACT_ATOL, res
+    # Frames 1, 3, 5 of the xacro sit at the joint housings, below the DH
+    # frames; 2, 5, 6 are turned half a turn about z.
+    np.testing.assert_allclose(
+        res.frame_offsets[:, 2, 3],
+        [-0.2025, 0, -0.2155, 0, -0.2155, 0, -0.045],
+        rtol=0,
+        atol=1e-9,
+    )
+    np.testing.assert_allclose(
+        res.frame_offsets[:, 0, 0], [1, -1, 1, 1, -1, -1, 1], rtol=0, atol=1e-9
+    )
