@@ -395,7 +395,7 @@ class Interpreter:
         out = []
         for v in index.ravel(order="F"):
             if not (math.isfinite(v) and v == int(v) and v >= 1):
-                raise self.fail(line, f"index {v!r} is not a positive integer")
+                raise self.fail(line, f"index {float(v)!r} is not a positive integer")
             k = int(v) - 1
             if k >= extent and not grow:
                 raise self.fail(line, f"index {k + 1} exceeds the {extent} elements")

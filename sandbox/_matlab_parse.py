@@ -119,7 +119,9 @@ def _fail(where: str, line: int, message: str) -> MatlabError:
 def _value_end(tok: Token | None) -> bool:
     if tok is None:
         return False
-    if tok.kind in ("NUM", "ID", "STR", "DQSTR"):
+    if tok.kind == "ID":
+        return tok.value not in _KEYWORDS - {"end"} and tok.value not in _REFUSED_KEYWORDS
+    if tok.kind in ("NUM", "STR", "DQSTR"):
         return True
     return tok.kind == "OP" and tok.value in (")", "]", "}", "'", ".'")
 
