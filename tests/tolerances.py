@@ -43,3 +43,11 @@ TRAJ_WAYPOINT_ATOL = 1e-9
 TRAJ_FD_ATOL = 5e-5
 #: [s] time step of those central differences.
 TRAJ_FD_STEP = 1e-6
+#: [rad] a closed-form solution "is" a given configuration when every joint
+#: agrees modulo 2 pi to this: far above the solver's rounding (~1e-14) and
+#: the wrist's near-singular conditioning (eps / sin(theta5)), far below any
+#: distinct branch.
+IK_MATCH_ATOL_RAD = 1e-6
+#: [m or rad per rad] smallest singular value of the Jacobian that counts as
+#: singular at a configuration built to be exactly singular (rounding ~1e-15).
+IK_SINGULAR_SIGMA = 1e-9

@@ -104,8 +104,16 @@ def _sign(value: float) -> float:
     return 1.0 if value > 0 else -1.0
 
 
+def _snap(x: float) -> float:
+    """``x`` with values within GEOMETRY_ATOL of 0 or +-1 made exact."""
+    for exact in (0.0, 1.0, -1.0):
+        if _is(x, exact):
+            return exact
+    return x
+
+
 def _fmt(x: float) -> str:
-    return f"{x:.6g}"
+    return f"{x:.10g}"
 
 
 def _problems(sdh: DHRobot, family: str) -> list[str]:
@@ -170,7 +178,9 @@ def _build(robot: DHRobot, sdh: DHRobot, family: str) -> Geometry:
         h = d[1] + ca2 * d[2] + ca2 * ca3 * d[3]
         L3, phi3 = a[2], 0.0
     else:
-        sa3, ca3 = math.sin(al[2]), math.cos(al[2])
+        # a general twist, but exact where it is 0, +-pi/2 or pi: cos(pi/2) is
+        # 6e-17 in floating point, and d4 * 6e-17 would fake a lateral offset
+        sa3, ca3 = (_snap(f(al[2])) for f in (math.sin, math.cos))
         # The wrist centre in frame 2 is Rz(theta3) (a3, -sa3 d4, d3 + ca3 d4).
         h = d[1] + ca2 * (d[2] + ca3 * d[3])
         bx, by = a[2], -ca2 * sa3 * d[3]

@@ -72,6 +72,15 @@ TAU = 2.0 * math.pi
 #: count as reachable (then clamped).  Rounding of a reachable target
 #: produces about 1e-16; clamping 1e-12 moves the tool by under 1e-12 m.
 REACH_RTOL = 1e-12
+# [m^2] absolute floor of that test, for p on axis 1 with h = 0: clamping
+# r^2 - h^2 = -1e-30 moves the point by at most sqrt(1e-30) = 1e-15 m.
+_REACH_FLOOR_M2 = 1e-30
+#: [unitless] inside the reachable range, an elbow cosine within this of +-1,
+#: or a shoulder discriminant below this (relative to r^2 + h^2), is snapped
+#: onto the singularity, so that its two branches become one solution instead
+#: of two that differ by ~sqrt(eps) = 1.5e-8 rad, the noise of arccos there.
+#: Snapping moves the tool by under 1e-13 m for arms up to a few metres.
+SNAP_RTOL = 1e-13
 #: [rad] two solutions whose joints all agree to this (modulo 2 pi) are one.
 DUPLICATE_ATOL = 1e-9
 #: [rad] a solution this far outside a joint limit is clipped onto it.
@@ -86,6 +95,8 @@ _MATH = SimpleNamespace(
     maximum=max,
     abs=abs,
     clip=lambda x, lo, hi: min(max(x, lo), hi),
+    where=lambda cond, x, y: x if cond else y,
+    copysign=math.copysign,
 )
 _NUMPY = SimpleNamespace(
     sin=np.sin,
@@ -96,6 +107,8 @@ _NUMPY = SimpleNamespace(
     maximum=np.maximum,
     abs=np.abs,
     clip=np.clip,
+    where=np.where,
+    copysign=np.copysign,
 )
 
 # Each step below works on Python floats (``xp = _MATH``, the fast single
@@ -116,9 +129,10 @@ def _shoulder(g: Geometry, xp, px, py, k1):
     """
     h = g.h
     r2 = px * px + py * py
-    disc = r2 - h * h
-    ok = disc >= -REACH_RTOL * (r2 + h * h)
-    u = k1 * xp.sqrt(xp.maximum(disc, 0.0))
+    disc, scale = r2 - h * h, r2 + h * h
+    ok = disc >= -REACH_RTOL * scale - _REACH_FLOOR_M2
+    disc = xp.where(disc <= SNAP_RTOL * scale, 0.0, disc)
+    u = k1 * xp.sqrt(disc)
     return xp.atan2(py, px) - xp.atan2(-g.sa1 * h, u), ok
 
 
@@ -132,7 +146,9 @@ def _elbow(g: Geometry, xp, X, Y):
     """
     a2, L3 = g.a[1], g.L3
     c = (X * X + Y * Y - a2 * a2 - L3 * L3) / (2.0 * a2 * L3)
-    return xp.clip(c, -1.0, 1.0), xp.abs(c) <= 1.0 + REACH_RTOL
+    ok = xp.abs(c) <= 1.0 + REACH_RTOL
+    c = xp.where(xp.abs(c) >= 1.0 - SNAP_RTOL, xp.copysign(1.0, c), c)
+    return c, ok
 
 
 def _planar_2r(g: Geometry, xp, X, Y, c, k3):
@@ -451,7 +467,7 @@ def _stripped_target(g: Geometry, T: npt.ArrayLike) -> list[list[float]]:
         rows = _rigid_rows(M)
         if rows is not None:
             return rows
-    if arr is not None and arr.ndim >= 2 and arr.shape != (4, 4):
+    if arr is not None and arr.ndim > 2 and arr.shape[-2:] == (4, 4):
         raise ShapeError(
             f"T for analytic needs shape (4, 4), got {arr.shape}. "
             "Use analytic_batch for many targets."
