@@ -21,7 +21,8 @@ configuration (numpy's per-call overhead would dominate), and ``(N, 3)``
 arrays for batches, processed in chunks of :data:`CHUNK` rows so that the
 temporaries stay in cache (REFERENCE.md: one-shot N = 1e6 is 3x slower per
 configuration than 8192-row chunks).  Sines and cosines come from numpy in
-both paths.
+both paths.  With Numba installed, large batches go through the compiled
+loop in :mod:`sandbox._numba`, which repeats the same operations.
 """
 
 from __future__ import annotations
@@ -30,6 +31,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
+
+from sandbox import _numba
 
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot
@@ -165,6 +168,8 @@ def frames_batch(
     lead = q.shape[:-1]
     flat = q.reshape(-1, robot.n)
     N = flat.shape[0]
+    if N >= _numba.MIN_BATCH and _numba.available():
+        return _numba.frames_batch(robot, q, all_frames)
     shape = (N, robot.n + 1, 4, 4) if all_frames else (N, 4, 4)
     out = np.zeros(shape)
     for start in range(0, N, CHUNK):
