@@ -59,7 +59,41 @@ def animation(
     width: int = 480,
     height: int = 480,
 ) -> Path:
-    """Write an animated GIF of the arm following a joint trajectory."""
+    """Write an animated GIF of the arm following a joint trajectory.
+
+    Long trajectories are subsampled evenly to at most ``max_frames``
+    frames; each frame shows the skeleton, the tool triad and the tool path
+    so far, with the time in the title.  The frames share one adaptive
+    palette, without dithering, so the same inputs give the same bytes.
+
+    Parameters
+    ----------
+    robot : DHRobot
+    q : array_like, shape (m, n)
+        Joint samples [rad or m], m >= 2.
+    path : str or os.PathLike
+        ``.gif`` file to write (atomically, parent folders created).
+    t : array_like, shape (m,), optional
+        Sample times [s], strictly increasing; sets the frame duration so
+        the GIF plays in real time (at least 20 ms a frame).  Default 0.1 s
+        a sample.
+    max_frames : int
+        2 to 120 (default 40).
+    width, height : int
+        GIF size [pixels], 16 to 4096 (default 480 x 480).
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    ShapeError
+        ``q`` or ``t`` of the wrong shape, or ``t`` not increasing.
+    SandboxError
+        A name that is not ``.gif``, or ``max_frames``/size out of range.
+    """
     q = check_q(robot, q)
     if q.ndim != 2 or len(q) < 2:
         raise ShapeError(
@@ -163,7 +197,32 @@ def simulator_view(
     height: int = 480,
     path: str | os.PathLike[str] | None = None,
 ) -> Figure | Path:
-    """Our frame plot next to PyBullet's TinyRenderer picture of the same q."""
+    """Our frame plot next to PyBullet's TinyRenderer picture of the same q.
+
+    The right panel is ``sandbox.bullet.BulletArm(robot).snapshot(...)``,
+    rendered headless (DIRECT mode) from the URDF we generate: what the
+    simulator sees, to compare with the frames we computed on the left.
+
+    Parameters
+    ----------
+    robot : DHRobot
+    q : array_like, shape (n,)
+        Joint values [rad or m].
+    width, height : int
+        Size of the simulator's image [pixels] (default 480 x 480).
+    path : str or os.PathLike, optional
+        PNG file to write; by default the Figure is returned.
+
+    Returns
+    -------
+    Figure or Path
+        The figure, or the path written when ``path`` is given.
+
+    Raises
+    ------
+    SandboxError
+        When ``sandbox.bullet`` (pybullet) is not available.
+    """
     q = check_q(robot, q)
     if q.ndim != 1:
         raise ShapeError(

@@ -16,7 +16,7 @@ import numpy.typing as npt
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.axes3d import Axes3D
 
-from sandbox._checks import check_pose, check_q
+from sandbox._checks import check_q
 from sandbox._plot_common import (
     FONT,
     SERIES_COLOURS,
@@ -76,7 +76,47 @@ def robot(
     ax: Axes3D | None = None,
     path: str | os.PathLike[str] | None = None,
 ) -> Figure | Path:
-    """Draw the arm at one or more configurations overlaid in one 3D view."""
+    """Draw the arm at one or more configurations overlaid in one 3D view.
+
+    The skeleton (gid ``"arm<i>:skeleton"``) runs through the origins of
+    ``robot.fkine_all(q)``: the base frame, then DH frames 1..n; a dashed
+    segment joins frame n to the tool point.  Every DH frame is an x/y/z
+    triad (red/green/blue) labelled 0..n; the tool (and the world, when the
+    base is not the identity) get their own triads.  Coincident origins share
+    one label (``"4,5,6 tool"`` for a spherical wrist).
+
+    Parameters
+    ----------
+    robot : DHRobot
+        The arm, drawn in its own convention (see :func:`conventions`).
+    q : array_like, shape (n,) or (k, n)
+        Joint values [rad or m]; up to 8 configurations are overlaid, each in
+        its own colour with a legend entry (e.g. q next to the same numbers
+        read as degrees, the classic pitfall).
+    labels : sequence of str, optional
+        One legend label per configuration.
+    frames : bool
+        Draw the triads (default) or only the skeleton.
+    title : str, optional
+        Default: robot, convention and (for one q) q in degrees.
+    ax : Axes3D, optional
+        Draw into this 3D axes instead of a new 900 x 800 px figure.
+    path : str or os.PathLike, optional
+        PNG file to write (atomically, parent folders created); by default
+        the Figure is returned and nothing is written.
+
+    Returns
+    -------
+    Figure or Path
+        The figure, or the path written when ``path`` is given.
+
+    Raises
+    ------
+    ShapeError
+        ``q`` of the wrong shape, not finite, or more than 8 configurations.
+    SandboxError
+        ``labels`` of the wrong length, or ``path`` not a ``.png`` name.
+    """
     Q = _configurations(robot, q)
     names = labels_or_default(labels, len(Q))
     fig = new_figure(9.0, 8.0) if ax is None else figure_of(ax)
@@ -181,7 +221,29 @@ def configurations(
     title: str | None = None,
     path: str | os.PathLike[str] | None = None,
 ) -> Figure | Path:
-    """Draw up to 8 configurations side by side, each in its own panel."""
+    """Draw up to 8 configurations side by side, each in its own panel.
+
+    Every panel shows the same cube of space, so arms compare in size;
+    titles carry the label and q in degrees.
+
+    Parameters
+    ----------
+    robot : DHRobot
+    q : array_like, shape (k, n)
+        Joint values [rad or m], 1 <= k <= 8.
+    labels : sequence of str, optional
+        One title per panel.
+    title : str, optional
+        Figure title; default robot and convention.
+    path : str or os.PathLike, optional
+        PNG file to write (atomically, parent folders created); by default
+        the Figure is returned and nothing is written.
+
+    Returns
+    -------
+    Figure or Path
+        The figure, or the path written when ``path`` is given.
+    """
     Q = _configurations(robot, q)
     names = labels_or_default(labels, len(Q))
     titles = [
@@ -200,7 +262,28 @@ def conventions(
     *,
     path: str | os.PathLike[str] | None = None,
 ) -> Figure | Path:
-    """Draw the SDH and MDH frames of the same arm at ``q`` side by side."""
+    """Draw the SDH and MDH frames of the same arm at ``q`` side by side.
+
+    Both panels come from :func:`sandbox.dh.convert`, so the tool pose is the
+    same while the intermediate frames sit in different places: in SDH joint
+    i turns about z of frame i-1, in MDH about z of frame i.  Gids are
+    ``"sdh:..."`` and ``"mdh:..."``.
+
+    Parameters
+    ----------
+    robot : DHRobot
+        Either convention.
+    q : array_like, shape (n,)
+        Joint values [rad or m].
+    path : str or os.PathLike, optional
+        PNG file to write (atomically, parent folders created); by default
+        the Figure is returned and nothing is written.
+
+    Returns
+    -------
+    Figure or Path
+        The figure, or the path written when ``path`` is given.
+    """
     q = check_q(robot, q)
     if q.ndim != 1:
         raise ShapeError(
@@ -234,95 +317,6 @@ def conventions(
     return finish(fig, path)
 
 
-def branch_labels(robot: DHRobot, solutions: npt.ArrayLike) -> list[str]:
-    """Name each IK solution of a 6R arm by its branch.
-
-    ``front``/``back``: the wrist point lies ahead of or behind the shoulder
-    along x of SDH frame 1; ``elbow up``/``down``: the elbow lies above or
-    below the shoulder-wrist line (world z); ``wrist +``/``-``: the sign of
-    sin(q5 + theta5).  Other arms get ``solution i``.
-    """
-    Q = np.asarray(solutions, dtype=np.float64)
-    if Q.ndim != 2 or Q.shape[1] != robot.n:
-        raise ShapeError(
-            f"solutions for {robot.name or 'the robot'!r} need shape (k, "
-            f"{robot.n}), got {Q.shape}"
-        )
-    if robot.n != 6 or robot.is_prismatic.any():
-        return [f"solution {i + 1}" for i in range(len(Q))]
-    sdh = convert(robot, "standard")
-    F = sdh.fkine_all(Q)
-    shoulder, elbow, wrist = F[:, 1, :3, 3], F[:, 2, :3, 3], F[:, 4, :3, 3]
-    x1 = F[:, 1, :3, 0]
-    front = np.einsum("ki,ki->k", wrist - shoulder, x1) >= 0
-    line = wrist - shoulder
-    t = np.einsum("ki,ki->k", elbow - shoulder, line) / np.maximum(
-        np.einsum("ki,ki->k", line, line), 1e-12
-    )
-    on_line = shoulder + t[:, None] * line
-    up = elbow[:, 2] >= on_line[:, 2]
-    flip = np.sin(Q[:, 4] + sdh.links[4].theta) >= 0
-    return [
-        f"{i + 1}: {'front' if f else 'back'}, elbow {'up' if u else 'down'}, "
-        f"wrist {'+' if w else '-'}"
-        for i, (f, u, w) in enumerate(zip(front, up, flip, strict=True))
-    ]
-
-
-def ik_solutions(
-    robot: DHRobot,
-    T: npt.ArrayLike,
-    solutions: npt.ArrayLike,
-    *,
-    labels: Sequence[str] | None = None,
-    path: str | os.PathLike[str] | None = None,
-) -> Figure | Path:
-    """Draw every IK solution for one target, one small arm per branch."""
-    T = check_pose(T)
-    if T.shape != (4, 4):
-        raise ShapeError(f"T needs shape (4, 4), got {T.shape}")
-    Q = np.asarray(solutions, dtype=np.float64)
-    if Q.ndim != 2 or Q.shape[1] != robot.n:
-        raise ShapeError(
-            f"solutions for {robot.name or 'the robot'!r} need shape (k, "
-            f"{robot.n}), got {Q.shape}"
-        )
-    xyz = ", ".join(f"{v:.3f}" for v in T[:3, 3])
-    head = f"{robot.name or 'robot'}: IK solutions for the target at [{xyz}] m"
-    if len(Q) == 0:
-        fig = new_figure(9.0, 8.0)
-        ax = axes3d(fig, 1, 1, 1)
-        pts = draw_arm(
-            ax,
-            robot,
-            np.zeros(robot.n),
-            colour=SERIES_COLOURS[6],
-            label=None,
-            gid="arm0",
-            frames=False,
-            alpha=0.5,
-        )
-        pts = np.concatenate(
-            [pts, draw_frame(ax, T, 0.16 * reach(robot), "target", "target")]
-        )
-        equal_3d(ax, pts)
-        ax.set_title(
-            head + "\nno solution: the target is unreachable (arm shown at q = 0)",
-            fontsize=FONT["title"],
-        )
-        return finish(fig, path)
-    Q = _configurations(robot, Q)
-    names = (
-        branch_labels(robot, Q) if labels is None else labels_or_default(labels, len(Q))
-    )
-    err = np.linalg.norm(robot.fkine(Q)[:, :3, 3] - T[:3, 3], axis=-1)
-    titles = [f"{name}\n|dp| = {e:.1e} m" for name, e in zip(names, err, strict=True)]
-    fig = _panels(
-        robot, Q, titles, f"{head}: {len(Q)} branches", target=T, panel_in=4.0
-    )
-    return finish(fig, path)
-
-
 def tool_path(
     robot: DHRobot,
     q: npt.ArrayLike,
@@ -331,7 +325,27 @@ def tool_path(
     ax: Axes3D | None = None,
     path: str | os.PathLike[str] | None = None,
 ) -> Figure | Path:
-    """Draw the tool-point path of a joint trajectory ``q`` (m, n) in 3D."""
+    """Draw the tool-point path of a joint trajectory in 3D.
+
+    Parameters
+    ----------
+    robot : DHRobot
+    q : array_like, shape (m, n)
+        Joint samples [rad or m], m >= 2; the path (gid ``"tool-path"``) is
+        ``robot.fkine(q)[:, :3, 3]``, with the arm drawn at both ends.
+    title : str, optional
+        Default: robot name and path length [m].
+    ax : Axes3D, optional
+        Draw into this 3D axes instead of a new 900 x 800 px figure.
+    path : str or os.PathLike, optional
+        PNG file to write (atomically, parent folders created); by default
+        the Figure is returned and nothing is written.
+
+    Returns
+    -------
+    Figure or Path
+        The figure, or the path written when ``path`` is given.
+    """
     q = check_q(robot, q)
     if q.ndim != 2 or len(q) < 2:
         raise ShapeError(

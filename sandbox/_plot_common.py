@@ -61,14 +61,35 @@ def new_figure(width_in: float, height_in: float) -> Figure:
 
 
 def png_bytes(fig: Figure) -> bytes:
-    """Render ``fig`` to PNG bytes at its own size and :data:`DPI`."""
+    """Render ``fig`` to PNG bytes at its own size and :data:`DPI`.
+
+    No ``bbox_inches="tight"``: the image is exactly the figure's size in
+    pixels.  The metadata carries no software version or time, so the same
+    figure gives the same bytes.
+    """
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=DPI, metadata=PNG_METADATA)
     return buf.getvalue()
 
 
 def save(fig: Figure, path: str | os.PathLike[str]) -> Path:
-    """Write ``fig`` as a PNG to ``path`` atomically; return the path."""
+    """Write ``fig`` as a PNG to ``path`` atomically; return the path.
+
+    Parameters
+    ----------
+    fig : Figure
+    path : str or os.PathLike
+        A ``.png`` name; parent folders are created.
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    SandboxError
+        When ``path`` does not end in ``.png``.
+    """
     path = Path(path)
     if path.suffix.lower() != ".png":
         raise SandboxError(

@@ -56,7 +56,39 @@ def trajectory(
     title: str = "joint trajectory",
     path: str | os.PathLike[str] | None = None,
 ) -> Figure | Path:
-    """Draw q, qd and qdd against time, one column per joint, limits dashed."""
+    """Draw q, qd and qdd against time, one column per joint, limits dashed.
+
+    Takes plain arrays, so any trajectory (toppra, a baseline, a CSV read
+    back) can be drawn.  Limits are dashed red lines (gids
+    ``"limit:<q|qd|qdd>:<joint>:<low|high>"``); each velocity and
+    acceleration panel notes its peak as a percentage of the limit, in red
+    when the limit is exceeded.
+
+    Parameters
+    ----------
+    t : array_like, shape (m,)
+        Sample times [s].
+    q, qd, qdd : array_like, shape (m, n)
+        Joint positions, velocities and accelerations [rad, rad/s, rad/s^2;
+        m, m/s, m/s^2 for prismatic joints].
+    qlim : array_like, shape (n, 2), optional
+        Joint limits (``robot.qlim``).
+    vmax, amax : array_like, shape (n,), optional
+        Symmetric velocity and acceleration limits; ``inf`` entries are not
+        drawn.
+    prismatic : array_like of bool, shape (n,), optional
+        Which joints are prismatic (``robot.is_prismatic``), for the units.
+    title : str
+        Figure title.
+    path : str or os.PathLike, optional
+        PNG file to write; by default the Figure is returned.
+
+    Returns
+    -------
+    Figure or Path
+        The figure (width 2.7 in per joint, at least 10 in; height 8 in), or
+        the path written.
+    """
     q = np.asarray(q, dtype=np.float64)
     if q.ndim != 2 or q.shape[0] < 2:
         raise ShapeError(f"q needs shape (m, n) with m >= 2, got {q.shape}")
@@ -131,7 +163,39 @@ def error_histograms(
     ax: Axes | None = None,
     path: str | os.PathLike[str] | None = None,
 ) -> Figure | Path:
-    """Histograms of non-negative errors on a log axis, one outline per label."""
+    """Histograms of non-negative errors on a log axis, one outline per label.
+
+    Bins are log-spaced over whole decades covering every series, so errors
+    of 1e-16 (double precision) and 1e-8 (PyBullet's float32 link fields)
+    show on one axis.  Values at or below :data:`ERROR_FLOOR` (exact zeros)
+    are counted in the first bin and the legend says how many.
+
+    Parameters
+    ----------
+    errors : mapping of str to array_like
+        Label -> error magnitudes (any shape, flattened), e.g.
+        ``{"handwritten vs PyBullet": ..., "numeric IK": ...}``.
+    xlabel : str
+        Quantity and unit, e.g. ``"position error [m]"``.
+    title : str
+    bins : int
+        Number of log bins, 2 to 400.
+    ax : Axes, optional
+        Draw into this axes instead of a new 1000 x 750 px figure.
+    path : str or os.PathLike, optional
+        PNG file to write; by default the Figure is returned.
+
+    Returns
+    -------
+    Figure or Path
+
+    Raises
+    ------
+    ShapeError
+        An empty series, or a negative or non-finite error.
+    SandboxError
+        No series at all, or ``bins`` out of range.
+    """
     if not errors:
         raise SandboxError("errors: expected at least one label -> errors array")
     if isinstance(bins, bool) or not isinstance(bins, int) or not 2 <= bins <= 400:
@@ -200,7 +264,28 @@ def along_path(
     title: str = "along the path",
     path: str | os.PathLike[str] | None = None,
 ) -> Figure | Path:
-    """One panel per named series against ``s``; inf samples marked."""
+    """One panel per named series against ``s``; inf samples marked.
+
+    Parameters
+    ----------
+    s : array_like, shape (m,)
+        Path parameter or time.
+    series : mapping of str to array_like, shape (m,)
+        Name (the panel's y label, with its unit) -> values.  Infinite
+        values (a condition number at a singularity) are left out of the line
+        and marked with red vertical lines.
+    xlabel : str
+        Name and unit of ``s``.
+    logy : iterable of str
+        Names of the series drawn on a log axis.
+    title : str
+    path : str or os.PathLike, optional
+        PNG file to write; by default the Figure is returned.
+
+    Returns
+    -------
+    Figure or Path
+    """
     s = np.asarray(s, dtype=np.float64)
     if s.ndim != 1 or len(s) < 2 or not np.all(np.isfinite(s)):
         raise ShapeError(f"s needs shape (m,) with m >= 2 finite values, got {s.shape}")
@@ -259,7 +344,26 @@ def path_metrics(
     t: npt.ArrayLike | None = None,
     path: str | os.PathLike[str] | None = None,
 ) -> Figure | Path:
-    """Manipulability and Jacobian condition number along a joint path."""
+    """Manipulability and Jacobian condition number along a joint path.
+
+    Parameters
+    ----------
+    robot : DHRobot
+    q : array_like, shape (m, n)
+        Joint samples [rad or m], m >= 2.
+    t : array_like, shape (m,), optional
+        Sample times [s]; default a path parameter s from 0 to 1.
+    path : str or os.PathLike, optional
+        PNG file to write; by default the Figure is returned.
+
+    Returns
+    -------
+    Figure or Path
+
+    See Also
+    --------
+    sandbox.dh.manipulability, sandbox.dh.condition_number
+    """
     q = check_q(robot, q)
     if q.ndim != 2 or len(q) < 2:
         raise ShapeError(

@@ -52,16 +52,10 @@ Examples
 from __future__ import annotations
 
 from sandbox._plot_anim import animation, simulator_view
-from sandbox._plot_arm import (
-    branch_labels,
-    configurations,
-    conventions,
-    ik_solutions,
-    robot,
-    tool_path,
-)
+from sandbox._plot_arm import configurations, conventions, robot, tool_path
 from sandbox._plot_common import DPI, png_bytes, save
 from sandbox._plot_data import along_path, error_histograms, path_metrics, trajectory
+from sandbox._plot_ik import branch_labels, ik_solutions
 
 __all__ = [
     "DPI",
