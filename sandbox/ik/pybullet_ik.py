@@ -1,0 +1,309 @@
+"""PyBullet's ``calculateInverseKinematics``, called the way it needs to be.
+
+Owns :func:`bullet_ik`, a wrapper that calls PyBullet's IK inside an open
+:class:`sandbox.bullet.BulletArm`, and then judges the answer with *our* FK
+(:func:`sandbox.dh.fkine`), because PyBullet reports no error and no "no
+solution" (bullet3 issue 2405).  Does not own the session or the URDF.
+
+What the wrapper does, and why (REFERENCE.md, "What PyBullet's IK does"):
+
+* **Start state.** PyBullet seeds its iteration with the body's *current*
+  joint state unless ``currentPositions`` is given, so answers depend on what
+  was reset before (issue 1380).  The wrapper resets the joints to
+  ``q_start`` *and* passes ``currentPositions``.
+* **Iterations and threshold.** Defaults are 20 iterations and a residual
+  threshold of 1e-4 m, and the residual that stops the loop is the
+  *position* distance only; orientation error never stops it.
+  ``max_iter`` and ``threshold`` pass them through; ``resolves`` repeats the
+  call from its own answer (the outer loop of issue 1380).
+* **Null space.** ``lowerLimits, upperLimits, jointRanges, restPoses`` are
+  used only when all four have exactly one value per movable joint of the
+  body; one wrong length silently disables all four (issues 3199, 2908,
+  1714).  :class:`NullSpace` checks the lengths and raises instead.
+* **Solver and damping.** ``solver="dls"`` (``IK_DLS``, PyBullet's default);
+  ``joint_damping``, one value per movable joint (a wrong length is ignored
+  with a message on stdout), checked here too.  ``IK_SDLS`` is refused: with
+  pybullet 3.2.7 (the wheel installed here) every call crashes the process
+  with a segmentation fault, even on PyBullet's own ``kuka_iiwa/model.urdf``
+  (``python -c`` with ``solver=pybullet.IK_SDLS`` exits with code 139).
+* **Limits.** PyBullet does not clamp: its answer can be outside the joint
+  limits (issue 4640).  The result says so and is then not a success.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+import pybullet as pb
+
+from sandbox._checks import check_pose
+from sandbox.bullet import BulletArm
+from sandbox.dh import DHRobot
+from sandbox.errors import BulletError
+from sandbox.ik.result import IKResult
+from sandbox.spatial import pose_error, quat_xyzw_from_matrix
+
+__all__ = ["NullSpace", "null_space_from_limits", "movable_joints", "bullet_ik"]
+
+SOLVERS = {"dls": pb.IK_DLS}
+
+#: PyBullet's own defaults (``pybullet.c``): iterations and residual [m].
+DEFAULT_MAX_ITER = 20
+DEFAULT_THRESHOLD = 1e-4
+
+
+def movable_joints(arm: BulletArm) -> tuple[int, ...]:
+    """PyBullet indices of every movable joint of the body, in index order.
+
+    ``calculateInverseKinematics`` returns (and its list arguments take) one
+    value per joint in this tuple: the arm's own joints and any others (a
+    gripper's fingers in a vendor URDF).
+    """
+    cid = arm._cid()
+    return tuple(
+        j
+        for j in range(pb.getNumJoints(arm.body, physicsClientId=cid))
+        if pb.getJointInfo(arm.body, j, physicsClientId=cid)[2] != pb.JOINT_FIXED
+    )
+
+
+@dataclass(frozen=True)
+class NullSpace:
+    """The four null-space lists of ``calculateInverseKinematics``.
+
+    Attributes
+    ----------
+    lower, upper : ndarray, shape (dof,)
+        Joint limits the null-space term pushes away from (rad, m).
+    ranges : ndarray, shape (dof,)
+        ``upper - lower`` as PyBullet wants it (rad, m).
+    rest : ndarray, shape (dof,)
+        Preferred configuration (rad, m).
+
+    ``dof`` is the number of movable joints of the body
+    (:func:`movable_joints`), checked by :func:`bullet_ik`.
+    """
+
+    lower: npt.NDArray[np.float64]
+    upper: npt.NDArray[np.float64]
+    ranges: npt.NDArray[np.float64]
+    rest: npt.NDArray[np.float64]
+
+    def check(self, dof: int) -> None:
+        """Raise unless all four lists have exactly ``dof`` finite values."""
+        for name, pb_name in (
+            ("lower", "lowerLimits"),
+            ("upper", "upperLimits"),
+            ("ranges", "jointRanges"),
+            ("rest", "restPoses"),
+        ):
+            values = np.asarray(getattr(self, name), dtype=np.float64)
+            if values.shape != (dof,) or not np.all(np.isfinite(values)):
+                raise BulletError(
+                    f"null space {pb_name}: expected {dof} finite values (one per "
+                    f"movable joint), got shape {values.shape}; PyBullet would "
+                    "silently ignore all four null-space lists"
+                )
+
+
+def null_space_from_limits(
+    arm: BulletArm, rest: npt.ArrayLike | None = None
+) -> NullSpace:
+    """A :class:`NullSpace` from the joint limits PyBullet read from the URDF.
+
+    Parameters
+    ----------
+    arm : BulletArm
+    rest : array_like, shape (dof,), optional
+        Preferred configuration; default the middle of the limits.
+    """
+    cid = arm._cid()
+    lim = np.array(
+        [
+            pb.getJointInfo(arm.body, j, physicsClientId=cid)[8:10]
+            for j in movable_joints(arm)
+        ],
+        dtype=np.float64,
+    ).reshape(-1, 2)
+    lower, upper = lim[:, 0], lim[:, 1]
+    mid = 0.5 * (lower + upper)
+    rest_arr = mid if rest is None else np.asarray(rest, dtype=np.float64)
+    return NullSpace(lower, upper, upper - lower, rest_arr)
+
+
+def _per_dof(
+    name: str, values: npt.ArrayLike | float | None, dof: int
+) -> list[float] | None:
+    if values is None:
+        return None
+    arr = np.asarray(values, dtype=np.float64)
+    if arr.ndim == 0:
+        arr = np.full(dof, float(arr))
+    if arr.shape != (dof,) or not np.all(np.isfinite(arr)) or np.any(arr < 0):
+        raise BulletError(
+            f"bullet_ik {name}: expected one non-negative value or {dof} (one per "
+            f"movable joint), got shape {arr.shape}; PyBullet would ignore it"
+        )
+    return arr.tolist()
+
+
+def bullet_ik(
+    arm: BulletArm,
+    T: npt.ArrayLike,
+    q_start: npt.ArrayLike | None = None,
+    *,
+    robot: DHRobot | None = None,
+    max_iter: int = DEFAULT_MAX_ITER,
+    threshold: float = DEFAULT_THRESHOLD,
+    solver: str = "dls",
+    joint_damping: npt.ArrayLike | float | None = None,
+    null_space: NullSpace | None = None,
+    position_only: bool = False,
+    resolves: int = 1,
+    tol_pos: float = 1e-10,
+    tol_rot: float = 1e-10,
+) -> IKResult:
+    """Solve IK with PyBullet, then measure the answer with our FK.
+
+    Parameters
+    ----------
+    arm : BulletArm
+        An open session; the end effector is ``arm.ee_index``.
+    T : array_like, shape (4, 4)
+        Target pose of the end effector in the world, as ``robot.fkine``
+        returns it.
+    q_start : array_like, shape (n,), optional
+        Start configuration (rad, m); default zeros clipped into the limits
+        (the state of a freshly loaded body).
+    robot : DHRobot, optional
+        The arm whose FK judges the answer; default ``arm.robot``.
+    max_iter, threshold : int, float
+        ``maxNumIterations`` and ``residualThreshold`` [m, position only].
+    solver : {"dls"}
+        ``IK_DLS`` (PyBullet's default); ``"sdls"`` raises (it segfaults).
+    joint_damping : float or array_like, shape (dof,), optional
+        ``jointDamping``; PyBullet's default when None.
+    null_space : NullSpace, optional
+        Null-space lists, length-checked.
+    position_only : bool
+        Pass no ``targetOrientation`` (the orientation is then whatever
+        PyBullet ends at).
+    resolves : int
+        Calls in an outer loop, each starting from the previous answer.
+    tol_pos, tol_rot : float
+        Success tolerances [m], [rad] of *our* FK of the answer.
+
+    Returns
+    -------
+    IKResult
+        ``q`` (n,) as PyBullet returned it (never clamped); ``pos_err`` and
+        ``rot_err`` from our FK; ``iterations`` = ``max_iter * resolves``;
+        not a success when outside the limits or beyond tolerance.
+
+    Raises
+    ------
+    BulletError
+        For a wrong-length null space or damping, an unknown solver, or an
+        arm without a DHRobot and no ``robot``.
+
+    Examples
+    --------
+    >>> import sandbox
+    >>> from sandbox.bullet import BulletArm
+    >>> robot = sandbox.load_robot("ur5")
+    >>> T = robot.fkine([0.3, -1.1, 1.0, -0.4, 1.3, 0.5])
+    >>> with BulletArm(robot, visuals=False) as arm:
+    ...     res = bullet_ik(arm, T)
+    >>> res.success, bool(res.pos_err > 1e-6)   # defaults: 20 iterations
+    (False, True)
+    """
+    robot = robot if robot is not None else arm.robot
+    if robot is None:
+        raise BulletError(
+            "bullet_ik: this session was opened from a URDF file; pass robot= "
+            "(the DHRobot whose FK judges the answer)"
+        )
+    if solver == "sdls":
+        raise BulletError(
+            "bullet_ik solver: 'sdls' (IK_SDLS) crashes pybullet 3.2.7 with a "
+            "segmentation fault on every call; use solver='dls'"
+        )
+    if solver not in SOLVERS:
+        raise BulletError(f"bullet_ik solver: expected 'dls', got {solver!r}")
+    T = check_pose(T)
+    if T.shape != (4, 4):
+        raise BulletError(f"bullet_ik T: expected shape (4, 4), got {T.shape}")
+    if isinstance(resolves, bool) or not isinstance(resolves, int) or resolves < 1:
+        raise BulletError(
+            f"bullet_ik resolves: expected an integer >= 1, got {resolves!r}"
+        )
+    cid = arm._cid()
+    dofs = movable_joints(arm)
+    dof = len(dofs)
+    where = [dofs.index(j) for j in arm.joint_indices]
+    kwargs: dict = {}
+    if null_space is not None:
+        null_space.check(dof)
+        kwargs.update(
+            lowerLimits=np.asarray(null_space.lower, dtype=float).tolist(),
+            upperLimits=np.asarray(null_space.upper, dtype=float).tolist(),
+            jointRanges=np.asarray(null_space.ranges, dtype=float).tolist(),
+            restPoses=np.asarray(null_space.rest, dtype=float).tolist(),
+        )
+    damping = _per_dof("joint_damping", joint_damping, dof)
+    if damping is not None:
+        kwargs["jointDamping"] = damping
+    qlim = robot.qlim
+    if q_start is None:
+        q = np.clip(np.zeros(robot.n), qlim[:, 0], qlim[:, 1])
+    else:
+        q = arm._check_q(q_start, "q_start").copy()
+        if q.shape != (arm.n,):
+            raise BulletError(
+                f"bullet_ik q_start: expected shape ({arm.n},), got {q.shape}"
+            )
+    pos = T[:3, 3].tolist()
+    orn = None if position_only else quat_xyzw_from_matrix(T[:3, :3]).tolist()
+    reason = ""
+    for _ in range(resolves):
+        arm.set_q(q)
+        current = [pb.getJointState(arm.body, j, physicsClientId=cid)[0] for j in dofs]
+        args = (arm.body, arm.ee_index, pos) + (() if orn is None else (orn,))
+        out = pb.calculateInverseKinematics(
+            *args,
+            currentPositions=current,
+            maxNumIterations=int(max_iter),
+            residualThreshold=float(threshold),
+            solver=SOLVERS[solver],
+            physicsClientId=cid,
+            **kwargs,
+        )
+        answer = np.asarray(out, dtype=np.float64)[where]
+        if not np.all(np.isfinite(answer)):
+            reason = "PyBullet returned NaN; keeping the last finite configuration"
+            break
+        q = answer
+    pos_err, rot_err = (float(v) for v in pose_error(robot.fkine(q), T))
+    outside = np.flatnonzero((q < qlim[:, 0]) | (q > qlim[:, 1]))
+    if not reason and len(outside):
+        reason = (
+            "PyBullet's answer is outside the joint limits at joints "
+            + ", ".join(str(int(i) + 1) for i in outside)
+            + " (PyBullet never clamps)"
+        )
+    if not reason and (pos_err > tol_pos or rot_err > tol_rot):
+        reason = (
+            f"PyBullet stopped {pos_err:.3g} m, {rot_err:.3g} rad from the target "
+            f"(tolerance {tol_pos:.0e} m, {tol_rot:.0e} rad) after "
+            f"{resolves} x {max_iter} iterations"
+        )
+    return IKResult(
+        q=q,
+        success=not reason,
+        pos_err=pos_err,
+        rot_err=rot_err,
+        iterations=int(max_iter) * resolves,
+        reason=reason,
+    )
