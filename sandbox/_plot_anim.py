@@ -138,7 +138,7 @@ def animation(
     tool_p = robot.fkine(q)[:, :3, 3]
     F = robot.fkine_all(q[idx])
     equal_3d(ax, np.concatenate([F[:, :, :3, 3].reshape(-1, 3), tool_p]), zoom=0.88)
-    draw_frame(ax, robot.fkine_all(q[0])[0], s, "0", "base")
+    draw_frame(ax, robot.fkine_all(q[0])[0], s, None, "base")
     trail = cast(Line3D, ax.plot([], [], [], color=SERIES_COLOURS[1], linewidth=2)[0])
     name = robot.name or "robot"
     frames: list[Image.Image] = []
