@@ -22,6 +22,11 @@ import json
 import sys
 import traceback
 
+#: Address space the student's code may use [bytes]: far above any solution,
+#: low enough that a runaway allocation fails in the child with MemoryError
+#: instead of pressing the machine.
+MEMORY_LIMIT = 2 * 1024**3
+
 
 def _one_line(exc: BaseException, path: str) -> str:
     """``ExcType: message (line N)``, the line taken in the student's file."""
@@ -59,14 +64,27 @@ def _value(result, np):
     return arr.tolist() if arr.ndim else float(arr)
 
 
+def _limit_memory() -> None:
+    try:
+        import resource
+    except ImportError:  # not on POSIX: the time limit still applies
+        return
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    if hard == resource.RLIM_INFINITY or hard > MEMORY_LIMIT:
+        resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, hard))
+
+
 def main(argv: list[str]) -> int:
     student, function, cases_path, result_path = argv
+    _limit_memory()
     with open(cases_path, encoding="utf-8") as fh:
         cases = json.load(fh)
     # The student's folder, not the grader's, is where their imports resolve.
     sys.path[0] = student.rsplit("/", 1)[0] if "/" in student else "."
     try:
         spec = importlib.util.spec_from_file_location("student_solution", student)
+        if spec is None or spec.loader is None:
+            raise ImportError("not a Python source file (expected a .py file)")
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
     except BaseException as exc:  # a SystemExit at import is a verdict too

@@ -46,8 +46,8 @@ def _array(value: Any) -> np.ndarray | None:
         return None
 
 
-def _close(got: np.ndarray | None, want: np.ndarray, atol: float) -> bool:
-    if got is None or got.shape != want.shape:
+def _close(got: np.ndarray | None, want: np.ndarray | None, atol: float) -> bool:
+    if got is None or want is None or got.shape != want.shape:
         return False
     with np.errstate(invalid="ignore"):
         return bool(np.all(np.abs(got - want) <= atol))
@@ -150,14 +150,15 @@ def grade_outputs(
             "Well done.",
         )
     first = ok.index(False)
+    got_first = got[first]
     failure = Failure(
         first,
         cases[first].label,
         fmt(cases[first].args),
         want[first].tolist(),
-        None if got[first] is None else got[first].tolist(),
+        None if got_first is None else got_first.tolist(),
         outputs[first].error,
-        _worst(got[first], want[first], spec.element_names),
+        _worst(got_first, want[first], spec.element_names),
     )
     errors = [o.error for o in outputs if o.error]
     if len(errors) == len(outputs):
@@ -173,8 +174,8 @@ def grade_outputs(
         )
 
     findings: list[Finding] = []
-    compare = list(got)
-    reference = list(want)
+    compare: list[np.ndarray | None] = list(got)
+    reference: list[np.ndarray | None] = list(want)
     projected = spec.homogeneous and any(_bad_last_row(g, spec.atol) for g in got)
     if projected:
         findings.append(
@@ -198,7 +199,7 @@ def grade_outputs(
         best: tuple[int, Mistake] | None = None
         failing = [i for i, passed in enumerate(ok) if not passed]
         for mistake in spec.mistakes:
-            variant = _variant_outputs(mistake, cases)
+            variant: list[np.ndarray | None] = list(_variant_outputs(mistake, cases))
             if projected:
                 variant = [_top(v) for v in variant]
             hits = [

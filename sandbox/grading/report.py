@@ -98,15 +98,15 @@ class GradeReport:
         """The contract's JSON object (plus ``file``, ``checks``, ``failure``)."""
         failure = None
         if self.failure is not None:
-            f = self.failure
+            fail = self.failure
             failure = {
-                "case": f.index + 1,
-                "label": f.label,
-                "inputs": f.inputs,
-                "expected": f.expected,
-                "got": f.got,
-                "error": f.error,
-                "worst": f.worst,
+                "case": fail.index + 1,
+                "label": fail.label,
+                "inputs": fail.inputs,
+                "expected": fail.expected,
+                "got": fail.got,
+                "error": fail.error,
+                "worst": fail.worst,
             }
         return {
             "exercise": self.exercise,
@@ -151,19 +151,21 @@ class GradeReport:
         if self.hint:
             lines += ["", *_wrap(self.hint)]
         if self.failure is not None:
-            f = self.failure
+            fail = self.failure
             lines += [
                 "",
-                *_wrap(f"First failing case ({f.index + 1} of {total}): {f.label}"),
+                *_wrap(
+                    f"First failing case ({fail.index + 1} of {total}): {fail.label}"
+                ),
             ]
-            lines += _wrap("inputs:   " + f.inputs, "  ", " " * 12)
-            lines += _block("expected", f.expected)
-            if f.error is not None:
-                lines += [f"  got:      raised {f.error}"]
+            lines += _wrap("inputs:   " + fail.inputs, "  ", " " * 12)
+            lines += _block("expected", fail.expected)
+            if fail.error is not None:
+                lines += [f"  got:      raised {fail.error}"]
             else:
-                lines += _block("got", f.got)
-            if f.worst:
-                lines += ["  " + f.worst]
+                lines += _block("got", fail.got)
+            if fail.worst:
+                lines += ["  " + fail.worst]
         return "\n".join(lines)
 
 

@@ -97,6 +97,8 @@ def run_student(
     path = Path(path)
     if not path.is_file():
         raise GradingError(f"{path}: no such file")
+    if path.suffix != ".py":
+        raise GradingError(f"{path}: expected a Python file ending in .py")
     if not timeout > 0:
         raise GradingError(f"timeout must be positive seconds, got {timeout!r}")
     student = str(path.resolve())

@@ -177,6 +177,18 @@ def test_function_errors_are_a_verdict_not_exit_2():
     assert report.score == 0 and "is a 'return' statement missing?" in report.message
 
 
+def test_memory_hog_is_a_verdict():
+    report = grade("link-sdh", BROKEN / "memory_hog.py")
+    assert report.score == 0 and "MemoryError" in report.message
+
+
+def test_not_a_python_file(tmp_path):
+    text = tmp_path / "answer.txt"
+    text.write_text("def link_transform(a, alpha, d, theta): pass\n")
+    with pytest.raises(GradingError, match=r"answer\.txt: expected a Python file"):
+        grade("link-sdh", text)
+
+
 def test_unknown_mistake_is_said_honestly():
     for name in ("two_mistakes.py", "wrong_entry.py"):
         report = grade("link-sdh", BROKEN / name)

@@ -105,21 +105,36 @@ def test_wrong_files_cover_every_code():
     assert need <= have, f"no wrong file for {sorted(need - have)}"
 
 
-def test_student_files():
-    """right/ files pass with score 1; wrong/<exercise>/<code>[__x].py get <code>."""
-    files = _student_files()
+def _grade_all(files):
+    """Grade (exercise, path, expected codes) items, two child processes at once."""
 
     def one(item):
         name, path, want = item
         report = grade(name, path)
         ok = report.diagnosis == want and report.passed == (not want)
-        if want:
-            ok = ok and report.score < 1.0
-        else:
-            ok = ok and report.score == 1.0
+        ok = ok and (report.score < 1.0 if want else report.score == 1.0)
         return None if ok else f"{path.relative_to(HERE)}: got {report.diagnosis}"
 
     with ThreadPoolExecutor(max_workers=2) as pool:
-        problems = [p for p in pool.map(one, files) if p]
+        return [p for p in pool.map(one, files) if p]
+
+
+def test_student_files():
+    """right/ files pass with score 1; wrong/<exercise>/<code>.py get <code>.
+
+    One wrong file per code here; the other spellings of the same mistake
+    (``<code>__<how>.py``) run under ``-m slow``.  Every variant is also
+    covered in-process by ``test_each_variant_is_diagnosed_with_its_code_only``.
+    """
+    files = [f for f in _student_files() if "__" not in f[1].stem or not f[2]]
+    problems = _grade_all(files)
     assert not problems, "\n".join(problems)
-    assert len(files) >= 3 * 8
+    assert len(files) >= 30
+
+
+@pytest.mark.slow
+def test_student_files_other_spellings():
+    files = [f for f in _student_files() if "__" in f[1].stem and f[2]]
+    problems = _grade_all(files)
+    assert not problems, "\n".join(problems)
+    assert len(files) >= 12
