@@ -43,6 +43,9 @@ __all__ = [
     "format_agreement",
     "format_vendor",
     "READINGS",
+    "IKMethodStats",
+    "ik_methods",
+    "format_ik_methods",
 ]
 
 #: What each reading is, in the words a report prints.
@@ -485,4 +488,244 @@ def format_vendor(v: VendorComparison) -> str:
         f"verdict: after removing constant offsets the frames {verdict} "
         f"(tolerance {v.pos_tol:.0e} m, {v.rot_tol:.0e} rad)"
     )
+    return "\n".join(lines)
+
+
+# -- IK methods side by side (appended by the numeric-IK work, issue 4) ----------
+#: PyBullet settings compared by :func:`ik_methods`: name -> bullet_ik keywords.
+#: "tuned" is what REFERENCE.md found to work best (IK_DLS, tiny damping).
+BULLET_IK_SETTINGS = {
+    "pybullet (defaults)": {},
+    "pybullet (200 it, damping 1e-6)": {
+        "max_iter": 200,
+        "threshold": 1e-12,
+        "joint_damping": 1e-6,
+    },
+    "pybullet (200 it, damping 1e-6, null space)": {
+        "max_iter": 200,
+        "threshold": 1e-12,
+        "joint_damping": 1e-6,
+        "null_space": "limits",
+    },
+}
+
+
+@dataclass(frozen=True)
+class IKMethodStats:
+    """One IK method over N random reachable targets.
+
+    A target counts as solved when the method's answer (for the closed form:
+    its best solution) reproduces it, by our FK, within ``tol_pos`` [m] and
+    ``tol_rot`` [rad] and within the joint limits.
+    """
+
+    robot: str
+    method: str
+    samples: int
+    success_rate: float  # 0..1
+    pos_median: float  # m
+    pos_p95: float  # m
+    rot_median: float  # rad
+    rot_p95: float  # rad
+    time_median: float  # s per target (batch methods: total / samples)
+    tol_pos: float  # m
+    tol_rot: float  # rad
+    note: str = ""
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def _stats(robot, method, pos, rot, ok, times, tol_pos, tol_rot, note=""):
+    pos, rot = np.asarray(pos, dtype=float), np.asarray(rot, dtype=float)
+    return IKMethodStats(
+        robot=robot.name,
+        method=method,
+        samples=len(pos),
+        success_rate=float(np.mean(ok)),
+        pos_median=float(np.median(pos)),
+        pos_p95=float(np.percentile(pos, 95)),
+        rot_median=float(np.median(rot)),
+        rot_p95=float(np.percentile(rot, 95)),
+        time_median=float(np.median(times)),
+        tol_pos=tol_pos,
+        tol_rot=tol_rot,
+        note=note,
+    )
+
+
+def ik_methods(
+    robot: DHRobot,
+    samples: int = 200,
+    rng: np.random.Generator | int | None = None,
+    *,
+    tol_pos: float = 1e-10,
+    tol_rot: float = 1e-10,
+    bullet: bool = True,
+) -> list[IKMethodStats]:
+    """Compare IK methods on the same random reachable targets.
+
+    Targets are ``robot.fkine(q)`` with ``q`` uniform within the limits.
+    Methods: the closed form (single and batch, when the arm has one),
+    :func:`sandbox.ik.numeric` (single and batch), and PyBullet's
+    ``calculateInverseKinematics`` in the settings of
+    :data:`BULLET_IK_SETTINGS` (when ``bullet``), each judged by our FK.
+
+    Parameters
+    ----------
+    robot : DHRobot
+    samples : int
+        Number of targets N.
+    rng : Generator, int or None
+        Seeds the targets and the numeric restarts.
+    tol_pos, tol_rot : float
+        Success tolerances [m], [rad].  REFERENCE.md measured PyBullet at
+        1e-6; the sandbox's own default is 1e-10.
+    bullet : bool
+        Include PyBullet (needs ``pybullet``).
+
+    Returns
+    -------
+    list of IKMethodStats
+        Times are wall-clock medians per call on this machine (batch rows:
+        total time / N), so they vary with load; rerun to compare.
+    """
+    import time
+    from dataclasses import replace
+
+    from sandbox.errors import NoClosedForm
+    from sandbox.ik import analytic, analytic_batch, numeric, numeric_batch
+
+    rng = check_rng(rng)
+    Q = _samples(robot, samples, rng)
+    T = robot.fkine(Q)
+    qlim = robot.qlim
+    rows = []
+
+    def inside(q):
+        return bool(np.all((q >= qlim[:, 0]) & (q <= qlim[:, 1])))
+
+    # closed form
+    try:
+        analytic(robot, T[0])
+        has_closed_form = True
+    except NoClosedForm as exc:
+        has_closed_form, why = False, str(exc)
+    if has_closed_form:
+        pos, rot, ok, times = [], [], [], []
+        for Ti in T:
+            t0 = time.perf_counter()
+            sols = analytic(robot, Ti)
+            times.append(time.perf_counter() - t0)
+            if len(sols):
+                p, r = pose_error(robot.fkine(sols), Ti)
+                k = int(np.argmin(p / tol_pos + r / tol_rot))
+                pos.append(p[k])
+                rot.append(r[k])
+                ok.append(p[k] <= tol_pos and r[k] <= tol_rot and inside(sols[k]))
+            else:
+                pos.append(math.inf)
+                rot.append(math.inf)
+                ok.append(False)
+        rows.append(
+            _stats(robot, "analytic", pos, rot, ok, times, tol_pos, tol_rot, "best")
+        )
+        t0 = time.perf_counter()
+        out = analytic_batch(robot, T)
+        per = (time.perf_counter() - t0) / len(T)
+        p, r = pose_error(robot.fkine(out.q), T[:, None])
+        score = np.where(out.valid, p / tol_pos + r / tol_rot, np.inf)
+        k = np.argmin(score, axis=1)
+        idx = np.arange(len(T))
+        p, r = p[idx, k], r[idx, k]
+        ok = out.valid[idx, k] & (p <= tol_pos) & (r <= tol_rot)
+        p = np.where(out.valid[idx, k], p, np.inf)
+        r = np.where(out.valid[idx, k], r, np.inf)
+        rows.append(
+            _stats(robot, "analytic (batch)", p, r, ok, [per], tol_pos, tol_rot)
+        )
+    # numeric
+    res, times = [], []
+    for Ti in T:
+        t0 = time.perf_counter()
+        res.append(numeric(robot, Ti, rng=rng, tol_pos=tol_pos, tol_rot=tol_rot))
+        times.append(time.perf_counter() - t0)
+    rows.append(
+        _stats(
+            robot,
+            "numeric",
+            [x.pos_err for x in res],
+            [x.rot_err for x in res],
+            [x.success for x in res],
+            times,
+            tol_pos,
+            tol_rot,
+        )
+    )
+    t0 = time.perf_counter()
+    res = numeric_batch(robot, T, rng=rng, tol_pos=tol_pos, tol_rot=tol_rot)
+    per = (time.perf_counter() - t0) / len(T)
+    rows.append(
+        _stats(
+            robot,
+            "numeric (batch)",
+            [x.pos_err for x in res],
+            [x.rot_err for x in res],
+            [x.success for x in res],
+            [per],
+            tol_pos,
+            tol_rot,
+        )
+    )
+    if not has_closed_form:
+        rows[-2] = replace(rows[-2], note=f"no closed form: {why}")
+    if bullet:
+        from sandbox.bullet import BulletArm
+        from sandbox.ik.pybullet_ik import bullet_ik, null_space_from_limits
+
+        with BulletArm(robot, visuals=False) as arm:
+            for name, settings in BULLET_IK_SETTINGS.items():
+                kw = dict(settings)
+                if kw.get("null_space") == "limits":
+                    kw["null_space"] = null_space_from_limits(arm)
+                res, times = [], []
+                for Ti in T:
+                    t0 = time.perf_counter()
+                    res.append(
+                        bullet_ik(arm, Ti, tol_pos=tol_pos, tol_rot=tol_rot, **kw)
+                    )
+                    times.append(time.perf_counter() - t0)
+                rows.append(
+                    _stats(
+                        robot,
+                        name,
+                        [x.pos_err for x in res],
+                        [x.rot_err for x in res],
+                        [x.success for x in res],
+                        times,
+                        tol_pos,
+                        tol_rot,
+                        "start q = 0; judged by our FK",
+                    )
+                )
+    return rows
+
+
+def format_ik_methods(rows: list[IKMethodStats]) -> str:
+    """A text table of :func:`ik_methods`."""
+    if not rows:
+        return "(no methods)"
+    head = rows[0]
+    lines = [
+        f"{head.robot}: IK on {head.samples} random reachable targets, success = "
+        f"within {head.tol_pos:.0e} m and {head.tol_rot:.0e} rad by our FK",
+        f"{'method':<45} {'success':>8} {'pos med':>9} {'pos p95':>9} "
+        f"{'rot med':>9} {'rot p95':>9} {'time med':>10}",
+    ]
+    for r in rows:
+        lines.append(
+            f"{r.method:<45} {r.success_rate:>8.1%} {r.pos_median:>9.2e} "
+            f"{r.pos_p95:>9.2e} {r.rot_median:>9.2e} {r.rot_p95:>9.2e} "
+            f"{r.time_median * 1e6:>8.0f}us"
+        )
     return "\n".join(lines)

@@ -122,6 +122,7 @@ class _Kin:
     mid: npt.NDArray[np.float64]
     M_stack: npt.NDArray[np.float64]  # (n, 4, 16): rows Mc, Ms, Md, M0
     any_prismatic: bool
+    bounded: npt.NDArray[np.bool_]  # joints whose limits cannot be wrapped around
 
 
 def _kin(robot: DHRobot) -> _Kin:
@@ -154,6 +155,7 @@ def _kin(robot: DHRobot) -> _Kin:
         Md=Md,
         M_stack=np.stack([Mc, Ms, Md, M0], axis=1).reshape(robot.n, 4, 16),
         any_prismatic=bool(np.any(~revolute)),
+        bounded=~revolute | (qlim[:, 1] - qlim[:, 0] < 2 * math.pi),
         theta0=np.where(revolute, theta, 0.0),
         d0=np.where(revolute, 0.0, d),
         revolute=revolute,
@@ -232,6 +234,41 @@ def _log_error(
         w[far] = axis * (sign * angle[far])[:, None]
     e[:, 3:] = w
     return e
+
+
+def _limit_step(
+    kin: _Kin,
+    q: npt.NDArray[np.float64],
+    h: npt.NDArray[np.float64],
+    J: npt.NDArray[np.float64],
+    e: npt.NDArray[np.float64],
+    lam: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
+    """Redo LM steps that leave the limits: blocked joints stop at their limit.
+
+    An active-set step (as in bound-constrained least squares): a joint whose
+    step would cross a limit it cannot wrap around moves to the limit and is
+    then held, and the other joints are re-solved for the remaining error
+    ``e - J_blocked dq_blocked``.  Clipping the plain step instead would
+    leave the free joints doing the wrong share of the work, and a start would
+    stall against the limit.  Shapes: q, h (m, n), J (m, 6, n), e (m, 6),
+    lam (m,).
+    """
+    target = q + h
+    viol = kin.bounded & ((target < kin.lo) | (target > kin.hi))
+    rows = np.flatnonzero(viol.any(axis=1))
+    if not len(rows):
+        return h
+    v = viol[rows]
+    d = np.where(v, np.clip(target[rows], kin.lo, kin.hi) - q[rows], 0.0)
+    Jr = J[rows]
+    e_left = e[rows] - np.einsum("ikj,ij->ik", Jr, d)
+    Jf = Jr * ~v[:, None, :]
+    g = np.einsum("ikj,ik->ij", Jf, e_left)
+    H = np.swapaxes(Jf, 1, 2) @ Jf + lam[rows, None, None] * np.eye(kin.n)
+    h = h.copy()
+    h[rows] = np.linalg.solve(H, g[..., None])[..., 0] + d
+    return h
 
 
 def _project(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
@@ -456,6 +493,7 @@ def _solve(
         g = np.einsum("ikj,ik->ij", J, e)
         H = np.swapaxes(J, 1, 2) @ J + lam[:, None, None] * eye
         h = np.linalg.solve(H, g[..., None])[..., 0]
+        h = _limit_step(kin, q, h, J, e, lam)
         big = np.abs(h).max(axis=1)
         h *= np.minimum(1.0, MAX_STEP / np.where(big > 0, big, 1.0))[:, None]
         cand = _project(kin, q + h)
@@ -516,6 +554,10 @@ def _log_error_one(
     return np.array([dp[0], dp[1], dp[2], f * vx, f * vy, f * vz])
 
 
+def _lam_arr(lam: float) -> npt.NDArray[np.float64]:
+    return np.array([lam])
+
+
 def _solve_one(
     prep: _Prepared,
     Tt: npt.NDArray[np.float64],
@@ -567,6 +609,9 @@ def _solve_one(
             it += 1
             g = J.T @ e
             h = np.linalg.solve(J.T @ J + lam * eye, g)
+            if np.any(kin.bounded & ((q + h < kin.lo) | (q + h > kin.hi))):
+                h = _limit_step(kin, q[None], h[None], J[None], e[None], _lam_arr(lam))
+                h = h[0]
             big = float(np.abs(h).max())
             if big > MAX_STEP:
                 h *= MAX_STEP / big
