@@ -1,0 +1,566 @@
+"""The benchmark behind ``sandbox bench``: speed measured side by side, honestly.
+
+Every case runs in this one process, one after the other, so that ratios
+compare like with like on a shared and noisy machine.  Each case is timed
+``repeat`` times (each time over enough calls to last a few milliseconds) and
+reported as the **median** with the spread (min..max of the repeats).
+Groups (FK single, FK batch, IK, trajectories) name a reference case and print
+the ratio of every case to it.
+
+Owns the cases and the timing; prints nothing (the CLI and lesson 11 render
+the :class:`BenchResult` rows).  Optional peers (roboticstoolbox-python,
+Numba) are measured when installed and reported as absent otherwise.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+import importlib.util
+import math
+import os
+import platform
+import statistics
+import time
+import tracemalloc
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from sandbox import _numba, dh
+from sandbox.errors import NoClosedForm
+from sandbox.tables import load_robot
+
+__all__ = [
+    "BenchCase",
+    "BenchResult",
+    "time_call",
+    "machine_info",
+    "fk_single_cases",
+    "fk_batch_cases",
+    "ik_cases",
+    "trajectory_cases",
+    "run",
+    "naive_fkine",
+]
+
+#: Seconds one timed repeat should last at least (amortises timer overhead).
+MIN_REPEAT_SECONDS = 0.005
+
+
+@dataclass(frozen=True)
+class BenchResult:
+    """One measured case.
+
+    Attributes
+    ----------
+    group, name : str
+        Where it belongs and what it is.
+    seconds : float
+        Median time per unit of work (one call, one configuration, one target).
+    spread : tuple of float
+        (fastest, slowest) repeat, per unit of work [s].
+    unit : str
+        What one unit of work is ("call", "configuration", "target").
+    ratio : float
+        ``seconds`` divided by the group's reference case (1.0 for it).
+    extra : dict
+        Case-specific figures: success rate, peak memory, compile time, ...
+    """
+
+    group: str
+    name: str
+    seconds: float
+    spread: tuple[float, float]
+    unit: str
+    ratio: float = 1.0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def as_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+@dataclass
+class BenchCase:
+    """A callable to time: ``fn()`` does ``units`` units of work."""
+
+    group: str
+    name: str
+    fn: Callable[[], Any]
+    units: int = 1
+    unit: str = "call"
+    reference: bool = False
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def time_call(fn: Callable[[], Any], repeat: int = 7) -> tuple[float, float, float]:
+    """Median, fastest and slowest time of one call of ``fn`` [s].
+
+    Calls are grouped so that one repeat lasts at least
+    :data:`MIN_REPEAT_SECONDS`; the first call (warm-up: caches, lazy imports,
+    JIT) is not timed.
+    """
+    fn()
+    start = time.perf_counter()
+    fn()
+    once = max(time.perf_counter() - start, 1e-9)
+    number = max(1, int(MIN_REPEAT_SECONDS / once))
+    samples = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        for _ in range(number):
+            fn()
+        samples.append((time.perf_counter() - start) / number)
+    return statistics.median(samples), min(samples), max(samples)
+
+
+def _version(dist: str) -> str:
+    try:
+        return importlib.metadata.version(dist)
+    except importlib.metadata.PackageNotFoundError:
+        return "not installed"
+
+
+def _cpu_model() -> str:
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def machine_info() -> dict[str, Any]:
+    """The machine and library versions the figures were measured on."""
+    blas = "unknown"
+    try:
+        config = np.show_config(mode="dicts")
+        blas_info = config.get("Build Dependencies", {}).get("blas", {})
+        blas = f"{blas_info.get('name', '?')} {blas_info.get('version', '')}".strip()
+    except (TypeError, AttributeError):  # older numpy without mode="dicts"
+        pass
+    return {
+        "cpu": _cpu_model(),
+        "cpus": os.cpu_count(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "blas": blas,
+        "scipy": _version("scipy"),
+        "pybullet": _version("pybullet"),
+        "toppra": _version("toppra"),
+        "numba": _version("numba"),
+        "roboticstoolbox-python": _version("roboticstoolbox-python"),
+        "numba_kernel": "on" if _numba.available() else "off",
+    }
+
+
+# -- FK ------------------------------------------------------------------------------
+def naive_fkine(robot: dh.DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """The seed material's per-link loop: a fresh 4x4 ``np.array`` and ``np.dot``.
+
+    What a first MATLAB-to-Python port looks like (SDH, revolute joints); kept
+    as the baseline the vectorized chain is measured against.
+    """
+    T = np.eye(4)
+    for link, qi in zip(robot.links, np.asarray(q, dtype=float), strict=True):
+        th = qi + link.theta
+        ct, st = math.cos(th), math.sin(th)
+        ca, sa = math.cos(link.alpha), math.sin(link.alpha)
+        A = np.array(
+            [
+                [ct, -st * ca, st * sa, link.a * ct],
+                [st, ct * ca, -ct * sa, link.a * st],
+                [0.0, sa, ca, link.d],
+                [0.0, 0.0, 0.0, 1.0],
+            ]
+        )
+        T = np.dot(T, A)
+    return T
+
+
+@contextmanager
+def _numba_switched(on: bool) -> Iterator[None]:
+    old = os.environ.get("SANDBOX_NUMBA")
+    os.environ["SANDBOX_NUMBA"] = "1" if on else "0"
+    try:
+        yield
+    finally:
+        if old is None:
+            del os.environ["SANDBOX_NUMBA"]
+        else:
+            os.environ["SANDBOX_NUMBA"] = old
+
+
+def fk_single_cases(robot_name: str = "ur5") -> list[BenchCase]:
+    """FK of one configuration: ours, the naive loop, PyBullet, RTB."""
+    robot = load_robot(robot_name)
+    q = dh.random_q(robot, 1)
+    cases = [
+        BenchCase(
+            "fk single",
+            "sandbox fkine (public API)",
+            lambda: robot.fkine(q),
+            reference=True,
+        ),
+        BenchCase(
+            "fk single",
+            "naive per-link np.array + np.dot",
+            lambda: naive_fkine(robot, q),
+        ),
+    ]
+    cases += _bullet_fk_cases(robot, q)
+    if importlib.util.find_spec("roboticstoolbox") is not None:
+        import roboticstoolbox as rtb
+
+        model = rtb.DHRobot(
+            [
+                rtb.RevoluteDH(a=lk.a, alpha=lk.alpha, d=lk.d, offset=lk.theta)
+                for lk in robot.links
+            ]
+        )
+        ets = model.ets()
+        cases.append(
+            BenchCase(
+                "fk single",
+                "roboticstoolbox DHRobot.fkine (SE3)",
+                lambda: model.fkine(q),
+            )
+        )
+        cases.append(
+            BenchCase(
+                "fk single",
+                "roboticstoolbox ets().eval (compiled)",
+                lambda: ets.eval(q),
+            )
+        )
+    return cases
+
+
+def _bullet_fk_cases(robot: dh.DHRobot, q: npt.NDArray[np.float64]) -> list[BenchCase]:
+    import pybullet as pb
+
+    from sandbox.bullet import BulletArm
+
+    arm = BulletArm(robot, visuals=False).__enter__()
+    cid, body, joints, ee = arm.client, arm.body, list(arm.joint_indices), arm.ee_index
+    values = [float(v) for v in q]
+
+    def reset_each() -> Any:
+        for j, v in zip(joints, values, strict=True):
+            pb.resetJointState(body, j, v, physicsClientId=cid)
+        return pb.getLinkState(
+            body, ee, computeForwardKinematics=1, physicsClientId=cid
+        )
+
+    multi = [[v] for v in values]
+
+    def reset_multi() -> Any:
+        pb.resetJointStatesMultiDof(body, joints, multi, physicsClientId=cid)
+        return pb.getLinkState(
+            body, ee, computeForwardKinematics=1, physicsClientId=cid
+        )
+
+    return [
+        BenchCase(
+            "fk single",
+            "PyBullet resetJointState x n + getLinkState",
+            reset_each,
+            extra={"session": arm},
+        ),
+        BenchCase(
+            "fk single",
+            "PyBullet resetJointStatesMultiDof + getLinkState",
+            reset_multi,
+            extra={"session": arm},
+        ),
+    ]
+
+
+def fk_batch_cases(
+    robot_name: str = "ur5", sizes: tuple[int, ...] = (100, 10_000, 1_000_000)
+) -> list[BenchCase]:
+    """FK of N configurations at once, numpy path and (if installed) Numba."""
+    robot = load_robot(robot_name)
+    cases: list[BenchCase] = []
+    for N in sizes:
+        Q = dh.random_q(robot, 2, N)
+        paths = [("numpy", False)] + ([("numba", True)] if _numba.available() else [])
+        for label, on in paths:
+
+            def run(Q: npt.NDArray[np.float64] = Q, on: bool = on) -> Any:
+                with _numba_switched(on):
+                    return robot.fkine(Q)
+
+            cases.append(
+                BenchCase(
+                    "fk batch",
+                    f"fkine batch N={N} ({label})",
+                    run,
+                    units=N,
+                    unit="configuration",
+                    reference=(N == sizes[0] and not on),
+                    extra={"N": N, "path": label},
+                )
+            )
+    return cases
+
+
+def _peak_bytes(fn: Callable[[], Any]) -> int:
+    tracemalloc.start()
+    try:
+        fn()
+        return tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+
+
+# -- IK ------------------------------------------------------------------------------
+def _targets(robot: dh.DHRobot, count: int, seed: int) -> npt.NDArray[np.float64]:
+    return robot.fkine(dh.random_q(robot, seed, count))
+
+
+def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
+    """IK per target: closed form, numeric, PyBullet (defaults and tuned), RTB LM."""
+    from sandbox import ik
+    from sandbox.ik.closed_form import analytic_batch
+    from sandbox.spatial import pose_error
+
+    robot = load_robot(robot_name)
+    T = _targets(robot, targets, 3)
+    cases: list[BenchCase] = []
+    it = iter(range(10**9))
+
+    def cycle(items: npt.NDArray[np.float64]) -> Callable[[], Any]:
+        return lambda: items[next(it) % len(items)]
+
+    next_T = cycle(T)
+    try:
+        ik.analytic(robot, T[0])
+        has_closed_form = True
+    except NoClosedForm:
+        has_closed_form = False
+    if has_closed_form:
+        cases.append(
+            BenchCase(
+                "ik",
+                "closed form, all solutions (single)",
+                lambda: ik.analytic(robot, next_T()),
+                unit="target",
+                reference=True,
+            )
+        )
+        cases.append(
+            BenchCase(
+                "ik",
+                f"closed form, batch of {targets}",
+                lambda: analytic_batch(robot, T),
+                units=targets,
+                unit="target",
+            )
+        )
+
+    def success_rate(results: list[Any]) -> float:
+        return float(np.mean([r.success for r in results]))
+
+    def numeric_single() -> Any:
+        return ik.numeric(robot, next_T(), rng=0)
+
+    cases.append(
+        BenchCase(
+            "ik",
+            "numeric LM (single)",
+            numeric_single,
+            unit="target",
+            reference=not has_closed_form,
+            extra={
+                "success": lambda: success_rate(
+                    [ik.numeric(robot, t, rng=0) for t in T]
+                )
+            },
+        )
+    )
+    cases.append(
+        BenchCase(
+            "ik",
+            f"numeric LM, batch of {targets}",
+            lambda: ik.numeric_batch(robot, T, rng=0),
+            units=targets,
+            unit="target",
+            extra={"success": lambda: success_rate(ik.numeric_batch(robot, T, rng=0))},
+        )
+    )
+    cases += _bullet_ik_cases(robot, T, next_T, pose_error)
+    if importlib.util.find_spec("roboticstoolbox") is not None:
+        cases += _rtb_ik_cases(robot, T, next_T)
+    return cases
+
+
+def _bullet_ik_cases(
+    robot: Any, T: Any, next_T: Any, pose_error: Any
+) -> list[BenchCase]:
+    from sandbox.bullet import BulletArm
+    from sandbox.ik.pybullet_ik import bullet_ik
+
+    arm = BulletArm(robot, visuals=False).__enter__()
+    q0 = np.zeros(robot.n)
+    settings = {
+        "PyBullet defaults (20 it, 1e-4)": {},
+        "PyBullet 200 it, threshold 1e-12": {"max_iter": 200, "threshold": 1e-12},
+        "PyBullet DLS, jointDamping 1e-6, 200 it": {
+            "max_iter": 200,
+            "threshold": 1e-12,
+            "joint_damping": 1e-6,
+        },
+    }
+    cases: list[BenchCase] = []
+    for name, kw in settings.items():
+
+        def solve(kw: dict[str, Any] = kw, t: Any = None) -> Any:
+            return bullet_ik(
+                arm,
+                next_T() if t is None else t,
+                q0,
+                robot=robot,
+                tol_pos=1e-6,
+                tol_rot=1e-6,
+                **kw,
+            )
+
+        def rate(solve: Any = solve) -> float:
+            return float(np.mean([solve(t=t).success for t in T]))
+
+        cases.append(
+            BenchCase(
+                "ik",
+                name,
+                solve,
+                unit="target",
+                extra={
+                    "success": rate,
+                    "session": arm,
+                    "success_tol": "1e-6 m / 1e-6 rad",
+                },
+            )
+        )
+    return cases
+
+
+def _rtb_ik_cases(robot: Any, T: Any, next_T: Any) -> list[BenchCase]:
+    import roboticstoolbox as rtb
+
+    if robot.convention != "standard" or robot.is_prismatic.any():
+        return []
+    model = rtb.DHRobot(
+        [
+            rtb.RevoluteDH(
+                a=lk.a, alpha=lk.alpha, d=lk.d, offset=lk.theta, qlim=list(lim)
+            )
+            for lk, lim in zip(robot.links, robot.qlim, strict=True)
+        ]
+    )
+    ets = model.ets()
+
+    def solve(t: Any = None) -> Any:
+        # Its tol bounds the *squared* residual: 1e-24 is a 1e-12 error.
+        return ets.ik_LM(next_T() if t is None else t, tol=1e-24, slimit=100)
+
+    def rate() -> float:
+        from sandbox.spatial import pose_error
+
+        ok = 0
+        for t in T:
+            q = solve(t)[0]
+            pos, rot = pose_error(robot.fkine(q), t)
+            ok += bool(pos < 1e-10 and rot < 1e-10)
+        return ok / len(T)
+
+    return [
+        BenchCase(
+            "ik",
+            "roboticstoolbox ets.ik_LM (C++, tol 1e-24 squared)",
+            solve,
+            unit="target",
+            extra={"success": rate},
+        )
+    ]
+
+
+# -- trajectories -------------------------------------------------------------------
+def trajectory_cases(quick: bool = False) -> list[BenchCase]:
+    """toppra planning time against waypoints and grid; our overhead over toppra."""
+    from sandbox import trajectory
+
+    cases: list[BenchCase] = []
+    for name, fn in trajectory.bench_cases(quick=quick):
+        cases.append(BenchCase("trajectory", name, fn, reference=not cases))
+    return cases
+
+
+# -- running -------------------------------------------------------------------------
+def _evaluate_extra(case: BenchCase) -> dict[str, Any]:
+    out = {}
+    for key, value in case.extra.items():
+        if key == "session":
+            continue
+        out[key] = value() if callable(value) else value
+    return out
+
+
+def run(
+    quick: bool = False,
+    progress: Callable[[str], None] | None = None,
+    groups: tuple[str, ...] = ("fk single", "fk batch", "ik", "trajectory"),
+) -> tuple[dict[str, Any], list[BenchResult]]:
+    """Run the benchmark; return (machine info, results in group order).
+
+    ``quick`` uses fewer repeats, drops N = 1 000 000 and uses fewer IK targets
+    (under 30 s here); the full run takes a few minutes.
+    """
+    repeat = 3 if quick else 7
+    builders: dict[str, Callable[[], list[BenchCase]]] = {
+        "fk single": fk_single_cases,
+        "fk batch": lambda: fk_batch_cases(
+            sizes=(100, 10_000) if quick else (100, 10_000, 1_000_000)
+        ),
+        "ik": lambda: ik_cases(targets=50 if quick else 200),
+        "trajectory": lambda: trajectory_cases(quick=quick),
+    }
+    info = machine_info()
+    results: list[BenchResult] = []
+    for group in groups:
+        cases = builders[group]()
+        sessions = {
+            id(c.extra["session"]): c.extra["session"]
+            for c in cases
+            if "session" in c.extra
+        }
+        try:
+            measured = []
+            for case in cases:
+                if progress:
+                    progress(f"{group}: {case.name}")
+                med, lo, hi = time_call(case.fn, repeat=repeat)
+                extra = _evaluate_extra(case)
+                if case.unit == "configuration" and case.extra.get("N", 0) >= 10_000:
+                    extra["peak_MiB"] = round(_peak_bytes(case.fn) / 2**20, 1)
+                measured.append(
+                    (case, med / case.units, (lo / case.units, hi / case.units), extra)
+                )
+        finally:
+            for arm in sessions.values():
+                arm.close()
+        ref = next((m for c, m, _, _ in measured if c.reference), measured[0][1])
+        for case, per_unit, spread, extra in measured:
+            results.append(
+                BenchResult(
+                    group, case.name, per_unit, spread, case.unit, per_unit / ref, extra
+                )
+            )
+    if _numba.load_seconds is not None:
+        info["numba_load_seconds"] = round(_numba.load_seconds, 2)
+    return info, results

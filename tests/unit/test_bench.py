@@ -1,0 +1,66 @@
+"""The benchmark: cases run, results are well-formed, the naive baseline is right.
+
+No timing is asserted here (speed is measured by ``sandbox bench``, not by
+tests); what is asserted is that every case computes the right thing.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import sandbox
+from sandbox import bench, dh
+from sandbox.cli import main
+from tests.tolerances import FK_ATOL_M
+
+
+def test_naive_fkine_is_the_same_chain(rng):
+    robot = sandbox.load_robot("ur5")
+    for q in dh.random_q(robot, rng, 20):
+        np.testing.assert_allclose(
+            bench.naive_fkine(robot, q), robot.fkine(q), rtol=0, atol=FK_ATOL_M
+        )
+
+
+def test_time_call_returns_ordered_figures():
+    med, lo, hi = bench.time_call(lambda: sum(range(100)), repeat=3)
+    assert 0 < lo <= med <= hi
+
+
+def test_machine_info_names_the_versions():
+    info = bench.machine_info()
+    assert info["cpus"] >= 1 and info["numpy"] == np.__version__
+
+
+def test_fk_cases_compute_fk():
+    cases = bench.fk_single_cases()
+    try:
+        assert cases[0].reference and all(c.group == "fk single" for c in cases)
+        T = cases[0].fn()
+        assert T.shape == (4, 4)
+    finally:
+        for c in cases:
+            if "session" in c.extra:
+                c.extra["session"].close()
+
+
+def test_quick_fk_run_and_json(capsys):
+    code = main(["bench", "--quick", "--only", "fk", "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0
+    names = [r["name"] for r in data["results"]]
+    assert "sandbox fkine (public API)" in names
+    assert any("N=10000" in n for n in names)
+    for r in data["results"]:
+        assert r["seconds"] > 0 and r["spread"][0] <= r["seconds"] <= r["spread"][1]
+
+
+@pytest.mark.slow
+def test_full_quick_run(capsys):
+    assert main(["bench", "--quick"]) == 0
+    out = capsys.readouterr().out
+    for group in ("fk single", "fk batch", "ik", "trajectory"):
+        assert f"\n{group}\n" in out
