@@ -47,10 +47,12 @@ __all__ = ["Geometry", "geometry", "closed_form_family", "FAMILIES"]
 FAMILIES = ("spherical-wrist", "ur")
 
 #: [m, or unitless sin/cos of a twist] how close a table entry must be to the
-#: value a family needs (0, or +-1).  Values typed as ``"pi/2"`` are exact to
-#: 1e-16; a twist typed with 7 digits (1.5707963) misses by 2.7e-8 and is
-#: rejected with a message saying so, because the solvers assume exactness.
-GEOMETRY_ATOL = 1e-9
+#: value a family needs (0, or +-1).  The solvers take those values as exact,
+#: so a miss of x shows up as a tool error of about x times the reach: 1e-12
+#: keeps it below the 1e-10 the solutions promise.  Twists typed as ``"pi/2"``
+#: miss by 6e-17; a twist typed with 7 digits (1.5707963) misses by 2.7e-8 and
+#: is rejected with a message saying so.
+GEOMETRY_ATOL = 1e-12
 
 
 @dataclass(frozen=True)
