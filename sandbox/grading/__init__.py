@@ -8,7 +8,35 @@ to name the one made and the lesson that explains it.
 
 Modules: ``spec`` (what an exercise is), ``runner`` (the child process),
 ``diagnose`` (comparison and mistakes), ``report`` (the grade and its text),
-``classroom`` (a folder of submissions), ``exercises`` (the registry).
+``classroom`` (a folder of submissions), ``student`` (the per-exercise pytest
+files), ``exercises`` (the registry).
+
+Exercises (``sandbox grade --list``) and the diagnosis codes each can report:
+
+=========  ==========================================================
+link-sdh   degrees-for-radians, convention-swapped, alpha-sign,
+link-mdh   transposed-rotation, a-d-swapped, alpha-theta-swapped,
+           not-homogeneous, low-precision
+fkine      degrees-for-radians, convention-swapped, reversed-order,
+           alpha-sign, theta-offset-ignored, transposed-rotation,
+           not-homogeneous, low-precision
+jacobian   angular-first, axis-off-by-one, cross-product-order,
+           convention-swapped, degrees-for-radians, low-precision
+encoder    truncation-bias, not-rounded, degrees-for-radians,
+           gear-ratio-ignored
+quintic    cubic-instead-of-quintic, missing-chain-rule,
+           time-not-normalized, low-precision
+=========  ==========================================================
+
+The codes of DESIGN.md section 4 keep their meaning everywhere; the others
+are this package's: ``a-d-swapped`` (link length and offset exchanged),
+``alpha-theta-swapped`` (twist and joint angle exchanged), ``low-precision``
+(right formula, float32 or rounded constants), ``angular-first`` ([w; v]
+rows), ``axis-off-by-one`` (joint axes from the wrong frame),
+``cross-product-order`` ((p - o) x z), ``truncation-bias`` (int() or floor
+for counts), ``not-rounded`` (fractional counts), ``gear-ratio-ignored``,
+``cubic-instead-of-quintic``, ``missing-chain-rule`` (derivatives not
+divided by T, T^2) and ``time-not-normalized`` (t used for t/T).
 """
 
 from __future__ import annotations

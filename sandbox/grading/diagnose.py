@@ -87,10 +87,12 @@ def _worst(
     where = f" [{', '.join(str(int(i)) for i in idx)}]" if got.ndim else ""
     if names is not None and got.ndim == 1 and len(names) == got.shape[0]:
         where = f" {names[int(idx[0])]}"
-    return (
-        f"worst element{where}: expected {float(want[idx]):.6f}, "
-        f"got {float(got[idx]):.6f} (off by {float(diff[idx]):.3g})"
-    )
+    w, g = float(want[idx]), float(got[idx])
+    if w.is_integer() and g.is_integer() and max(abs(w), abs(g)) < 1e15:
+        shown = f"expected {int(w)}, got {int(g)}"
+    else:
+        shown = f"expected {w:.6f}, got {g:.6f}"
+    return f"worst element{where}: {shown} (off by {float(diff[idx]):.3g})"
 
 
 def _variant_outputs(mistake: Mistake, cases: Sequence[Case]) -> list[np.ndarray]:
@@ -194,6 +196,26 @@ def grade_outputs(
         _close(g, w, spec.atol) for g, w in zip(compare, reference, strict=True)
     )
     hint = ""
+    if (
+        not rest_ok
+        and spec.loose_atol is not None
+        and all(
+            _close(g, w, spec.loose_atol)
+            for g, w in zip(compare, reference, strict=True)
+        )
+    ):
+        findings.append(
+            Finding(
+                "low-precision",
+                f"only to about {spec.loose_atol:g} (the right formula, computed "
+                "in float32 or with rounded constants such as pi = 3.1416)",
+                "compute in float64 (numpy's default; drop dtype=np.float32) "
+                "and use math.pi / np.pi, not a rounded value.",
+                LESSONS[10],
+                10,
+            )
+        )
+        rest_ok = True
     if not rest_ok:
         seen: set[str] = set()
         best: tuple[int, Mistake] | None = None

@@ -192,7 +192,8 @@ def format_value(value: Any) -> list[str]:
         return ["None"]
     arr = np.asarray(value, dtype=np.float64)
     if arr.ndim == 0:
-        return [_num(float(arr))]
+        x = float(arr)
+        return [f"{int(x)}" if x.is_integer() and abs(x) < 1e15 else _num(x)]
     if arr.ndim == 1:
         return ["[" + ", ".join(_num(float(v)) for v in arr) + "]"]
     if arr.ndim == 2:

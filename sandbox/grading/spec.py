@@ -119,6 +119,11 @@ class ExerciseSpec:
     element_names : tuple of str, optional
         Names of the elements of a vector output (``("q", "qd", "qdd")``),
         used in the report instead of indices.
+    loose_atol : float or None
+        An output within this tolerance of the reference on every case, but
+        not within ``atol``, is the right formula computed imprecisely
+        (float32, rounded constants): diagnosed ``low-precision``.  None
+        turns the check off (integer outputs).
     """
 
     name: str
@@ -135,6 +140,7 @@ class ExerciseSpec:
     homogeneous: bool = False
     fmt_args: Callable[[tuple[Any, ...]], str] | None = None
     element_names: tuple[str, ...] | None = None
+    loose_atol: float | None = 1e-4
 
     @property
     def codes(self) -> tuple[str, ...]:
@@ -142,4 +148,6 @@ class ExerciseSpec:
         codes = [m.code for m in self.mistakes]
         if self.homogeneous:
             codes.append("not-homogeneous")
+        if self.loose_atol is not None:
+            codes.append("low-precision")
         return tuple(dict.fromkeys(codes))

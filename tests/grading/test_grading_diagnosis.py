@@ -63,9 +63,11 @@ def test_cases_separate_the_mistakes(name):
         for i, m in enumerate(spec.mistakes)
     }
 
+    gap = max(100 * spec.atol, 10 * (spec.loose_atol or 0.0))
+
     def differ(xs, ys):
         return any(
-            x.shape != y.shape or np.max(np.abs(x - y)) > 100 * spec.atol
+            x.shape != y.shape or np.max(np.abs(x - y)) > gap
             for x, y in zip(xs, ys, strict=True)
         )
 
@@ -138,3 +140,13 @@ def test_student_files_other_spellings():
     problems = _grade_all(files)
     assert not problems, "\n".join(problems)
     assert len(files) >= 12
+
+
+def test_package_docstring_lists_every_code():
+    import sandbox.grading
+
+    doc = " ".join(sandbox.grading.__doc__.split())
+    for spec in SPECS:
+        assert spec.name in doc
+        for code in spec.codes:
+            assert code in doc, (spec.name, code)

@@ -57,21 +57,21 @@ MISTAKES = (
         "truncated toward zero (int()) instead of rounded to the nearest count",
         "int() drops the fraction, pulling every angle toward zero by up to "
         "one count; use round() (or np.rint).",
-        10,
+        1,
         lambda q, c, g: math.trunc(_scaled(q, c, g)),
     ),
     Mistake(
         "truncation-bias",
         "rounded down (floor) instead of to the nearest count",
         "floor() biases every angle down by up to one count; use round().",
-        10,
+        1,
         lambda q, c, g: math.floor(_scaled(q, c, g)),
     ),
     Mistake(
         "not-rounded",
         "without rounding: the counts have a fraction",
         "an encoder reads whole counts: round to the nearest integer.",
-        10,
+        1,
         lambda q, c, g: _scaled(q, c, g),
     ),
     Mistake(
@@ -111,4 +111,5 @@ SPEC = ExerciseSpec(
     lesson=1,
     mistakes=MISTAKES,
     fmt_args=fmt_args,
+    loose_atol=None,  # counts are integers: off by one is a mistake
 )
