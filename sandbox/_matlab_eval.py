@@ -37,9 +37,12 @@ __all__ = [
 ]
 
 #: Statements and loop iterations one file may run.
-MAX_STEPS = 100_000
+MAX_STEPS = 20_000
 #: Largest matrix (elements) a file may build.
-MAX_ELEMENTS = 100_000
+MAX_ELEMENTS = 10_000
+#: Total elements (and multiply-adds of matrix products) a file may compute:
+#: with the step budget, this bounds the time any input can take.
+MAX_WORK = 2_000_000
 
 
 class MString(str):
@@ -133,7 +136,9 @@ def describe(value: Any) -> str:
 
 
 def _check_size(ip: Interpreter, line: int, count: float) -> None:
-    if count > MAX_ELEMENTS:
+    if count <= MAX_ELEMENTS:
+        ip.charge(line, count)
+    else:
         raise ip.fail(
             line,
             f"a matrix of {int(count)} elements is larger than this reader "
@@ -181,6 +186,8 @@ class Interpreter:
         self.functions = {**BUILTINS, **functions}
         self.vars: dict[str, Any] = {}
         self.steps = 0
+        self.work = 0.0
+        self.line = 0
         self.notes: list[str] = []
         self.warnings: list[str] = []
         self._end: list[tuple[Any, int, int]] = []
@@ -197,6 +204,15 @@ class Interpreter:
     def warn(self, line: int, message: str) -> None:
         self.warnings.append(f"{self.where}, line {line}: {message}")
 
+    def charge(self, line: int, work: float) -> None:
+        self.work += work
+        if self.work > MAX_WORK:
+            raise self.fail(
+                line,
+                f"the file computes more than {MAX_WORK} matrix elements; "
+                "is a loop or a matrix too large?",
+            )
+
     def tick(self, line: int) -> None:
         self.steps += 1
         if self.steps > MAX_STEPS:
@@ -207,6 +223,7 @@ class Interpreter:
     # -- statements ----------------------------------------------------------
     def run(self, body: list[Node] | tuple[Node, ...]) -> None:
         for node in body:
+            self.line = node.line
             self.tick(node.line)
             self.statement(node)
 
@@ -365,7 +382,8 @@ class Interpreter:
             else:
                 raise self.fail(
                     line,
-                    f"cannot put {describe(value)} into a {len(rows)}x{len(cols)} block",
+                    f"cannot put {describe(value)} into a {len(rows)}x{len(cols)} "
+                    "block",
                 )
             return arr
         raise self.fail(line, "indexing with more than two subscripts is not supported")
@@ -392,6 +410,7 @@ class Interpreter:
             return list(range(extent))
         if not isinstance(index, np.ndarray):
             raise self.fail(line, f"an index must be a number, got {describe(index)}")
+        self.charge(line, index.size)
         out = []
         for v in index.ravel(order="F"):
             if not (math.isfinite(v) and v == int(v) and v >= 1):
@@ -646,6 +665,7 @@ def binary(ip: Interpreter, op: str, left: Any, right: Any, line: int) -> Any:
                     f"{right.shape[0]}x{right.shape[1]}: inner dimensions differ",
                 )
             _check_size(ip, line, left.shape[0] * right.shape[1])
+            ip.charge(line, left.shape[0] * left.shape[1] * right.shape[1])
             return left @ right
         if op in ("/",) and right.size != 1:
             raise ip.fail(line, "matrix right division '/' is not supported")

@@ -50,8 +50,9 @@ _REFUSED_KEYWORDS = {
 #: reader skips: they do not change the arm.
 COMMAND_WORDS = {"clear", "clc", "close", "format", "hold", "clf", "more", "warning"}
 
-_NUMBER = re.compile(r"(\d+\.?\d*|\.\d+)([eEdD][+-]?\d+)?")
-_IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+_NUMBER = re.compile(r"(\d+\.?\d*|\.\d+)([eEdD][+-]?\d+)?", re.ASCII)
+_IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]*", re.ASCII)
+_DIGITS = "0123456789"
 _OPERATORS = (
     "==",
     "~=",
@@ -120,7 +121,9 @@ def _value_end(tok: Token | None) -> bool:
     if tok is None:
         return False
     if tok.kind == "ID":
-        return tok.value not in _KEYWORDS - {"end"} and tok.value not in _REFUSED_KEYWORDS
+        return (
+            tok.value not in _KEYWORDS - {"end"} and tok.value not in _REFUSED_KEYWORDS
+        )
     if tok.kind in ("NUM", "STR", "DQSTR"):
         return True
     return tok.kind == "OP" and tok.value in (")", "]", "}", "'", ".'")
@@ -195,9 +198,10 @@ def tokenize(text: str, where: str = "<text>") -> list[Token]:
             at_line_start = True
             continue
         prev = toks[-1] if toks else None
-        if c.isdigit() or (c == "." and i + 1 < n and text[i + 1].isdigit()):
+        if c in _DIGITS or (c == "." and i + 1 < n and text[i + 1] in _DIGITS):
             m = _NUMBER.match(text, i)
-            assert m is not None  # noqa: S101 - the first char is a digit
+            if m is None:  # pragma: no cover - the first character is a digit
+                raise _fail(where, line, f"unexpected character {c!r}")
             num = m.group(0)
             end = m.end()
             if num.endswith(".") and end < n and text[end] in "*/\\^'":
@@ -221,9 +225,8 @@ def tokenize(text: str, where: str = "<text>") -> list[Token]:
             i = end
             space = False
             continue
-        if c.isalpha():
-            m = _IDENT.match(text, i)
-            assert m is not None  # noqa: S101
+        m = _IDENT.match(text, i)
+        if m is not None:
             toks.append(Token("ID", m.group(0), line, space))
             i = m.end()
             space = False

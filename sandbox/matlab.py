@@ -350,7 +350,8 @@ def _corke_link(
                 raise ip.fail(
                     line,
                     "Link([...], ...): with the DH-vector syntax the toolbox ignores "
-                    f"key/value options (got {describe(opt)}); put sigma and offset in the "
+                    f"key/value options (got {describe(opt)}); put sigma and "
+                    "offset in the "
                     "vector [theta d a alpha sigma offset], or set L.offset and L.qlim",
                 )
         if dh.size < 4:
@@ -407,7 +408,8 @@ def _corke_link(
     if "theta" in values and "d" in values:
         raise ip.fail(
             line,
-            f"{fn}(...): specify only one of 'd' or 'theta' (the other is the joint variable)",
+            f"{fn}(...): specify only one of 'd' or 'theta' (the other is the "
+            "joint variable)",
         )
     for key in ("theta", "d", "a", "alpha", "offset"):
         if key in values:
@@ -418,7 +420,8 @@ def _corke_link(
     if dyn:
         ip.note(
             line,
-            f"{fn} dynamics options {', '.join(dyn)} ignored: the sandbox models kinematics",
+            f"{fn} dynamics options {', '.join(dyn)} ignored: the sandbox models "
+            "kinematics",
         )
     flag_kind = None
     for f in flags:
@@ -444,7 +447,8 @@ def _corke_link(
         raise ip.fail(
             line,
             f"{fn}(...): 'theta' fixes the joint angle, which makes the link "
-            "prismatic, but 'revolute' was given; use 'offset' for a revolute zero angle",
+            "prismatic, but 'revolute' was given; use 'offset' for a revolute zero "
+            "angle",
         )
     if flag_kind == "prismatic" and "d" in values:
         raise ip.fail(
@@ -683,7 +687,8 @@ def _build_corke(
                 ip.warn(
                     lk.line,
                     f"link {k} is revolute, so the toolbox ignores its theta = "
-                    f"{lk.theta!r} (the joint variable replaces it); the imported arm uses "
+                    f"{lk.theta!r} (the joint variable replaces it); the imported "
+                    "arm uses "
                     f"theta = offset = {lk.offset!r}. Put a zero angle in 'offset'",
                 )
             fields = dict(
@@ -769,10 +774,8 @@ def _angles(
     elif len(nums) == count:
         values = [scalar(v, ip, line, f"{fn}(...) angle") for v in nums]
     else:
-        raise ip.fail(
-            line,
-            f"{fn}(...) takes {count} angle(s), got {describe(nums[0]) if len(nums) == 1 else len(nums)}",
-        )
+        got = describe(nums[0]) if len(nums) == 1 else len(nums)
+        raise ip.fail(line, f"{fn}(...) takes {count} angle(s), got {got}")
     if not all(math.isfinite(v) for v in values):
         raise ip.fail(line, f"{fn}(...): angles must be finite")
     if "deg" in opts:
@@ -913,7 +916,8 @@ class RBJoint(MObject):
             scalar(value, ip, line, "HomePosition")
             ip.note(
                 line,
-                f"joint {self.name!r} HomePosition ignored: it is a configuration, not an offset",
+                f"joint {self.name!r} HomePosition ignored: it is a configuration, "
+                "not an offset",
             )
         elif name == "JointAxis":
             if not (isinstance(value, np.ndarray) and value.size == 3):
@@ -925,7 +929,8 @@ class RBJoint(MObject):
             if not (norm > 0 and np.allclose(axis / norm, [0, 0, 1], atol=1e-12)):
                 raise ip.fail(
                     line,
-                    f"joint {self.name!r}: JointAxis {axis.tolist()} is not [0 0 1]; a DH "
+                    f"joint {self.name!r}: JointAxis {axis.tolist()} is not [0 0 "
+                    "1]; a DH "
                     "joint turns or slides about z",
                 )
         elif name == "Name":
@@ -967,7 +972,8 @@ class RBody(MObject):
             if not isinstance(value, RBJoint):
                 raise ip.fail(
                     line,
-                    f"rigidBody.Joint: expected a rigidBodyJoint, got {describe(value)}",
+                    "rigidBody.Joint: expected a rigidBodyJoint, got "
+                    f"{describe(value)}",
                 )
             self.joint = copy.deepcopy(value)
         elif name in ("Mass", "CenterOfMass", "Inertia"):
@@ -1079,7 +1085,8 @@ def _set_fixed_transform(ip: Interpreter, args: list[Any], line: int) -> np.ndar
     if len(args) not in (2, 3) or not isinstance(args[0], RBJoint):
         raise ip.fail(
             line,
-            'setFixedTransform(...) takes a rigidBodyJoint, then a 4x4 transform or [a alpha d theta] with "dh" or "mdh"',
+            "setFixedTransform(...) takes a rigidBodyJoint, then a 4x4 transform "
+            'or [a alpha d theta] with "dh" or "mdh"',
         )
     joint, params = args[0], args[1]
     if len(args) == 2:
@@ -1096,7 +1103,8 @@ def _set_fixed_transform(ip: Interpreter, args: list[Any], line: int) -> np.ndar
     if not isinstance(params, np.ndarray) or params.size != 4:
         raise ip.fail(
             line,
-            f"setFixedTransform(..., {kind!r}): expected [a alpha d theta], got {describe(params)}",
+            f"setFixedTransform(..., {kind!r}): expected [a alpha d theta], got "
+            f"{describe(params)}",
         )
     a, alpha, d, theta = (float(v) for v in params.ravel())
     if not all(math.isfinite(v) for v in (a, alpha, d, theta)):
@@ -1104,15 +1112,18 @@ def _set_fixed_transform(ip: Interpreter, args: list[Any], line: int) -> np.ndar
     if joint.type == "revolute" and theta != 0.0:
         ip.warn(
             line,
-            f"setFixedTransform(..., {kind!r}) on revolute joint {joint.name!r} ignores "
-            f"theta = {theta!r}, as MATLAB documents (the joint angle replaces it); the "
+            f"setFixedTransform(..., {kind!r}) on revolute joint {joint.name!r} "
+            "ignores "
+            f"theta = {theta!r}, as MATLAB documents (the joint angle replaces "
+            "it); the "
             "imported arm has theta = 0 like MATLAB's",
         )
         theta = 0.0
     if joint.type == "prismatic" and d != 0.0:
         ip.warn(
             line,
-            f"setFixedTransform(..., {kind!r}) on prismatic joint {joint.name!r} ignores "
+            f"setFixedTransform(..., {kind!r}) on prismatic joint {joint.name!r} "
+            "ignores "
             f"d = {d!r}, as MATLAB documents (the joint position replaces it); the "
             "imported arm has d = 0 like MATLAB's",
         )
@@ -1193,7 +1204,8 @@ def _build_tree(ip: Interpreter, tree: RBTree, variable: str, source: str) -> DH
                 raise ip.fail(
                     jnt.fixed_line,
                     f"joint {jnt.name!r}: setFixedTransform(jnt, tform) on a "
-                    'moving joint has no DH row; use [a alpha d theta] with "dh" or "mdh"',
+                    'moving joint has no DH row; use [a alpha d theta] with "dh" '
+                    'or "mdh"',
                 )
             conv, a, alpha, d, theta = None, 0.0, 0.0, 0.0, 0.0
         else:
@@ -1308,7 +1320,8 @@ def _source_text(path_or_text: str | os.PathLike[str]) -> tuple[str, str, str]:
         return text, where, f"MATLAB file {path.name}"
     if not isinstance(path_or_text, str):
         raise MatlabError(
-            f"<text>, line 0: expected a path or MATLAB text, got {type(path_or_text).__name__}"
+            "<text>, line 0: expected a path or MATLAB text, got "
+            f"{type(path_or_text).__name__}"
         )
     return path_or_text, "<text>", "MATLAB text"
 
@@ -1319,7 +1332,16 @@ def _read(
     text, where, source = _source_text(path_or_text)
     ip = Interpreter(where, FUNCTIONS)
     last_line = text.count("\n") + 1
-    ip.run(parse(text, where))
+    try:
+        ip.run(parse(text, where))
+    except MatlabError:
+        raise
+    except (ArithmeticError, ValueError, TypeError, IndexError, RecursionError) as exc:
+        # Defensive: a gap in the whitelist must still name the line.
+        raise MatlabError(
+            f"{where}, line {ip.line}: internal error of the reader "
+            f"({type(exc).__name__}: {exc}); please report it with the file"
+        ) from exc
     found: list[tuple[str, MObject]] = []
     for name, value in ip.vars.items():
         if isinstance(value, (CorkeRobot, RBTree)) and all(
@@ -1331,7 +1353,8 @@ def _read(
         if not isinstance(value, (CorkeRobot, RBTree)):
             names = ", ".join(repr(n) for n, _ in found) or "none"
             raise MatlabError(
-                f"{where}, line {last_line}: no robot in variable {robot!r} (robots defined: {names})"
+                f"{where}, line {last_line}: no robot in variable {robot!r} "
+                f"(robots defined: {names})"
             )
         found = [(robot, value)]
     if not found:
@@ -1342,7 +1365,8 @@ def _read(
     if len(found) > 1:
         names = ", ".join(repr(n) for n, _ in found)
         raise MatlabError(
-            f"{where}, line {last_line}: several robots are defined ({names}); choose one "
+            f"{where}, line {last_line}: several robots are defined ({names}); "
+            "choose one "
             "with robot=NAME"
         )
     variable, obj = found[0]
@@ -1387,7 +1411,7 @@ def read(
 
     Examples
     --------
-    >>> r = read("L(1) = Link([0 0 1 0]);\\nL(2) = Link([0 0 1 0]);\\narm = SerialLink(L);")
+    >>> r = read("L = [Link([0 0 1 0]) Link([0 0 1 0])];\\narm = SerialLink(L);")
     >>> r.variable, r.robot.n
     ('arm', 2)
     """

@@ -35,9 +35,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="NAME",
         help="the MATLAB variable holding the arm, when the file defines several",
     )
-    p.add_argument(
-        "--quiet", action="store_true", help="do not list what was ignored"
-    )
+    p.add_argument("--quiet", action="store_true", help="do not list what was ignored")
     p.set_defaults(func=run_import_matlab)
 
 
@@ -64,7 +62,8 @@ def run_import_matlab(args: argparse.Namespace) -> int:
     back = load_robot(out)  # the file must load back to the same arm
     if back.links != robot.links or back.convention != robot.convention:
         raise MatlabError(  # pragma: no cover - dumps/loads round-trip exactly
-            f"{args.file}, line 0: the written table {out} does not load back to the same arm"
+            f"{args.file}, line 0: the written table {out} does not load back to "
+            "the same arm"
         )
     show = argparse.Namespace(robot=str(out), convention=None, toml=False, json=False)
     run_show(show)

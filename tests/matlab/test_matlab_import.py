@@ -99,7 +99,12 @@ ODD_RST = [
 CASES = {
     "puma560_rtb10.m": ("puma560", PUMA, None, None),
     "puma560_legacy.m": ("puma560", PUMA, None, None),
-    "puma560_rst.m": ("puma560", [R(d=lk.d, a=lk.a, alpha=lk.alpha) for lk in PUMA], None, None),
+    "puma560_rst.m": (
+        "puma560",
+        [R(d=lk.d, a=lk.a, alpha=lk.alpha) for lk in PUMA],
+        None,
+        None,
+    ),
     "ur5_keywords.m": ("ur5", UR5, None, None),
     "ur5_rst_loop.m": ("ur5", UR5, None, None),
     "stanford.m": ("stanford", STANFORD, None, None),
@@ -129,7 +134,9 @@ def import_fixture(name: str):
 def oracle(name: str):
     _, links, base, tool = CASES[name]
     return rtb.DHRobot(
-        links, base=base if base is not None else SE3(), tool=tool if tool is not None else SE3()
+        links,
+        base=base if base is not None else SE3(),
+        tool=tool if tool is not None else SE3(),
     )
 
 
@@ -212,7 +219,9 @@ def test_dynamics_and_display_are_noted_not_silently_dropped():
     notes = read(FIXTURES / "puma560_legacy.m").notes
     assert any("Link.Tc (dynamics) ignored" in n for n in notes)
     assert any("plot(...) on the arm ignored" in n for n in notes)
-    assert any("showdetails(...) ignored" in n for n in read(FIXTURES / "puma560_rst.m").notes)
+    assert any(
+        "showdetails(...) ignored" in n for n in read(FIXTURES / "puma560_rst.m").notes
+    )
 
 
 def test_unusual_corke_table_is_mapped_link_by_link():

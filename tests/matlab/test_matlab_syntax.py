@@ -81,7 +81,9 @@ def value(text: str, name: str = "x") -> np.ndarray:
     ],
 )
 def test_expressions(text, want):
-    np.testing.assert_allclose(value(text), np.array(want, dtype=float), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(
+        value(text), np.array(want, dtype=float), rtol=0, atol=1e-15
+    )
 
 
 @pytest.mark.parametrize(
@@ -146,13 +148,19 @@ def test_mathworks_transforms():
 
 # -- Corke semantics -------------------------------------------------------------
 def test_revolute_theta_in_the_vector_is_ignored_with_a_warning():
-    with pytest.warns(MatlabImportWarning, match=r"line 1: link 1 is revolute, so the toolbox ignores its theta = 0.5"):
+    with pytest.warns(
+        MatlabImportWarning,
+        match=r"line 1: link 1 is revolute, so the toolbox ignores its theta = 0.5",
+    ):
         arm = load("L = Link([0.5 0.1 0.2 0 0 0.25]);\nr = SerialLink(L);")
     assert (arm.links[0].theta, arm.links[0].d) == (0.25, 0.1)
 
 
 def test_prismatic_d_in_the_vector_is_ignored_with_a_warning():
-    with pytest.warns(MatlabImportWarning, match=r"link 1 is prismatic, so the toolbox ignores its d = 0.3"):
+    with pytest.warns(
+        MatlabImportWarning,
+        match=r"link 1 is prismatic, so the toolbox ignores its d = 0.3",
+    ):
         arm = load("r = SerialLink(Link([0.5 0.3 0.2 0 1 0.05]));")
     lk = arm.links[0]
     assert (lk.kind, lk.theta, lk.d, lk.a) == ("prismatic", 0.5, 0.05, 0.2)
@@ -165,20 +173,28 @@ def test_legacy_dyn_row_has_a_mass_not_an_offset():
 
 
 def test_keyword_theta_makes_a_prismatic_link_and_d_a_revolute_one():
-    arm = load("r = SerialLink([Link('theta', 0.2, 'offset', 0.1) Link('d', 0.3, 'offset', 0.4)]);")
+    arm = load(
+        "r = SerialLink([Link('theta', 0.2, 'offset', 0.1) Link('d', 0.3, "
+        "'offset', 0.4)]);"
+    )
     p, q = arm.links
     assert (p.kind, p.theta, p.d) == ("prismatic", 0.2, 0.1)
     assert (q.kind, q.theta, q.d) == ("revolute", 0.4, 0.3)
 
 
 def test_prismatic_flag_and_modified_flag_on_vector_links():
-    arm = load("r = SerialLink([Link([0 0 1 0], 'prismatic', 'modified') Link([0 0 1 0 0], 'modified')]);")
+    arm = load(
+        "r = SerialLink([Link([0 0 1 0], 'prismatic', 'modified') Link([0 0 1 0 "
+        "0], 'modified')]);"
+    )
     assert arm.convention == "modified"
     assert [lk.kind for lk in arm.links] == ["prismatic", "revolute"]
 
 
 def test_legacy_dh_matrix_in_serial_link():
-    arm = load("dh = [0 0.412 0 -pi/2 0; -pi/2 0 0 0 1];\nr = SerialLink(dh, 'modified');")
+    arm = load(
+        "dh = [0 0.412 0 -pi/2 0; -pi/2 0 0 0 1];\nr = SerialLink(dh, 'modified');"
+    )
     assert arm.convention == "modified"
     assert [lk.kind for lk in arm.links] == ["revolute", "prismatic"]
     assert arm.links[1].theta == -PI / 2
@@ -213,30 +229,46 @@ def test_link_array_gap_is_filled_with_default_links_and_noted():
 
 def test_several_robots_need_a_choice():
     text = "a = SerialLink(Link([0 0 1 0]));\nb = SerialLink(Link([0 0 2 0]));"
-    with pytest.raises(MatlabError, match=r"line 2: several robots are defined \('a', 'b'\)"):
+    with pytest.raises(
+        MatlabError, match=r"line 2: several robots are defined \('a', 'b'\)"
+    ):
         load(text)
     assert load(text, robot="b").links[0].a == 2.0
-    with pytest.raises(MatlabError, match=r"no robot in variable 'c' \(robots defined: 'a', 'b'\)"):
+    with pytest.raises(
+        MatlabError, match=r"no robot in variable 'c' \(robots defined: 'a', 'b'\)"
+    ):
         load(text, robot="c")
 
 
 # -- MathWorks semantics -----------------------------------------------------------
-RST_HEAD = "t = rigidBodyTree;\nb = rigidBody('b1');\nj = rigidBodyJoint('j1', 'revolute');\n"
+RST_HEAD = (
+    "t = rigidBodyTree;\nb = rigidBody('b1');\nj = rigidBodyJoint('j1', 'revolute');\n"
+)
 
 
 def test_mathworks_revolute_theta_is_ignored_with_a_warning():
-    text = RST_HEAD + "setFixedTransform(j, [1 0 0.5 0.7], 'dh');\nb.Joint = j;\naddBody(t, b, 'base');"
-    with pytest.warns(MatlabImportWarning, match=r"line 4: setFixedTransform\(\.\.\., 'dh'\) on revolute joint 'j1' ignores theta = 0.7"):
+    text = (
+        RST_HEAD
+        + "setFixedTransform(j, [1 0 0.5 0.7], 'dh');\nb.Joint = j;\naddBody(t, b, 'base');"  # noqa: E501
+    )
+    with pytest.warns(
+        MatlabImportWarning,
+        match=r"line 4: setFixedTransform\(\.\.\., 'dh'\) on revolute joint 'j1' ignores theta = 0.7",  # noqa: E501
+    ):
         arm = load(text)
     assert (arm.links[0].a, arm.links[0].d, arm.links[0].theta) == (1.0, 0.5, 0.0)
 
 
 def test_mathworks_prismatic_d_is_ignored_with_a_warning():
     text = (
-        "t = rigidBodyTree;\nb = rigidBody('b1');\nj = rigidBodyJoint('j1', 'prismatic');\n"
-        "setFixedTransform(j, [1 0 0.5 0.7], 'mdh');\nb.Joint = j;\naddBody(t, b, 'base');"
+        "t = rigidBodyTree;\nb = rigidBody('b1');\nj = rigidBodyJoint('j1', "
+        "'prismatic');\n"
+        "setFixedTransform(j, [1 0 0.5 0.7], 'mdh');\nb.Joint = j;\naddBody(t, b, "
+        "'base');"
     )
-    with pytest.warns(MatlabImportWarning, match=r"on prismatic joint 'j1' ignores d = 0.5"):
+    with pytest.warns(
+        MatlabImportWarning, match=r"on prismatic joint 'j1' ignores d = 0.5"
+    ):
         arm = load(text)
     lk = arm.links[0]
     assert arm.convention == "modified"
@@ -263,13 +295,22 @@ REFUSALS = [
     ("x = frobnicate(3);", r"line 1: unknown function or variable 'frobnicate'"),
     ("x = y + 1;", r"line 1: unknown function or variable 'y'"),
     ("mdl_puma560", r"line 1: mdl_puma560 loads one of the toolbox's own models"),
-    ("while 1\nend", r"line 1: while loops \('while'\) are outside the supported MATLAB subset"),
+    (
+        "while 1\nend",
+        r"line 1: while loops \('while'\) are outside the supported MATLAB subset",
+    ),
     ("function r = f()\nend", r"line 1: function definitions \('function'\)"),
     ("switch x\nend", r"switch blocks \('switch'\)"),
     ("c = {1, 2};", r"line 1: cell arrays '\{\.\.\.\}' are not supported"),
-    ("[a, b] = size(1);", r"line 1: multiple assignment '\[a, b\] = \.\.\.' is not supported"),
+    (
+        "[a, b] = size(1);",
+        r"line 1: multiple assignment '\[a, b\] = \.\.\.' is not supported",
+    ),
     ("s.a = 1;", r"line 1: unknown function or variable 's'"),
-    ("x = 3; x.a = 1;", r"cannot set field 'a' of the number 3.0 \(structs are not supported\)"),
+    (
+        "x = 3; x.a = 1;",
+        r"cannot set field 'a' of the number 3.0 \(structs are not supported\)",
+    ),
     ("x = 2i;", r"line 1: complex number '2i'"),
     ("x = 2pi;", r"a number directly followed by a name \(write 2\*pi, not 2pi\)"),
     ("x = 'abc;", r"line 1: string starting \"'abc;\" is never closed"),
@@ -282,50 +323,129 @@ REFUSALS = [
     ("for k = 1:3\nx = k;", r"line 1: 'for' without a matching 'end'"),
     ("if 1\nx = 1;", r"line 1: 'if' without a matching 'end'"),
     ("end", r"line 1: 'end' without a matching 'for' or 'if'"),
-    ("x = " + "(" * 60 + "1" + ")" * 60 + ";", r"line 1: expression nested more than 40 levels deep"),
-    ("for k = 1:100000\nfor j = 1:100000\nend\nend", r"line 2: the file runs more than 100000 steps"),
-    ("x = zeros(1000);", r"line 1: a matrix of 1000000 elements is larger than this reader allows"),
+    (
+        "x = " + "(" * 60 + "1" + ")" * 60 + ";",
+        r"line 1: expression nested more than 40 levels deep",
+    ),
+    (
+        "for k = 1:1000\nfor j = 1:1000\nend\nend",
+        r"line 2: the file runs more than 20000 steps",
+    ),
+    (
+        "x = zeros(100);\nfor k = 1:10\ny = x * x;\nend",
+        r"line 3: the file computes more than 2000000 matrix elements",
+    ),
+    (
+        "x = zeros(1000);",
+        r"line 1: a matrix of 1000000 elements is larger than this reader allows",
+    ),
     ("x = 1:1e9;", r"line 1: a matrix of 1000000000 elements is larger"),
-    ("x = [1 2] * [3 4];", r"line 1: matrix product of 1x2 and 1x2: inner dimensions differ"),
+    (
+        "x = [1 2] * [3 4];",
+        r"line 1: matrix product of 1x2 and 1x2: inner dimensions differ",
+    ),
     ("x = [1 2] + [1 2 3];", r"line 1: '\+' of 1x2 and 1x3: sizes do not agree"),
     ("x = [1 2; 3];", r"line 1: the rows of '\[\.\.\.\]' have different lengths: 2, 1"),
     ("x = [1 2] / [1 2];", r"matrix right division '/' is not supported"),
     ("x = [1 2]; y = x(3);", r"line 1: index 3 exceeds the 2 elements"),
     ("x = [1 2]; y = x(0);", r"line 1: index 0.0 is not a positive integer"),
-    ("x = 'a' + 1;", r"cannot apply '\+' to the text 'a' \(use strcmp to compare text\)"),
+    (
+        "x = 'a' + 1;",
+        r"cannot apply '\+' to the text 'a' \(use strcmp to compare text\)",
+    ),
     ("x = end;", r"line 1: 'end' used outside an index"),
     ("if 'a', x = 1; end", r"line 1: a condition must be a number, got the text 'a'"),
-    ("x = 1;", r"line 1: no robot defined; expected SerialLink\(\.\.\.\) or rigidBodyTree"),
+    (
+        "x = 1;",
+        r"line 1: no robot defined; expected SerialLink\(\.\.\.\) or rigidBodyTree",
+    ),
     # Corke
-    ("L = link([0 1 0 0 0]);", r"line 1: link\(\.\.\.\) is the toolbox 7 constructor, whose vector order is \[alpha A theta D sigma\]"),
+    (
+        "L = link([0 1 0 0 0]);",
+        r"line 1: link\(\.\.\.\) is the toolbox 7 constructor, whose vector order is \[alpha A theta D sigma\]",  # noqa: E501
+    ),
     ("r = robot(1);", r"robot\(\.\.\.\) is the toolbox 7 constructor"),
-    ("L = Link([0 0 1]);", r"line 1: Link\(\[\.\.\.\]\): needs at least \[theta d a alpha\], got 3 numbers"),
+    (
+        "L = Link([0 0 1]);",
+        r"line 1: Link\(\[\.\.\.\]\): needs at least \[theta d a alpha\], got 3 numbers",  # noqa: E501
+    ),
     ("L = Link([0 0 1 0 2]);", r"sigma \(element 5\) must be 0 or 1, got 2.0"),
-    ("L = Link([0 0 1 0 0], 'prismatic');", r"sigma = 0 in the vector contradicts the 'prismatic' option"),
-    ("L = Link([0 0 1 0], 'offset', 1);", r"with the DH-vector syntax the toolbox ignores key/value options"),
+    (
+        "L = Link([0 0 1 0 0], 'prismatic');",
+        r"sigma = 0 in the vector contradicts the 'prismatic' option",
+    ),
+    (
+        "L = Link([0 0 1 0], 'offset', 1);",
+        r"with the DH-vector syntax the toolbox ignores key/value options",
+    ),
     ("L = Link('d', 1, 'theta', 2);", r"specify only one of 'd' or 'theta'"),
-    ("L = Link('d', 1, 'speed', 2);", r"Link\(\.\.\.\): unknown option 'speed'; known: 'theta', 'd'"),
+    (
+        "L = Link('d', 1, 'speed', 2);",
+        r"Link\(\.\.\.\): unknown option 'speed'; known: 'theta', 'd'",
+    ),
     ("L = Link('d');", r"option 'd' needs a value"),
     ("L = Link('d', 1, 3);", r"expected an option name, got the number 3.0"),
-    ("L = Link('d', 1, 'flip');", r"the 'flip' option \(joint moving in the opposite direction\)"),
-    ("L = Link('d', 1, 'prismatic');", r"'d' fixes the extension, which makes the link revolute, but 'prismatic' was given"),
-    ("L = Link('theta', 1, 'revolute');", r"'theta' fixes the joint angle, which makes the link prismatic, but 'revolute' was given"),
-    ("L = Revolute('theta', 1);", r"Revolute\(\.\.\.\): 'theta' is the joint variable of a revolute link"),
-    ("L = Prismatic('d', 1);", r"Prismatic\(\.\.\.\): 'd' is the joint variable of a prismatic link"),
-    ("L = Revolute([0 0 1 0]);", r"Revolute\(\.\.\.\) takes options such as 'd', 'a', 'alpha', not a DH vector"),
-    ("L = Link('d', 1, 'qlim', [2 1]);", r"option 'qlim': low must not exceed high, got \[2.0 1.0\]. Are the limits reversed\?"),
-    ("L = Link('d', 1, 'qlim', [1 2 3]);", r"option 'qlim': expected \[low high\], got a 1x3 matrix"),
+    (
+        "L = Link('d', 1, 'flip');",
+        r"the 'flip' option \(joint moving in the opposite direction\)",
+    ),
+    (
+        "L = Link('d', 1, 'prismatic');",
+        r"'d' fixes the extension, which makes the link revolute, but 'prismatic' was given",  # noqa: E501
+    ),
+    (
+        "L = Link('theta', 1, 'revolute');",
+        r"'theta' fixes the joint angle, which makes the link prismatic, but 'revolute' was given",  # noqa: E501
+    ),
+    (
+        "L = Revolute('theta', 1);",
+        r"Revolute\(\.\.\.\): 'theta' is the joint variable of a revolute link",
+    ),
+    (
+        "L = Prismatic('d', 1);",
+        r"Prismatic\(\.\.\.\): 'd' is the joint variable of a prismatic link",
+    ),
+    (
+        "L = Revolute([0 0 1 0]);",
+        r"Revolute\(\.\.\.\) takes options such as 'd', 'a', 'alpha', not a DH vector",
+    ),
+    (
+        "L = Link('d', 1, 'qlim', [2 1]);",
+        r"option 'qlim': low must not exceed high, got \[2.0 1.0\]. Are the limits reversed\?",  # noqa: E501
+    ),
+    (
+        "L = Link('d', 1, 'qlim', [1 2 3]);",
+        r"option 'qlim': expected \[low high\], got a 1x3 matrix",
+    ),
     ("L = Link('d', 1); L.qlim = [-Inf Inf];", r"Link.qlim: expected finite limits"),
     ("L = Link('d', 1); L.sigma = 3;", r"Link.sigma: expected 0 or 1, got 3.0"),
     ("L = Link('d', 1); L.color = 3;", r"cannot set property 'color' of a Link"),
     ("L = Link('d', [1 2]);", r"Link option 'd': expected a number, got a 1x2 matrix"),
     ("L = Link('d', 1); x = L(2);", r"a Link cannot be indexed"),
-    ("r = SerialLink(Link('d', 1)); r.base = [1 2];", r"SerialLink.base: expected a 4x4 homogeneous transform, got a 1x2 matrix"),
-    ("r = SerialLink(Link('d', 1)); r.tool = 2*eye(4);", r"SerialLink.tool: expected a homogeneous transform"),
-    ("r = SerialLink(Link('d', 1), 'colour', 1);", r"SerialLink\(\.\.\.\): unknown option 'colour'"),
-    ("r = SerialLink(Link('d', 1)); r.qlim = [1 2 3];", r"SerialLink.qlim: expected a 1x2 matrix, got a 1x3 matrix"),
-    ("r = SerialLink([Link('d', 1) Link('d', 1, 'modified')]);", r"the robot has mixed standard and modified DH links"),
-    ("r = SerialLink(3);", r"SerialLink\(\.\.\.\): expected a Link array, got the number 3.0"),
+    (
+        "r = SerialLink(Link('d', 1)); r.base = [1 2];",
+        r"SerialLink.base: expected a 4x4 homogeneous transform, got a 1x2 matrix",
+    ),
+    (
+        "r = SerialLink(Link('d', 1)); r.tool = 2*eye(4);",
+        r"SerialLink.tool: expected a homogeneous transform",
+    ),
+    (
+        "r = SerialLink(Link('d', 1), 'colour', 1);",
+        r"SerialLink\(\.\.\.\): unknown option 'colour'",
+    ),
+    (
+        "r = SerialLink(Link('d', 1)); r.qlim = [1 2 3];",
+        r"SerialLink.qlim: expected a 1x2 matrix, got a 1x3 matrix",
+    ),
+    (
+        "r = SerialLink([Link('d', 1) Link('d', 1, 'modified')]);",
+        r"the robot has mixed standard and modified DH links",
+    ),
+    (
+        "r = SerialLink(3);",
+        r"SerialLink\(\.\.\.\): expected a Link array, got the number 3.0",
+    ),
     ("r = SerialLink([Link('d', 1) 2]);", r"cannot mix robot objects and numbers"),
     ("L = Link('d', 1); x = L.a(1, 2);", r"index 2 exceeds the 1 elements"),
     ("x = SE3(1, 2, 3);", r"SE3\(\.\.\.\) objects are not supported; use transl"),
@@ -333,31 +453,80 @@ REFUSALS = [
     ("x = rpy2tr(1, 2, 3, 'zyz');", r"rpy2tr\(\.\.\.\): unknown option 'zyz'"),
     ("x = transl(1, 2);", r"transl\(\.\.\.\) takes x, y, z or \[x y z\]"),
     # MathWorks
-    ("j = rigidBodyJoint('j', 'floating');", r"rigidBodyJoint type 'floating' is not supported"),
-    ("j = rigidBodyJoint('j', 'revolute'); j.JointAxis = [1 0 0];", r"joint 'j': JointAxis \[1.0, 0.0, 0.0\] is not \[0 0 1\]"),
-    ("j = rigidBodyJoint('j', 'revolute'); j.Type = 'fixed';", r"a joint's Type is read-only"),
-    ("j = rigidBodyJoint('j', 'revolute'); setFixedTransform(j, [1 2 3 4], 'xyz');", r"type must be \"dh\" or \"mdh\", got 'xyz'"),
-    ("j = rigidBodyJoint('j', 'revolute'); setFixedTransform(j, [1 2 3], 'dh');", r"expected \[a alpha d theta\], got a 1x3 matrix"),
-    ("j = rigidBodyJoint('j', 'revolute'); setFixedTransform(j, [1 2 3 4]);", r"setFixedTransform\(jnt, tform\): expected a 4x4 homogeneous transform"),
-    (RST_HEAD + "b.Joint = 3;", r"line 4: rigidBody.Joint: expected a rigidBodyJoint, got the number 3.0"),
-    (RST_HEAD + "b.Joint = j;\naddBody(t, b, 'base');\nc = rigidBody('b2');\naddBody(t, c, 'base');",
-     r"line 7: addBody\(\.\.\.\): parent 'base' makes a branch; only serial chains are read \(expected 'b1'\)"),
-    (RST_HEAD + "addBody(t, b, 'nowhere');", r"parent 'nowhere' is not in the tree \(expected 'base'\)"),
-    (RST_HEAD + "addBody(t, b, 'base');\naddBody(t, b, 'b1');", r"a body named 'b1' is already in the tree"),
-    (RST_HEAD + "setFixedTransform(j, transl(1, 0, 0));\nb.Joint = j;\naddBody(t, b, 'base');",
-     r"line 4: joint 'j1': setFixedTransform\(jnt, tform\) on a moving joint has no DH row"),
-    (RST_HEAD + "setFixedTransform(j, [0 0 1 0], 'dh'); b.Joint = j; addBody(t, b, 'base');\n"
-     "c = rigidBody('c'); addBody(t, c, 'b1');\n"
-     "d = rigidBody('d'); k = rigidBodyJoint('k', 'revolute'); d.Joint = k; addBody(t, d, 'c');",
-     r"line 5: fixed body 'c' sits between two joints"),
-    (RST_HEAD + "setFixedTransform(j, [0 0 1 0], 'dh'); b.Joint = j; addBody(t, b, 'base');\n"
-     "d = rigidBody('d'); k = rigidBodyJoint('k', 'revolute');\n"
-     "setFixedTransform(k, [0 0 1 0], 'mdh'); d.Joint = k; addBody(t, d, 'b1');",
-     r"t: joints mix \"dh\" and \"mdh\" parameters"),
+    (
+        "j = rigidBodyJoint('j', 'floating');",
+        r"rigidBodyJoint type 'floating' is not supported",
+    ),
+    (
+        "j = rigidBodyJoint('j', 'revolute'); j.JointAxis = [1 0 0];",
+        r"joint 'j': JointAxis \[1.0, 0.0, 0.0\] is not \[0 0 1\]",
+    ),
+    (
+        "j = rigidBodyJoint('j', 'revolute'); j.Type = 'fixed';",
+        r"a joint's Type is read-only",
+    ),
+    (
+        "j = rigidBodyJoint('j', 'revolute'); setFixedTransform(j, [1 2 3 4], 'xyz');",
+        r"type must be \"dh\" or \"mdh\", got 'xyz'",
+    ),
+    (
+        "j = rigidBodyJoint('j', 'revolute'); setFixedTransform(j, [1 2 3], 'dh');",
+        r"expected \[a alpha d theta\], got a 1x3 matrix",
+    ),
+    (
+        "j = rigidBodyJoint('j', 'revolute'); setFixedTransform(j, [1 2 3 4]);",
+        r"setFixedTransform\(jnt, tform\): expected a 4x4 homogeneous transform",
+    ),
+    (
+        RST_HEAD + "b.Joint = 3;",
+        r"line 4: rigidBody.Joint: expected a rigidBodyJoint, got the number 3.0",
+    ),
+    (
+        RST_HEAD
+        + "b.Joint = j;\naddBody(t, b, 'base');\nc = rigidBody('b2');\naddBody(t, c, 'base');",  # noqa: E501
+        r"line 7: addBody\(\.\.\.\): parent 'base' makes a branch; only serial chains are read \(expected 'b1'\)",  # noqa: E501
+    ),
+    (
+        RST_HEAD + "addBody(t, b, 'nowhere');",
+        r"parent 'nowhere' is not in the tree \(expected 'base'\)",
+    ),
+    (
+        RST_HEAD + "addBody(t, b, 'base');\naddBody(t, b, 'b1');",
+        r"a body named 'b1' is already in the tree",
+    ),
+    (
+        RST_HEAD
+        + "setFixedTransform(j, transl(1, 0, 0));\nb.Joint = j;\naddBody(t, b, 'base');",  # noqa: E501
+        r"line 4: joint 'j1': setFixedTransform\(jnt, tform\) on a moving joint has no DH row",  # noqa: E501
+    ),
+    (
+        RST_HEAD
+        + "setFixedTransform(j, [0 0 1 0], 'dh'); b.Joint = j; addBody(t, b, 'base');\n"
+        "c = rigidBody('c'); addBody(t, c, 'b1');\n"
+        "d = rigidBody('d'); k = rigidBodyJoint('k', 'revolute'); d.Joint = k; "
+        "addBody(t, d, 'c');",
+        r"line 5: fixed body 'c' sits between two joints",
+    ),
+    (
+        RST_HEAD
+        + "setFixedTransform(j, [0 0 1 0], 'dh'); b.Joint = j; addBody(t, b, 'base');\n"
+        "d = rigidBody('d'); k = rigidBodyJoint('k', 'revolute');\n"
+        "setFixedTransform(k, [0 0 1 0], 'mdh'); d.Joint = k; addBody(t, d, 'b1');",
+        r"t: joints mix \"dh\" and \"mdh\" parameters",
+    ),
     ("t = rigidBodyTree;", r"line 1: t: the rigidBodyTree has no bodies"),
-    ("t = rigidBodyTree; b = rigidBody('b'); addBody(t, b, 'base');", r"the rigidBodyTree has no revolute or prismatic joints"),
-    ("t = rigidBodyTree('Colour', 1);", r"rigidBodyTree\(\.\.\.\): unknown option 'Colour'"),
-    ("x = loadrobot('abbIrb120');", r"loadrobot\(\.\.\.\) loads a MathWorks model, not a DH definition"),
+    (
+        "t = rigidBodyTree; b = rigidBody('b'); addBody(t, b, 'base');",
+        r"the rigidBodyTree has no revolute or prismatic joints",
+    ),
+    (
+        "t = rigidBodyTree('Colour', 1);",
+        r"rigidBodyTree\(\.\.\.\): unknown option 'Colour'",
+    ),
+    (
+        "x = loadrobot('abbIrb120');",
+        r"loadrobot\(\.\.\.\) loads a MathWorks model, not a DH definition",
+    ),
     ("x = importrobot('a.urdf');", r"importrobot\(\.\.\.\) reads a URDF"),
 ]
 
@@ -385,5 +554,9 @@ def test_file_errors_name_the_file(tmp_path):
 
 def test_latin1_file_is_read(tmp_path):
     path = tmp_path / "arm.m"
-    path.write_bytes("% Gr\xfc\xdfe\nr = SerialLink(Link([0 0 1 0]), 'name', 'M\xfcller');\n".encode("latin-1"))
+    path.write_bytes(
+        "% Gr\xfc\xdfe\nr = SerialLink(Link([0 0 1 0]), 'name', 'M\xfcller');\n".encode(
+            "latin-1"
+        )
+    )
     assert load(path).name == "M\u00fcller"
