@@ -138,6 +138,7 @@ def robot(
                 gid=f"arm{i}",
                 frames=frames,
                 frame_labels=True,
+                labelled=robot.fkine_all(Q[:i])[..., :3, 3].reshape(-1, 3),
                 alpha=1.0 if i == 0 else 0.8,
             )
         )

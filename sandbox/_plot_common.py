@@ -233,6 +233,7 @@ def draw_arm(
     gid: str,
     frames: bool = True,
     frame_labels: bool = True,
+    labelled: npt.NDArray[np.float64] | None = None,
     scale: float | None = None,
     linewidth: float = 4.0,
     alpha: float = 1.0,
@@ -241,8 +242,9 @@ def draw_arm(
 
     The skeleton (gid ``f"{gid}:skeleton"``) runs through the origins of
     ``robot.fkine_all(q)``, exactly; the tool link (``f"{gid}:tool-link"``)
-    joins frame n to the tool point.  Returns every point drawn, (k, 3), for
-    the axis limits.
+    joins frame n to the tool point.  Frame labels are left out at origins
+    listed in ``labelled`` (k, 3), where an earlier arm already put one.
+    Returns every point drawn, (k, 3), for the axis limits.
     """
     frames_T = robot.fkine_all(q)
     T_tool = robot.fkine(q)
@@ -280,6 +282,12 @@ def draw_arm(
         if tool_is_n:
             names[n] = f"{n} tool"
         texts = _merged_labels(origins, names) if frame_labels else [None] * (n + 1)
+        if labelled is not None and len(labelled):
+            # an origin already labelled by an earlier arm (the base) stays clean
+            for i in range(n + 1):
+                gap = np.linalg.norm(labelled - origins[i], axis=1).min()
+                if gap <= 1e-6:
+                    texts[i] = None
         for i in range(n + 1):
             ends = draw_frame(
                 ax,

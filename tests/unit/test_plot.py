@@ -166,6 +166,10 @@ def test_two_configurations_overlaid_with_labels(ur5):
     assert legend[0].startswith("radians (right): q = [17.2,")
     assert legend[1].startswith("degrees as radians: q = [974.0,")
     assert lines["arm0:skeleton"].get_color() != lines["arm1:skeleton"].get_color()
+    # the shared base is labelled once; the second arm's own frames are labelled
+    texts = {t.get_gid(): t.get_text() for t in fig.axes[0].texts if t.get_gid()}
+    assert texts["arm0:frame0:label"] == "0 base"
+    assert "arm1:frame0:label" not in texts and texts["arm1:frame2:label"] == "2"
 
 
 def test_configurations_side_by_side(ur5):
