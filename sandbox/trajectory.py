@@ -88,10 +88,14 @@ __all__ = [
 
 logger = logging.getLogger(__name__)
 
-#: [fraction] first safety margin on the velocity limits given to toppra.
-MARGIN_V = 5e-4
+#: [fraction] first safety margin on the velocity limits given to toppra: none,
+#: the post-check decides (a margin costs duration even where not needed).
+MARGIN_V = 0.0
 #: [fraction] first safety margin on the acceleration limits.
-MARGIN_A = 2e-3
+MARGIN_A = 0.0
+#: [fraction] added to the observed excess when a re-plan widens the margin.
+REPLAN_MARGIN_V = 5e-4
+REPLAN_MARGIN_A = 2e-3
 #: [fraction] shape points of the spline, on each chord at this fraction from
 #: both ends (chosen by measurement: 0.1 to 0.5 tried, see the report).
 AUX_FRACTION = 0.45
@@ -109,6 +113,38 @@ MAX_ATTEMPTS = 4
 
 # -- the trajectory value ---------------------------------------------------------
 @dataclass(frozen=True, eq=False)
+class _Piece:
+    """One rest-to-rest stretch: a spline timed by toppra (constant sdd)."""
+
+    spline: CubicSpline
+    grid: npt.NDArray[np.float64]  # (N,) path positions, local
+    sd: npt.NDArray[np.float64]  # (N,) path velocity at the grid points
+    us: npt.NDArray[np.float64]  # (N-1,) path acceleration per interval
+    ts: npt.NDArray[np.float64]  # (N,) local times of the grid points
+    t0: float  # [s] start time in the whole trajectory
+
+    def evaluate(
+        self, idx: npt.NDArray[np.intp], dt: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.float64], ...]:
+        """q, qd, qdd at ``dt`` seconds into grid interval ``idx``."""
+        sd, us, ss = self.sd, self.us, self.grid
+        s_dot = sd[idx] + us[idx] * dt
+        s = np.clip(ss[idx] + sd[idx] * dt + 0.5 * us[idx] * dt**2, ss[0], ss[-1])
+        dp = self.spline(s, 1)
+        qd = dp * s_dot[:, None]
+        qdd = self.spline(s, 2) * (s_dot**2)[:, None] + dp * us[idx][:, None]
+        return self.spline(s), qd, qdd
+
+    def at_local(
+        self, t: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.float64], ...]:
+        idx = np.clip(
+            np.searchsorted(self.ts, t, side="right") - 1, 0, self.us.size - 1
+        )
+        return self.evaluate(idx, t - self.ts[idx])
+
+
+@dataclass(frozen=True, eq=False)
 class Trajectory:
     """A time-parameterized joint path: toppra's timing of a spline.
 
@@ -125,12 +161,15 @@ class Trajectory:
         [s], from rest to rest.
     waypoint_times : ndarray, shape (m,)
         [s] when each waypoint is passed.
+    rests : tuple of int
+        Waypoints where the arm is at rest: the first, the last, and those
+        where the binding joint reverses (see :func:`plan`).
     report : LimitReport
         Verified at dense samples after planning.
-    gridpoints : ndarray, shape (N,)
-        toppra's grid in the path parameter (chord length, rad or m).
     attempts : int
         Plans made (more than one when the post-check widened the margin).
+    grid_size : int
+        toppra grid points, all pieces together.
     plan_seconds : float
         Wall time of planning, post-check included.
     toppra_seconds : float
@@ -142,20 +181,26 @@ class Trajectory:
     amax: npt.NDArray[np.float64]
     duration: float
     waypoint_times: npt.NDArray[np.float64]
+    rests: tuple[int, ...]
     report: LimitReport
-    gridpoints: npt.NDArray[np.float64]
     attempts: int
+    grid_size: int
     plan_seconds: float
     toppra_seconds: float
-    _spline: CubicSpline = field(repr=False)
-    _sd: npt.NDArray[np.float64] = field(repr=False)
-    _ts: npt.NDArray[np.float64] = field(repr=False)
-    _us: npt.NDArray[np.float64] = field(repr=False)
+    _pieces: tuple[_Piece, ...] = field(repr=False)
 
     @property
     def n(self) -> int:
         """Number of joints."""
         return int(self.waypoints.shape[1])
+
+    @property
+    def grid_times(self) -> npt.NDArray[np.float64]:
+        """[s] times of toppra's grid points, all pieces, shape (N,).
+
+        Accelerations jump there (constant path acceleration in between).
+        """
+        return np.concatenate([p.ts + p.t0 for p in self._pieces])
 
     def at(self, times: npt.ArrayLike) -> tuple[npt.NDArray[np.float64], ...]:
         """Evaluate at given times.
@@ -172,10 +217,16 @@ class Trajectory:
             rad, rad/s, rad/s^2 (m, m/s, m/s^2 for prismatic joints).
         """
         t = np.clip(np.asarray(times, dtype=np.float64).reshape(-1), 0, self.duration)
-        idx = np.clip(
-            np.searchsorted(self._ts, t, side="right") - 1, 0, self._us.size - 1
+        starts = np.array([p.t0 for p in self._pieces])
+        which = np.clip(
+            np.searchsorted(starts, t, side="right") - 1, 0, starts.size - 1
         )
-        return (t, *_evaluate(self, idx, t - self._ts[idx]))
+        q, qd, qdd = (np.empty((t.size, self.n)) for _ in range(3))
+        for i, piece in enumerate(self._pieces):
+            mask = which == i
+            if mask.any():
+                q[mask], qd[mask], qdd[mask] = piece.at_local(t[mask] - piece.t0)
+        return t, q, qd, qdd
 
     def sample(self, rate: float = 100.0) -> tuple[npt.NDArray[np.float64], ...]:
         """Sample at a fixed rate, the final rest sample included.
@@ -192,29 +243,6 @@ class Trajectory:
         q, qd, qdd : ndarray, shape (k, n)
         """
         return self.at(sample_times(self.duration, rate))
-
-
-def _evaluate(
-    traj: Trajectory, idx: npt.NDArray[np.intp], dt: npt.NDArray[np.float64]
-) -> tuple[npt.NDArray[np.float64], ...]:
-    """q, qd, qdd at ``dt`` seconds into grid interval ``idx`` (constant sdd)."""
-    return _eval_const_accel(traj._spline, traj.gridpoints, traj._sd, traj._us, idx, dt)
-
-
-def _eval_const_accel(
-    spline: CubicSpline,
-    ss: npt.NDArray[np.float64],
-    sd: npt.NDArray[np.float64],
-    us: npt.NDArray[np.float64],
-    idx: npt.NDArray[np.intp],
-    dt: npt.NDArray[np.float64],
-) -> tuple[npt.NDArray[np.float64], ...]:
-    s_dot = sd[idx] + us[idx] * dt
-    s = np.clip(ss[idx] + sd[idx] * dt + 0.5 * us[idx] * dt**2, ss[0], ss[-1])
-    p, dp, ddp = spline(s), spline(s, 1), spline(s, 2)
-    qd = dp * s_dot[:, None]
-    qdd = ddp * (s_dot**2)[:, None] + dp * us[idx][:, None]
-    return p, qd, qdd
 
 
 # -- planning ---------------------------------------------------------------------
@@ -324,7 +352,10 @@ def _solve(
 
 
 def _failure(
-    data: Any, grid: npt.NDArray[np.float64], ss: npt.NDArray[np.float64]
+    data: Any,
+    grid: npt.NDArray[np.float64],
+    ss: npt.NDArray[np.float64],
+    first: int = 0,
 ) -> TrajectoryError:
     """Say where toppra found the path infeasible."""
     K = getattr(data, "K", None)
@@ -334,7 +365,7 @@ def _failure(
         bad = np.flatnonzero(np.isnan(K).any(axis=1) | (K[:, 1] < K[:, 0]))
         if bad.size:
             i = int(bad[-1])
-            seg = _segment(grid[i], ss)
+            seg = first + _segment(grid[i], ss)
             where = (
                 f" at grid point {i} of {grid.size} (path position {grid[i]:.4g}, "
                 f"between waypoints {seg} and {seg + 1})"
@@ -343,6 +374,33 @@ def _failure(
         f"toppra could not parameterize the path ({data.return_code}): no "
         f"path velocity satisfies the velocity and acceleration limits{where}"
     )
+
+
+def _rests(
+    wp: npt.NDArray[np.float64],
+    vlim: npt.NDArray[np.float64],
+    alim: npt.NDArray[np.float64],
+) -> tuple[int, ...]:
+    """Waypoints where the binding joint reverses: resting there costs nothing.
+
+    The binding joint of a segment is the one whose own rest-to-rest
+    (trapezoid) time is longest.  When the same joint binds both segments at a
+    waypoint and reverses there, it must stop at that waypoint anyway, and a
+    rest is optimal for it; a smooth spline would carry it past its extreme
+    value and lose time (measured: up to 1% against the trapezoid baseline).
+    """
+    step = np.abs(np.diff(wp, axis=0))
+    cruise = (step / vlim) ** 2 >= step / alim
+    t1 = np.where(cruise, step / vlim + vlim / alim, 2 * np.sqrt(step / alim))
+    binding = t1.argmax(axis=1)
+    signed = np.diff(wp, axis=0)
+    inner = [
+        k
+        for k in range(1, wp.shape[0] - 1)
+        if binding[k - 1] == binding[k]
+        and signed[k - 1, binding[k]] * signed[k, binding[k]] < 0
+    ]
+    return (0, *inner, wp.shape[0] - 1)
 
 
 def _segment(s: float, s_wp: npt.NDArray[np.float64]) -> int:
@@ -354,16 +412,43 @@ def _stalled(
     i: int,
     grid: npt.NDArray[np.float64],
     s_wp: npt.NDArray[np.float64],
+    first: int,
     vlim: npt.NDArray[np.float64],
     alim: npt.NDArray[np.float64],
 ) -> TrajectoryError:
-    seg = _segment(grid[i], s_wp)
+    seg = first + _segment(grid[i], s_wp)
     return TrajectoryError(
         f"toppra returned a zero path velocity at grid point {i} of {grid.size} "
         f"(between waypoints {seg} and {seg + 1}), so the arm would never "
         f"arrive; the limits (smallest vmax {vlim.min():.3g}, amax "
         f"{alim.min():.3g}) are too small for toppra's numerics at this path scale"
     )
+
+
+def _plan_piece(
+    spline: CubicSpline,
+    s_wp: npt.NDArray[np.float64],
+    first: int,
+    vlim: npt.NDArray[np.float64],
+    alim: npt.NDArray[np.float64],
+    per_seg: int,
+    t0: float,
+) -> tuple[_Piece, float]:
+    """toppra on one rest-to-rest piece; returns it and the toppra time."""
+    grid = _grid(s_wp, per_seg)
+    tic = time.perf_counter()
+    sd, data = _solve(spline, grid, vlim, alim)
+    toc = time.perf_counter() - tic
+    if sd is None:
+        raise _failure(data, grid, s_wp, first)
+    sd = np.maximum(sd, 0.0)
+    stall = np.flatnonzero(sd[1:-1] <= 0.0)
+    if stall.size:
+        raise _stalled(int(stall[0]) + 1, grid, s_wp, first, vlim, alim)
+    ds = np.diff(grid)
+    us = 0.5 * (sd[1:] ** 2 - sd[:-1] ** 2) / ds
+    ts = np.concatenate([[0.0], np.cumsum(2 * ds / (sd[:-1] + sd[1:]))])
+    return _Piece(spline, grid, sd, us, ts, t0), toc
 
 
 def plan(
@@ -375,15 +460,17 @@ def plan(
     grid_per_segment: int = GRID_PER_SEGMENT,
     margin_v: float = MARGIN_V,
     margin_a: float = MARGIN_A,
+    rest_at_reversals: bool = True,
     check_qlim: bool = True,
 ) -> Trajectory:
     """Time-optimal rest-to-rest trajectory through every waypoint.
 
-    A cubic spline (not-a-knot; natural for 2 or 3 waypoints) through the
-    waypoints, parameterized by chord length, is timed by toppra with
-    ``ParametrizeConstAccel`` under per-joint limits shrunk by a margin; the
-    result is then checked at dense samples and re-planned with a wider
-    margin and a finer grid until within ``VEL_TOL`` / ``ACC_TOL``.
+    A natural cubic spline through the waypoints (and two shape points per
+    segment, see ``_path``), parameterized by chord length, is timed by
+    toppra with ``ParametrizeConstAccel`` under per-joint limits (shrunk by
+    a margin if asked); the result is then checked at dense samples and
+    re-planned with a wider margin and a finer grid until within
+    ``VEL_TOL`` / ``ACC_TOL``.
 
     Parameters
     ----------
@@ -395,7 +482,11 @@ def plan(
     grid_per_segment : int
         toppra grid intervals per waypoint segment.
     margin_v, margin_a : float
-        First safety margins (fractions of the limits).
+        First safety margins (fractions of the limits), default 0: widened
+        only when the post-check finds an excess.
+    rest_at_reversals : bool
+        Rest at the waypoints where the binding joint reverses (``_rests``),
+        planning each stretch between rests separately; False: one spline.
     check_qlim : bool
         Raise when the spline leaves the joint limits between waypoints.
 
@@ -430,46 +521,52 @@ def plan(
     for name, m in (("margin_v", margin_v), ("margin_a", margin_a)):
         if not (0 <= m < 0.5):
             raise TrajectoryError(f"{name} must be in [0, 0.5), got {m!r}")
-    s_wp, spline = _path(wp)
+    rests = _rests(wp, vlim, alim) if rest_at_reversals else (0, wp.shape[0] - 1)
+    paths = [
+        (a, *_path(wp[a : b + 1])) for a, b in zip(rests[:-1], rests[1:], strict=True)
+    ]
     toppra_seconds = 0.0
     per_seg = grid_per_segment
+    frac = np.linspace(0.0, 1.0, CHECK_PER_INTERVAL)
     for attempt in range(1, MAX_ATTEMPTS + 1):
-        grid = _grid(s_wp, per_seg)
-        t0 = time.perf_counter()
-        sd, data = _solve(spline, grid, vlim * (1 - margin_v), alim * (1 - margin_a))
-        toppra_seconds += time.perf_counter() - t0
-        if sd is None:
-            raise _failure(data, grid, s_wp)
-        sd = np.maximum(sd, 0.0)
-        stall = np.flatnonzero(sd[1:-1] <= 0.0)
-        if stall.size:
-            raise _stalled(int(stall[0]) + 1, grid, s_wp, vlim, alim)
-        ds = np.diff(grid)
-        us = 0.5 * (sd[1:] ** 2 - sd[:-1] ** 2) / ds
-        ts = np.concatenate([[0.0], np.cumsum(2 * ds / (sd[:-1] + sd[1:]))])
-        # Dense post-check: every interval at CHECK_PER_INTERVAL points.
-        frac = np.linspace(0.0, 1.0, CHECK_PER_INTERVAL)
-        idx = np.repeat(np.arange(us.size), frac.size)
-        dt = (np.diff(ts)[:, None] * frac[None, :]).reshape(-1)
-        q, qd, qdd = _eval_const_accel(spline, grid, sd, us, idx, dt)
-        t_check = ts[idx] + dt
+        pieces: list[_Piece] = []
+        checked = []
+        t0 = 0.0
+        for first, s_wp, spline in paths:
+            piece, toc = _plan_piece(
+                spline, s_wp, first, vlim * (1 - margin_v), alim * (1 - margin_a),
+                per_seg, t0,
+            )  # fmt: skip
+            toppra_seconds += toc
+            # Dense post-check: every interval at CHECK_PER_INTERVAL points,
+            # both ends, so both sides of each jump in qdd are seen.
+            idx = np.repeat(np.arange(piece.us.size), frac.size)
+            dt = (np.diff(piece.ts)[:, None] * frac[None, :]).reshape(-1)
+            q, qd, qdd = piece.evaluate(idx, dt)
+            t_check = piece.ts[idx] + dt
+            if check_qlim:
+                _check_spline_qlim(robot, q, t_check, piece, s_wp, first)
+            checked.append((t_check + t0, qd, qdd))
+            pieces.append(piece)
+            t0 += float(piece.ts[-1])
         optimality = min(1 - margin_v, math.sqrt(1 - margin_a))
+        t_all, qd_all, qdd_all = (
+            np.concatenate([c[i] for c in checked]) for i in range(3)
+        )
         report = limit_usage(
-            t_check, qd, qdd, vlim, alim,
+            t_all, qd_all, qdd_all, vlim, alim,
             margin_v=margin_v, margin_a=margin_a, optimality=optimality,
         )  # fmt: skip
-        if check_qlim:
-            _check_spline_qlim(robot, q, t_check, ts, grid, s_wp)
         if report.within():
             break
-        # Widen each margin to the observed excess (plus the first margin) and
-        # refine the grid.
+        # Widen each margin to the observed excess (plus a little) and refine
+        # the grid.
         rv, ra = report.max_vel_ratio, report.max_acc_ratio
         logger.debug("attempt %d: vel %.5f acc %.5f; re-planning", attempt, rv, ra)
         if rv > 1 + VEL_TOL:
-            margin_v = min(0.4, 1 - (1 - margin_v) / rv + MARGIN_V)
+            margin_v = min(0.4, 1 - (1 - margin_v) / rv + REPLAN_MARGIN_V)
         if ra > 1 + ACC_TOL:
-            margin_a = min(0.4, 1 - (1 - margin_a) / ra + MARGIN_A)
+            margin_a = min(0.4, 1 - (1 - margin_a) / ra + REPLAN_MARGIN_A)
         per_seg *= 2
     else:
         raise TrajectoryError(
@@ -478,22 +575,27 @@ def plan(
             f"{report.max_acc_ratio:.4f}); "
             "add waypoints where the path bends sharply"
         )
-    wp_times = np.interp(s_wp, grid, ts)
+    wp_times = np.concatenate(
+        [
+            (np.interp(s_wp, p.grid, p.ts) + p.t0)[
+                : -1 if k < len(pieces) - 1 else None
+            ]
+            for k, ((_, s_wp, _), p) in enumerate(zip(paths, pieces, strict=True))
+        ]
+    )
     return Trajectory(
         waypoints=wp,
         vmax=vlim,
         amax=alim,
-        duration=float(ts[-1]),
+        duration=t0,
         waypoint_times=wp_times,
+        rests=rests,
         report=report,
-        gridpoints=grid,
         attempts=attempt,
+        grid_size=sum(p.grid.size for p in pieces),
         plan_seconds=time.perf_counter() - t_start,
         toppra_seconds=toppra_seconds,
-        _spline=spline,
-        _sd=sd,
-        _ts=ts,
-        _us=us,
+        _pieces=tuple(pieces),
     )
 
 
@@ -501,17 +603,16 @@ def _check_spline_qlim(
     robot: DHRobot,
     q: npt.NDArray[np.float64],
     t: npt.NDArray[np.float64],
-    ts: npt.NDArray[np.float64],
-    grid: npt.NDArray[np.float64],
-    ss: npt.NDArray[np.float64],
+    piece: _Piece,
+    s_wp: npt.NDArray[np.float64],
+    first: int,
 ) -> None:
     qlim = robot.qlim
     over = (q < qlim[:, 0] - QLIM_TOL) | (q > qlim[:, 1] + QLIM_TOL)
     if not over.any():
         return
     k, j = (int(v) for v in np.argwhere(over)[0])
-    s = np.interp(t[k], ts, grid)
-    seg = _segment(s, ss)
+    seg = first + _segment(float(np.interp(t[k], piece.ts, piece.grid)), s_wp)
     raise TrajectoryError(
         f"the spline through the waypoints leaves the limits of joint {j + 1} "
         f"between waypoints {seg} and {seg + 1} (q{j + 1} = {q[k, j]:.6g}, limits "

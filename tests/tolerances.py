@@ -51,3 +51,7 @@ IK_MATCH_ATOL_RAD = 1e-6
 #: [m or rad per rad] smallest singular value of the Jacobian that counts as
 #: singular at a configuration built to be exactly singular (rounding ~1e-15).
 IK_SINGULAR_SIGMA = 1e-9
+#: [fraction of duration] toppra "ties" a stop-at-every-waypoint baseline when
+#: it rests at every inner waypoint (the binding joint reverses there, so the
+#: baseline is already optimal): toppra's grid then costs ~1e-5 of duration.
+TRAJ_TIE_RTOL = 1e-3

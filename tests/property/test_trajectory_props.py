@@ -1,0 +1,186 @@
+"""Properties of planned trajectories, checked independently of the planner.
+
+* rest at both ends, on the first and last waypoint;
+* every waypoint passed (to TRAJ_WAYPOINT_ATOL);
+* every written sample (100 Hz and 1 kHz) and 20 001 uniform samples within
+  1.001 x vmax and 1.01 x amax, and within the joint limits;
+* qd equal to central differences of q, qdd to central differences of qd;
+* faster than the stop-at-every-waypoint baselines on the same limits.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
+
+import sandbox
+from sandbox import trajectory as tr
+from sandbox._traj_common import ACC_TOL, VEL_TOL
+from sandbox.errors import TrajectoryError
+from tests.tolerances import (
+    TRAJ_FD_ATOL,
+    TRAJ_FD_STEP,
+    TRAJ_TIE_RTOL,
+    TRAJ_WAYPOINT_ATOL,
+)
+
+UR5 = sandbox.load_robot("ur5")
+PANDA = sandbox.load_robot("panda")
+
+
+def _box(robot: sandbox.DHRobot) -> tuple[np.ndarray, np.ndarray]:
+    """Where random waypoints are drawn: +-pi for UR5 (its limits are +-2 pi),
+    the middle 80% of each joint range for the panda."""
+    if robot.name == "UR5":
+        return np.full(6, -math.pi), np.full(6, math.pi)
+    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
+    return lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo)
+
+
+@st.composite
+def cases(draw: st.DrawFn) -> tuple[sandbox.DHRobot, np.ndarray, dict]:
+    robot = draw(st.sampled_from([UR5, PANDA]))
+    m = draw(st.integers(2, 6))
+    lo, hi = _box(robot)
+    unit = draw(
+        st.lists(
+            st.lists(st.floats(0.0, 1.0), min_size=robot.n, max_size=robot.n),
+            min_size=m,
+            max_size=m,
+        )
+    )
+    wp = lo + np.array(unit) * (hi - lo)
+    assume(np.all(np.abs(np.diff(wp, axis=0)).max(axis=1) > 1e-3))
+    if robot is PANDA:
+        limits: dict = {}
+    else:
+        per_joint = draw(st.booleans())
+        size = 6 if per_joint else 1
+        limits = {
+            "vmax": draw(st.lists(st.floats(0.3, 4.0), min_size=size, max_size=size)),
+            "amax": draw(st.lists(st.floats(0.5, 15.0), min_size=size, max_size=size)),
+        }
+    return robot, wp, limits
+
+
+def _plan(robot, wp, limits) -> tr.Trajectory:
+    try:
+        return tr.plan(robot, wp, **limits)
+    except TrajectoryError as exc:
+        # A spline overshooting a joint limit between waypoints is reported,
+        # not planned: outside this property (pinned in the unit tests).
+        assume("leaves the limits" not in str(exc))
+        raise
+
+
+@given(cases())
+def test_trajectory_properties(case) -> None:
+    robot, wp, limits = case
+    traj = _plan(robot, wp, limits)
+    vmax, amax = tr.check_limits(robot, limits.get("vmax"), limits.get("amax"))
+    msg = f"robot={robot.name} wp={wp.tolist()} limits={limits}"
+
+    # rest at both ends, on the first and last waypoint
+    t, q, qd, qdd = traj.sample(100.0)
+    np.testing.assert_allclose(q[[0, -1]], wp[[0, -1]], atol=TRAJ_WAYPOINT_ATOL)
+    np.testing.assert_allclose(qd[[0, -1]], 0.0, atol=1e-12, err_msg=msg)
+
+    # every waypoint passed, in order
+    _, q_wp, _, _ = traj.at(traj.waypoint_times)
+    np.testing.assert_allclose(q_wp, wp, rtol=0, atol=TRAJ_WAYPOINT_ATOL, err_msg=msg)
+    assert np.all(np.diff(traj.waypoint_times) > 0), msg
+
+    # limits at every written sample and at 20 001 uniform samples
+    dense = traj.at(np.linspace(0.0, traj.duration, 20001))
+    for rate, (_ts, qs, qds, qdds) in [
+        (100, (t, q, qd, qdd)),
+        (1000, traj.sample(1000.0)),
+        ("uniform", dense),
+    ]:
+        vr = np.abs(qds / vmax).max()
+        ar = np.abs(qdds / amax).max()
+        assert vr <= 1 + VEL_TOL, f"{msg} rate={rate}: |qd|/vmax = {vr}"
+        assert ar <= 1 + ACC_TOL, f"{msg} rate={rate}: |qdd|/amax = {ar}"
+        assert np.all(qs >= robot.qlim[:, 0] - 1e-9), msg
+        assert np.all(qs <= robot.qlim[:, 1] + 1e-9), msg
+    # the report agrees with what we measured (it saw at least as much)
+    assert traj.report.max_vel_ratio >= np.abs(dense[2] / vmax).max() - 1e-6
+
+    # qd is the derivative of q; qdd of qd (mid-interval, away from the jumps)
+    h = TRAJ_FD_STEP
+    inner = t[1:-1]
+    _, qp, _, _ = traj.at(inner + h)
+    _, qm, _, _ = traj.at(inner - h)
+    np.testing.assert_allclose(
+        (qp - qm) / (2 * h), qd[1:-1], rtol=0, atol=TRAJ_FD_ATOL, err_msg=msg
+    )
+    mid = 0.5 * (traj.grid_times[1:] + traj.grid_times[:-1])
+    mid = mid[np.diff(traj.grid_times) > 4 * h]
+    _, _, qdp, _ = traj.at(mid + h)
+    _, _, qdm, _ = traj.at(mid - h)
+    _, _, _, qdd_mid = traj.at(mid)
+    np.testing.assert_allclose(
+        (qdp - qdm) / (2 * h), qdd_mid, rtol=0, atol=TRAJ_FD_ATOL, err_msg=msg
+    )
+
+
+# -- against the baselines ---------------------------------------------------------
+def _ratios(robot, count: int, seed: int) -> tuple[np.ndarray, np.ndarray, int]:
+    """Duration ratios toppra / quintic and toppra / trapezoid on random sets.
+
+    Sets of 3 to 7 waypoints drawn uniformly in ``_box(robot)``; UR5 with
+    |qd| <= pi, |qdd| <= 2 pi, the panda with its table limits.  Sets whose
+    spline leaves the joint limits are skipped and counted.
+    """
+    rng = np.random.default_rng(seed)
+    limits = {"vmax": math.pi, "amax": 2 * math.pi} if robot is UR5 else {}
+    lo, hi = _box(robot)
+    vs_q, vs_t, skipped = [], [], 0
+    while len(vs_t) < count:
+        wp = rng.uniform(lo, hi, (int(rng.integers(3, 8)), robot.n))
+        try:
+            traj = tr.plan(robot, wp, **limits)
+        except TrajectoryError as exc:
+            assert "leaves the limits" in str(exc)
+            skipped += 1
+            continue
+        vs_q.append(traj.duration / tr.quintic(robot, wp, **limits).duration)
+        vs_t.append(traj.duration / tr.trapezoid(robot, wp, **limits).duration)
+    return np.array(vs_q), np.array(vs_t), skipped
+
+
+def _summary(name: str, r: np.ndarray) -> str:
+    p = np.percentile(r, [0, 5, 50, 95, 100])
+    ties = ((r >= 1) & (r <= 1 + TRAJ_TIE_RTOL)).sum()
+    return (
+        f"{name}: faster in {(r < 1).sum()} of {r.size}, tied in {ties}; ratio "
+        f"min {p[0]:.3f}, 5% {p[1]:.3f}, median {p[2]:.3f}, 95% {p[3]:.3f}, "
+        f"max {p[4]:.4f}"
+    )
+
+
+@pytest.mark.parametrize("robot", [UR5, PANDA], ids=["ur5", "panda"])
+def test_faster_than_baselines_quick(robot) -> None:
+    vs_q, vs_t, skipped = _ratios(robot, 20, seed=11)
+    print(_summary(f"{robot.name} vs quintic", vs_q))
+    print(_summary(f"{robot.name} vs trapezoid", vs_t), f"(skipped {skipped})")
+    assert np.all(vs_q < 1)
+    # Never slower than stopping at every waypoint (beyond toppra's grid),
+    # strictly faster in most sets; the rest are ties (see TRAJ_TIE_RTOL).
+    assert vs_t.max() <= 1 + TRAJ_TIE_RTOL
+    assert (vs_t < 1).sum() >= 16
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("robot", [UR5, PANDA], ids=["ur5", "panda"])
+def test_faster_than_baselines_100(robot) -> None:
+    vs_q, vs_t, skipped = _ratios(robot, 100, seed=2026)
+    print(_summary(f"{robot.name} vs quintic", vs_q))
+    print(_summary(f"{robot.name} vs trapezoid", vs_t), f"(skipped {skipped})")
+    assert (vs_q < 1).sum() >= 95
+    assert (vs_t <= 1 + TRAJ_TIE_RTOL).sum() >= 95
+    assert (vs_t < 1).sum() >= 80
