@@ -17,11 +17,12 @@ Exercises (``sandbox grade --list``) and the diagnosis codes each can report:
 link-sdh   degrees-for-radians, convention-swapped, alpha-sign,
 link-mdh   transposed-rotation, a-d-swapped, alpha-theta-swapped,
            not-homogeneous, low-precision
-fkine      degrees-for-radians, convention-swapped, reversed-order,
-           alpha-sign, theta-offset-ignored, transposed-rotation,
-           not-homogeneous, low-precision
+fkine      degrees-for-radians, convention-swapped, convention-ignored,
+           reversed-order, alpha-sign, theta-offset-ignored,
+           transposed-rotation, not-homogeneous, low-precision
 jacobian   angular-first, axis-off-by-one, cross-product-order,
-           convention-swapped, degrees-for-radians, low-precision
+           convention-swapped, convention-ignored, degrees-for-radians,
+           low-precision
 encoder    truncation-bias, not-rounded, degrees-for-radians,
            gear-ratio-ignored
 quintic    cubic-instead-of-quintic, missing-chain-rule,
@@ -29,7 +30,8 @@ quintic    cubic-instead-of-quintic, missing-chain-rule,
 =========  ==========================================================
 
 The codes of DESIGN.md section 4 keep their meaning everywhere; the others
-are this package's: ``a-d-swapped`` (link length and offset exchanged),
+are this package's: ``convention-ignored`` (the convention argument not
+read: always SDH or always MDH), ``a-d-swapped`` (link length and offset exchanged),
 ``alpha-theta-swapped`` (twist and joint angle exchanged), ``low-precision``
 (right formula, float32 or rounded constants), ``angular-first`` ([w; v]
 rows), ``axis-off-by-one`` (joint axes from the wrong frame),

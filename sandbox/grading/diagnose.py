@@ -236,11 +236,20 @@ def grade_outputs(
                 if explained and (best is None or explained > best[0]):
                     best = (explained, mistake)
         if not seen and best is not None:
+            k, m = best
+            if k == len(failing):
+                how = (
+                    f"reproduces all {k} of your failing cases but also "
+                    "changes cases you got right: you may have made it only in "
+                    "some branch of your code."
+                )
+            else:
+                how = (
+                    f"reproduces {k} of your {len(failing)} failing cases: you "
+                    "may have made it together with another mistake."
+                )
             hint = (
-                f"Closest known mistake ({best[1].code}): the reference "
-                f"{best[1].sentence} reproduces {best[0]} of your "
-                f"{len(failing)} failing cases, but not all of them; you may "
-                "have made it together with another one."
+                f"Closest known mistake ({m.code}): the reference {m.sentence} " + how
             )
         if not seen:
             missing = "No other known mistake" if findings else "No known mistake"

@@ -189,6 +189,16 @@ def test_not_a_python_file(tmp_path):
         grade("link-sdh", text)
 
 
+def test_closest_mistake_is_a_hint_without_a_code():
+    report = grade("fkine", BROKEN / "fkine_two_mistakes.py")
+    assert report.diagnosis == ()
+    assert report.hint.startswith(
+        "Closest known mistake (theta-offset-ignored): the reference with the "
+        "theta column ignored"
+    )
+    assert "together with another mistake" in report.hint
+
+
 def test_unknown_mistake_is_said_honestly():
     for name in ("two_mistakes.py", "wrong_entry.py"):
         report = grade("link-sdh", BROKEN / name)

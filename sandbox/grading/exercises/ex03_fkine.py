@@ -103,6 +103,24 @@ MISTAKES = (
         lambda r, q, c: chain(r, q, OTHER[c]),
     ),
     Mistake(
+        "convention-ignored",
+        "always computed in the standard convention, whatever the convention "
+        "argument says",
+        "read the convention argument: 'modified' rows need the modified link "
+        "transform Rx(alpha) Tx(a) Rz(theta) Tz(d).",
+        2,
+        lambda r, q, c: chain(r, q, "standard"),
+    ),
+    Mistake(
+        "convention-ignored",
+        "always computed in the modified convention, whatever the convention "
+        "argument says",
+        "read the convention argument: 'standard' rows need the standard link "
+        "transform Rz(theta) Tz(d) Tx(a) Rx(alpha).",
+        2,
+        lambda r, q, c: chain(r, q, "modified"),
+    ),
+    Mistake(
         "reversed-order",
         "with the links multiplied in reverse order (A_n ... A_1)",
         "the pose of frame n in frame 0 is A_1 @ A_2 @ ... @ A_n: start "

@@ -113,6 +113,24 @@ MISTAKES = (
         lambda r, q, c: _jacobian(r, q, OTHER[c]),
     ),
     Mistake(
+        "convention-ignored",
+        "always computed in the standard convention, whatever the convention "
+        "argument says",
+        "read the convention argument: 'modified' rows need the modified link "
+        "transform and the axes of frames 1..n.",
+        2,
+        lambda r, q, c: _jacobian(r, q, "standard"),
+    ),
+    Mistake(
+        "convention-ignored",
+        "always computed in the modified convention, whatever the convention "
+        "argument says",
+        "read the convention argument: 'standard' rows need the standard link "
+        "transform and the axes of frames 0..n-1.",
+        2,
+        lambda r, q, c: _jacobian(r, q, "modified"),
+    ),
+    Mistake(
         "degrees-for-radians",
         "with the joint values q read as degrees",
         "q is already in radians: remove the conversion.",
