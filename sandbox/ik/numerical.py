@@ -803,6 +803,7 @@ def numeric_batch(
             restarts,
             parallel,
         )
+    q = _tidy(robot, prep, q, q0_arr)
     pos, rot = pose_error(robot.fkine(q), T)
     return [
         _result(
@@ -820,6 +821,15 @@ def numeric_batch(
         )  # fmt: skip
         for i in range(m)
     ]
+
+
+def _tidy(robot, prep, q, q0):
+    """The 2*pi-equivalent (within limits) of each answer nearest q0, else the
+    middle of the limits: the same pose, joint values people recognise."""
+    from sandbox.ik.select import _shift_into
+
+    ref = np.broadcast_to(prep.kin.mid, q.shape) if q0 is None else q0
+    return _shift_into(robot, q, ref)
 
 
 def _result(robot, prep, q, dist, pos, rot, iters, starts, far, tol_pos, tol_rot):
@@ -915,6 +925,7 @@ def numeric(
         q, _, iters, starts = _solve_one(
             prep, T, q0, check_rng(rng), tol_pos, tol_rot, max_iter, restarts
         )
+    q = _tidy(robot, prep, q[None], None if q0 is None else q0[None])[0]
     pos, rot = pose_error(robot.fkine(q), T)
     return _result(robot, prep, q, dist, pos, rot, iters, starts, far, tol_pos, tol_rot)
 
