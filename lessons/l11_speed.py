@@ -42,7 +42,7 @@ ROBOT = "ur5"
 #: Configurations in the loop-vs-batch comparison.
 N_LOOP = 2000
 #: Batch sizes of the cost curve (quick mode stops at 10 000).
-BATCH_SIZES = (1, 10, 100, 1_000, 10_000, 100_000)
+BATCH_SIZES = (1, 10, 100, 1_000, 10_000, 50_000)
 #: IK targets per method (quick mode: a third).
 N_TARGETS = 30
 #: A solve counts as a success at this accuracy [m and rad].
@@ -87,20 +87,21 @@ def step_2_cost_against_batch_size(nr: Narrator) -> dict[str, list[float]]:
     nr.step("Cost per configuration against batch size")
     robot = sandbox.load_robot(ROBOT)
     sizes = [n for n in BATCH_SIZES if not (nr.quick and n > 10_000)]
+    ours = "sandbox fkine" + (" (Numba for N >= 64)" if _numba.available() else "")
     curves: dict[str, list[float]] = {
-        "sandbox fkine": [],
+        ours: [],
         "textbook (N, n, 4, 4) product": [],
     }
     for n in sizes:
         Q = dh.random_q(robot, nr.rng, n)
-        curves["sandbox fkine"].append(_per_config(lambda Q=Q: robot.fkine(Q), n))
+        curves[ours].append(_per_config(lambda Q=Q: robot.fkine(Q), n))
         curves["textbook (N, n, 4, 4) product"].append(
             _per_config(lambda Q=Q: dh._chain_by_matrices(robot, Q), n)
         )
+    table = [f"{'N':>8}  {'sandbox fkine':>14}  {'textbook product':>17}"]
     for n, fast, slow in zip(sizes, *curves.values(), strict=True):
-        nr.say(
-            f"N = {n:>7}: {fast * 1e9:9.0f} ns  (textbook product {slow * 1e9:9.0f} ns)"
-        )
+        table.append(f"{n:>8}  {fast * 1e9:>11.0f} ns  {slow * 1e9:>14.0f} ns")
+    nr.block("\n".join(table))
     nr.say(
         "One call has a fixed cost (checking the input, building arrays), so "
         "small batches pay it per configuration; large ones share it.  The "
@@ -109,7 +110,7 @@ def step_2_cost_against_batch_size(nr: Narrator) -> dict[str, list[float]]:
         "frame columns it changes, in chunks of 8192 rows that stay in cache."
     )
     nr.check(
-        curves["sandbox fkine"][0] > 10 * min(curves["sandbox fkine"]),
+        curves[ours][0] > 10 * min(curves[ours]),
         "batching makes each configuration more than 10x cheaper than N = 1",
     )
     fig = Figure(figsize=(7.0, 4.2), layout="constrained")
@@ -130,7 +131,7 @@ def step_2_cost_against_batch_size(nr: Narrator) -> dict[str, list[float]]:
 def step_3_memory(nr: Narrator) -> None:
     nr.step("Memory: why very large batches are cut into chunks")
     robot = sandbox.load_robot(ROBOT)
-    n = 20_000 if nr.quick else 100_000
+    n = 20_000 if nr.quick else 50_000
     Q = dh.random_q(robot, nr.rng, n)
     out_mib = n * 16 * 8 / 2**20
     chunked = bench._peak_bytes(lambda: robot.fkine(Q)) / 2**20
@@ -214,8 +215,12 @@ def step_4_ik_throughput(nr: Narrator) -> None:
         rows.append(
             ("PyBullet DLS, damping 1e-6, 200 it", t, np.mean([r.success for r in res]))
         )
-    for name, t, rate in rows:
-        nr.say(f"{name:<36} {t * 1e6:9.1f} us per target   success {rate:6.1%}")
+    nr.block(
+        "\n".join(
+            f"{name:<36} {t * 1e6:9.1f} us per target   success {rate:6.1%}"
+            for name, t, rate in rows
+        )
+    )
     by_name = {name: (t, rate) for name, t, rate in rows}
     nr.check(
         by_name["closed form, all 8 (single)"][1] == 1.0,
@@ -241,6 +246,7 @@ def step_4_ik_throughput(nr: Narrator) -> None:
     for i, (_, t, rate) in enumerate(rows):
         ax.text(t * 1e6, i, f"  {rate:.0%} ok", va="center")
     ax.set_xscale("log")
+    ax.set_xlim(right=4 * max(r[1] for r in rows) * 1e6)  # room for the labels
     ax.set_xlabel("time per target [us] (log scale)")
     ax.set_title(f"IK on {robot.name}: time and success at {IK_TOL:g} m / rad")
     ax.invert_yaxis()

@@ -37,6 +37,8 @@ from sandbox import _numba
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot
 
+#: Batches up to this size run the one-configuration path row by row.
+SMALL_BATCH = 8
 #: Rows per chunk for batches: 4 state arrays of 8192 x 3 doubles (768 KiB)
 #: plus temporaries stay within a typical L2/L3 cache.
 CHUNK = 8192
@@ -171,6 +173,11 @@ def frames_batch(
     if N >= _numba.MIN_BATCH and _numba.available():
         return _numba.frames_batch(robot, q, all_frames)
     shape = (N, robot.n + 1, 4, 4) if all_frames else (N, 4, 4)
+    if 0 < N <= SMALL_BATCH:  # numpy's per-call overhead would dominate
+        frames = [frames_single(robot, qi) for qi in flat]
+        picked = [f if all_frames else f[-1:] for f in frames]
+        out = np.array([[as_matrix(row) for row in f] for f in picked])
+        return out.reshape(lead + shape[1:])
     out = np.zeros(shape)
     for start in range(0, N, CHUNK):
         block = slice(start, start + CHUNK)
