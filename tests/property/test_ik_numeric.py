@@ -1,0 +1,75 @@
+"""Properties of numeric IK on built-in and hypothesis-generated arms.
+
+Whenever ``success``: ``fkine(res.q)`` reproduces the target within the
+tolerances and ``res.q`` is within ``qlim``.  Always: finite values, a reason
+exactly when not successful.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import sandbox
+from sandbox.ik.numerical import numeric, numeric_batch
+from sandbox.spatial import pose_error
+from tests.strategies import dh_robot, q_within
+from tests.tolerances import IK_ATOL_M, IK_ATOL_RAD
+
+BUILTINS = {name: sandbox.load_robot(name) for name in sandbox.list_robots()}
+
+
+def _holds(robot, T, res):
+    assert np.all(np.isfinite(res.q)) and res.q.shape == (robot.n,)
+    assert np.isfinite(res.pos_err) and np.isfinite(res.rot_err)
+    assert (res.reason == "") == res.success
+    qlim = robot.qlim
+    assert np.all(res.q >= qlim[:, 0]) and np.all(res.q <= qlim[:, 1])
+    pos, rot = pose_error(robot.fkine(res.q), T)
+    assert float(pos) == res.pos_err and float(rot) == res.rot_err
+    if res.success:
+        assert res.pos_err <= IK_ATOL_M and res.rot_err <= IK_ATOL_RAD
+
+
+@settings(max_examples=30)
+@given(data=st.data(), name=st.sampled_from(sorted(BUILTINS)))
+def test_builtin_reachable_targets_are_solved(data, name):
+    robot = BUILTINS[name]
+    q = data.draw(q_within(robot))
+    T = robot.fkine(q)
+    res = numeric(robot, T, rng=0)
+    _holds(robot, T, res)
+    assert res.success, f"{name} q={q.tolist()}: {res.reason}"
+
+
+@settings(max_examples=25)
+@given(data=st.data(), robot=dh_robot(min_joints=1, max_joints=8))
+def test_random_arms_hold_the_contract(data, robot):
+    q = data.draw(q_within(robot))
+    T = robot.fkine(q)
+    res = numeric(robot, T, rng=1, restarts=10)
+    _holds(robot, T, res)
+
+
+@settings(max_examples=15)
+@given(data=st.data(), robot=dh_robot(min_joints=6, max_joints=7))
+def test_random_arms_batch_equals_contract(data, robot):
+    Q = np.array([data.draw(q_within(robot)) for _ in range(4)])
+    T = robot.fkine(Q)
+    results = numeric_batch(robot, T, rng=2, restarts=10)
+    for Ti, res in zip(T, results, strict=True):
+        _holds(robot, Ti, res)
+
+
+@settings(max_examples=20)
+@given(
+    name=st.sampled_from(sorted(BUILTINS)),
+    xyz=st.lists(st.floats(-5.0, 5.0), min_size=3, max_size=3),
+)
+def test_arbitrary_targets_never_nan(name, xyz):
+    robot = BUILTINS[name]
+    T = np.eye(4)
+    T[:3, 3] = xyz
+    res = numeric(robot, T, rng=3, restarts=3)
+    _holds(robot, T, res)
