@@ -27,6 +27,8 @@ encoder    truncation-bias, not-rounded, degrees-for-radians,
            gear-ratio-ignored
 quintic    cubic-instead-of-quintic, missing-chain-rule,
            time-not-normalized, low-precision
+dls-step   damping-not-squared, damping-ignored, jacobian-transpose,
+           error-sign, low-precision
 =========  ==========================================================
 
 The codes of DESIGN.md section 4 keep their meaning everywhere; the others
@@ -38,7 +40,10 @@ rows), ``axis-off-by-one`` (joint axes from the wrong frame),
 ``cross-product-order`` ((p - o) x z), ``truncation-bias`` (int() or floor
 for counts), ``not-rounded`` (fractional counts), ``gear-ratio-ignored``,
 ``cubic-instead-of-quintic``, ``missing-chain-rule`` (derivatives not
-divided by T, T^2) and ``time-not-normalized`` (t used for t/T).
+divided by T, T^2), ``time-not-normalized`` (t used for t/T),
+``damping-not-squared``, ``damping-ignored`` (plain pseudo-inverse),
+``jacobian-transpose`` (J^T e) and ``error-sign`` (a step away from the
+target).
 """
 
 from __future__ import annotations

@@ -166,7 +166,15 @@ def test_list(capsys):
         assert name in out
     code, out, _ = _run(capsys, "--list", "--json")
     names = [e["exercise"] for e in json.loads(out)]
-    assert names == ["link-sdh", "link-mdh", "fkine", "jacobian", "encoder", "quintic"]
+    assert names == [
+        "link-sdh",
+        "link-mdh",
+        "fkine",
+        "jacobian",
+        "encoder",
+        "quintic",
+        "dls-step",
+    ]
 
 
 def test_function_errors_are_a_verdict_not_exit_2():

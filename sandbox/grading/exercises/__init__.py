@@ -20,6 +20,7 @@ _MODULES = (
     "ex04_jacobian",
     "ex05_encoder",
     "ex06_quintic",
+    "ex07_dls_step",
 )
 
 

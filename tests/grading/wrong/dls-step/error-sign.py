@@ -1,0 +1,10 @@
+"""e taken as current minus target."""
+
+import numpy as np
+
+
+def dls_step(J, e, damping):
+    J = np.asarray(J, dtype=float)
+    e = -np.asarray(e, dtype=float)
+    A = J @ J.T + damping**2 * np.eye(J.shape[0])
+    return J.T @ np.linalg.solve(A, e)
