@@ -3,7 +3,8 @@
 The tool position moves on the straight segment between two poses and its
 orientation by slerp (constant angular rate about one axis).  At every path
 point the joint values come from the closed-form IK (every branch, then the
-one nearest the previous point: branch-consistent) where the arm has one, or
+sequence with the least joint motion, :func:`sandbox.ik.select.choose_path`:
+branch-consistent) where the arm has one, or
 from the numeric IK warm-started at the previous point otherwise.  Problems
 are reported, not hidden:
 
@@ -25,7 +26,6 @@ Private: :mod:`sandbox.trajectory` re-exports :func:`cartesian_line` and
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
 
@@ -100,6 +100,28 @@ class CartesianPath:
             and not self.crossings
         )
 
+    def line_deviation(
+        self, robot: DHRobot, q: npt.ArrayLike
+    ) -> npt.NDArray[np.float64]:
+        """[m] distance of the tool point at ``q`` from the straight segment.
+
+        Parameters
+        ----------
+        robot : DHRobot
+        q : array_like, shape (k, n)
+            For example the samples of the timed trajectory.
+
+        Returns
+        -------
+        ndarray, shape (k,)
+        """
+        p = robot.fkine(check_q(robot, q))[..., :3, 3]
+        a, b = self.poses[0, :3, 3], self.poses[-1, :3, 3]
+        ab = b - a
+        length2 = float(ab @ ab)
+        u = np.clip(((p - a) @ ab) / length2, 0, 1) if length2 > 0 else 0.0
+        return np.linalg.norm(p - (a + np.multiply.outer(u, ab)), axis=-1)
+
     def problems(self) -> list[str]:
         """One sentence per kind of problem found (empty when :attr:`ok`)."""
         out = []
@@ -148,35 +170,6 @@ def line_poses(
     return poses
 
 
-def _nearest(
-    sols: npt.NDArray[np.float64],
-    q_prev: npt.NDArray[np.float64],
-    qlim: npt.NDArray[np.float64],
-    revolute: npt.NDArray[np.bool_],
-) -> npt.NDArray[np.float64] | None:
-    """The closed-form solution nearest ``q_prev``, shifted by 2*pi turns.
-
-    Each revolute angle is moved by whole turns to the value nearest the
-    previous one that stays within its limits (``analytic`` answers in one
-    turn; a UR joint may range over two).
-    """
-    if sols.shape[0] == 0:
-        return None
-    shifts = 2 * math.pi * np.arange(-2, 3)  # whole turns
-    vals = sols[:, :, None] + np.where(revolute[:, None], shifts, np.nan)
-    vals[:, ~revolute, 2] = sols[:, ~revolute]  # prismatic: no shift
-    inside = (vals >= qlim[:, :1] - 1e-9) & (vals <= qlim[:, 1:] + 1e-9)
-    dist = np.where(inside, np.abs(vals - q_prev[:, None]), np.inf)
-    best = dist.argmin(axis=2)
-    cand = np.take_along_axis(vals, best[:, :, None], axis=2)[:, :, 0]
-    ok = np.isfinite(np.take_along_axis(dist, best[:, :, None], axis=2)[:, :, 0])
-    ok = ok.all(axis=1)
-    if not ok.any():
-        return None
-    cand = cand[ok]
-    return cand[np.argmin(np.abs(cand - q_prev).max(axis=1))]
-
-
 def cartesian_line(
     robot: DHRobot,
     T_start: npt.ArrayLike,
@@ -223,13 +216,14 @@ def cartesian_line(
         ``method="analytic"`` for an arm without a closed form.
     """
     from sandbox import ik
+    from sandbox.ik import select
 
     if method not in ("auto", "analytic", "numeric"):
         raise TrajectoryError(
             f"method must be 'auto', 'analytic' or 'numeric', got {method!r}"
         )
     poses = line_poses(T_start, T_goal, n_points)
-    qlim, revolute = robot.qlim, ~robot.is_prismatic
+    qlim = robot.qlim
     use = method
     if method in ("auto", "analytic"):
         try:
@@ -240,8 +234,7 @@ def cartesian_line(
                 raise
             use = "numeric"
     if q_start is None:
-        q_prev = np.zeros(robot.n)
-        q_prev = np.clip(q_prev, qlim[:, 0], qlim[:, 1])
+        q_prev = np.clip(np.zeros(robot.n), qlim[:, 0], qlim[:, 1])
         first_free = True
     else:
         q_prev = check_q(robot, q_start, name="q_start")
@@ -254,11 +247,31 @@ def cartesian_line(
         first_free = False
     qs = np.empty((n_points, robot.n))
     reachable = np.zeros(n_points, dtype=bool)
-    for i, T in enumerate(poses):
-        q_new: npt.NDArray[np.float64] | None
-        if use == "analytic":
-            q_new = _nearest(np.asarray(ik.analytic(robot, T)), q_prev, qlim, revolute)
+    if use == "analytic":
+        # Every closed-form branch at every point, then the sequence with the
+        # least total joint motion (Viterbi, sandbox.ik.select.choose_path):
+        # branch-consistent unless every sequence must switch.
+        cands = []
+        for i, T in enumerate(poses):
+            kept, _ = select.keep_within_limits(robot, ik.analytic(robot, T))
+            reachable[i] = len(kept) > 0
+            if reachable[i]:
+                cands.append(kept)
+        if cands:
+            start = None if first_free else q_prev
+            chosen = select.choose_path(robot, cands, q_start=start)
+            qs[reachable] = chosen
+            # unreachable points repeat the last reachable configuration
+            last = chosen[0]
+            for i in range(n_points):
+                if reachable[i]:
+                    last = qs[i]
+                else:
+                    qs[i] = last
         else:
+            qs[:] = q_prev
+    else:
+        for i, T in enumerate(poses):
             res = ik.numeric(
                 robot,
                 T,
@@ -268,11 +281,10 @@ def cartesian_line(
                 tol_rot=IK_TOL_ROT,
                 restarts=40 if (i == 0 and first_free) else 4,
             )
-            q_new = res.q if res.success else None
-        if q_new is not None:
-            reachable[i] = True
-            q_prev = q_new
-        qs[i] = q_prev
+            if res.success:
+                reachable[i] = True
+                q_prev = res.q
+            qs[i] = q_prev
     pos_err, rot_err = pose_error(robot.fkine(qs), poses)
     steps = np.abs(np.diff(qs, axis=0)).max(axis=1)
     flips = tuple(int(i) + 1 for i in np.flatnonzero(steps > jump_tol))

@@ -83,6 +83,8 @@ __all__ = [
     "write_csv",
     "cartesian_line",
     "CartesianPath",
+    "Tracking",
+    "replay",
     "bench_cases",
 ]
 
@@ -619,6 +621,69 @@ def _check_spline_qlim(
         f"[{qlim[j, 0]:.6g}, {qlim[j, 1]:.6g}]); add a waypoint there or move "
         "the waypoints away from the limit"
     )
+
+
+# -- replay in PyBullet -----------------------------------------------------------
+@dataclass(frozen=True)
+class Tracking:
+    """End-effector poses replayed in PyBullet against our FK of the same q.
+
+    Attributes
+    ----------
+    mode : {"kinematic", "position"}
+    t : ndarray, shape (k,)
+        [s] sample times.
+    pos_err, rot_err : ndarray, shape (k,)
+        [m], [rad]: PyBullet's tool pose against ``robot.fkine(q)``.
+    """
+
+    mode: str
+    t: npt.NDArray[np.float64]
+    pos_err: npt.NDArray[np.float64]
+    rot_err: npt.NDArray[np.float64]
+
+    @property
+    def max_pos_err(self) -> float:
+        """[m] worst position error."""
+        return float(self.pos_err.max())
+
+    @property
+    def max_rot_err(self) -> float:
+        """[rad] worst rotation error."""
+        return float(self.rot_err.max())
+
+
+def replay(
+    robot: DHRobot,
+    traj: Trajectory | Baseline,
+    rate: float = 240.0,
+    mode: str = "kinematic",
+) -> Tracking:
+    """Replay a trajectory in PyBullet (DIRECT) and measure the tool's error.
+
+    Parameters
+    ----------
+    robot : DHRobot
+    traj : Trajectory or Baseline
+    rate : float
+        [Hz] samples sent to PyBullet.
+    mode : {"kinematic", "position"}
+        ``"kinematic"``: joints reset at every sample (checks the model, the
+        error is rounding); ``"position"``: PyBullet's position controller
+        steps the simulation towards each sample (it lags: gains and timing).
+
+    Returns
+    -------
+    Tracking
+    """
+    from sandbox.bullet import BulletArm
+    from sandbox.spatial import pose_error
+
+    t, q, _, _ = traj.sample(rate)
+    with BulletArm(robot) as arm:
+        poses = arm.replay(t, q, mode=mode)
+    pos, rot = pose_error(poses, robot.fkine(q))
+    return Tracking(mode=mode, t=t, pos_err=pos, rot_err=rot)
 
 
 # -- what the benchmark times ------------------------------------------------------
