@@ -95,6 +95,45 @@ ODD_RST = [
     R(),
 ]
 
+IRB140_ROWS = [
+    (0.352, 0.070, -90, 180, -180),
+    (0, 0.360, 0, 100, -100),
+    (0, 0, -90, 60, -220),
+    (0.380, 0, 90, 200, -200),
+    (0, 0, -90, 120, -120),
+    (0.065, 0, 0, 400, -400),
+]
+IRB140 = [
+    R(d=d, a=a, alpha=al * DEG, qlim=[lo * DEG, hi * DEG])
+    for d, a, al, hi, lo in IRB140_ROWS
+]
+PUMA_MDH_ROWS = [
+    (0, 0, 0),
+    (0, 0, PI / 2),
+    (0.15005, 0.4318, 0),
+    (0.4318, 0.0203, -PI / 2),
+    (0, 0, PI / 2),
+    (0, 0, -PI / 2),
+]
+PUMA_MDH = [
+    R(d=d, a=a, alpha=al, qlim=lk.qlim, mdh=True)
+    for (d, a, al), lk in zip(PUMA_MDH_ROWS, PUMA, strict=True)
+]
+IIWA_ROWS = [
+    (0, 0.36),
+    (-PI / 2, 0),
+    (PI / 2, 0.42),
+    (PI / 2, 0),
+    (-PI / 2, 0.40),
+    (-PI / 2, 0),
+    (PI / 2, 0.126),
+]
+IIWA_LIM = [2.96706, 2.0944, 2.96706, 2.0944, 2.96706, 2.0944, 3.05433]
+IIWA = [
+    R(alpha=al, d=d, qlim=[-lim, lim], mdh=True)
+    for (al, d), lim in zip(IIWA_ROWS, IIWA_LIM, strict=True)
+]
+
 #: fixture -> (built-in or None, oracle links, base, tool)
 CASES = {
     "puma560_rtb10.m": ("puma560", PUMA, None, None),
@@ -106,6 +145,9 @@ CASES = {
         None,
     ),
     "ur5_keywords.m": ("ur5", UR5, None, None),
+    "irb140_loop.m": ("irb140", IRB140, None, None),
+    "puma560_mdh_vectors.m": ("puma560_mdh", PUMA_MDH, None, None),
+    "iiwa14_rst.m": ("iiwa14", IIWA, None, None),
     "ur5_rst_loop.m": ("ur5", UR5, None, None),
     "stanford.m": ("stanford", STANFORD, None, None),
     "panda_mdh.m": ("panda", PANDA, None, SE3.Tz(0.107)),

@@ -1,0 +1,317 @@
+"""The numeric functions a MATLAB robot file may call (``sqrt``, ``zeros``, ...).
+
+Package-private helper of :mod:`sandbox.matlab`: each entry of
+:data:`BUILTINS` is ``f(ip, args, line)`` on evaluated MATLAB values (2-D
+float64 arrays, text) and raises :class:`~sandbox.errors.MatlabError` through
+``ip.fail`` with the line.  Display calls (``disp``, ``figure``) are accepted
+and noted.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from sandbox._matlab_eval import (
+    Interpreter,
+    MObject,
+    _check_size,
+    _num2str,
+    describe,
+    num,
+    scalar,
+)
+
+__all__ = ["BUILTINS"]
+
+
+# -- builtins --------------------------------------------------------------------
+def _args(
+    ip: Interpreter, args: list[Any], line: int, name: str, low: int, high: int
+) -> None:
+    if not low <= len(args) <= high:
+        want = str(low) if low == high else f"{low} to {high}"
+        raise ip.fail(line, f"{name}(...) takes {want} arguments, got {len(args)}")
+
+
+def _numeric(ip: Interpreter, value: Any, line: int, name: str) -> np.ndarray:
+    if not isinstance(value, np.ndarray):
+        raise ip.fail(line, f"{name}(...) needs numbers, got {describe(value)}")
+    return value
+
+
+def _const(value: float) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        if args:
+            return _filled(ip, args, line, "constant", value)
+        return num(value)
+
+    return f
+
+
+def _elementwise(
+    name: str, fn: Callable[[np.ndarray], np.ndarray]
+) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        _args(ip, args, line, name, 1, 1)
+        with np.errstate(all="ignore"):
+            return num(fn(_numeric(ip, args[0], line, name)))
+
+    return f
+
+
+def _binary_fn(
+    name: str, fn: Callable[[np.ndarray, np.ndarray], np.ndarray]
+) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        _args(ip, args, line, name, 2, 2)
+        a = _numeric(ip, args[0], line, name)
+        b = _numeric(ip, args[1], line, name)
+        try:
+            np.broadcast_shapes(a.shape, b.shape)
+        except ValueError:
+            raise ip.fail(line, f"{name}(...): sizes do not agree") from None
+        with np.errstate(all="ignore"):
+            return num(fn(a, b))
+
+    return f
+
+
+def _filled(
+    ip: Interpreter, args: list[Any], line: int, name: str, value: float
+) -> np.ndarray:
+    dims = [scalar(a, ip, line, f"{name}(...) size") for a in args[:2]]
+    if len(args) > 2 or any(d < 0 or d != int(d) for d in dims):
+        raise ip.fail(line, f"{name}(...) takes one or two non-negative integer sizes")
+    shape = (int(dims[0]), int(dims[0] if len(dims) == 1 else dims[1]))
+    _check_size(ip, line, shape[0] * shape[1])
+    return np.full(shape, value)
+
+
+def _eye(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    if not args:
+        return num(1)
+    shape = _filled(ip, args, line, "eye", 0.0).shape
+    return np.eye(*shape)
+
+
+def _size(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "size", 1, 2)
+    v = args[0]
+    shape = (
+        (1, v.length())
+        if isinstance(v, MObject)
+        else ((1, len(v)) if isinstance(v, str) else v.shape)
+    )
+    if len(args) == 2:
+        k = scalar(args[1], ip, line, "size(..., dim)")
+        if k not in (1, 2):
+            return num(1)
+        return num(shape[int(k) - 1])
+    return num(list(shape))
+
+
+def _length(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "length", 1, 1)
+    v = args[0]
+    if isinstance(v, MObject):
+        return num(v.length())
+    if isinstance(v, str):
+        return num(len(v))
+    return num(0 if v.size == 0 else max(v.shape))
+
+
+def _numel(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "numel", 1, 1)
+    v = args[0]
+    if isinstance(v, MObject):
+        return num(v.length())
+    return num(len(v) if isinstance(v, str) else v.size)
+
+
+def _isempty(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "isempty", 1, 1)
+    v = args[0]
+    if isinstance(v, MObject):
+        return num(float(v.length() == 0))
+    return num(float(len(v) == 0 if isinstance(v, str) else v.size == 0))
+
+
+def _reduce(name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        if name in ("min", "max") and len(args) == 2:
+            a = _numeric(ip, args[0], line, name)
+            b = _numeric(ip, args[1], line, name)
+            return binary_minmax(ip, name, a, b, line)
+        _args(ip, args, line, name, 1, 1)
+        a = _numeric(ip, args[0], line, name)
+        if a.size == 0:
+            raise ip.fail(line, f"{name}(...) of an empty matrix is not supported")
+        axis = 1 if a.shape[0] == 1 else 0
+        return num(np.atleast_2d(fn(a, axis=axis)))
+
+    return f
+
+
+def binary_minmax(
+    ip: Interpreter, name: str, a: np.ndarray, b: np.ndarray, line: int
+) -> np.ndarray:
+    try:
+        np.broadcast_shapes(a.shape, b.shape)
+    except ValueError:
+        raise ip.fail(line, f"{name}(...): sizes do not agree") from None
+    return num(np.minimum(a, b) if name == "min" else np.maximum(a, b))
+
+
+def _num2str_fn(ip: Interpreter, args: list[Any], line: int) -> str:
+    _args(ip, args, line, "num2str", 1, 1)
+    if isinstance(args[0], str):
+        return str(args[0])
+    v = _numeric(ip, args[0], line, "num2str")
+    if v.size != 1:
+        raise ip.fail(line, "num2str(...) of a matrix is not supported")
+    return _num2str(float(v.item()))
+
+
+_FORMAT = re.compile(r"%(-?\d*)(?:\.(\d+))?([disfgeu])|%%")
+
+
+def _sprintf(ip: Interpreter, args: list[Any], line: int) -> str:
+    if not args or not isinstance(args[0], str):
+        raise ip.fail(line, "sprintf(...) needs a format text first")
+    fmt = str(args[0]).replace("\\n", "\n").replace("\\t", "\t")
+    values: list[str | float] = []
+    for a in args[1:]:
+        if isinstance(a, str):
+            values.append(str(a))
+        elif isinstance(a, np.ndarray):
+            values.extend(float(v) for v in a.ravel(order="F"))
+        else:
+            raise ip.fail(line, f"sprintf(...) cannot format {describe(a)}")
+    it = iter(values)
+    out = []
+    pos = 0
+    for m in _FORMAT.finditer(fmt):
+        out.append(fmt[pos : m.start()])
+        pos = m.end()
+        if m.group(0) == "%%":
+            out.append("%")
+            continue
+        try:
+            v = next(it)
+        except StopIteration:
+            break
+        width, prec, conv = m.group(1), m.group(2), m.group(3)
+        spec = width + (f".{prec}" if prec else "")
+        if conv == "s":
+            out.append(
+                format(v if isinstance(v, str) else _num2str(v), spec.replace(".", ""))
+            )
+        elif isinstance(v, str):
+            out.append(v)
+        elif conv in "diu":
+            if not math.isfinite(v):
+                out.append(str(v))
+            elif v == int(v):
+                out.append(format(int(v), width))
+            else:
+                out.append(format(v, "e"))
+        else:
+            out.append(format(v, spec + conv))
+    out.append(fmt[pos:])
+    return "".join(out)
+
+
+def _strcmp(name: str) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        _args(ip, args, line, name, 2, 2)
+        a, b = args
+        if not (isinstance(a, str) and isinstance(b, str)):
+            return num(0)
+        if name == "strcmpi":
+            return num(float(a.lower() == b.lower()))
+        return num(float(a == b))
+
+    return f
+
+
+def _ignored(name: str) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        ip.note(line, f"{name}(...) ignored: it does not change the arm")
+        return num(np.zeros((0, 0)))
+
+    return f
+
+
+def _mod(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.where(b == 0, a, a - np.floor(a / np.where(b == 0, 1, b)) * b)
+
+
+def _rem(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.where(b == 0, a, a - np.fix(a / np.where(b == 0, 1, b)) * b)
+
+
+BUILTINS: dict[str, Callable[..., Any]] = {
+    "pi": _const(math.pi),
+    "eps": _const(float(np.finfo(np.float64).eps)),
+    "Inf": _const(math.inf),
+    "inf": _const(math.inf),
+    "NaN": _const(math.nan),
+    "nan": _const(math.nan),
+    "true": _const(1.0),
+    "false": _const(0.0),
+    "zeros": lambda ip, args, line: _filled(ip, args or [num(1)], line, "zeros", 0.0),
+    "ones": lambda ip, args, line: _filled(ip, args or [num(1)], line, "ones", 1.0),
+    "eye": _eye,
+    "sin": _elementwise("sin", np.sin),
+    "cos": _elementwise("cos", np.cos),
+    "tan": _elementwise("tan", np.tan),
+    "asin": _elementwise("asin", np.arcsin),
+    "acos": _elementwise("acos", np.arccos),
+    "atan": _elementwise("atan", np.arctan),
+    "sind": _elementwise("sind", lambda v: np.sin(np.deg2rad(v))),
+    "cosd": _elementwise("cosd", lambda v: np.cos(np.deg2rad(v))),
+    "tand": _elementwise("tand", lambda v: np.tan(np.deg2rad(v))),
+    "sqrt": _elementwise("sqrt", np.sqrt),
+    "abs": _elementwise("abs", np.abs),
+    "exp": _elementwise("exp", np.exp),
+    "log": _elementwise("log", np.log),
+    "log10": _elementwise("log10", np.log10),
+    "floor": _elementwise("floor", np.floor),
+    "ceil": _elementwise("ceil", np.ceil),
+    "round": _elementwise("round", lambda v: np.sign(v) * np.floor(np.abs(v) + 0.5)),
+    "fix": _elementwise("fix", np.fix),
+    "sign": _elementwise("sign", np.sign),
+    "deg2rad": _elementwise("deg2rad", lambda v: v * (math.pi / 180.0)),
+    "rad2deg": _elementwise("rad2deg", lambda v: v * (180.0 / math.pi)),
+    "atan2": _binary_fn("atan2", np.arctan2),
+    "mod": _binary_fn("mod", _mod),
+    "rem": _binary_fn("rem", _rem),
+    "hypot": _binary_fn("hypot", np.hypot),
+    "sum": _reduce("sum", np.sum),
+    "prod": _reduce("prod", np.prod),
+    "min": _reduce("min", np.min),
+    "max": _reduce("max", np.max),
+    "size": _size,
+    "length": _length,
+    "numel": _numel,
+    "isempty": _isempty,
+    "num2str": _num2str_fn,
+    "int2str": _num2str_fn,
+    "sprintf": _sprintf,
+    "strcmp": _strcmp("strcmp"),
+    "strcmpi": _strcmp("strcmpi"),
+    "disp": _ignored("disp"),
+    "fprintf": _ignored("fprintf"),
+    "display": _ignored("display"),
+    "figure": _ignored("figure"),
+    "warning": _ignored("warning"),
+    "clc": _ignored("clc"),
+    "axis": _ignored("axis"),
+    "grid": _ignored("grid"),
+    "view": _ignored("view"),
+}
