@@ -26,6 +26,9 @@ LIMIT_COLOUR = "#d62728"
 #: Errors at or below this are drawn in the first bin of a log histogram
 #: (an exact 0 has no place on a log axis).
 ERROR_FLOOR = 1e-17
+#: A peak counts as over its limit (drawn in red) beyond this relative excess:
+#: toppra's own samples overshoot by ~1e-3 (REFERENCE.md), rounding by ~1e-15.
+PEAK_RTOL = 1e-6
 
 
 def _array(value: npt.ArrayLike, shape: tuple[int, ...], name: str) -> np.ndarray:
@@ -129,14 +132,14 @@ def trajectory(
                 if np.isfinite(bound[j]):
                     peak = float(np.abs(data[:, j]).max() / bound[j])
                     ax.text(
-                        0.98,
-                        0.04,
-                        f"peak {100 * peak:.0f}%",
+                        1.0,
+                        1.015,
+                        f"peak {100 * peak:.1f}%",
                         transform=ax.transAxes,
                         ha="right",
                         va="bottom",
                         fontsize=FONT["tick"],
-                        color=LIMIT_COLOUR if peak > 1 + 1e-6 else "#444444",
+                        color=LIMIT_COLOUR if peak > 1 + PEAK_RTOL else "#444444",
                         gid=f"peak:{name}:{j + 1}",
                     )
             ax.set_ylabel(f"{name}{j + 1} [{unit}{per}]", fontsize=FONT["tick"] + 1)
@@ -149,7 +152,7 @@ def trajectory(
         fontsize=FONT["title"],
     )
     fig.subplots_adjust(
-        left=0.06, right=0.99, bottom=0.08, top=0.9, wspace=0.55, hspace=0.15
+        left=0.06, right=0.99, bottom=0.08, top=0.9, wspace=0.55, hspace=0.22
     )
     return finish(fig, path)
 

@@ -324,7 +324,7 @@ def test_trajectory_limit_lines_are_the_tables_limits():
         if tx.get_gid()
     }
     want = 100 * np.abs(qd[:, 5]).max() / vmax[5]
-    assert peaks["peak:qd:6"] == f"peak {want:.0f}%"
+    assert peaks["peak:qd:6"] == f"peak {want:.1f}%"
     assert fig.axes[0].get_title() == "joint 1"
     ylabels = [ax.get_ylabel() for ax in fig.axes]
     assert "q1 [rad]" in ylabels and "qd1 [rad/s]" in ylabels
