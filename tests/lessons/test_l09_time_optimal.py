@@ -1,0 +1,96 @@
+"""Lesson 9 (time-optimal trajectories): its claims hold and its images are real.
+
+The lesson runs once (quick mode, fresh interpreter, ``-W error``).  ``import
+toppra`` imports ``matplotlib.pyplot`` (toppra 0.6.10, ``algorithm.py``), so
+this lesson cannot keep pyplot out of ``sys.modules``; what is checked here
+is that no pyplot figure was ever created.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+pytest.importorskip("toppra")
+pytest.importorskip("pybullet")
+
+MODULE = "lessons.l09_time_optimal"
+#: Wall-clock budget of the quick run in a fresh interpreter [s] (shared,
+#: loaded 2-core machine; about 4 s when idle).
+BUDGET_S = 60
+IMAGES = {
+    "trapezoid.png",
+    "toppra.png",
+    "toppra_defaults_overshoot.png",
+    "toppra_defaults.png",
+    "replay_error.png",
+}
+
+_RUNNER = """
+import json, sys, importlib
+module = importlib.import_module(sys.argv[1])
+code = module.main(["--out", sys.argv[2], "--quick", "--quiet", "--seed", "3"])
+plt = sys.modules.get("matplotlib.pyplot")
+print(json.dumps({"code": code, "figures": plt.get_fignums() if plt else []}))
+"""
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory) -> dict:
+    out = tmp_path_factory.mktemp("l09") / "l09_time_optimal"
+    proc = subprocess.run(
+        [sys.executable, "-W", "error", "-c", _RUNNER, MODULE, str(out)],
+        capture_output=True,
+        text=True,
+        timeout=BUDGET_S,
+        cwd=out.parent,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    result = json.loads(proc.stdout.strip().splitlines()[-1])
+    summary = json.loads((out / "summary.json").read_text())
+    return {"proc": proc, "result": result, "summary": summary, "out": out}
+
+
+def _claims(summary: dict) -> dict[str, bool]:
+    return {c["claim"]: c["passed"] for c in summary["checks"]}
+
+
+def test_every_claim_holds(run) -> None:
+    failed = [c for c, ok in _claims(run["summary"]).items() if not ok]
+    assert run["result"]["code"] == 0 and not failed, failed
+    assert run["summary"]["checks_total"] >= 15
+
+
+def test_no_pyplot_figure_and_no_noise(run) -> None:
+    assert run["result"]["figures"] == []
+    noise = [
+        ln for ln in run["proc"].stderr.splitlines() if "pybullet build time" not in ln
+    ]
+    assert not noise, run["proc"].stderr
+
+
+def test_images_are_real_pngs(run) -> None:
+    files = {image["file"] for image in run["summary"]["images"]}
+    assert files == IMAGES
+    for name in files:
+        data = (run["out"] / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name
+
+
+def test_the_lesson_claims_what_its_goals_say(run) -> None:
+    claims = list(_claims(run["summary"]))
+    expected = (
+        "toppra < trapezoid < quintic in duration",
+        "the independent uniform check: within 0.1 % (qd) and 1 % (qdd)",
+        "toppra's own solution respects the limits at its grid points",
+        "the trajectory it returns exceeds a limit by more than the tolerance",
+        "kinematic replay reproduces our FK at every sample",
+        "position-control replay lags behind",
+    )
+    for text in expected:
+        assert any(text in claim for claim in claims), (text, claims)
+    transcript = (run["out"] / "transcript.txt").read_text()
+    assert transcript.count("Step ") >= 5
