@@ -255,7 +255,25 @@ def _rem(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.where(b == 0, a, a - np.fix(a / np.where(b == 0, 1, b)) * b)
 
 
+def _assignin(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    """``assignin('caller'|'base', 'name', value)``: a plain assignment here."""
+    _args(ip, args, line, "assignin", 3, 3)
+    where, name, value = args
+    if not isinstance(where, str) or str(where) not in ("caller", "base"):
+        raise ip.fail(line, "assignin(...) needs 'caller' or 'base' first")
+    if not isinstance(name, str) or not re.fullmatch(
+        r"[A-Za-z]\w*", str(name), re.ASCII
+    ):
+        raise ip.fail(line, f"assignin(...): {describe(name)} is not a variable name")
+    ip.vars[str(name)] = value
+    ip.exported.append(str(name))
+    return num(np.zeros((0, 0)))
+
+
 BUILTINS: dict[str, Callable[..., Any]] = {
+    "nargin": _const(0.0),
+    "nargout": _const(0.0),
+    "assignin": _assignin,
     "pi": _const(math.pi),
     "eps": _const(float(np.finfo(np.float64).eps)),
     "Inf": _const(math.inf),

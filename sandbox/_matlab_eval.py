@@ -150,7 +150,6 @@ REFUSED = {
     "evalin": "evalin(...) runs arbitrary code; the reader does not",
     "evalc": "evalc(...) runs arbitrary code; the reader does not",
     "feval": "feval(...) calls functions by name; the reader does not",
-    "assignin": "assignin(...) is not supported",
     "str2func": "str2func(...) builds function handles; not supported",
     "run": "run(...) executes another script; not supported",
     "system": "system(...) runs shell commands; not supported",
@@ -187,6 +186,8 @@ class Interpreter:
         self.work = 0.0
         self.line = 0
         self.notes: list[str] = []
+        #: Variables a function file hands to its caller (outputs, assignin).
+        self.exported: list[str] = []
         self.warnings: list[str] = []
         self._end: list[tuple[Any, int, int]] = []
 
@@ -260,6 +261,14 @@ class Interpreter:
                     break
             else:
                 self.run(orelse)
+        elif kind == "function":
+            name, outputs = node.args
+            self.note(
+                node.line,
+                f"the body of function {name!r} is read as a script, as when the "
+                "file is run by name (nargin = nargout = 0)",
+            )
+            self.exported.extend(outputs)
         elif kind == "command":
             word, words = node.args
             if (

@@ -94,10 +94,60 @@ class _Parser:
 
     # -- statements ----------------------------------------------------------
     def program(self) -> list[Node]:
+        while self.tok.kind == "NL" or self.is_op(";", ","):
+            self.next()
+        if self.tok.kind == "ID" and self.tok.value == "function":
+            return self.function_file()
         body = self.block(())
         if self.tok.kind != "EOF":
             raise self.fail(f"unexpected {_show(self.tok)}")
         return body
+
+    def function_file(self) -> list[Node]:
+        """A file that is one function without inputs (toolbox 10 ``mdl_*``).
+
+        Its body is read as a script; ``nargin`` and ``nargout`` are 0, as
+        when the file is run by name.
+        """
+        line = self.next().line
+        outputs: list[str] = []
+        if self.is_op("["):
+            self.next()
+            while not self.is_op("]"):
+                if self.tok.kind != "ID":
+                    raise self.fail(f"expected an output name, got {_show(self.tok)}")
+                outputs.append(self.next().value)
+                if self.is_op(","):
+                    self.next()
+            self.next()
+            self.expect("=", "after the function outputs")
+        elif self.peek().kind == "OP" and self.peek().value == "=":
+            if self.tok.kind != "ID":
+                raise self.fail(f"expected an output name, got {_show(self.tok)}")
+            outputs.append(self.next().value)
+            self.next()
+        if self.tok.kind != "ID" or self.tok.value in _KEYWORDS:
+            raise self.fail(f"expected a function name, got {_show(self.tok)}")
+        name = self.next().value
+        if self.is_op("("):
+            self.next()
+            if not self.is_op(")"):
+                raise self.fail(
+                    f"function {name!r} takes inputs; only a function without "
+                    "inputs can be read (write the values in the file)"
+                )
+            self.next()
+        self.end_of_statement()
+        body = self.block(("end", "function"))
+        if self.tok.kind == "ID" and self.tok.value == "end":
+            self.next()
+            while self.tok.kind == "NL" or self.is_op(";", ","):
+                self.next()
+        if self.tok.kind == "ID" and self.tok.value == "function":
+            raise self.fail("local functions (a second 'function') are not supported")
+        if self.tok.kind != "EOF":
+            raise self.fail(f"unexpected {_show(self.tok)} after the function")
+        return [Node("function", line, (name, tuple(outputs))), *body]
 
     def block(self, enders: tuple[str, ...]) -> list[Node]:
         body: list[Node] = []

@@ -225,7 +225,10 @@ def _read(
             f"({type(exc).__name__}: {exc}); please report it with the file"
         ) from exc
     found: list[tuple[str, MObject]] = []
-    for name, value in ip.vars.items():
+    # Names a function file hands to its caller come first.
+    names = [n for n in ip.exported if n in ip.vars] + list(ip.vars)
+    for name in names:
+        value = ip.vars[name]
         if isinstance(value, (CorkeRobot, RBTree)) and all(
             value is not v for _, v in found
         ):

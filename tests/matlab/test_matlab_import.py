@@ -145,6 +145,7 @@ CASES = {
         None,
     ),
     "ur5_keywords.m": ("ur5", UR5, None, None),
+    "ur5_function.m": ("ur5", UR5, None, None),
     "irb140_loop.m": ("irb140", IRB140, None, None),
     "puma560_mdh_vectors.m": ("puma560_mdh", PUMA_MDH, None, None),
     "iiwa14_rst.m": ("iiwa14", IIWA, None, None),
@@ -251,6 +252,9 @@ def test_names_and_sources():
     assert r.robot.name == "Puma 560"
     assert r.robot.source == "MATLAB file puma560_rtb10.m"
     assert read(FIXTURES / "ur5_rst_loop.m").robot.name == "ur5"
+    r = read(FIXTURES / "ur5_function.m")  # assignin names the workspace variable
+    assert (r.variable, r.robot.name) == ("ur5", "UR5")
+    assert any("function 'mdl_ur5' is read as a script" in n for n in r.notes)
     assert load("arm = SerialLink(Link([0 0 1 0]));").source == "MATLAB text"
 
 

@@ -299,7 +299,24 @@ REFUSALS = [
         "while 1\nend",
         r"line 1: while loops \('while'\) are outside the supported MATLAB subset",
     ),
-    ("function r = f()\nend", r"line 1: function definitions \('function'\)"),
+    ("x = 1;\nfunction r = f()\nend", r"line 2: function definitions \('function'\)"),
+    (
+        "function r = f(a)\nend",
+        r"line 1: function 'f' takes inputs; only a function without inputs",
+    ),
+    (
+        "function f()\nx = 1;\nend\nfunction g()\nend",
+        r"line 4: local functions \(a second 'function'\)",
+    ),
+    ("function f()\nx = 1;\nend\nx = 2;", r"line 4: unexpected 'x' after the function"),
+    (
+        "assignin('global', 'x', 1);",
+        r"assignin\(\.\.\.\) needs 'caller' or 'base' first",
+    ),
+    (
+        "assignin('base', 'x y', 1);",
+        r"assignin\(\.\.\.\): the text 'x y' is not a variable name",
+    ),
     ("switch x\nend", r"switch blocks \('switch'\)"),
     ("c = {1, 2};", r"line 1: cell arrays '\{\.\.\.\}' are not supported"),
     (
