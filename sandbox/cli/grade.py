@@ -129,6 +129,7 @@ def _folder(args: argparse.Namespace) -> int:
                         "diagnosis": list(r.diagnosis),
                         "status": r.status,
                         "message": r.message,
+                        "notes": list(r.notes),
                     }
                     for r in result.rows
                 ],
@@ -144,6 +145,8 @@ def _folder(args: argparse.Namespace) -> int:
                 )
             else:
                 what = f"ungradable: {r.message}"
+            if r.notes:
+                what += "  [imports sandbox]"
             print(f"{r.file:<{width}}  {r.score:5.2f}  {what}")
         n_pass = sum(r.passed for r in result.rows)
         print(

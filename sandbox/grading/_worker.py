@@ -1,17 +1,22 @@
 """Run a student's function on the grading cases, inside a child process.
 
-This file is executed by path (``python -B _worker.py ...``) by
+This file is executed by path (``python -S -B _worker.py ...``) by
 ``sandbox.grading.runner``, never imported by the sandbox: it needs only the
 standard library and numpy, so the child starts fast and the student's code
 cannot reach the grader's state.  Usage::
 
-    python -B _worker.py STUDENT_FILE FUNCTION CASES.json RESULT.json
+    python -S -B _worker.py STUDENT_FILE FUNCTION JOB.json RESULT.json
+
+JOB.json holds ``{"cases": [[arg, ...], ...], "path": [dir, ...]}``: the
+arguments of each call and the import path (the grader's, since ``-S`` skips
+the ``site`` module, which costs more start-up time than numpy).
 
 It writes one JSON object to RESULT.json:
 
-* ``{"status": "ok", "outputs": [{"value": ..., "error": ...}, ...]}``: one
-  entry per case; ``value`` is the returned array as nested lists (or null),
-  ``error`` a one-line message when the call raised or returned no numbers;
+* ``{"status": "ok", "outputs": [{"value": ..., "error": ...}, ...],
+  "uses_sandbox": bool}``: one entry per case; ``value`` is the returned
+  array as nested lists (or null), ``error`` a one-line message when the
+  call raised or returned no numbers;
 * ``{"status": "import-error" | "missing-function", "message": ...}``.
 
 The student's file is only read: bytecode writing is off (``-B``).
@@ -78,9 +83,12 @@ def main(argv: list[str]) -> int:
     student, function, cases_path, result_path = argv
     _limit_memory()
     with open(cases_path, encoding="utf-8") as fh:
-        cases = json.load(fh)
-    # The student's folder, not the grader's, is where their imports resolve.
-    sys.path[0] = student.rsplit("/", 1)[0] if "/" in student else "."
+        job = json.load(fh)
+    cases = job["cases"]
+    # Started with -S (no site: faster), so the import path comes from the
+    # grader; the student's folder, not the grader's, comes first.
+    folder = student.rsplit("/", 1)[0] if "/" in student else "."
+    sys.path[:] = [folder, *job["path"]]
     try:
         spec = importlib.util.spec_from_file_location("student_solution", student)
         if spec is None or spec.loader is None:
@@ -121,7 +129,11 @@ def main(argv: list[str]) -> int:
             outputs.append({"value": value, "error": None})
         except Exception as exc:
             outputs.append({"value": None, "error": _one_line(exc, student)})
-    _write(result_path, {"status": "ok", "outputs": outputs})
+    uses_sandbox = "sandbox" in sys.modules  # this worker never imports it
+    _write(
+        result_path,
+        {"status": "ok", "outputs": outputs, "uses_sandbox": uses_sandbox},
+    )
     return 0
 
 

@@ -23,7 +23,7 @@ from sandbox.grading.runner import DEFAULT_TIMEOUT_S
 __all__ = ["FolderRow", "FolderGrade", "CSV_COLUMNS", "submissions", "grade_folder"]
 
 #: Columns of the CSV, in order.
-CSV_COLUMNS = ("file", "score", "passed", "diagnosis", "status", "message")
+CSV_COLUMNS = ("file", "score", "passed", "diagnosis", "status", "message", "notes")
 
 
 @dataclass(frozen=True)
@@ -40,6 +40,7 @@ class FolderRow:
     diagnosis: tuple[str, ...]
     status: str
     message: str
+    notes: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -76,7 +77,13 @@ def _row(
     except GradingError as exc:
         return FolderRow(rel, 0.0, False, (), "ungradable", str(exc))
     return FolderRow(
-        rel, report.score, report.passed, report.diagnosis, "graded", report.message
+        rel,
+        report.score,
+        report.passed,
+        report.diagnosis,
+        "graded",
+        report.message,
+        report.notes,
     )
 
 
@@ -146,6 +153,7 @@ def grade_folder(
                 ";".join(r.diagnosis),
                 r.status,
                 r.message,
+                " ".join(r.notes),
             ]
         )
     atomic_write_text(out, buf.getvalue())

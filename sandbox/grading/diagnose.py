@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -330,5 +331,12 @@ def grade(
 
     spec = get_exercise(exercise) if isinstance(exercise, str) else exercise
     cases = case_list(spec, seed)
-    outputs = run_student(path, spec.function, [c.args for c in cases], timeout=timeout)
-    return grade_outputs(spec, cases, outputs, file=str(Path(path)))
+    run = run_student(path, spec.function, [c.args for c in cases], timeout=timeout)
+    report = grade_outputs(spec, cases, run.outputs, file=str(Path(path)))
+    if run.uses_sandbox:
+        note = (
+            "Note: this file imports the sandbox package, whose functions are "
+            "the reference solutions; ask your teacher whether that is allowed."
+        )
+        report = replace(report, notes=(*report.notes, note))
+    return report

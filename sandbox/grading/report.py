@@ -76,6 +76,8 @@ class GradeReport:
         The first failing case.
     hint : str
         Extra advice when no known mistake matched (may be empty).
+    notes : tuple of str
+        Remarks beside the grade (the file imports the sandbox package).
     """
 
     exercise: str
@@ -88,6 +90,7 @@ class GradeReport:
     findings: tuple[Finding, ...] = field(default_factory=tuple)
     failure: Failure | None = None
     hint: str = ""
+    notes: tuple[str, ...] = ()
 
     @property
     def n_passed(self) -> int:
@@ -121,6 +124,7 @@ class GradeReport:
                 for c in self.checks
             ],
             "failure": failure,
+            "notes": list(self.notes),
         }
 
     def render(self) -> str:
@@ -166,6 +170,8 @@ class GradeReport:
                 lines += _block("got", fail.got)
             if fail.worst:
                 lines += ["  " + fail.worst]
+        for note in self.notes:
+            lines += ["", *_wrap(note)]
         return "\n".join(lines)
 
 

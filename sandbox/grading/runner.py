@@ -29,7 +29,7 @@ from typing import Any
 
 from sandbox.errors import GradingError
 
-__all__ = ["DEFAULT_TIMEOUT_S", "Output", "run_student"]
+__all__ = ["DEFAULT_TIMEOUT_S", "Output", "Run", "run_student"]
 
 #: Seconds a student file may run (import plus every case) before it is
 #: stopped.  Ten seconds is far above any correct solution (well under 0.1 s
@@ -55,6 +55,35 @@ class Output:
     error: str | None
 
 
+@dataclass(frozen=True)
+class Run:
+    """What a child process gave back.
+
+    Parameters
+    ----------
+    run : Run
+        The outputs, one per case, and what the code imported.
+    uses_sandbox : bool
+        The student's code imported the ``sandbox`` package (a teacher may
+        want to know: ``sandbox.dh`` holds the reference solutions).
+    """
+
+    outputs: list[Output]
+    uses_sandbox: bool
+
+
+def _import_path() -> list[str]:
+    """This interpreter's import path, for a child started without ``site``.
+
+    Includes the folder holding the ``sandbox`` package, which an editable
+    install puts on the path through a ``site`` hook the child does not run.
+    """
+    here = str(_WORKER.parent)
+    path = [p for p in sys.path if p and p != here and Path(p).is_dir()]
+    root = str(Path(__file__).resolve().parents[2])
+    return path if root in path else [*path, root]
+
+
 def _kill(proc: subprocess.Popen[bytes]) -> None:
     """Stop the child and anything it started (its own process group)."""
     try:
@@ -70,7 +99,7 @@ def run_student(
     cases: Sequence[tuple[Any, ...]],
     *,
     timeout: float = DEFAULT_TIMEOUT_S,
-) -> list[Output]:
+) -> Run:
     """Call ``function`` from the student file at ``path`` on every case.
 
     Parameters
@@ -86,8 +115,8 @@ def run_student(
 
     Returns
     -------
-    outputs : list of Output
-        One per case, in order.
+    run : Run
+        The outputs, one per case, and what the code imported.
 
     Raises
     ------
@@ -105,7 +134,8 @@ def run_student(
     with tempfile.TemporaryDirectory(prefix="sandbox-grade-") as tmp:
         cases_file = Path(tmp, "cases.json")
         result_file = Path(tmp, "result.json")
-        cases_file.write_text(json.dumps([list(c) for c in cases]), encoding="utf-8")
+        job = {"cases": [list(c) for c in cases], "path": _import_path()}
+        cases_file.write_text(json.dumps(job), encoding="utf-8")
         env = dict(
             os.environ,
             PYTHONDONTWRITEBYTECODE="1",
@@ -115,6 +145,7 @@ def run_student(
         )
         cmd = [
             sys.executable,
+            "-S",
             "-B",
             str(_WORKER),
             student,
@@ -155,4 +186,4 @@ def run_student(
         raise GradingError(
             f"{path.name}: expected {len(cases)} answers, got {len(outputs)}"
         )
-    return outputs
+    return Run(outputs, bool(result.get("uses_sandbox", False)))

@@ -185,6 +185,19 @@ def test_function_errors_are_a_verdict_not_exit_2():
     assert report.score == 0 and "is a 'return' statement missing?" in report.message
 
 
+def test_importing_sandbox_is_noted(tmp_path, capsys):
+    report = grade("link-sdh", BROKEN / "uses_sandbox.py")
+    assert report.passed and len(report.notes) == 1
+    assert "imports the sandbox package" in report.render()
+    assert grade("link-sdh", RIGHT / "link-sdh.py").notes == ()
+    shutil.copy(BROKEN / "uses_sandbox.py", tmp_path / "eve.py")
+    code, out, _ = _run(capsys, "link-sdh", tmp_path)
+    assert code == 0 and "eve.py" in out and "[imports sandbox]" in out
+    with (tmp_path / "grades_link-sdh.csv").open() as fh:
+        (row,) = list(csv.DictReader(fh))
+    assert "imports the sandbox package" in row["notes"]
+
+
 def test_memory_hog_is_a_verdict():
     report = grade("link-sdh", BROKEN / "memory_hog.py")
     assert report.score == 0 and "MemoryError" in report.message
