@@ -47,6 +47,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial import cKDTree
 
+from sandbox._chain import frames_single
 from sandbox._checks import check_pose, check_q, check_rng
 from sandbox.dh import DHRobot, mdh_transform, sdh_transform
 from sandbox.errors import SandboxError
@@ -123,6 +124,11 @@ class _Kin:
     M_stack: npt.NDArray[np.float64]  # (n, 4, 16): rows Mc, Ms, Md, M0
     any_prismatic: bool
     bounded: npt.NDArray[np.bool_]  # joints whose limits cannot be wrapped around
+    wraps: npt.NDArray[np.bool_]  # revolute joints with more than a turn of range
+    any_bounded: bool
+    robot: DHRobot  # for the one-configuration chain of sandbox._chain
+    revolute_list: tuple[bool, ...]
+    tool_top: npt.NDArray[np.float64]  # a (4, 4) whose last row is [0, 0, 0, 1]
 
 
 def _kin(robot: DHRobot) -> _Kin:
@@ -156,6 +162,11 @@ def _kin(robot: DHRobot) -> _Kin:
         M_stack=np.stack([Mc, Ms, Md, M0], axis=1).reshape(robot.n, 4, 16),
         any_prismatic=bool(np.any(~revolute)),
         bounded=~revolute | (qlim[:, 1] - qlim[:, 0] < 2 * math.pi),
+        wraps=revolute & (qlim[:, 1] - qlim[:, 0] > 2 * math.pi),
+        any_bounded=bool(np.any(~revolute | (qlim[:, 1] - qlim[:, 0] < 2 * math.pi))),
+        robot=robot,
+        revolute_list=tuple(bool(v) for v in revolute),
+        tool_top=np.eye(4),
         theta0=np.where(revolute, theta, 0.0),
         d0=np.where(revolute, 0.0, d),
         revolute=revolute,
@@ -507,32 +518,39 @@ def _solve(
 def _fk_jac_one(
     kin: _Kin, q: npt.NDArray[np.float64]
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """:func:`_fk_jac` for one configuration (n,), without batch overhead."""
-    n = kin.n
-    coef = np.empty((n, 1, 4))
-    ang = q + kin.theta0
-    coef[:, 0, 0] = np.cos(ang)
-    coef[:, 0, 1] = np.sin(ang)
-    coef[:, 0, 2] = q + kin.d0
-    coef[:, 0, 3] = 1.0
-    A = (coef @ kin.M_stack).reshape(n, 4, 4)
-    frames = np.empty((n + 1, 4, 4))
-    F = frames[0] = kin.base
-    for i in range(n):
-        F = frames[i + 1] = F @ A[i]
-    T = F @ kin.tool
+    """:func:`_fk_jac` for one configuration (n,), in Python floats.
+
+    The frames come from :func:`sandbox._chain.frames_single` (the same chain,
+    evaluated on frame columns); the Jacobian columns ``[z x (p - o); z]``
+    are then a few float operations each, cheaper than numpy calls on
+    3-vectors.
+    """
+    frames = frames_single(kin.robot, q)
+    F = np.array(frames[-1]).reshape(3, 4)
+    T = kin.tool_top.copy()
+    T[:3] = F[:, :3] @ kin.tool[:3]
+    T[:3, 3] += F[:, 3]
+    px, py, pz = T[0, 3], T[1, 3], T[2, 3]
     axes = frames[:-1] if kin.axis_first else frames[1:]
-    z = axes[:, :3, 2].T  # (3, n)
-    r = T[:3, 3, None] - axes[:, :3, 3].T
-    J = np.empty((6, n))
-    J[0] = z[1] * r[2] - z[2] * r[1]
-    J[1] = z[2] * r[0] - z[0] * r[2]
-    J[2] = z[0] * r[1] - z[1] * r[0]
-    J[3:] = z
-    if kin.any_prismatic:
-        J[:3, ~kin.revolute] = z[:, ~kin.revolute]
-        J[3:, ~kin.revolute] = 0.0
-    return T, J
+    v0, v1, v2, w0, w1, w2 = [], [], [], [], [], []
+    for f, revolute in zip(axes, kin.revolute_list, strict=True):
+        zx, zy, zz = f[2], f[6], f[10]
+        if revolute:
+            rx, ry, rz = px - f[3], py - f[7], pz - f[11]
+            v0.append(zy * rz - zz * ry)
+            v1.append(zz * rx - zx * rz)
+            v2.append(zx * ry - zy * rx)
+            w0.append(zx)
+            w1.append(zy)
+            w2.append(zz)
+        else:
+            v0.append(zx)
+            v1.append(zy)
+            v2.append(zz)
+            w0.append(0.0)
+            w1.append(0.0)
+            w2.append(0.0)
+    return T, np.array([v0, v1, v2, w0, w1, w2])
 
 
 def _log_error_one(
@@ -562,7 +580,7 @@ def _solve_one(
     prep: _Prepared,
     Tt: npt.NDArray[np.float64],
     q0: npt.NDArray[np.float64] | None,
-    rng: np.random.Generator,
+    rng: np.random.Generator | int | None,
     tol_pos: float,
     tol_rot: float,
     max_iter: int,
@@ -588,7 +606,12 @@ def _solve_one(
     best_q, best_E = seeds[0], math.inf
     total = 0
     for start in range(n_starts):
-        q = seeds[start] if start < len(seeds) else rng.uniform(kin.lo, kin.hi)
+        if start < len(seeds):
+            q = seeds[start]
+        else:
+            if not isinstance(rng, np.random.Generator):
+                rng = check_rng(rng)  # made only when a random start is needed
+            q = rng.uniform(kin.lo, kin.hi)
         T, J = _fk_jac_one(kin, q)
         e = _log_error_one(T, Tt)
         E = 0.5 * float(e @ e)
@@ -609,7 +632,9 @@ def _solve_one(
             it += 1
             g = J.T @ e
             h = np.linalg.solve(J.T @ J + lam * eye, g)
-            if np.any(kin.bounded & ((q + h < kin.lo) | (q + h > kin.hi))):
+            if kin.any_bounded and np.any(
+                kin.bounded & ((q + h < kin.lo) | (q + h > kin.hi))
+            ):
                 h = _limit_step(kin, q[None], h[None], J[None], e[None], _lam_arr(lam))
                 h = h[0]
             big = float(np.abs(h).max())
@@ -703,6 +728,17 @@ def _reason(
         f"starts (best: {pos_err:.3g} m, {rot_err:.3g} rad{limits}); the target "
         "may be outside the workspace or need joints beyond their limits"
     )
+
+
+def _rng_spec(
+    rng: np.random.Generator | int | None,
+) -> np.random.Generator | int | None:
+    """Validate ``rng`` now; build a Generator from a seed only when needed."""
+    if rng is None or isinstance(rng, np.random.Generator):
+        return rng
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
+        return rng
+    return check_rng(rng)  # raises the standard message
 
 
 def _check_settings(tol_pos: float, tol_rot: float, max_iter: int, restarts: int):
@@ -826,10 +862,20 @@ def numeric_batch(
 def _tidy(robot, prep, q, q0):
     """The 2*pi-equivalent (within limits) of each answer nearest q0, else the
     middle of the limits: the same pose, joint values people recognise."""
-    from sandbox.ik.select import _shift_into
-
-    ref = np.broadcast_to(prep.kin.mid, q.shape) if q0 is None else q0
-    return _shift_into(robot, q, ref)
+    kin = prep.kin
+    if not np.any(kin.wraps):
+        return q
+    ref = kin.mid if q0 is None else q0
+    best = q.copy()
+    best_dist = np.where(kin.wraps, np.abs(q - ref), np.inf)
+    turns = np.round((ref - q) / (2 * math.pi))
+    for dj in (-1.0, 0.0, 1.0):
+        c = q + 2 * math.pi * (turns + dj)
+        dist = np.abs(c - ref)
+        take = kin.wraps & (c >= kin.lo) & (c <= kin.hi) & (dist < best_dist)
+        best = np.where(take, c, best)
+        best_dist = np.where(take, dist, best_dist)
+    return best
 
 
 def _result(robot, prep, q, dist, pos, rot, iters, starts, far, tol_pos, tol_rot):
@@ -923,7 +969,7 @@ def numeric(
         q, iters, starts = (prep.kin.mid if q0 is None else q0), 0, 0
     else:
         q, _, iters, starts = _solve_one(
-            prep, T, q0, check_rng(rng), tol_pos, tol_rot, max_iter, restarts
+            prep, T, q0, _rng_spec(rng), tol_pos, tol_rot, max_iter, restarts
         )
     q = _tidy(robot, prep, q[None], None if q0 is None else q0[None])[0]
     pos, rot = pose_error(robot.fkine(q), T)
