@@ -623,3 +623,26 @@ def test_public_names():
     assert len(set(plot.__all__)) == len(plot.__all__)
     for name in plot.__all__:
         assert getattr(plot, name) is not None
+
+
+def test_ik_gallery_of_the_real_closed_form(ur5):
+    pytest.importorskip("sandbox.ik.closed_form")
+    T = ur5.fkine(Q_UR5)
+    solutions = sandbox.ik.analytic(ur5, T)
+    assert 1 <= len(solutions) <= 8
+    fig = plot.ik_solutions(ur5, T, solutions)
+    assert len(fig.axes) == len(solutions)
+    lines = lines_by_gid(fig)
+    for i, q in enumerate(solutions):
+        np.testing.assert_allclose(
+            xyz(lines[f"arm{i}:skeleton"]),
+            ur5.fkine_all(q)[:, :3, 3],
+            rtol=0,
+            atol=DRAWN_ATOL_M,
+        )
+        # every drawn branch ends at the target (to the IK's own accuracy)
+        np.testing.assert_allclose(
+            xyz(lines[f"arm{i}:tool-link"])[1], T[:3, 3], rtol=0, atol=1e-9
+        )
+    labels = [ax.get_title().split("\n")[0] for ax in fig.axes]
+    assert len(set(labels)) == len(labels)  # every branch has its own name

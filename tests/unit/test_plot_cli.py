@@ -256,3 +256,27 @@ def test_missing_output_is_an_argparse_error(capsys):
         main(["plot", "ur5", *Q_DEG])
     assert exc.value.code == 2
     assert "-o/--output" in capsys.readouterr().err
+
+
+def test_solutions_with_the_real_closed_form(capsys, tmp_path):
+    pytest.importorskip("sandbox.ik.closed_form")
+    ur5 = sandbox.load_robot("ur5")
+    q = np.array([0.3, -1.2, 1.4, -0.5, 1.2, 0.4])
+    xyz, rpy = sandbox.tables.xyz_rpy_from_pose(ur5.fkine(q))
+    target = tmp_path / "ik.png"
+    code, out, err = run(
+        capsys,
+        "ur5",
+        "--solutions",
+        "--xyz",
+        *map(repr, xyz.tolist()),
+        "--rpy",
+        *map(repr, rpy.tolist()),
+        "-o",
+        str(target),
+    )
+    assert code == 0, err
+    assert out.strip() == str(target)
+    k = len(sandbox.ik.analytic(ur5, ur5.fkine(q)))
+    with Image.open(target) as im:
+        assert im.size == ((1600, 890) if k > 4 else (1600, 490))
