@@ -263,6 +263,44 @@ def _eul2tform(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     return _homog(R)
 
 
+def _se3(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    """``SE3()``, ``SE3(x, y, z)``, ``SE3([x y z])``, ``SE3(T)`` as a 4x4 matrix.
+
+    The reader keeps poses as plain 4x4 matrices, so ``*`` composes them as
+    ``SE3`` objects do.
+    """
+    if not args:
+        return np.eye(4)
+    if len(args) == 1 and isinstance(args[0], np.ndarray) and args[0].shape == (4, 4):
+        return _pose(args[0], ip, line, "SE3(T)")
+    return _transl(ip, args, line)
+
+
+def _se3_axis(kind: str, axis: str) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        if kind == "R":
+            (angle,), _ = _angles(ip, args, line, f"SE3.R{axis}", 1)
+            return _homog(_rot(axis, angle))
+        if len(args) != 1:
+            raise ip.fail(line, f"SE3.T{axis}(...) takes one distance")
+        t = [0.0, 0.0, 0.0]
+        t["xyz".index(axis)] = scalar(args[0], ip, line, f"SE3.T{axis}(...)")
+        return _homog(t=t)
+
+    return f
+
+
+#: The ``SE3`` constructors the reader knows, by qualified name.
+SE3_FUNCTIONS: dict[str, Callable[..., Any]] = {
+    "SE3": _se3,
+    **{f"SE3.R{ax}": _se3_axis("R", ax) for ax in "xyz"},
+    **{f"SE3.T{ax}": _se3_axis("T", ax) for ax in "xyz"},
+    "SE3.rpy": _rpy(True),
+    "SE3.RPY": _rpy(True),
+    "SE3.eul": _eul(True),
+}
+
+
 def _sdh(a: float, alpha: float, d: float, theta: float) -> np.ndarray:
     return (
         _homog(_rot("z", theta))

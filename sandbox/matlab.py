@@ -66,6 +66,7 @@ from sandbox._matlab_rst import (
     _set_fixed_transform,
 )
 from sandbox._matlab_tools import (
+    SE3_FUNCTIONS,
     _eul,
     _eul2tform,
     _r2t,
@@ -169,9 +170,7 @@ FUNCTIONS: dict[str, Callable[..., Any]] = {
     "importrobot": _refuse(
         "importrobot(...) reads a URDF, not a DH definition in this file"
     ),
-    "SE3": _refuse(
-        "SE3(...) objects are not supported; use transl(...), trotx(...) or rpy2tr(...)"
-    ),
+    **SE3_FUNCTIONS,
 }
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -130,6 +131,26 @@ def test_transpose_and_string_quotes_are_told_apart():
 )
 def test_transforms_match_spatialmath(call, want):
     np.testing.assert_allclose(value(f"x = {call};"), want, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("call", "want"),
+    [
+        ("SE3()", sm.SE3()),
+        ("SE3(1, 2, 3)", sm.SE3(1, 2, 3)),
+        ("SE3([1 2 3])", sm.SE3([1, 2, 3])),
+        ("SE3(trotx(0.2))", sm.SE3.Rx(0.2)),
+        ("SE3.Rx(0.2)", sm.SE3.Rx(0.2)),
+        ("SE3.Ry(20, 'deg')", sm.SE3.Ry(20, unit="deg")),
+        ("SE3.Rz(0.2)", sm.SE3.Rz(0.2)),
+        ("SE3.Tx(0.2) * SE3.Ty(0.3) * SE3.Tz(0.4)", sm.SE3.Trans(0.2, 0.3, 0.4)),
+        ("SE3.rpy(0.1, 0.2, 0.3)", sm.SE3.RPY(0.1, 0.2, 0.3)),
+        ("SE3.eul(0.1, 0.2, 0.3)", sm.SE3.Eul(0.1, 0.2, 0.3)),
+        ("SE3(1, 2, 3) * SE3.Rz(0.5)", sm.SE3(1, 2, 3) * sm.SE3.Rz(0.5)),
+    ],
+)
+def test_se3_constructors_match_spatialmath(call, want):
+    np.testing.assert_allclose(value(f"x = {call};"), want.A, rtol=0, atol=1e-15)
 
 
 def test_rpy2tr_default_is_rz_yaw_ry_pitch_rx_roll():
@@ -465,7 +486,8 @@ REFUSALS = [
     ),
     ("r = SerialLink([Link('d', 1) 2]);", r"cannot mix robot objects and numbers"),
     ("L = Link('d', 1); x = L.a(1, 2);", r"index 2 exceeds the 1 elements"),
-    ("x = SE3(1, 2, 3);", r"SE3\(\.\.\.\) objects are not supported; use transl"),
+    ("x = SE3.angvec(1, [1 0 0]);", r"line 1: a 4x4 matrix has no field 'angvec'"),
+    ("x = SE3(1, 2);", r"transl\(\.\.\.\) takes x, y, z or \[x y z\]"),
     ("x = rpy2tr(1, 2);", r"rpy2tr\(\.\.\.\) takes 3 angle\(s\), got 2"),
     ("x = rpy2tr(1, 2, 3, 'zyz');", r"rpy2tr\(\.\.\.\): unknown option 'zyz'"),
     ("x = transl(1, 2);", r"transl\(\.\.\.\) takes x, y, z or \[x y z\]"),
@@ -577,3 +599,20 @@ def test_latin1_file_is_read(tmp_path):
         )
     )
     assert load(path).name == "M\u00fcller"
+
+
+def test_the_reader_never_calls_python_eval_or_exec():
+    import ast
+    import importlib
+
+    names = ["matlab", "_matlab_lex", "_matlab_parse", "_matlab_eval"]
+    names += ["_matlab_builtins", "_matlab_tools", "_matlab_corke", "_matlab_rst"]
+    for name in names:
+        module = importlib.import_module(f"sandbox.{name}")
+        tree = ast.parse(Path(module.__file__).read_text(encoding="utf-8"))
+        called = {
+            node.func.id
+            for node in ast.walk(tree)
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+        }
+        assert not called & {"eval", "exec", "compile", "__import__"}, name
