@@ -102,10 +102,11 @@ def _limit_vector(
     unit = "rad/s or m/s" if which == "vmax" else "rad/s^2 or m/s^2"
     if value is None:
         if not np.all(np.isfinite(default)):
-            missing = [j + 1 for j in np.flatnonzero(~np.isfinite(default))]
+            missing = [int(j) + 1 for j in np.flatnonzero(~np.isfinite(default))]
             raise TrajectoryError(
                 f"{robot.name or 'the robot'!r} has no {which} in its table for "
-                f"joint(s) {missing}; give {which} ({unit}), one value or {robot.n}"
+                f"joint(s) {missing}; give {which} ({unit}; on the command line "
+                f"--{which}), one value or {robot.n}"
             )
         return np.array(default, dtype=np.float64)
     try:

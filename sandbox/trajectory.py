@@ -93,8 +93,11 @@ logger = logging.getLogger(__name__)
 #: [fraction] first safety margin on the velocity limits given to toppra: none,
 #: the post-check decides (a margin costs duration even where not needed).
 MARGIN_V = 0.0
-#: [fraction] first safety margin on the acceleration limits.
-MARGIN_A = 0.0
+#: [fraction] first safety margin on the acceleration limits: toppra's
+#: interpolated constraint lets |qdd| reach about 1.0001 x amax between grid
+#: points (measured); 0.1% keeps samples at or under the limit, costing at
+#: most 0.05% of duration.
+MARGIN_A = 1e-3
 #: [fraction] added to the observed excess when a re-plan widens the margin.
 REPLAN_MARGIN_V = 5e-4
 REPLAN_MARGIN_A = 2e-3

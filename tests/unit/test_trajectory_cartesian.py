@@ -118,4 +118,3 @@ def test_errors() -> None:
     with pytest.raises(NoClosedForm):
         tr.cartesian_line(PANDA, PANDA.fkine(Q_PANDA), PANDA.fkine(Q_PANDA),
                           method="analytic")  # fmt: skip
-

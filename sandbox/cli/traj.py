@@ -1,0 +1,204 @@
+"""``sandbox traj``: a toppra trajectory through waypoints from a CSV file."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from sandbox.cli._common import add_robot, format_q, robot_from
+from sandbox.errors import SandboxError
+from sandbox.units import EncoderConverter, deg_from_rad
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "traj",
+        help="time-optimal trajectory through waypoints (toppra), CSV and plot",
+        description="Read waypoints (CSV with a header q1..qn; radians and metres, "
+        "or degrees for revolute joints with --deg), plan a rest-to-rest "
+        "trajectory through every one of them with toppra under per-joint "
+        "velocity and acceleration limits, check the limits at dense samples, "
+        "compare with stopping at every waypoint (quintic and trapezoidal "
+        "baselines), and optionally write the samples as CSV (columns "
+        "t,q1..qn,qd1..qdn,qdd1..qddn, SI units) and a plot.",
+        epilog="Exit codes: 0 success, 1 the written samples exceed the limits, "
+        "2 bad input (unreadable CSV, waypoints outside the joint limits, missing "
+        "or bad limits, a path toppra cannot parameterize).",
+    )
+    add_robot(p)
+    p.add_argument("waypoints", metavar="WAYPOINTS.csv", help="waypoint CSV file")
+    p.add_argument(
+        "--deg", action="store_true", help="revolute waypoint columns are in degrees"
+    )
+    p.add_argument(
+        "--vmax",
+        type=float,
+        nargs="+",
+        metavar="V",
+        help="velocity limits: one for all joints or n values (rad/s, m/s); "
+        "default the table's",
+    )
+    p.add_argument(
+        "--amax",
+        type=float,
+        nargs="+",
+        metavar="A",
+        help="acceleration limits: one or n values (rad/s^2, m/s^2); default "
+        "the table's",
+    )
+    p.add_argument(
+        "--rate", type=float, default=100.0, metavar="HZ", help="sample rate (100)"
+    )
+    p.add_argument("-o", "--output", metavar="traj.csv", help="write the samples")
+    p.add_argument(
+        "--out-deg",
+        action="store_true",
+        help="write revolute columns in deg, deg/s, deg/s^2 (same column names)",
+    )
+    p.add_argument(
+        "--counts-per-rev",
+        type=float,
+        metavar="N",
+        help="append encoder-count columns enc1..encn (counts per motor turn)",
+    )
+    p.add_argument(
+        "--gear-ratio",
+        type=float,
+        default=1.0,
+        metavar="G",
+        help="motor turns per joint turn, for the counts (1)",
+    )
+    p.add_argument(
+        "--lead",
+        type=float,
+        metavar="L",
+        help="metres per motor turn of prismatic joints, for the counts",
+    )
+    p.add_argument("--plot", metavar="FILE.png", help="plot q, qd, qdd to a PNG")
+    p.add_argument(
+        "--baseline",
+        choices=("quintic", "trapezoid"),
+        help="compare with this baseline only (default: both)",
+    )
+    p.add_argument(
+        "--no-rests",
+        action="store_true",
+        help="one spline through all waypoints, no rest where a joint reverses",
+    )
+    p.set_defaults(func=run)
+
+
+def _limits(values: list[float] | None) -> float | list[float] | None:
+    if values is None:
+        return None
+    return values[0] if len(values) == 1 else values
+
+
+def _encoder(
+    args: argparse.Namespace, prismatic: np.ndarray
+) -> EncoderConverter | None:
+    if args.counts_per_rev is None:
+        return None
+    if not (math.isfinite(args.counts_per_rev) and args.counts_per_rev > 0):
+        raise SandboxError(
+            f"--counts-per-rev must be positive, got {args.counts_per_rev}"
+        )
+    if not (math.isfinite(args.gear_ratio) and args.gear_ratio > 0):
+        raise SandboxError(f"--gear-ratio must be positive, got {args.gear_ratio}")
+    if prismatic.any() and args.lead is None:
+        raise SandboxError("the robot has prismatic joints: give --lead (m per turn)")
+    if args.lead is not None and not (math.isfinite(args.lead) and args.lead > 0):
+        raise SandboxError(f"--lead must be positive, got {args.lead}")
+    lead = np.where(prismatic, args.lead if args.lead else np.nan, np.nan)
+    return EncoderConverter(
+        counts_per_rev=args.counts_per_rev, gear_ratio=args.gear_ratio, lead=lead
+    )
+
+
+def _fmt_limits(robot, values: np.ndarray, unit: str) -> str:
+    """``1.5 rad/s (85.9 deg/s) for all joints`` or the list."""
+    rot, lin = f"rad/{unit}", f"m/{unit}"
+    if np.all(values == values[0]) and not robot.is_prismatic.any():
+        deg = float(deg_from_rad(values[0]))
+        return f"{values[0]:g} {rot} ({deg:.1f} deg/{unit}) for all joints"
+    shown = [
+        f"{v:g} {lin if p else rot}"
+        for v, p in zip(values, robot.is_prismatic, strict=True)
+    ]
+    return "[" + ", ".join(shown) + "]"
+
+
+def run(args: argparse.Namespace) -> int:
+    from sandbox import trajectory as tr
+
+    robot = robot_from(args)
+    if not (math.isfinite(args.rate) and args.rate > 0):
+        raise SandboxError(f"--rate must be a positive number of Hz, got {args.rate}")
+    encoder = _encoder(args, robot.is_prismatic)
+    wp = tr.read_waypoints(args.waypoints, robot, deg=args.deg)
+    vmax, amax = _limits(args.vmax), _limits(args.amax)
+    traj = tr.plan(robot, wp, vmax, amax, rest_at_reversals=not args.no_rests)
+    rep = traj.report
+    print(f"{robot.name}: {wp.shape[0]} waypoints from {args.waypoints}")
+    print(f"  vmax = {_fmt_limits(robot, traj.vmax, 's')}")
+    print(f"  amax = {_fmt_limits(robot, traj.amax, 's^2')}")
+    print(
+        f"duration {traj.duration:.4f} s  (toppra, ConstAccel, {traj.grid_size} grid "
+        f"points, {traj.attempts} plan(s), {1000 * traj.plan_seconds:.1f} ms)"
+    )
+    times = " ".join(f"{v:.3f}" for v in traj.waypoint_times)
+    print(f"waypoint times [s]: {times}")
+    if len(traj.rests) > 2:
+        print(
+            f"at rest at waypoints {list(traj.rests)} "
+            "(the binding joint reverses there)"
+        )
+    print(f"limit usage at {rep.samples} checked samples:")
+    for line in rep.lines():
+        print("  " + line)
+    print(
+        f"margins {100 * rep.margin_v:.2f}% (v) / {100 * rep.margin_a:.2f}% (a): at "
+        f"least {100 * rep.optimality:.2f}% of toppra's optimum on this path"
+    )
+    kinds = (args.baseline,) if args.baseline else ("quintic", "trapezoid")
+    for kind in kinds:
+        base = getattr(tr, kind)(robot, wp, traj.vmax, traj.amax)
+        ratio = traj.duration / base.duration
+        verdict = "faster" if ratio < 1 else "not faster"
+        print(
+            f"baseline {kind} (stop at every waypoint): {base.duration:.4f} s; "
+            f"toppra / {kind} = {ratio:.3f} ({verdict})"
+        )
+    t, q, qd, qdd = traj.sample(args.rate)
+    written = tr.limit_usage(t, qd, qdd, traj.vmax, traj.amax)
+    ok = written.within()
+    if args.output:
+        path = tr.write_csv(
+            args.output, robot, t, q, qd, qdd, deg=args.out_deg, encoder=encoder
+        )
+        print(f"wrote {path} ({t.size} samples at {args.rate:g} Hz)")
+    if args.plot:
+        from sandbox import plot
+
+        written_plot = plot.trajectory(
+            t,
+            q,
+            qd,
+            qdd,
+            qlim=robot.qlim,
+            vmax=traj.vmax,
+            amax=traj.amax,
+            prismatic=robot.is_prismatic,
+            title=f"{robot.name}: toppra through {wp.shape[0]} waypoints",
+            path=args.plot,
+        )
+        print(f"wrote {written_plot}")
+    print(
+        f"written samples: max |qd|/vmax = {written.max_vel_ratio:.4f}, max "
+        f"|qdd|/amax = {written.max_acc_ratio:.4f} "
+        + ("(within limits)" if ok else "(LIMITS EXCEEDED)")
+    )
+    print(f"end q = {format_q(robot, q[-1])}")
+    return 0 if ok else 1
