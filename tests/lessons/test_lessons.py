@@ -32,7 +32,7 @@ print(json.dumps({"code": code, "pyplot": "matplotlib.pyplot" in sys.modules}))
 def test_lessons_are_found_in_order() -> None:
     numbers = [info.number for info in LESSONS]
     assert numbers == sorted(numbers) and len(set(numbers)) == len(numbers)
-    assert {1, 2, 3, 4, 6, 8, 10, 11} <= set(numbers)
+    assert {1, 2, 3, 4, 5, 6, 8, 10, 11} <= set(numbers)
 
 
 @pytest.mark.parametrize("info", LESSONS, ids=[i.slug for i in LESSONS])
