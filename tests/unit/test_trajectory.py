@@ -317,3 +317,40 @@ def test_bench_cases_run() -> None:
     assert traj.report.within()
     sd, _ = cases[1][1]()
     assert sd is not None and sd[0] == 0.0
+
+
+def test_rest_where_the_binding_joint_reverses() -> None:
+    # Joint 1 binds both segments and reverses at waypoint 1; joint 2 does not.
+    wp = [
+        [0.0] * 6,
+        [2.0, 0.5, 0, 0, 0, 0],
+        [0.5, 1.0, 0, 0, 0, 0],
+        [1.5, 1.2, 0, 0, 0, 0],
+    ]
+    traj = tr.plan(UR5, wp, **LIM)
+    assert traj.rests == (0, 1, 2, 3)
+    _, _, qd, _ = traj.at(traj.waypoint_times)
+    np.testing.assert_allclose(qd, 0.0, atol=1e-12)
+    # Without rests one spline carries joint 1 past its extreme: slower here.
+    smooth = tr.plan(UR5, wp, **LIM, rest_at_reversals=False)
+    assert smooth.rests == (0, 3)
+    _, _, qd, _ = smooth.at(smooth.waypoint_times[1:-1])
+    assert np.abs(qd).max() > 0.1
+    assert smooth.duration > traj.duration
+    _, q, _, _ = smooth.sample(1000.0)
+    assert q[:, 0].max() > 2.0 + 1e-3  # overshoot past the waypoint value
+
+
+def test_import_leaves_pyplot_alone() -> None:
+    """toppra imports matplotlib.pyplot; sandbox.trajectory imports it lazily."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, sandbox.trajectory, sandbox.cli.traj; "
+        "print('matplotlib.pyplot' in sys.modules, 'toppra' in sys.modules)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout.split()
+    assert out == ["False", "False"]

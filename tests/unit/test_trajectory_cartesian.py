@@ -115,6 +115,6 @@ def test_errors() -> None:
         tr.cartesian_line(UR5, A, A, method="magic")
     with pytest.raises(TrajectoryError, match=r"q_start does not reach T_start"):
         tr.cartesian_line(UR5, A, _moved(A, [0.1, 0, 0]), q_start=Q_UR5 + 0.1)
-    with pytest.raises(NoClosedForm):
+    with pytest.raises(NoClosedForm, match=r"'Panda' \(7 joints\) has no closed-form"):
         tr.cartesian_line(PANDA, PANDA.fkine(Q_PANDA), PANDA.fkine(Q_PANDA),
                           method="analytic")  # fmt: skip
