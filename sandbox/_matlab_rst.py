@@ -111,6 +111,7 @@ class RBody(MObject):
         self.name = name
         self.line = line
         self.joint = RBJoint(f"{name}_jnt", "fixed", line)
+        self.live_joint: RBJoint | None = None  # the object assigned to .Joint
 
     def get(self, name: str, ip: Interpreter, line: int) -> Any:
         if name == "Name":
@@ -128,6 +129,7 @@ class RBody(MObject):
                     f"{describe(value)}",
                 )
             self.joint = copy.deepcopy(value)
+            self.live_joint = value
         elif name in ("Mass", "CenterOfMass", "Inertia"):
             ip.note(
                 line,
@@ -300,8 +302,22 @@ def _add_body(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
                 else f"is not in the tree (expected {expected!r})"
             ),
         )
-    tree.bodies.append((copy.deepcopy(body), parent, line))
+    live = body.live_joint
+    if live is not None and _joint_state(live) != _joint_state(body.joint):
+        ip.note(
+            line,
+            f"joint {live.name!r} changed after 'Joint = ' gave it to body "
+            f"{body.name!r}; the body keeps the joint as it was then",
+        )
+    snapshot = copy.copy(body)
+    snapshot.joint = copy.deepcopy(body.joint)
+    snapshot.live_joint = None
+    tree.bodies.append((snapshot, parent, line))
     return num(np.zeros((0, 0)))
+
+
+def _joint_state(joint: RBJoint) -> tuple[Any, ...]:
+    return (joint.type, joint.jtp.tobytes(), joint.ctj.tobytes(), joint.row, joint.qlim)
 
 
 def _build_tree(ip: Interpreter, tree: RBTree, variable: str, source: str) -> DHRobot:

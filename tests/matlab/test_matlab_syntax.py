@@ -301,7 +301,11 @@ def test_mathworks_joint_is_copied_when_attached():
         "setFixedTransform(j, [1 0 0 0], 'dh');\nb.Joint = j;\n"
         "setFixedTransform(j, [2 0 0 0], 'dh');\naddBody(t, b, 'base');"
     )
-    assert load(text).links[0].a == 1.0
+    r = read(text)
+    assert r.robot.links[0].a == 1.0
+    assert any(
+        "joint 'j1' changed after 'Joint = ' gave it to body 'b1'" in n for n in r.notes
+    )
 
 
 def test_mathworks_home_position_is_noted():
