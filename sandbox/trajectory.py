@@ -32,9 +32,9 @@ A margin m costs at most a factor ``1 / min(1 - m_v, sqrt(1 - m_a))`` in
 duration (scaling the limits scales the time-optimal timing), which
 :attr:`LimitReport.optimality` reports.
 
-toppra is imported inside the planning function: ``import toppra`` imports
-``matplotlib.pyplot`` (toppra 0.6.10), which ``import sandbox.trajectory``
-should not.
+toppra is imported inside the planning function through
+``sandbox._toppra``: a plain ``import toppra`` imports ``matplotlib.pyplot``
+(toppra 0.6.10), which the sandbox keeps out of the library.
 """
 
 from __future__ import annotations
@@ -52,6 +52,7 @@ import numpy.typing as npt
 from scipy.interpolate import CubicSpline
 
 from sandbox._baselines import Baseline, quintic, trapezoid
+from sandbox._toppra import import_toppra
 from sandbox._traj_cartesian import CartesianPath, cartesian_line
 from sandbox._traj_common import (
     ACC_TOL,
@@ -331,10 +332,7 @@ def _solve(
     alim: npt.NDArray[np.float64],
 ) -> tuple[npt.NDArray[np.float64] | None, Any]:
     """Path velocities sd at the grid points from toppra (None on failure)."""
-    import toppra
-    import toppra.algorithm
-    import toppra.constraint
-
+    toppra = import_toppra()
     path = toppra.SplineInterpolator(spline.x, spline(spline.x))
     # Use our own spline object (same knots, same data, same boundary type).
     path.cspl, path.cspld, path.cspldd = (
