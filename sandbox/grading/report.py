@@ -165,7 +165,7 @@ class GradeReport:
             lines += _wrap("inputs:   " + fail.inputs, "  ", " " * 12)
             lines += _block("expected", fail.expected)
             if fail.error is not None:
-                lines += [f"  got:      raised {fail.error}"]
+                lines += _wrap(f"got:      raised {fail.error}", "  ", " " * 12)
             else:
                 lines += _block("got", fail.got)
             if fail.worst:
@@ -193,7 +193,15 @@ def _num(x: float) -> str:
 
 
 def format_value(value: Any) -> list[str]:
-    """Numbers as aligned lines: a scalar, a vector, or a matrix."""
+    """Numbers as aligned lines: a scalar, a vector, or a matrix.
+
+    Examples
+    --------
+    >>> format_value(-65.0)
+    ['-65']
+    >>> format_value([0.5, -1e-12])
+    ['[0.500000, 0.000000]']
+    """
     if value is None:
         return ["None"]
     arr = np.asarray(value, dtype=np.float64)

@@ -86,8 +86,12 @@ def _import_path() -> list[str]:
 
 def _kill(proc: subprocess.Popen[bytes]) -> None:
     """Stop the child and anything it started (its own process group)."""
+    killpg = getattr(os, "killpg", None)  # POSIX; elsewhere kill the child
     try:
-        os.killpg(proc.pid, signal.SIGKILL)
+        if killpg is None:
+            proc.kill()
+        else:
+            killpg(proc.pid, getattr(signal, "SIGKILL", signal.SIGTERM))
     except (ProcessLookupError, PermissionError):
         proc.kill()
     proc.wait()

@@ -5,7 +5,9 @@ from __future__ import annotations
 import csv
 import importlib.util
 import json
+import os
 import shutil
+import signal
 import time
 from pathlib import Path
 
@@ -115,6 +117,36 @@ def test_endless_loop_is_stopped_exit_2_one_line(capsys):
         "sandbox grade: error: endless_loop.py: stopped after 1.5 s (time "
         "limit); look for an endless loop\n"
     )
+
+
+def test_time_limit_also_stops_what_the_file_started(tmp_path):
+    pid_file = tmp_path / "grandchild.pid"
+    student = tmp_path / "spawner.py"
+    student.write_text(
+        "import subprocess, sys\n"
+        "child = subprocess.Popen([sys.executable, '-c', "
+        "'import time; time.sleep(60)'])\n"
+        f"open({str(pid_file)!r}, 'w').write(str(child.pid))\n"
+        "def link_transform(a, alpha, d, theta):\n"
+        "    while True:\n"
+        "        pass\n"
+    )
+    with pytest.raises(GradingError, match=r"spawner\.py: stopped after 1\.5 s"):
+        grade("link-sdh", student, timeout=1.5)
+    pid = int(pid_file.read_text())
+    deadline = time.monotonic() + 5
+    while time.monotonic() < deadline:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            break
+        stat = Path(f"/proc/{pid}/stat")
+        if stat.is_file() and stat.read_text().rsplit(")", 1)[1].split()[0] == "Z":
+            break  # killed, waiting for init to reap it
+        time.sleep(0.05)
+    else:
+        os.kill(pid, signal.SIGKILL)
+        pytest.fail(f"grandchild {pid} outlived the time limit")
 
 
 @pytest.mark.slow

@@ -23,7 +23,13 @@ OTHER = {"standard": "modified", "modified": "standard"}
 
 
 def fmt_angle(x: float) -> str:
-    """An angle in radians, as a multiple of pi/12 when it is one."""
+    """An angle in radians, as a multiple of pi/12 when it is one.
+
+    Examples
+    --------
+    >>> fmt_angle(-math.pi / 2), fmt_angle(3 * math.pi / 4), fmt_angle(0.5)
+    ('-pi/2', '3*pi/4', '0.5')
+    """
     k = x / (math.pi / 12)
     if abs(k - round(k)) < 1e-9 and round(k) != 0:
         num, den = int(round(k)), 12

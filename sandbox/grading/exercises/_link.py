@@ -95,9 +95,9 @@ def make_link_spec(convention: str, number: int, template: str) -> ExerciseSpec:
         ),
         Mistake(
             "convention-swapped",
-            f"of the {_NAMES[other]} convention, {_PRODUCT[other]}, instead of "
-            f"the {_NAMES[convention]} one (the same four factors in reverse "
-            "order)",
+            f"computed in the {_NAMES[other]} convention, {_PRODUCT[other]}, "
+            f"instead of the {_NAMES[convention]} one (the same four factors in "
+            "reverse order)",
             f"this exercise asks for the {_NAMES[convention]} link transform "
             f"{_PRODUCT[convention]}: multiply the factors in that order.",
             2,
