@@ -225,8 +225,7 @@ def _read(
         ) from exc
     found: list[tuple[str, MObject]] = []
     # Names a function file hands to its caller come first.
-    names = [n for n in ip.exported if n in ip.vars] + list(ip.vars)
-    for name in names:
+    for name in [n for n in ip.exported if n in ip.vars] + list(ip.vars):
         value = ip.vars[name]
         if isinstance(value, (CorkeRobot, RBTree)) and all(
             value is not v for _, v in found
@@ -235,10 +234,10 @@ def _read(
     if robot is not None:
         value = ip.vars.get(robot)
         if not isinstance(value, (CorkeRobot, RBTree)):
-            names = ", ".join(repr(n) for n, _ in found) or "none"
+            listed = ", ".join(repr(n) for n, _ in found) or "none"
             raise MatlabError(
                 f"{where}, line {last_line}: no robot in variable {robot!r} "
-                f"(robots defined: {names})"
+                f"(robots defined: {listed})"
             )
         found = [(robot, value)]
     if not found:
@@ -247,11 +246,10 @@ def _read(
             "rigidBodyTree assigned to a variable"
         )
     if len(found) > 1:
-        names = ", ".join(repr(n) for n, _ in found)
+        listed = ", ".join(repr(n) for n, _ in found)
         raise MatlabError(
-            f"{where}, line {last_line}: several robots are defined ({names}); "
-            "choose one "
-            "with robot=NAME"
+            f"{where}, line {last_line}: several robots are defined ({listed}); "
+            "choose one with robot=NAME"
         )
     variable, obj = found[0]
     if isinstance(obj, CorkeRobot):
