@@ -693,12 +693,15 @@ def bench_cases(
 ) -> list[tuple[str, Any]]:
     """Named zero-argument callables for ``sandbox bench`` to time.
 
-    Each case plans a rest-to-rest trajectory for a 6-joint arm (UR5 table,
-    |qd| <= pi rad/s, |qdd| <= 2 pi rad/s^2) through seeded random waypoints:
-    ``plan/m=<waypoints>/grid=<intervals per segment>`` is the whole of
-    :func:`plan` (checks, toppra, dense post-check, re-plans);
-    ``toppra/...`` is the bare toppra call on the same path and grid, so the
-    difference is this module's overhead.
+    Each case times a rest-to-rest trajectory for a 6-joint arm (UR5 table,
+    |qd| <= pi rad/s, |qdd| <= 2 pi rad/s^2) through seeded random
+    waypoints in [-2, 2] rad: ``plan/m=<waypoints>/grid=<intervals per
+    segment>`` is the whole of :func:`plan` (checks, toppra, dense
+    post-check, re-plans if any) with one spline (``rest_at_reversals=False``)
+    so that ``toppra/...``, the bare toppra call on the same spline and grid,
+    is its like-for-like reference: the difference is this module's overhead.
+    A plan case returns the :class:`Trajectory` (``attempts``, ``grid_size``,
+    ``toppra_seconds`` tell what was timed).
 
     Parameters
     ----------
@@ -713,23 +716,24 @@ def bench_cases(
 
     robot = load_robot("ur5")
     vlim, alim = np.full(6, math.pi), np.full(6, 2 * math.pi)
-    sizes = (
-        [(5, 30), (5, 60)]
-        if quick
-        else [(5, 30), (5, 60), (5, 120), (20, 60), (50, 60)]
-    )
-    rng = np.random.default_rng(5)
+    if quick:
+        sizes = [(5, 40), (5, GRID_PER_SEGMENT)]
+    else:
+        sizes = [(5, 40), (5, 80), (5, GRID_PER_SEGMENT), (5, 320)]
+        sizes += [(20, GRID_PER_SEGMENT), (50, GRID_PER_SEGMENT)]
     cases: list[tuple[str, Any]] = []
     for m, per_seg in sizes:
-        wp = rng.uniform(-2.0, 2.0, (m, 6))
-        ss, spline = _path(wp)
-        grid = _grid(ss, per_seg)
+        wp = np.random.default_rng(m).uniform(-2.0, 2.0, (m, 6))
+        s_wp, spline = _path(wp)
+        grid = _grid(s_wp, per_seg)
 
         def full(wp=wp, per_seg=per_seg) -> Trajectory:
-            return plan(robot, wp, vlim, alim, grid_per_segment=per_seg)
+            return plan(
+                robot, wp, vlim, alim, grid_per_segment=per_seg, rest_at_reversals=False
+            )
 
         def raw(spline=spline, grid=grid) -> Any:
-            return _solve(spline, grid, vlim, alim)
+            return _solve(spline, grid, vlim, alim * (1 - MARGIN_A))
 
         cases.append((f"plan/m={m}/grid={per_seg}", full))
         cases.append((f"toppra/m={m}/grid={per_seg}", raw))

@@ -309,14 +309,18 @@ def test_write_csv_checks_shapes(tmp_path) -> None:
 def test_bench_cases_run() -> None:
     cases = tr.bench_cases(quick=True)
     names = [n for n, _ in cases]
-    assert names == ["plan/m=5/grid=30", "toppra/m=5/grid=30"] + [
-        "plan/m=5/grid=60",
-        "toppra/m=5/grid=60",
+    assert names == [
+        "plan/m=5/grid=40",
+        "toppra/m=5/grid=40",
+        f"plan/m=5/grid={tr.GRID_PER_SEGMENT}",
+        f"toppra/m=5/grid={tr.GRID_PER_SEGMENT}",
     ]
-    traj = cases[0][1]()
-    assert traj.report.within()
-    sd, _ = cases[1][1]()
-    assert sd is not None and sd[0] == 0.0
+    traj = cases[2][1]()
+    assert traj.report.within() and traj.attempts == 1
+    sd, _ = cases[3][1]()
+    # like for like: the same grid, and the same answer as plan's toppra call
+    assert sd is not None and sd.size == traj.grid_size
+    np.testing.assert_allclose(sd, traj._pieces[0].sd, rtol=0, atol=1e-12)
 
 
 def test_rest_where_the_binding_joint_reverses() -> None:
