@@ -1,0 +1,89 @@
+"""Lesson 7 (PyBullet's IK): its claims hold, its images are real, no pyplot.
+
+The lesson runs once (quick mode, fresh interpreter, ``-W error``); the
+claims that carry the lesson's point are looked up by their text, so a
+library change that silently drops one fails here.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+pytest.importorskip("pybullet")
+
+MODULE = "lessons.l07_pybullet_ik"
+#: Wall-clock budget of the quick run in a fresh interpreter [s] (shared,
+#: loaded 2-core machine; about 3 s when idle).
+BUDGET_S = 60
+IMAGES = {"position_errors.png", "rotation_errors.png", "position_only.png"}
+
+_RUNNER = """
+import json, sys, importlib
+module = importlib.import_module(sys.argv[1])
+code = module.main(["--out", sys.argv[2], "--quick", "--quiet", "--seed", "3"])
+print(json.dumps({"code": code, "pyplot": "matplotlib.pyplot" in sys.modules}))
+"""
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory) -> dict:
+    out = tmp_path_factory.mktemp("l07") / "l07_pybullet_ik"
+    proc = subprocess.run(
+        [sys.executable, "-W", "error", "-c", _RUNNER, MODULE, str(out)],
+        capture_output=True,
+        text=True,
+        timeout=BUDGET_S,
+        cwd=out.parent,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    result = json.loads(proc.stdout.strip().splitlines()[-1])
+    summary = json.loads((out / "summary.json").read_text())
+    return {"proc": proc, "result": result, "summary": summary, "out": out}
+
+
+def _claims(summary: dict) -> dict[str, bool]:
+    return {c["claim"]: c["passed"] for c in summary["checks"]}
+
+
+def test_every_claim_holds(run) -> None:
+    failed = [c for c, ok in _claims(run["summary"]).items() if not ok]
+    assert run["result"]["code"] == 0 and not failed, failed
+    assert run["summary"]["checks_total"] >= 15
+
+
+def test_no_pyplot_and_no_noise(run) -> None:
+    assert not run["result"]["pyplot"]
+    noise = [
+        ln for ln in run["proc"].stderr.splitlines() if "pybullet build time" not in ln
+    ]
+    assert not noise, run["proc"].stderr
+
+
+def test_images_are_real_pngs(run) -> None:
+    files = {image["file"] for image in run["summary"]["images"]}
+    assert files == IMAGES
+    for name in files:
+        data = (run["out"] / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name
+
+
+def test_the_traps_are_demonstrated(run) -> None:
+    claims = list(_claims(run["summary"]))
+    expected = (
+        "PyBullet's defaults almost never solve the pose",
+        "three histories, three different answers",
+        "one short list: bit for bit the answer without any null space",
+        "without a null space many answers break a limit",
+        "PyBullet answers an unreachable target as if it were solved",
+        "the loop stopped on position",
+        "position-only: the point is reached, the orientation is left to chance",
+        "our closed form (every branch) and numeric LM solve every target",
+    )
+    for text in expected:
+        assert any(text in claim for claim in claims), (text, claims)
+    transcript = (run["out"] / "transcript.txt").read_text()
+    assert transcript.count("Step ") >= 5
