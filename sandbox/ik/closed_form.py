@@ -137,30 +137,32 @@ def _shoulder(g: Geometry, xp, px, py, k1):
 
 
 def _elbow(g: Geometry, xp, X, Y):
-    """Cosine of the elbow angle ``beta`` of the planar 2R arm, and reachability.
+    """The elbow angle ``beta`` of the planar 2R arm, up to its sign.
 
     ``(X, Y) = Rz(t2) [(a2, 0) + Rz(beta) (L3, 0)]``, so by the law of cosines
     ``X^2 + Y^2 = a2^2 + L3^2 + 2 a2 L3 cos(beta)`` (Craig eq. 4.14; Siciliano
-    eq. 2.86).  Unreachable when the cosine is beyond +-1; ``beta = 0`` or
-    ``pi`` (arm stretched or folded) is the elbow singularity.
+    eq. 2.86).  Returns ``cos(beta)``, ``|sin(beta)|``, the direction
+    ``atan2(Y, X)`` of the point and whether it is reachable (the cosine
+    within +-1).  ``sin(beta) = 0``, the arm stretched or folded, is the elbow
+    singularity.
     """
     a2, L3 = g.a[1], g.L3
     c = (X * X + Y * Y - a2 * a2 - L3 * L3) / (2.0 * a2 * L3)
     ok = xp.abs(c) <= 1.0 + REACH_RTOL
     c = xp.where(xp.abs(c) >= 1.0 - SNAP_RTOL, xp.copysign(1.0, c), c)
-    return c, ok
+    return c, xp.sqrt(xp.maximum(1.0 - c * c, 0.0)), xp.atan2(Y, X), ok
 
 
-def _planar_2r(g: Geometry, xp, X, Y, c, k3):
-    """Joints 2 and 3 for the elbow branch ``sin(beta) = k3 sqrt(1 - c^2)``.
+def _planar_2r(g: Geometry, xp, psi, c, s_abs, k3):
+    """Joints 2 and 3 for the elbow branch ``sin(beta) = k3 |sin(beta)|``.
 
-    ``theta2`` is the direction to the point minus the inner angle of the
-    triangle; ``beta = ca2 theta3 + phi3`` (``phi3`` tilts the forearm when
-    ``d4`` is not along it, as the Puma's ``a3`` does).
+    ``theta2`` is the direction ``psi`` to the point minus the inner angle of
+    the triangle; ``beta = ca2 theta3 + phi3`` (``phi3`` tilts the forearm
+    when ``d4`` is not along it, as the Puma's ``a3`` does).
     """
     a2, L3 = g.a[1], g.L3
-    s = k3 * xp.sqrt(xp.maximum(1.0 - c * c, 0.0))
-    theta2 = xp.atan2(Y, X) - xp.atan2(L3 * s, a2 + L3 * c)
+    s = k3 * s_abs
+    theta2 = psi - xp.atan2(L3 * s, a2 + L3 * c)
     theta3 = g.ca2 * (xp.atan2(s, c) - g.phi3)
     return theta2, theta3
 
@@ -238,8 +240,13 @@ def _ur_wrist(g: Geometry, xp, R, p, theta1, k5):
     theta6 = xp.atan2(K * yby, -K * xby)
     c5, s5, c6, s6 = xp.cos(theta5), xp.sin(theta5), xp.cos(theta6), xp.sin(theta6)
     # axes of frame 4 in frame 0
-    z4x, z4y, z4z = (sa5 * (s6 * x[i] + c6 * y[i]) for i in range(3))
-    x4x, x4y, x4z = (c5 * (c6 * x[i] - s6 * y[i]) + sa5 * s5 * n[i] for i in range(3))
+    z4x = sa5 * (s6 * x[0] + c6 * y[0])
+    z4y = sa5 * (s6 * x[1] + c6 * y[1])
+    z4z = sa5 * (s6 * x[2] + c6 * y[2])
+    ss = sa5 * s5
+    x4x = c5 * (c6 * x[0] - s6 * y[0]) + ss * n[0]
+    x4y = c5 * (c6 * x[1] - s6 * y[1]) + ss * n[1]
+    x4z = c5 * (c6 * x[2] - s6 * y[2]) + ss * n[2]
     # o3 = o5 - d5 z4 - a4 x4 - d4 z3, with z3 (the direction of the parallel
     # axes) = ca2 ca3 sa1 (sin t1, -cos t1, 0)
     kz = g.ca2 * g.ca3 * sa1 * d[3]
@@ -261,44 +268,58 @@ def _ur_theta4(g: Geometry, phi, theta2, theta3):
 _SIGNS = (1.0, -1.0)
 
 
+#: [rad, or unitless sine] siblings closer than this at their level (theta1
+#: of the two shoulders; |sin| of the elbow and wrist angles) might be
+#: duplicates, so the single-target path screens them; 1000 x DUPLICATE_ATOL.
+_SUSPECT = 1e-6
+
+
 def _theta_scalar(g: Geometry, M: list[list[float]]):
     """All 8 branches for one stripped target, with Python floats.
 
     Returns a list of 8 tuples ``(theta1, .., theta6)``, None where the branch
-    is unreachable.
+    is unreachable, and whether two siblings may coincide (near a
+    singularity; otherwise no duplicate screen is needed).
     """
     xp = _MATH
     R = ([M[0][0], M[1][0], M[2][0]], [M[0][1], M[1][1], M[2][1]],
          [M[0][2], M[1][2], M[2][2]])  # fmt: skip
     p = (M[0][3], M[1][3], M[2][3])
     rows: list[tuple[float, ...] | None] = []
+    theta1s = []
+    suspect = False
     for k1 in _SIGNS:
         theta1, ok1 = _shoulder(g, xp, p[0], p[1], k1)
         if not ok1:  # r < |h|: no shoulder branch reaches
-            return [None] * MAX_SOLUTIONS
+            return [None] * MAX_SOLUTIONS, False
+        theta1s.append(theta1)
         if g.family == "ur":
             for k5 in _SIGNS:
                 t5, t6, X, Y, phi = _ur_wrist(g, xp, R, p, theta1, k5)
-                c, ok = _elbow(g, xp, X, Y)
+                c, s_abs, psi, ok = _elbow(g, xp, X, Y)
+                if not ok:
+                    rows.extend((None, None))
+                    continue
+                suspect |= s_abs <= _SUSPECT or abs(math.sin(t5)) <= _SUSPECT
                 for k3 in _SIGNS:
-                    if not ok:
-                        rows.append(None)
-                        continue
-                    t2, t3 = _planar_2r(g, xp, X, Y, c, k3)
+                    t2, t3 = _planar_2r(g, xp, psi, c, s_abs, k3)
                     t4 = _ur_theta4(g, phi, t2, t3)
                     rows.append((theta1, t2, t3, t4, t5, t6))
         else:
             X, Y, c1, s1 = _sw_arm(g, xp, p, theta1)
-            c, ok = _elbow(g, xp, X, Y)
+            c, s_abs, psi, ok = _elbow(g, xp, X, Y)
+            if not ok:
+                rows.extend((None,) * 4)
+                continue
+            suspect |= s_abs <= _SUSPECT
             for k3 in _SIGNS:
-                if not ok:
-                    rows.extend((None, None))
-                    continue
-                t2, t3 = _planar_2r(g, xp, X, Y, c, k3)
+                t2, t3 = _planar_2r(g, xp, psi, c, s_abs, k3)
                 for k5 in _SIGNS:
                     t4, t5, t6 = _sw_wrist(g, xp, R, c1, s1, t2, t3, k5)
+                    suspect |= abs(math.sin(t5)) <= _SUSPECT
                     rows.append((theta1, t2, t3, t4, t5, t6))
-    return rows
+    suspect |= abs(math.remainder(theta1s[0] - theta1s[1], TAU)) <= _SUSPECT
+    return rows, suspect
 
 
 def _theta_batch(g: Geometry, M: npt.NDArray[np.float64]):
@@ -314,13 +335,13 @@ def _theta_batch(g: Geometry, M: npt.NDArray[np.float64]):
     theta1, ok1 = _shoulder(g, xp, p[0], p[1], kA)
     if g.family == "ur":
         t5, t6, X, Y, phi = _ur_wrist(g, xp, R, p, theta1, kB)
-        c, ok = _elbow(g, xp, X, Y)
-        t2, t3 = _planar_2r(g, xp, X, Y, c, kC)
+        c, s_abs, psi, ok = _elbow(g, xp, X, Y)
+        t2, t3 = _planar_2r(g, xp, psi, c, s_abs, kC)
         t4 = _ur_theta4(g, phi, t2, t3)
     else:
         X, Y, c1, s1 = _sw_arm(g, xp, p, theta1)
-        c, ok = _elbow(g, xp, X, Y)
-        t2, t3 = _planar_2r(g, xp, X, Y, c, kB)
+        c, s_abs, psi, ok = _elbow(g, xp, X, Y)
+        t2, t3 = _planar_2r(g, xp, psi, c, s_abs, kB)
         t4, t5, t6 = _sw_wrist(g, xp, R, c1, s1, t2, t3, kC)
     m = M.shape[0]
     shape = (m, 2, 2, 2)
@@ -336,9 +357,13 @@ def _theta_batch(g: Geometry, M: npt.NDArray[np.float64]):
 _LEVEL_JOINT = {"ur": (0, 4, 2), "spherical-wrist": (0, 2, 4)}
 
 
-def _wrap(x):
-    """Angles into [-pi, pi)."""
-    return np.remainder(x + math.pi, TAU) - math.pi
+def _wrap(x, out=None):
+    """Angles into [-pi, pi]: ``x - 2 pi rint(x / 2 pi)`` (3x faster than
+    ``np.remainder``); in place when ``out is x``."""
+    k = np.multiply(x, 1.0 / TAU)
+    np.rint(k, out=k)
+    k *= -TAU
+    return np.add(x, k, out=out)
 
 
 def _fit_limits(g: Geometry, q):
@@ -376,17 +401,20 @@ def _finish(g: Geometry, theta, ok):
     okb = ok.reshape(m, 2, 2, 2)
     for level, joint in enumerate(_LEVEL_JOINT[g.family]):
         axis = level + 1
-        first, second = np.take(tb, 0, axis=axis), np.take(tb, 1, axis=axis)
-        both = np.take(okb, 0, axis=axis) & np.take(okb, 1, axis=axis)
-        # screen on the joint that tells them apart, then compare in full
-        gap = np.abs(_wrap(first[..., joint] - second[..., joint]))
-        near = both & (gap <= DUPLICATE_ATOL)
+        # screen on the joint that tells the two apart, then compare in full
+        tj = tb[..., joint]
+        gap = np.abs(_wrap(np.take(tj, 0, axis=axis) - np.take(tj, 1, axis=axis)))
+        near = gap <= DUPLICATE_ATOL
+        near &= np.take(okb, 0, axis=axis)
+        near &= np.take(okb, 1, axis=axis)
         if near.any():
-            same = np.all(np.abs(_wrap(first - second)) <= DUPLICATE_ATOL, axis=-1)
+            diff = np.take(tb, 0, axis=axis) - np.take(tb, 1, axis=axis)
+            same = np.all(np.abs(_wrap(diff)) <= DUPLICATE_ATOL, axis=-1)
             idx = [slice(None)] * 4
             idx[axis] = 1
             ub[tuple(idx)] &= ~(near & same)
-    q, inside = _fit_limits(g, _wrap(theta - g.offset))
+    q = theta - g.offset
+    q, inside = _fit_limits(g, _wrap(q, out=q))
     valid = unique & inside
     dropped = np.count_nonzero(unique & ~inside, axis=-1)
     q[~valid] = 0.0
@@ -400,15 +428,21 @@ def _same(u, v) -> bool:
     )
 
 
-def _finish_rows(g: Geometry, rows):
-    """The single-target :func:`_finish`: (q (k, 6), dropped)."""
+def _finish_rows(g: Geometry, rows, suspect: bool = True):
+    """The single-target :func:`_finish`: (q (k, 6), dropped).
+
+    The duplicate screen runs on Python floats (numpy costs about 1 us per
+    call on arrays this small); the kept rows then go through numpy once.
+    """
     rem = math.remainder
-    screen = tuple(zip((4, 2, 1), _LEVEL_JOINT[g.family], strict=True))
+    j4, j2, j1 = _LEVEL_JOINT[g.family]  # the joint that tells siblings apart
     keep = []
-    for idx, row in enumerate(rows):
+    if not suspect:  # no singularity near: siblings are all distinct
+        keep = [row for row in rows if row is not None]
+    for idx, row in enumerate(rows if suspect else ()):
         if row is None:
             continue
-        for bit, j in screen:  # siblings with a lower index
+        for bit, j in ((4, j4), (2, j2), (1, j1)):  # siblings of lower index
             other = rows[idx ^ bit] if idx & bit else None
             if (
                 other is not None
@@ -420,10 +454,31 @@ def _finish_rows(g: Geometry, rows):
             keep.append(row)
     if not keep:
         return np.empty((0, 6)), 0
-    q, inside = _fit_limits(g, _wrap(np.array(keep) - g.offset))
-    if g.limited:
-        return q[inside], int(np.count_nonzero(~inside))
-    return q, 0
+    q = np.array(keep)
+    q -= g.offset
+    _wrap(q, out=q)
+    if not g.limited:
+        return q, 0
+    fitted = [row for row in q.tolist() if _fit_limits_row(g, row)]
+    return (np.array(fitted) if fitted else np.empty((0, 6))), len(keep) - len(fitted)
+
+
+def _fit_limits_row(g: Geometry, q: list[float]) -> bool:
+    """:func:`_fit_limits` for one joint vector (a list, changed in place).
+
+    Returns False when some joint has no 2 pi-equivalent within its limits.
+    """
+    for j in g.limited:
+        lo, hi = g.qlim_list[j]
+        x = q[j]
+        if x < lo - LIMIT_SLACK:
+            x += TAU * math.ceil((lo - x) / TAU)
+        elif x > hi + LIMIT_SLACK:
+            x -= TAU * math.ceil((x - hi) / TAU)
+        if not lo - LIMIT_SLACK <= x <= hi + LIMIT_SLACK:
+            return False
+        q[j] = min(max(x, lo), hi)
+    return True
 
 
 # -- input -----------------------------------------------------------------
@@ -547,8 +602,12 @@ def analytic_info(robot: DHRobot, T: npt.ArrayLike) -> AnalyticIK:
     analytic_batch : many targets at once.
     """
     g = geometry(robot)
-    q, dropped = _finish_rows(g, _theta_scalar(g, _stripped_target(g, T)))
+    q, dropped = _solve_one(g, T)
     return AnalyticIK(q=q, dropped=dropped, family=g.family)
+
+
+def _solve_one(g: Geometry, T: npt.ArrayLike):
+    return _finish_rows(g, *_theta_scalar(g, _stripped_target(g, T)))
 
 
 def analytic(robot: DHRobot, T: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -591,7 +650,7 @@ def analytic(robot: DHRobot, T: npt.ArrayLike) -> npt.NDArray[np.float64]:
     >>> bool(np.any(np.all(np.abs(Q - q) < 1e-9, axis=1)))
     True
     """
-    return analytic_info(robot, T).q
+    return _solve_one(geometry(robot), T)[0]
 
 
 def analytic_batch(robot: DHRobot, T: npt.ArrayLike) -> AnalyticBatch:
