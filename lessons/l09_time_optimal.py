@@ -240,7 +240,7 @@ def step_3_time_optimal_with_toppra(nr) -> None:
     nr.check(rep.within(), "the planner's check: within 0.1 % (qd) and 1 % (qdd)")
     nr.say(
         """(The figure prints a peak in red when it exceeds the limit at all;
-        a red "100 %" is one of the excesses below 0.1 % that the tolerance
+        a red "peak 100.0%" is one of the excesses below 0.1 % that the tolerance
         allows.)"""
     )
     nr.check(
