@@ -123,9 +123,9 @@ def _shoulder(g: Geometry, xp, px, py, k1):
     The point ``p`` (wrist centre, or ``o5`` for the UR layout) seen in
     ``Rz(theta1)^T`` has y component ``-sa1 h``: ``-px sin(t1) + py cos(t1) =
     -sa1 h``.  With ``r^2 = px^2 + py^2`` its x component is ``u = +-sqrt(r^2 -
-    h^2)``, and ``theta1 = atan2(py, px) - atan2(-sa1 h, u)`` (Hawkins eq. 8;
-    Siciliano eq. 2.95 for h = 0).  Unreachable when ``r < |h|``; ``u = 0`` is
-    the shoulder singularity.
+    h^2)``, and ``theta1 = atan2(py, px) - atan2(-sa1 h, u)`` (Hawkins' theta1
+    step; with h = 0 it is Siciliano's ``atan2(py, px)`` and its opposite).
+    Unreachable when ``r < |h|``; ``u = 0`` is the shoulder singularity.
     """
     h = g.h
     r2 = px * px + py * py
@@ -140,8 +140,8 @@ def _elbow(g: Geometry, xp, X, Y):
     """The elbow angle ``beta`` of the planar 2R arm, up to its sign.
 
     ``(X, Y) = Rz(t2) [(a2, 0) + Rz(beta) (L3, 0)]``, so by the law of cosines
-    ``X^2 + Y^2 = a2^2 + L3^2 + 2 a2 L3 cos(beta)`` (Craig eq. 4.14; Siciliano
-    eq. 2.86).  Returns ``cos(beta)``, ``|sin(beta)|``, the direction
+    ``X^2 + Y^2 = a2^2 + L3^2 + 2 a2 L3 cos(beta)`` (Craig ch. 4; Siciliano
+    sec. 2.12).  Returns ``cos(beta)``, ``|sin(beta)|``, the direction
     ``atan2(Y, X)`` of the point and whether it is reachable (the cosine
     within +-1).  ``sin(beta) = 0``, the arm stretched or folded, is the elbow
     singularity.
@@ -185,8 +185,8 @@ def _sw_wrist(g: Geometry, xp, R, c1, s1, theta2, theta3, k5):
 
     With ``cos alpha4 = cos alpha5 = 0`` the z column of ``R_3_6`` is
     ``Rz(t4) (sa5 sin t5, 0, -sa4 sa5 cos t5)``: ``theta5`` from its length in
-    the xy plane and its z, ``theta4`` from its direction (Craig eq. 4.80 for
-    the ZYZ wrist).  ``theta6`` is then read from what remains of the x
+    the xy plane and its z, ``theta4`` from its direction (as for ZYZ Euler
+    angles, Craig ch. 2).  ``theta6`` is then read from what remains of the x
     column, ``Rz(t6)`` alone, which stays exact when ``sin t5 = 0`` (the wrist
     singularity, where only ``t4 + t6`` matters).
     """
@@ -222,12 +222,12 @@ def _ur_wrist(g: Geometry, xp, R, p, theta1, k5):
     Seen in ``Rz(theta1)^T`` the parallel axes point along ``-sa1 y``.  The
     tool z axis ``n`` (axis 6) makes the angle ``theta5`` with them:
     ``cos t5 = sa1 ca2 ca3 sa4 sa5 n_y`` and ``|sin t5| = hypot(n_x, n_z)``
-    (Hawkins eq. 10).  Seen from the tool, the parallel axes are ``(sa4 sin
-    t5 cos t6, -sa4 sin t5 sin t6, .)``, which gives ``theta6`` (Hawkins eq.
-    16; free when ``sin t5 = 0``, the wrist singularity).  Knowing t5 and t6,
+    (Hawkins' theta5 step).  Seen from the tool, the parallel axes are ``(sa4 sin
+    t5 cos t6, -sa4 sin t5 sin t6, .)``, which gives ``theta6`` (Hawkins'
+    theta6 step; free when ``sin t5 = 0``, the wrist singularity).  Knowing t5 and t6,
     axis 5 is ``z4 = sa5 (sin t6 x + cos t6 y)`` and ``x4 = cos t5 (cos t6 x -
     sin t6 y) + sa5 sin t5 n``; walking back ``o3 = o5 - d5 z4 - d4 z3 - a4
-    x4`` leaves the planar 3R arm of joints 2-4 (Hawkins eq. 18-20).
+    x4`` leaves the planar 3R arm of joints 2-4 (Hawkins' theta3, theta2, theta4 steps).
     """
     sa1, sa5 = g.sa1, g.sa5
     a, d = g.a, g.d
@@ -680,8 +680,8 @@ def analytic_batch(robot: DHRobot, T: npt.ArrayLike) -> AnalyticBatch:
     >>> puma = sandbox.load_robot("puma560")
     >>> T = puma.fkine(np.zeros((3, 6)) + [0.0, 0.5, -0.5, 0.2, 0.7, 0.1])
     >>> out = analytic_batch(puma, T)
-    >>> out.q.shape, out.valid.sum(axis=-1).tolist()
-    ((3, 8, 6), [8, 8, 8])
+    >>> out.q.shape, out.valid.sum(axis=-1).tolist(), out.dropped.tolist()
+    ((3, 8, 6), [4, 4, 4], [4, 4, 4])
     """
     g = geometry(robot)
     arr = check_pose(T)
