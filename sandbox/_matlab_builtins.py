@@ -206,6 +206,8 @@ def _sprintf(ip: Interpreter, args: list[Any], line: int) -> str:
         except StopIteration:
             break
         width, prec, conv = m.group(1), m.group(2), m.group(3)
+        if len(width) > 3 or (prec and len(prec) > 2):
+            raise ip.fail(line, f"sprintf(...): format {m.group(0)!r} is too wide")
         spec = width + (f".{prec}" if prec else "")
         if conv == "s":
             out.append(
@@ -223,7 +225,9 @@ def _sprintf(ip: Interpreter, args: list[Any], line: int) -> str:
         else:
             out.append(format(v, spec + conv))
     out.append(fmt[pos:])
-    return "".join(out)
+    text = "".join(out)
+    _check_size(ip, line, len(text))
+    return text
 
 
 def _strcmp(name: str) -> Callable[..., Any]:

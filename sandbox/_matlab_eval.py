@@ -587,10 +587,12 @@ class Interpreter:
         if any(isinstance(v, str) for v in flat):
             if len(rows) == 1 and all(isinstance(v, str) for v in flat):
                 text = "".join(flat)
+                _check_size(self, line, len(text))
                 return (
                     MString(text) if any(isinstance(v, MString) for v in flat) else text
                 )
             raise self.fail(line, "text in '[...]' can only be joined with other text")
+        _check_size(self, line, sum(v.size for v in flat))
         out_rows = []
         for items in rows:
             items = [v for v in items if v.size]
@@ -657,7 +659,9 @@ def unary(ip: Interpreter, op: str, value: Any, line: int) -> Any:
 
 def binary(ip: Interpreter, op: str, left: Any, right: Any, line: int) -> Any:
     if op == "+" and (isinstance(left, MString) or isinstance(right, MString)):
-        return MString(_text(ip, left, line) + _text(ip, right, line))
+        joined = _text(ip, left, line) + _text(ip, right, line)
+        _check_size(ip, line, len(joined))
+        return MString(joined)
     for value in (left, right):
         if not isinstance(value, np.ndarray):
             hint = " (use strcmp to compare text)" if isinstance(value, str) else ""

@@ -505,4 +505,31 @@ def parse(text: str, where: str = "<text>") -> list[Node]:
     MatlabError
         Any syntax outside the subset, with the file and line.
     """
-    return _Parser(tokenize(text, where), where).program()
+    body = _Parser(tokenize(text, where), where).program()
+    _check_depth(body, where)
+    return body
+
+
+#: Deepest syntax tree accepted: long chains such as ``1+1+...+1`` nest
+#: left-deep, and the evaluator recurses along them.
+MAX_TREE_DEPTH = 150
+
+
+def _check_depth(body: list[Node], where: str) -> None:
+    """Refuse statements whose tree is deeper than :data:`MAX_TREE_DEPTH`."""
+    stack: list[tuple[Any, int, int]] = [(node, 1, node.line) for node in body]
+    while stack:
+        item, depth, line = stack.pop()
+        if depth > MAX_TREE_DEPTH:
+            raise _fail(
+                where,
+                line,
+                f"an expression or block more than {MAX_TREE_DEPTH} levels deep "
+                "(split a long chain of operators into several statements)",
+            )
+        if isinstance(item, Node):
+            for child in item.args:
+                stack.append((child, depth + 1, getattr(child, "line", line)))
+        elif isinstance(item, tuple):
+            for child in item:
+                stack.append((child, depth, getattr(child, "line", line)))

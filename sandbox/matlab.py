@@ -175,15 +175,21 @@ FUNCTIONS: dict[str, Callable[..., Any]] = {
 
 
 # -- entry points ----------------------------------------------------------------
+def _names_a_file(text: object) -> bool:
+    """Is this string a path (a ``.m`` name or an existing file), not code?"""
+    if not isinstance(text, str) or "\n" in text or "\0" in text or len(text) > 1024:
+        return False
+    if text.endswith(".m"):
+        return True
+    try:
+        return Path(text).is_file()
+    except (OSError, ValueError):  # a name too long for the file system
+        return False
+
+
 def _source_text(path_or_text: str | os.PathLike[str]) -> tuple[str, str, str]:
     """``(text, where, source)`` for a path or for MATLAB text."""
-    if isinstance(path_or_text, os.PathLike) or (
-        isinstance(path_or_text, str)
-        and "\n" not in path_or_text
-        and "\0" not in path_or_text
-        and len(path_or_text) < 4096
-        and (path_or_text.endswith(".m") or Path(path_or_text).is_file())
-    ):
+    if isinstance(path_or_text, os.PathLike) or _names_a_file(path_or_text):
         path = Path(path_or_text)
         where = str(path)
         try:

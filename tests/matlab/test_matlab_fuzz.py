@@ -193,6 +193,17 @@ TOKENS = [
     "eye(4)",
     "sqrt",
     "deg2rad",
+    "function r = f()\n",
+    "nargout",
+    "nargin",
+    "assignin('caller', 'r', ",
+    "SE3",
+    "SE3.Rz(",
+    "SE3(1, 2, 3)",
+    "num2str(",
+    "sprintf('%d', ",
+    "'%'",
+    '"a" + ',
 ]
 
 

@@ -378,6 +378,14 @@ REFUSALS = [
         r"line 3: the file computes more than 2000000 matrix elements",
     ),
     (
+        "x = " + "+".join(["1"] * 400) + ";",
+        r"line 1: an expression or block more than 150 levels deep",
+    ),
+    ("x = a" + ".b" * 300 + ";", r"more than 150 levels deep"),
+    ("s = 'ab';\nfor k = 1:20, s = [s s]; end", r"line 2: a matrix of 16384 elements"),
+    ("x = sprintf('%9999d', 1);", r"sprintf\(\.\.\.\): format '%9999d' is too wide"),
+    ("q" * 300, r"line 1: unknown function or variable 'qqqq"),
+    (
         "x = zeros(1000);",
         r"line 1: a matrix of 1000000 elements is larger than this reader allows",
     ),
