@@ -47,7 +47,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial import cKDTree
 
-from sandbox._chain import frames_single
+from sandbox._chain import frames_single, link_constants
 from sandbox._checks import check_pose, check_q, check_rng
 from sandbox.dh import DHRobot, mdh_transform, sdh_transform
 from sandbox.errors import SandboxError
@@ -91,6 +91,11 @@ TAIL_PARALLEL = 8
 E_CLOSE = 1e-8
 #: A close start may run this many times ``max_iter`` before it is given up.
 CLOSE_ITER_FACTOR = 4
+#: From this many rows on, :func:`_spd_solve` uses its vectorized Cholesky.
+SPD_VECTOR_ROWS = 500
+#: Floor of a Cholesky pivot [m^2]: H = J^T J + lambda I has pivots of at
+#: least LAMBDA_MIN in exact arithmetic; rounding must not make one negative.
+SPD_PIVOT_MIN = 1e-300
 #: Number of (q, pose) samples in the per-arm seed table.
 SEED_TABLE_SIZE = 8192
 #: How many nearest table entries are tried before random starts.
@@ -129,6 +134,9 @@ class _Kin:
     robot: DHRobot  # for the one-configuration chain of sandbox._chain
     revolute_list: tuple[bool, ...]
     tool_top: npt.NDArray[np.float64]  # a (4, 4) whose last row is [0, 0, 0, 1]
+    link_constants: tuple  # (a, cos alpha, sin alpha, has twist, has z offset)
+    d_const: tuple[float, ...]  # d of each revolute link
+    theta: npt.NDArray[np.float64]  # theta column of the table
 
 
 def _kin(robot: DHRobot) -> _Kin:
@@ -167,6 +175,9 @@ def _kin(robot: DHRobot) -> _Kin:
         robot=robot,
         revolute_list=tuple(bool(v) for v in revolute),
         tool_top=np.eye(4),
+        link_constants=link_constants(robot.links),
+        d_const=tuple(float(v) for v in d),
+        theta=np.array(theta),
         theta0=np.where(revolute, theta, 0.0),
         d0=np.where(revolute, 0.0, d),
         revolute=revolute,
@@ -182,39 +193,71 @@ def _kin(robot: DHRobot) -> _Kin:
 def _fk_jac(
     kin: _Kin, q: npt.NDArray[np.float64], want_jac: bool = True
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None]:
-    """Tool poses (m, 4, 4) and geometric Jacobians (m, 6, n) at q (m, n)."""
+    """Tool poses (m, 4, 4) and geometric Jacobians (m, 6, n) at q (m, n).
+
+    Evaluated on frame columns (as :mod:`sandbox._chain` does): a frame is
+    kept as its axes ``x, y, z`` and origin ``p``, each a (3, m) array, and
+    each elementary transform of the link updates only what it changes, so
+    every operation runs along the long axis m.
+    """
     m, n = q.shape
-    ang = q + kin.theta0
-    coef = np.empty((m, n, 1, 4))
-    coef[..., 0, 0] = np.cos(ang)
-    coef[..., 0, 1] = np.sin(ang)
-    coef[..., 0, 2] = q + kin.d0
-    coef[..., 0, 3] = 1.0
-    A = (coef @ kin.M_stack).reshape(m, n, 4, 4)
-    frames = np.empty((m, n + 1, 4, 4))
-    frames[:, 0] = kin.base
-    for i in range(n):
-        frames[:, i + 1] = frames[:, i] @ A[:, i]
-    T = frames[:, n] @ kin.tool
+    qT = np.ascontiguousarray(q.T)
+    if kin.any_prismatic:  # a prismatic joint keeps its fixed theta
+        ang = np.where(kin.revolute[:, None], qT, 0.0) + kin.theta[:, None]
+    else:
+        ang = qT + kin.theta[:, None]
+    c_all, s_all = np.cos(ang), np.sin(ang)
+    B = kin.base
+    x, y, z, p = (np.repeat(B[:3, k, None], m, axis=1) for k in range(4))
+    standard = kin.axis_first
+    zs, ps = [], []
+    for i, (a, ca, sa, twist, z_offset) in enumerate(kin.link_constants):
+        if standard:
+            zs.append(z)
+            ps.append(p)
+        else:
+            if twist:
+                y, z = ca * y + sa * z, ca * z - sa * y
+            if a != 0.0:
+                p = p + a * x
+        c, s = c_all[i], s_all[i]
+        x, y = c * x + s * y, c * y - s * x
+        if z_offset:
+            d = qT[i] + kin.d0[i] if not kin.revolute_list[i] else kin.d_const[i]
+            p = p + d * z
+        if not standard:
+            zs.append(z)
+            ps.append(p)
+        else:
+            if a != 0.0:
+                p = p + a * x
+            if twist:
+                y, z = ca * y + sa * z, ca * z - sa * y
+    t = kin.tool
+    T = np.empty((m, 4, 4))
+    cols = []
+    for k in range(3):
+        cols.append(x * t[0, k] + y * t[1, k] + z * t[2, k])
+    p_tool = x * t[0, 3] + y * t[1, 3] + z * t[2, 3] + p
+    for k in range(3):
+        T[:, :3, k] = cols[k].T
+    T[:, :3, 3] = p_tool.T
+    T[:, 3] = (0.0, 0.0, 0.0, 1.0)
     if not want_jac:
         return T, None
-    axes = frames[:, :n] if kin.axis_first else frames[:, 1:]
-    z = axes[:, :, :3, 2]  # (m, n, 3)
-    r = T[:, None, :3, 3] - axes[:, :, :3, 3]
-    J = np.empty((m, 6, n))
-    rev = kin.revolute
-    cross = np.stack(
-        [
-            z[..., 1] * r[..., 2] - z[..., 2] * r[..., 1],
-            z[..., 2] * r[..., 0] - z[..., 0] * r[..., 2],
-            z[..., 0] * r[..., 1] - z[..., 1] * r[..., 0],
-        ],
-        axis=1,
-    )  # (m, 3, n)
-    zt = np.swapaxes(z, 1, 2)
-    J[:, :3] = np.where(rev, cross, zt)
-    J[:, 3:] = np.where(rev, zt, 0.0)
-    return T, J
+    J = np.empty((6, n, m))
+    for j in range(n):
+        zj = zs[j]
+        if kin.revolute_list[j]:
+            r = p_tool - ps[j]
+            J[0, j] = zj[1] * r[2] - zj[2] * r[1]
+            J[1, j] = zj[2] * r[0] - zj[0] * r[2]
+            J[2, j] = zj[0] * r[1] - zj[1] * r[0]
+            J[3:, j] = zj
+        else:
+            J[:3, j] = zj
+            J[3:, j] = 0.0
+    return T, np.ascontiguousarray(J.transpose(2, 0, 1))
 
 
 def _log_error(
@@ -245,6 +288,56 @@ def _log_error(
         w[far] = axis * (sign * angle[far])[:, None]
     e[:, 3:] = w
     return e
+
+
+def _spd_solve(
+    H: npt.NDArray[np.float64], g: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """Solve ``H h = g`` for symmetric positive definite H (m, n, n), g (m, n).
+
+    For many rows, a Cholesky factorization ``H = L L^T`` written out over
+    the n x n entries, each a vector of length m (Golub & Van Loan,
+    *Matrix Computations*, Algorithm 4.2.1), then forward and back
+    substitution: about five times cheaper than ``numpy.linalg.solve``'s
+    per-matrix LAPACK calls for 6 x 6 systems.  For few rows, LAPACK.
+    """
+    m, n = g.shape
+    if m < SPD_VECTOR_ROWS:
+        return np.linalg.solve(H, g[..., None])[..., 0]
+    A = np.ascontiguousarray(H.transpose(1, 2, 0))  # (n, n, m)
+    b = np.ascontiguousarray(g.T)
+    L = np.zeros((n, n, m))
+    inv_diag = np.empty((n, m))
+    tmp = np.empty(m)
+    for j in range(n):
+        s = A[j, j].copy()
+        for k in range(j):
+            np.multiply(L[j, k], L[j, k], out=tmp)
+            s -= tmp
+        np.maximum(s, SPD_PIVOT_MIN, out=s)
+        np.sqrt(s, out=L[j, j])
+        np.divide(1.0, L[j, j], out=inv_diag[j])
+        for i in range(j + 1, n):
+            acc = A[i, j].copy()
+            for k in range(j):
+                np.multiply(L[i, k], L[j, k], out=tmp)
+                acc -= tmp
+            np.multiply(acc, inv_diag[j], out=L[i, j])
+    y = np.empty((n, m))
+    for i in range(n):
+        acc = b[i].copy()
+        for k in range(i):
+            np.multiply(L[i, k], y[k], out=tmp)
+            acc -= tmp
+        np.multiply(acc, inv_diag[i], out=y[i])
+    x = np.empty((n, m))
+    for i in reversed(range(n)):
+        acc = y[i].copy()
+        for k in range(i + 1, n):
+            np.multiply(L[k, i], x[k], out=tmp)
+            acc -= tmp
+        np.multiply(acc, inv_diag[i], out=x[i])
+    return np.ascontiguousarray(x.T)
 
 
 def _limit_step(
@@ -438,8 +531,8 @@ def _solve(
     g = np.zeros((rows, n))
     it = np.zeros(rows, dtype=np.int64)
     fresh = np.ones(rows, dtype=bool)
-    cand = q
-    eye = np.eye(n)
+    cand = q.copy()
+    diag = np.arange(n)
     tol_p2, tol_r2 = (0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2
 
     while len(tgt):
@@ -457,9 +550,12 @@ def _solve(
         lam = np.where(accept, lam * shrink, lam * nu)
         lam = np.where(fresh, LAMBDA0, np.maximum(lam, LAMBDA_MIN))
         nu = np.where(accept, 2.0, 2.0 * nu)
-        q = np.where(accept[:, None], cand, q)
-        e = np.where(accept[:, None], ec, e)
-        J = np.where(accept[:, None, None], Jc, J)
+        np.copyto(cand, q, where=~accept[:, None])  # cand is ours: reuse it
+        q = cand
+        np.copyto(ec, e, where=~accept[:, None])
+        e = ec
+        np.copyto(Jc, J, where=~accept[:, None, None])
+        J = Jc
         E = np.where(accept, Ec, E)
         it += ~fresh
         conv = (np.einsum("ij,ij->i", e[:, :3], e[:, :3]) <= tol_p2) & (
@@ -502,8 +598,9 @@ def _solve(
         fresh = np.isinf(E)
         # the LM step of every running row; fresh starts are evaluated as is
         g = np.einsum("ikj,ik->ij", J, e)
-        H = np.swapaxes(J, 1, 2) @ J + lam[:, None, None] * eye
-        h = np.linalg.solve(H, g[..., None])[..., 0]
+        H = np.ascontiguousarray(np.swapaxes(J, 1, 2)) @ J
+        H[:, diag, diag] += lam[:, None]
+        h = _spd_solve(H, g)
         h = _limit_step(kin, q, h, J, e, lam)
         big = np.abs(h).max(axis=1)
         h *= np.minimum(1.0, MAX_STEP / np.where(big > 0, big, 1.0))[:, None]
