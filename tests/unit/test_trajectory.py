@@ -102,7 +102,9 @@ def test_spline_leaving_joint_limits_is_named() -> None:
 
 def test_toppra_failure_becomes_trajectory_error(monkeypatch, caplog) -> None:
     """toppra's failure (None plus a log warning) is a TrajectoryError, quietly."""
-    import toppra.algorithm as algo
+    from sandbox._toppra import import_toppra
+
+    algo = import_toppra().algorithm  # without pulling in matplotlib.pyplot
 
     def failing(self, sd_start, sd_end, return_data=False):
         logging.getLogger(
@@ -346,15 +348,17 @@ def test_rest_where_the_binding_joint_reverses() -> None:
 
 
 def test_import_leaves_pyplot_alone() -> None:
-    """toppra imports matplotlib.pyplot; sandbox.trajectory imports it lazily."""
+    """toppra imports matplotlib.pyplot; the sandbox keeps it out, even planning."""
     import subprocess
     import sys
 
     code = (
-        "import sys, sandbox.trajectory, sandbox.cli.traj; "
+        "import sys, sandbox.trajectory as tr, sandbox.cli.traj, sandbox; "
+        "print('matplotlib.pyplot' in sys.modules, 'toppra' in sys.modules); "
+        "tr.plan(sandbox.load_robot('ur5'), [[0.0] * 6, [1.0] * 6], 1.0, 1.0); "
         "print('matplotlib.pyplot' in sys.modules, 'toppra' in sys.modules)"
     )
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
     ).stdout.split()
-    assert out == ["False", "False"]
+    assert out == ["False", "False", "False", "True"]
