@@ -261,7 +261,8 @@ def step_5_truncation_is_a_bias(nr: Narrator) -> None:
         title=f"{n} angles: mean error {err_round.mean():+.3f} (round) vs "
         f"{err_trunc.mean():+.3f} counts (int)",
     )
-    ax.legend()
+    ax.set_ylim(0, 1.3 * ax.get_ylim()[1])
+    ax.legend(loc="upper center", ncol=2)
     nr.save(fig, "truncation_bias.png", caption="Count error: rounding vs int()")
 
 

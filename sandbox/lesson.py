@@ -574,6 +574,19 @@ def format_table(runs: Sequence[LessonRun]) -> str:
 
 
 # -- the index --------------------------------------------------------------------
+_LITERAL_RE = re.compile(r"``(.+?)``")
+
+
+def _md(text: str) -> str:
+    """Docstring text for Markdown: RST ``literals`` become `code`."""
+    return _LITERAL_RE.sub(r"`\1`", text)
+
+
+def _html(text: str) -> str:
+    """Docstring text for HTML: escaped, RST ``literals`` become <code>."""
+    return _LITERAL_RE.sub(r"<code>\1</code>", html.escape(text))
+
+
 def write_index(
     out_root: str | Path, lessons: Sequence[LessonInfo]
 ) -> tuple[Path, Path]:
@@ -594,14 +607,12 @@ def write_index(
         md += ["", f"## {heading}", ""]
         body.append(f'<section id="{info.slug}"><h2>{html.escape(heading)}</h2>')
         if info.goals:
-            md += [f"- {g}" for g in info.goals] + [""]
-            items = "".join(f"<li>{html.escape(g)}</li>" for g in info.goals)
+            md += [f"- {_md(g)}" for g in info.goals] + [""]
+            items = "".join(f"<li>{_html(g)}</li>" for g in info.goals)
             body.append(f"<p>Learning goals:</p><ul>{items}</ul>")
         if info.habit:
-            md += [f"*MATLAB habit unlearned:* {info.habit}", ""]
-            body.append(
-                f"<p><em>MATLAB habit unlearned:</em> {html.escape(info.habit)}</p>"
-            )
+            md += [f"*MATLAB habit unlearned:* {_md(info.habit)}", ""]
+            body.append(f"<p><em>MATLAB habit unlearned:</em> {_html(info.habit)}</p>")
         command = f"sandbox lesson {info.number}"
         if summary is None:
             md.append(f"Not run yet: `{command}`.")

@@ -195,3 +195,37 @@ def test_cli_lesson_bad_input_exits_2(tmp_path: Path, capsys) -> None:
 def test_cli_lesson_list(capsys) -> None:
     assert cli_main(["lesson", "--list"]) == 0
     assert "Radians everywhere" in capsys.readouterr().out
+
+
+def test_a_lesson_runs_as_a_file_too(tmp_path: Path) -> None:
+    import subprocess
+    import sys
+
+    import lessons
+
+    script = Path(lessons.__file__).parent / "l01_units.py"
+    out = tmp_path / "by_path"
+    proc = subprocess.run(
+        [sys.executable, "-W", "error", str(script), "--out", str(out), "--quick"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "Step 1. " in proc.stdout and (out / "summary.json").is_file()
+
+
+def test_index_renders_docstring_literals(tmp_path: Path) -> None:
+    info = lesson.LessonInfo(
+        number=1,
+        slug="l01_x",
+        module="x",
+        title="T",
+        goals=("use ``int()`` with care",),
+        habit="``deg2rad`` everywhere",
+    )
+    md, html = lesson.write_index(tmp_path, [info])
+    assert "- use `int()` with care" in md.read_text()
+    assert "<code>deg2rad</code> everywhere" in html.read_text()
+    assert "Not run yet" in md.read_text()
