@@ -133,12 +133,13 @@ def step_2_stop_at_every_waypoint(nr) -> None:
     robot = p["robot"]
     nr.say(
         """jtraj and trapveltraj move all joints in step from one waypoint to
-        the next and stop there. The fairest version gives every segment the
-        shortest duration its binding joint allows: a quintic peaks at 15/8
-        times the mean speed and 10/sqrt(3) dq/T^2, a trapezoid cruises at
-        vmax after accelerating at amax."""
+        the next and stop there. The fairest version of them gives every
+        segment the shortest duration its binding joint allows: a quintic's
+        speed peaks at 15/8 dq/T and its acceleration at 10/sqrt(3) dq/T^2; a
+        trapezoid accelerates at amax and cruises at vmax. Both checked at
+        uniform samples and at their analytic peak instants:"""
     )
-    lines = []
+    lines, verdicts = [], []
     for kind in ("quintic", "trapezoid"):
         b = p[kind]
         sampled = b.at(np.linspace(0, b.duration, p["n_check"]))
@@ -148,16 +149,22 @@ def step_2_stop_at_every_waypoint(nr) -> None:
             f"{kind:<10} duration {b.duration:6.3f} s   max|qd|/vmax {rv:.4f}   "
             f"max|qdd|/amax {ra:.4f}"
         )
-        nr.check(
-            rep.within(ROUND_TOL, ROUND_TOL) and max(rv, ra) <= 1 + ROUND_TOL,
-            f"{kind}: within the limits at {p['n_check']} uniform samples and at "
-            "its analytic peaks",
+        verdicts.append(
+            (
+                rep.within(ROUND_TOL, ROUND_TOL) and max(rv, ra) <= 1 + ROUND_TOL,
+                f"{kind}: within the limits at {p['n_check']} uniform samples and "
+                "at its analytic peaks",
+            )
         )
-        nr.check(
-            rep.max_vel_ratio > 1 - 1e-9 or rep.max_acc_ratio > 1 - 1e-9,
-            f"{kind}: some segment touches a limit (its times are the shortest)",
+        verdicts.append(
+            (
+                rep.max_vel_ratio > 1 - 1e-9 or rep.max_acc_ratio > 1 - 1e-9,
+                f"{kind}: some segment touches a limit (its times are the shortest)",
+            )
         )
     nr.block("\n".join(lines))
+    for ok, claim in verdicts:
+        nr.check(ok, claim)
     qb = p["quintic"]
     nr.say(
         """Both touch a limit in some segment, yet the quintic is slower: its
@@ -249,7 +256,7 @@ def step_3_time_optimal_with_toppra(nr) -> None:
     )
     nr.check(
         rep.max_vel_ratio > 0.99 or rep.max_acc_ratio > 0.99,
-        "and it is time-optimal in the sense that some limit is reached (> 99 %)",
+        "some limit is reached (> 99 %): no uniform speed-up is possible",
     )
     nr.show_value(
         "duration lost to the safety margins, at most",
@@ -288,7 +295,7 @@ def step_3_time_optimal_with_toppra(nr) -> None:
 
 
 def _raw_toppra(robot, wp, n_check):
-    """toppra as its README shows it: defaults everywhere (spline parametrizer)."""
+    """toppra with its defaults everywhere (grid, spline parametrizer)."""
     path = toppra.SplineInterpolator(np.linspace(0, 1, len(wp)), wp)
     constraints = [
         toppra.constraint.JointVelocityConstraint(np.c_[-robot.vmax, robot.vmax]),
@@ -324,7 +331,7 @@ def step_4_toppra_defaults_overshoot(nr) -> None:
     rv_grid, ra_grid = _ratios((t_grid, None, jnt(t_grid, 1), jnt(t_grid, 2)), robot)
     rv, ra = _ratios(sampled, robot)
     nr.say(
-        f"""The same waypoints through toppra exactly as its README does it:
+        f"""The same waypoints through toppra with every default left as it is:
         SplineInterpolator, TOPPRA with its default grid ({grid.size} points)
         and its default spline parametrizer, compute_trajectory(0, 0). toppra
         solves for the path speed at its grid points under the limits; the
