@@ -8,7 +8,7 @@ import warnings
 from pathlib import Path
 
 from sandbox.cli.robots import run_show
-from sandbox.errors import MatlabError
+from sandbox.errors import MatlabError, SandboxError
 from sandbox.matlab import MatlabImportWarning, read
 from sandbox.tables import dumps, load_robot, save
 
@@ -58,7 +58,12 @@ def run_import_matlab(args: argparse.Namespace) -> int:
     if args.output is None:
         print(dumps(robot), end="")
         return 0
-    out = save(robot, args.output)
+    try:
+        out = save(robot, args.output)
+    except OSError as exc:
+        raise SandboxError(
+            f"cannot write {args.output} ({exc.strerror or exc})"
+        ) from None
     back = load_robot(out)  # the file must load back to the same arm
     if back.links != robot.links or back.convention != robot.convention:
         raise MatlabError(  # pragma: no cover - dumps/loads round-trip exactly

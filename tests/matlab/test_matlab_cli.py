@@ -79,6 +79,16 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
     assert "none.m, line 0: no such file" in capsys.readouterr().err
 
 
+def test_unwritable_output_is_one_line_and_exit_2(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("x", encoding="utf-8")
+    target = blocker / "arm.toml"  # a folder that is a file
+    assert main(["import-matlab", str(FIXTURES / "stanford.m"), "-o", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert f"error: cannot write {target}" in err
+    assert err.count("\n") == 1
+
+
 def test_robot_option_picks_one_of_several(tmp_path, capsys):
     two = tmp_path / "two.m"
     two.write_text(
