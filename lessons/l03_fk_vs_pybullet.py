@@ -44,6 +44,10 @@ PANDA_URDF = "pybullet_data:franka_panda/panda.urdf"
 PANDA_EE = "panda_link8"
 #: A Franka configuration (RTB's "qr"), radians.
 PANDA_QR = (0.0, -0.3, 0.0, -2.2, 0.0, 2.0, np.pi / 4)
+#: The link (0-based) whose twist sign the checklist flips.
+FLIP_LINK = 3
+#: The joint-2 zero offset of the IRB 140 variant in the checklist [rad].
+THETA2_OFFSET = -np.pi / 2
 #: Double-precision agreement we expect from PyBullet's exact fields [m, rad].
 DOUBLE_ATOL = 1e-12
 #: Single precision: float32 eps times a metre-sized arm, with margin [m, rad].
@@ -224,10 +228,13 @@ def step_5_debugging_checklist(nr: Narrator) -> None:
     links = list(ur5.links)
     # a table with a theta offset, the kind MATLAB files put in 'offset'
     offset_links = list(sandbox.load_robot("irb140").links)
-    offset_links[1] = dataclasses.replace(offset_links[1], theta=-np.pi / 2)
+    offset_links[1] = dataclasses.replace(offset_links[1], theta=THETA2_OFFSET)
+    offset_deg = float(units.deg_from_rad(THETA2_OFFSET))
     irb = sandbox.DHRobot(offset_links, name="IRB 140, joint-2 zero offset")
     flipped = links.copy()
-    flipped[3] = dataclasses.replace(links[3], alpha=-links[3].alpha)
+    flipped[FLIP_LINK] = dataclasses.replace(
+        links[FLIP_LINK], alpha=-links[FLIP_LINK].alpha
+    )
     in_degrees = [
         dataclasses.replace(lk, alpha=float(units.deg_from_rad(lk.alpha)))
         for lk in links
@@ -247,7 +254,7 @@ def step_5_debugging_checklist(nr: Narrator) -> None:
     errors = {}
     with bullet.BulletArm(ur5) as arm:
         errors["right table"] = _tool_errors(ur5, arm, Q)
-        errors["twist sign (alpha4 negated)"] = _tool_errors(
+        errors[f"twist sign (alpha{FLIP_LINK + 1} negated)"] = _tool_errors(
             sandbox.DHRobot(flipped), arm, Q
         )
         errors["product order (A6 ... A1)"] = _tool_errors(
@@ -257,15 +264,15 @@ def step_5_debugging_checklist(nr: Narrator) -> None:
             sandbox.DHRobot(in_degrees), arm, Q
         )
     with bullet.BulletArm(irb) as arm:
-        errors["offsets (theta2 = -90 deg dropped)"] = _tool_errors(
+        errors[f"offsets (theta2 = {offset_deg:g} deg dropped)"] = _tool_errors(
             sandbox.DHRobot(no_offset), arm, Q_irb
         )
     nr.say(
         f"""PyBullet, on the URDF of the right table, is the referee. Each row
         is our FK with one mistake from the checklist; median and worst tool
         position error over {n} random configurations (the offset mistake on
-        an IRB 140 whose joint-2 zero is offset by -90 deg, as in some MATLAB
-        files):"""
+        an IRB 140 whose joint-2 zero is offset by {offset_deg:g} deg, as in
+        some MATLAB files):"""
     )
     lines = [f"{'mistake':<36} {'median [mm]':>12} {'max [mm]':>10}"]
     for label, e in errors.items():
