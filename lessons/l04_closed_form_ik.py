@@ -107,7 +107,7 @@ def step_1_pieper_criterion(nr: Narrator) -> None:
         and all(families[u] == "ur" for u in ("ur3", "ur5", "ur10", "ur5e"))
         and families["panda"] is None,
         "Puma and IRB 140 have a spherical wrist, the URs their own family, "
-        "the 7-joint Panda none",
+        f"the {sandbox.load_robot('panda').n}-joint Panda none",
     )
     nr.check(
         families["puma560_mdh"] == families["puma560"],

@@ -209,7 +209,7 @@ def step_4_full_pose_lm_without_closed_form(nr: Narrator) -> None:
     pos = np.array([r.pos_err for r in results])
     rot = np.array([r.rot_err for r in results])
     nr.say(
-        f"""The {panda.name} has 7 joints and no closed form (lesson 4).
+        f"""The {panda.name} has {panda.n} joints and no closed form (lesson 4).
         sandbox.ik.numeric minimizes the full 6-D pose error with adaptive
         damping, joint limits and seeded restarts, on {n} random targets:"""
     )
