@@ -216,7 +216,7 @@ def _sw_wrist(g: Geometry, xp, R, c1, s1, theta2, theta3, k5):
 
 
 # -- the UR layout (Hawkins 2013) ----------------------------------------------
-def _ur_wrist(g: Geometry, xp, R, p, theta1, k5):
+def _ur_wrist(g: Geometry, xp, R, p, c1, s1, k5):
     """Joints 5 and 6, then the planar problem left for joints 2, 3, 4.
 
     Seen in ``Rz(theta1)^T`` the parallel axes point along ``-sa1 y``.  The
@@ -230,8 +230,7 @@ def _ur_wrist(g: Geometry, xp, R, p, theta1, k5):
     x4`` leaves the planar 3R arm of joints 2-4 (Hawkins' theta3, theta2, theta4 steps).
     """
     sa1, sa5 = g.sa1, g.sa5
-    a, d = g.a, g.d
-    c1, s1 = xp.cos(theta1), xp.sin(theta1)
+    a, d = g.a, g.d  # c1, s1: cos and sin of theta1
     x, y, n = R
     nbx, nby = n[0] * c1 + n[1] * s1, -n[0] * s1 + n[1] * c1
     theta5 = xp.atan2(k5 * xp.hypot(nbx, n[2]), sa1 * g.ca2 * g.ca3 * g.sa4 * sa5 * nby)
@@ -294,8 +293,9 @@ def _theta_scalar(g: Geometry, M: list[list[float]]):
             return [None] * MAX_SOLUTIONS, False
         theta1s.append(theta1)
         if g.family == "ur":
+            c1, s1 = math.cos(theta1), math.sin(theta1)
             for k5 in _SIGNS:
-                t5, t6, X, Y, phi = _ur_wrist(g, xp, R, p, theta1, k5)
+                t5, t6, X, Y, phi = _ur_wrist(g, xp, R, p, c1, s1, k5)
                 c, s_abs, psi, ok = _elbow(g, xp, X, Y)
                 if not ok:
                     rows.extend((None, None))
@@ -334,7 +334,8 @@ def _theta_batch(g: Geometry, M: npt.NDArray[np.float64]):
     kC = np.array(_SIGNS)
     theta1, ok1 = _shoulder(g, xp, p[0], p[1], kA)
     if g.family == "ur":
-        t5, t6, X, Y, phi = _ur_wrist(g, xp, R, p, theta1, kB)
+        c1, s1 = xp.cos(theta1), xp.sin(theta1)
+        t5, t6, X, Y, phi = _ur_wrist(g, xp, R, p, c1, s1, kB)
         c, s_abs, psi, ok = _elbow(g, xp, X, Y)
         t2, t3 = _planar_2r(g, xp, psi, c, s_abs, kC)
         t4 = _ur_theta4(g, phi, t2, t3)
@@ -410,8 +411,8 @@ def _finish(g: Geometry, theta, ok):
         if near.any():
             diff = np.take(tb, 0, axis=axis) - np.take(tb, 1, axis=axis)
             same = np.all(np.abs(_wrap(diff)) <= DUPLICATE_ATOL, axis=-1)
-            idx = [slice(None)] * 4
-            idx[axis] = 1
+            idx: list[int | slice] = [slice(None)] * 4
+            idx[axis] = 1  # the second sibling goes
             ub[tuple(idx)] &= ~(near & same)
     q = theta - g.offset
     q, inside = _fit_limits(g, _wrap(q, out=q))

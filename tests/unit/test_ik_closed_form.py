@@ -415,3 +415,13 @@ def test_classify_takes_one_configuration():
 def test_public_names_resolve_through_sandbox_ik():
     assert sandbox.ik.analytic is cf.analytic
     assert sandbox.ik.analytic_batch is cf.analytic_batch
+
+
+def test_a_target_of_strings_is_refused():
+    with pytest.raises(ShapeError, match=r"^T must be a 4x4 array of numbers"):
+        cf.analytic(sandbox.load_robot("ur5"), "eye(4)")
+
+
+def test_info_names_the_family():
+    info = cf.analytic_info(sandbox.load_robot("irb140"), np.eye(4))
+    assert info.family == "spherical-wrist" and info.q.shape[1] == 6
