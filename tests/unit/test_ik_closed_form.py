@@ -100,6 +100,31 @@ def test_10000_random_reachable_targets(name):
     check_targets(sandbox.load_robot(name), 10_000, seed=10_000, single=True)
 
 
+def kuka_kr5() -> DHRobot:
+    """KUKA KR5 arc, SDH (roboticstoolbox-python models/DH/KR5.py, from ARTE):
+    negative d4 and d6, alpha6 = pi, shoulder offset a1 and elbow offset a3."""
+    deg = math.pi / 180
+    rows = [
+        (0.18, -math.pi / 2, 0.4, (-155, 155)),
+        (0.6, 0.0, 0.0, (-180, 65)),
+        (0.12, math.pi / 2, 0.0, (-15, 158)),
+        (0.0, -math.pi / 2, -0.62, (-350, 350)),
+        (0.0, math.pi / 2, 0.0, (-130, 130)),
+        (0.0, math.pi, -0.115, (-350, 350)),
+    ]
+    links = [
+        DHLink(a=a, alpha=al, d=d, qlim=(lo * deg, hi * deg))
+        for a, al, d, (lo, hi) in rows
+    ]
+    return DHRobot(links, name="KR5")
+
+
+def test_kuka_kr5_500_targets():
+    robot = kuka_kr5()
+    assert cf.closed_form_family(robot) == "spherical-wrist"
+    check_targets(robot, 500, seed=5, single=True)
+
+
 @pytest.mark.parametrize("name", CLOSED_FORM)
 def test_family_is_detected_from_geometry(name):
     robot = sandbox.load_robot(name)
