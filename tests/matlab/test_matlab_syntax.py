@@ -582,6 +582,147 @@ REFUSALS = [
 ]
 
 
+REFUSALS += [
+    (
+        "function [a, 3] = f()\nend",
+        r"line 1: expected an output name, got the number 3.0",
+    ),
+    ("function 3\nend", r"line 1: expected a function name, got the number 3.0"),
+    (
+        "3 = x;",
+        r"line 1: the left side of '=' must be a name, an indexed name or a field",
+    ),
+    (
+        "for 3 = 1:2\nend",
+        r"line 1: expected a loop variable after 'for', got the number 3.0",
+    ),
+    (
+        "for (k = 1:2\nend",
+        r"line 1: '\(' is never closed",
+    ),
+    ("x = y{1};", r"line 1: cell indexing '\{\.\.\.\}' is not supported"),
+    ("x = y.(n);", r"line 1: dynamic field names '\.\(name\)' are not supported"),
+    ("x = 1 + else;", r"line 1: unexpected keyword 'else' in an expression"),
+    (
+        "x = [1 'a'];",
+        r"line 1: text in '\[\.\.\.\]' can only be joined with other text",
+    ),
+    (
+        "for k = 1:2\n" * 41 + "end\n" * 41,
+        r"line 4\d: (blocks|expression) nested more than 40 levels deep",
+    ),
+    ("x = " + "-" * 45 + "1;", r"expression nested more than 40 levels deep"),
+    ("b = rigidBody('a', 'b');", r"rigidBody\(\.\.\.\) takes one name"),
+    ("b = rigidBody(3);", r"rigidBody name: expected text, got the number 3.0"),
+    ("j = rigidBodyJoint();", r"rigidBodyJoint\(\.\.\.\) takes a name and a type"),
+    (
+        "setFixedTransform(3, eye(4));",
+        r"setFixedTransform\(\.\.\.\) takes a rigidBodyJoint, then",
+    ),
+    (
+        "j = rigidBodyJoint('j', 'revolute'); setFixedTransform(j, [1 2 Inf 4], 'dh');",
+        r"setFixedTransform\(\.\.\.\): the DH parameters must be finite",
+    ),
+    (
+        "t = rigidBodyTree; addBody(t, 3, 'base');",
+        r"addBody\(\.\.\.\) takes a rigidBodyTree",
+    ),
+    (
+        "j = rigidBodyJoint('j', 'revolute'); j.JointAxis = [0 1];",
+        r"JointAxis: expected \[x y z\]",
+    ),
+    (
+        "j = rigidBodyJoint('j', 'revolute'); j.HomePosition = 'a';",
+        r"HomePosition: expected a number",
+    ),
+    (
+        "j = rigidBodyJoint('j', 'revolute'); j.Colour = 1;",
+        r"cannot set property 'Colour' of a rigidBodyJoint",
+    ),
+    (
+        "j = rigidBodyJoint('j', 'revolute'); x = j.Colour;",
+        r"rigidBodyJoint has no property 'Colour'",
+    ),
+    (
+        "x = r2t(eye(4));",
+        r"r2t\(\.\.\.\)/rotm2tform\(\.\.\.\) takes one 3x3 rotation matrix",
+    ),
+    ("x = t2r(eye(3));", r"t2r\(\.\.\.\) takes one 4x4 transform"),
+    ("x = trvec2tform([1 2]);", r"trvec2tform\(\.\.\.\) takes one \[x y z\] vector"),
+    ("x = eul2tform(1);", r"eul2tform\(\.\.\.\) takes one \[a b c\] vector"),
+    (
+        "x = eul2tform([1 2 3], 'XYX');",
+        r"sequence must be 'ZYX', 'ZYZ' or 'XYZ', got 'XYX'",
+    ),
+    ("x = SE3.Tx(1, 2);", r"SE3.Tx\(\.\.\.\) takes one distance"),
+    ("x = trotx(Inf);", r"trotx\(\.\.\.\): angles must be finite"),
+    ("x = rpy2tr([1 Inf 2]);", r"rpy2tr\(\.\.\.\): angles must be finite"),
+    ("x = transl([1 Inf 2]);", r"transl\(\.\.\.\): the translation must be finite"),
+    ("x = sqrt(1, 2);", r"sqrt\(\.\.\.\) takes 1 arguments, got 2"),
+    ("x = sqrt('a');", r"sqrt\(\.\.\.\) needs numbers, got the text 'a'"),
+    ("x = zeros(-1);", r"zeros\(\.\.\.\) takes one or two non-negative integer sizes"),
+    ("x = atan2([1 2], [1 2 3]);", r"atan2\(\.\.\.\): sizes do not agree"),
+    ("x = sum([]);", r"sum\(\.\.\.\) of an empty matrix is not supported"),
+    ("x = num2str([1 2]);", r"num2str\(\.\.\.\) of a matrix is not supported"),
+    ("x = sprintf(1);", r"sprintf\(\.\.\.\) needs a format text first"),
+    (
+        "x = 1; x(1, 2, 3) = 1;",
+        r"indexing with more than two subscripts is not supported",
+    ),
+    ("x = [1 2; 3 4]; x(7) = 1;", r"cannot grow a matrix by a linear index"),
+    ("x = [1 2]; x(1:3) = [1 2];", r"cannot put a 1x2 matrix into 3 elements"),
+    ("x = 'abc'; y = x(1);", r"indexing into text is not supported"),
+    ("x = 1 : 'a';", r"range end: expected a number, got the text 'a'"),
+    ("for k = 'ab'\nend", r"'for' over the text 'ab' is not supported"),
+    ("x = -'a';", r"cannot apply unary '-' to the text 'a'"),
+    (
+        "L = Link('d', 1); L(2) = 3;",
+        r"L\(i\) = \.\.\. needs one Link, got the number 3.0",
+    ),
+    (
+        "L = [Link('d', 1) Link('d', 2)]; x = L.a;",
+        r"reading 'a' of a whole Link array is not supported",
+    ),
+    (
+        "L = [Link('d', 1) Link('d', 2)]; x = L(1, 2, 3);",
+        r"a Link array takes one index",
+    ),
+    (
+        "r = SerialLink(Link('d', 1)); r.offset = [1 2];",
+        r"SerialLink.offset: expected 1 numbers",
+    ),
+    (
+        "r = SerialLink(Link('d', 1)); r.links = 3;",
+        r"SerialLink.links: expected Links, got the number 3.0",
+    ),
+    (
+        "r = SerialLink(Link('d', 1)); r.name = 3;",
+        r"SerialLink.name: expected text, got the number 3.0",
+    ),
+    ("r = SerialLink();", r"SerialLink\(\) needs the links"),
+    ("r = SerialLink(Link('d', 1)); x = r * r;", r"cannot apply '\*' to a SerialLink"),
+    (
+        "r = SerialLink(Link('d', 1)); x = [r r];",
+        r"a SerialLink cannot be put in '\[\.\.\.\]' with other values",
+    ),
+    (
+        "x = SerialLink(Link('d', 1)); y(2) = x;",
+        r"a SerialLink cannot be stored in an array",
+    ),
+    ("L = Link('d', 1, 'sym');", r"Link option 'sym' is not supported"),
+    ("L = Link([0 0 1 0], 'fixed');", r"Link option 'fixed' is not supported"),
+    ("L = Link([0 0 1 0], 'flip');", r"the 'flip' option"),
+    ("L = Link([0 Inf 1 0]);", r"the DH vector must be finite numbers"),
+    ("L = Link('d', 1); L.flip = 1;", r"the 'flip' option"),
+    ("L = Link('d', 1, 'qlim', [-Inf 0]);", r"option 'qlim': expected finite limits"),
+    (
+        "L = Link('d', 1); r = SerialLink(L); M = Link('d', 1); M.mdh = 1;\n"
+        "r.links = [L M];",
+        r"line 1: r: the robot has mixed standard and modified DH links",
+    ),
+]
+
+
 @pytest.mark.parametrize(("text", "match"), REFUSALS)
 def test_refusals_name_the_line_and_construct(text, match):
     with pytest.raises(MatlabError, match=match):
