@@ -142,7 +142,8 @@ def step_1_accuracy_and_time(nr) -> None:
         PyBullet reports no error: a success is within {SUCCESS_TOL:g} m and
         {SUCCESS_TOL:g} rad. PyBullet's defaults are 20 iterations, a
         residual threshold of 1e-4 m and joint damping 0.5 (IK_DLS); the
-        start state is reset to zeros before every call."""
+        start state is reset to zeros before every call. Times are per target
+        on this machine, judging the answer with our FK included."""
     )
     lines = [
         f"{'method':<36}{'success':>8}{'median |dp| m':>15}{'median |dR| rad':>17}"
