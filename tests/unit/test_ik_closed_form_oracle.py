@@ -58,3 +58,41 @@ def test_every_rtb_configuration_is_among_ours(pumas, rng):
             )
             compared += 1
     assert compared >= 200  # the oracle really answered
+
+
+@pytest.mark.parametrize("name", ["ur5", "puma560", "irb140"])
+def test_no_numeric_solution_is_missing(name):
+    """Completeness: Levenberg-Marquardt from random starts (scipy) finds no
+    solution outside ours.  Limits are widened so that none are dropped."""
+    least_squares = pytest.importorskip("scipy.optimize").least_squares
+    import sandbox
+    from sandbox.spatial import pose_error_vector
+
+    base = sandbox.load_robot(name)
+    links = [
+        DHLink(a=lk.a, alpha=lk.alpha, d=lk.d, theta=lk.theta, qlim=(-7.0, 7.0))
+        for lk in base.links
+    ]
+    robot = DHRobot(links, convention=base.convention, name=name)
+    rng = np.random.default_rng(7)
+    converged = 0
+    for q in dh.random_q(robot, rng, 3):
+        T = robot.fkine(q)
+        S = cf.analytic(robot, T)
+        for q0 in rng.uniform(-np.pi, np.pi, (10, 6)):
+            fit = least_squares(
+                lambda x, T=T: pose_error_vector(robot.fkine(x), T),
+                q0,
+                method="lm",
+                xtol=1e-15,
+                ftol=1e-15,
+            )
+            pos, rot = pose_error(robot.fkine(fit.x), T)
+            if pos > IK_ATOL_M or rot > IK_ATOL_RAD:
+                continue  # a local minimum: no solution found
+            converged += 1
+            gap = np.abs(np.remainder(S - fit.x + np.pi, 2 * np.pi) - np.pi).max(-1)
+            assert gap.min() <= IK_MATCH_ATOL_RAD, (
+                f"numeric solution {fit.x.tolist()} of q={q.tolist()} not among {S}"
+            )
+    assert converged >= 8, converged  # the oracle really answered
