@@ -30,11 +30,13 @@ from tests.tolerances import (
 
 UR5 = sandbox.load_robot("ur5")
 PANDA = sandbox.load_robot("panda")
+#: joint 3 prismatic: limits in m/s and m/s^2 mixed with rad/s
+STANFORD = sandbox.load_robot("stanford")
 
 
 def _box(robot: sandbox.DHRobot) -> tuple[np.ndarray, np.ndarray]:
     """Where random waypoints are drawn: +-pi for UR5 (its limits are +-2 pi),
-    the middle 80% of each joint range for the panda."""
+    the middle 80% of each joint range for the others."""
     if robot.name == "UR5":
         return np.full(6, -math.pi), np.full(6, math.pi)
     lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
@@ -43,7 +45,7 @@ def _box(robot: sandbox.DHRobot) -> tuple[np.ndarray, np.ndarray]:
 
 @st.composite
 def cases(draw: st.DrawFn) -> tuple[sandbox.DHRobot, np.ndarray, dict]:
-    robot = draw(st.sampled_from([UR5, PANDA]))
+    robot = draw(st.sampled_from([UR5, PANDA, STANFORD]))
     m = draw(st.integers(2, 6))
     lo, hi = _box(robot)
     unit = draw(
@@ -64,6 +66,7 @@ def cases(draw: st.DrawFn) -> tuple[sandbox.DHRobot, np.ndarray, dict]:
             "vmax": draw(st.lists(st.floats(0.3, 4.0), min_size=size, max_size=size)),
             "amax": draw(st.lists(st.floats(0.5, 15.0), min_size=size, max_size=size)),
         }
+    limits["rest_at_reversals"] = draw(st.booleans())
     return robot, wp, limits
 
 
