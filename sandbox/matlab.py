@@ -213,22 +213,10 @@ def _source_text(path_or_text: str | os.PathLike[str]) -> tuple[str, str, str]:
     return path_or_text, "<text>", "MATLAB text"
 
 
-def _read(
-    path_or_text: str | os.PathLike[str], robot: str | None, stacklevel: int
-) -> MatlabImport:
-    text, where, source = _source_text(path_or_text)
-    ip = Interpreter(where, FUNCTIONS)
-    last_line = text.count("\n") + 1
-    try:
-        ip.run(parse(text, where))
-    except MatlabError:
-        raise
-    except (ArithmeticError, ValueError, TypeError, IndexError, RecursionError) as exc:
-        # Defensive: a gap in the whitelist must still name the line.
-        raise MatlabError(
-            f"{where}, line {ip.line}: internal error of the reader "
-            f"({type(exc).__name__}: {exc}); please report it with the file"
-        ) from exc
+def _pick_and_build(
+    ip: Interpreter, robot: str | None, where: str, source: str, last_line: int
+) -> tuple[str, DHRobot]:
+    """The robot variable of the workspace, built into a DHRobot."""
     found: list[tuple[str, MObject]] = []
     # Names a function file hands to its caller come first.
     for name in [n for n in ip.exported if n in ip.vars] + list(ip.vars):
@@ -262,6 +250,33 @@ def _read(
         arm = _build_corke(ip, obj, variable, source)
     else:
         arm = _build_tree(ip, obj, variable, source)  # type: ignore[arg-type]
+    return variable, arm
+
+
+def _read(
+    path_or_text: str | os.PathLike[str], robot: str | None, stacklevel: int
+) -> MatlabImport:
+    text, where, source = _source_text(path_or_text)
+    ip = Interpreter(where, FUNCTIONS)
+    try:
+        ip.run(parse(text, where))
+        variable, arm = _pick_and_build(ip, robot, where, source, text.count("\n") + 1)
+    except MatlabError:
+        raise
+    except (
+        ArithmeticError,
+        AttributeError,
+        LookupError,
+        MemoryError,
+        RecursionError,
+        TypeError,
+        ValueError,
+    ) as exc:
+        # Defensive: a gap in the whitelist must still name the line.
+        raise MatlabError(
+            f"{where}, line {ip.line}: internal error of the reader "
+            f"({type(exc).__name__}: {exc}); please report it with the file"
+        ) from exc
     for message in ip.warnings:
         warnings.warn(message, MatlabImportWarning, stacklevel=stacklevel + 1)
     return MatlabImport(arm, variable, tuple(ip.notes), tuple(ip.warnings))

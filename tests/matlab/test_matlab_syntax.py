@@ -769,3 +769,23 @@ def test_the_reader_never_calls_python_eval_or_exec():
             if isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
         }
         assert not called & {"eval", "exec", "compile", "__import__"}, name
+
+
+def test_a_gap_in_the_evaluator_still_names_the_line(monkeypatch):
+    import sandbox.matlab as matlab
+
+    def broken(ip, args, line):
+        raise KeyError("boom")
+
+    monkeypatch.setitem(matlab.FUNCTIONS, "sqrt", broken)
+    with pytest.raises(
+        MatlabError, match=r"<text>, line 2: internal error of the reader \(KeyError"
+    ):
+        load("x = 1;\ny = sqrt(4);")
+
+
+def test_non_text_input_is_refused():
+    with pytest.raises(
+        MatlabError, match=r"<text>, line 0: expected a path or MATLAB text, got int"
+    ):
+        load(3)
