@@ -87,7 +87,6 @@ class Geometry:
     offset_list: tuple[float, ...]  # the same as Python floats, for speed
     qlim_list: tuple[tuple[float, float], ...]
     pre_is_identity: bool
-    scale: float  # sum of |a| + |d| [m], for relative tolerances
 
 
 def _rigid_inverse(T: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
@@ -213,7 +212,6 @@ def _build(robot: DHRobot, sdh: DHRobot, family: str) -> Geometry:
         offset_list=tuple(lk.theta for lk in links),
         qlim_list=tuple((float(lo), float(hi)) for lo, hi in robot.qlim),
         pre_is_identity=bool(np.array_equal(sdh.base, np.eye(4))),
-        scale=sum(abs(x) for x in a + d) or 1.0,
     )
 
 
