@@ -42,6 +42,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 import numpy.typing as npt
@@ -84,6 +85,8 @@ FIRST_PHASE_STARTS = 2
 #: Iterations per start in that first phase: a start from a good seed
 #: converges in about 8; the rest go to the second phase.
 FIRST_PHASE_ITER = 15
+#: Below this many running rows, a batch phase hands its targets on.
+TAIL_ROWS = 8
 #: Starts run side by side for the few targets left after the first phase.
 TAIL_PARALLEL = 8
 #: Below this E [m^2] (errors of about 1e-4) a start is close and may converge
@@ -175,7 +178,7 @@ def _kin(robot: DHRobot) -> _Kin:
         robot=robot,
         revolute_list=tuple(bool(v) for v in revolute),
         tool_top=np.eye(4),
-        link_constants=link_constants(robot.links),
+        link_constants=link_constants(tuple(robot.links)),
         d_const=tuple(float(v) for v in d),
         theta=np.array(theta),
         theta0=np.where(revolute, theta, 0.0),
@@ -303,7 +306,7 @@ def _spd_solve(
     """
     m, n = g.shape
     if m < SPD_VECTOR_ROWS:
-        return np.linalg.solve(H, g[..., None])[..., 0]
+        return cast(npt.NDArray[np.float64], np.linalg.solve(H, g[..., None])[..., 0])
     A = np.ascontiguousarray(H.transpose(1, 2, 0))  # (n, n, m)
     b = np.ascontiguousarray(g.T)
     L = np.zeros((n, n, m))
@@ -468,6 +471,7 @@ def _solve(
     restarts: int,
     parallel: int,
     first_start: int = 0,
+    stop_below: int = 0,
 ) -> tuple[
     npt.NDArray[np.float64],
     npt.NDArray[np.float64],
@@ -480,7 +484,10 @@ def _solve(
     ``Tt`` (m, 4, 4) are trusted targets.  Each target runs starts
     ``first_start .. restarts`` (0 is q0 if given, then the nearest
     seed-table entries, then random ones), ``parallel`` at a time, and is
-    finished by the first start that meets both tolerances.
+    finished by the first start that meets both tolerances.  With
+    ``stop_below``, the loop returns as soon as fewer rows are running (a
+    nearly empty batch costs as much per iteration as a full one); the
+    running rows' current q then counts as their target's best.
 
     Returns the best q (m, n), its E, converged (m,), iterations (m,) and the
     number of starts used (m,).
@@ -537,7 +544,8 @@ def _solve(
 
     while len(tgt):
         # evaluate the candidates (fresh starts have E = inf: always accepted)
-        Tc, Jc = _fk_jac(kin, cand)
+        Tc, Jc_ = _fk_jac(kin, cand)
+        Jc = cast(npt.NDArray[np.float64], Jc_)
         ec = _log_error(Tc, Tt[tgt])
         Ec = 0.5 * np.einsum("ij,ij->i", ec, ec)
         accept = Ec < E
@@ -590,6 +598,14 @@ def _solve(
                 E_check[sel], e[sel], J[sel], it[sel], spent[sel],
             )  # fmt: skip
             if not len(tgt):
+                break
+            if len(tgt) < stop_below:
+                np.add.at(iters, tgt, it)
+                order = np.argsort(-E)
+                better = E[order] < best_E[tgt[order]]
+                sel = order[better]
+                best_E[tgt[sel]] = E[sel]
+                best_q[tgt[sel]] = q[sel]
                 break
             if np.any(spent):
                 np.maximum.at(used, tgt[spent], k[spent] + 1)
@@ -728,7 +744,7 @@ def _solve_one(
                 E_check = E
             it += 1
             g = J.T @ e
-            h = np.linalg.solve(J.T @ J + lam * eye, g)
+            h = cast(npt.NDArray[np.float64], np.linalg.solve(J.T @ J + lam * eye, g))
             if kin.any_bounded and np.any(
                 kin.bounded & ((q + h < kin.lo) | (q + h > kin.hi))
             ):
@@ -761,41 +777,38 @@ def _solve_one(
 def _solve_phased(prep, Tt, q0, rng, tol_pos, tol_rot, max_iter, restarts, parallel):
     """Cheap first starts for all targets, then many starts side by side.
 
-    Most targets are solved by one of their first starts; the few left over
-    would otherwise run their restarts one after another in a nearly empty
-    batch, so the second phase runs :data:`TAIL_PARALLEL` starts at a time.
+    Most targets are solved by one of their first starts.  The rest would run
+    their restarts one after another in a nearly empty batch, where each
+    iteration costs as much as in a full one; so the second phase runs
+    :data:`TAIL_PARALLEL` starts at a time per target, and the last
+    :data:`TAIL_ROWS` or so targets finish in the one-target solver, each
+    continuing from where the batch left it.
     """
     first = min(restarts, FIRST_PHASE_STARTS - 1)
     q, E, done, iters, used = _solve(
-        prep,
-        Tt,
-        q0,
-        rng,
-        tol_pos,
-        tol_rot,
-        min(max_iter, FIRST_PHASE_ITER),
-        first,
-        parallel,
-    )
+        prep, Tt, q0, rng, tol_pos, tol_rot, min(max_iter, FIRST_PHASE_ITER), first,
+        parallel, stop_below=TAIL_ROWS,
+    )  # fmt: skip
     left = np.flatnonzero(~done)
-    if len(left) and restarts > first:
+    if len(left) > TAIL_ROWS and restarts > first:
         q2, E2, d2, i2, u2 = _solve(
-            prep,
-            Tt[left],
-            None if q0 is None else q0[left],
-            rng,
-            tol_pos,
-            tol_rot,
-            max_iter,
-            restarts,
-            max(parallel, TAIL_PARALLEL),
-            first_start=first + 1,
-        )
+            prep, Tt[left], q[left], rng, tol_pos, tol_rot, max_iter,
+            restarts - first, max(parallel, TAIL_PARALLEL), stop_below=TAIL_ROWS,
+        )  # fmt: skip
         better = d2 | (E2 < E[left])
         q[left[better]] = q2[better]
         done[left] = d2
         iters[left] += i2
-        used[left] = u2
+        used[left] += u2
+        left = left[~d2]
+    for i in left:
+        budget = max(0, restarts - int(used[i]))
+        qi, ok, it, starts = _solve_one(
+            prep, Tt[i], q[i], rng, tol_pos, tol_rot, max_iter, budget
+        )
+        q[i], done[i] = qi, ok
+        iters[i] += it
+        used[i] += starts
     return q, done, iters, used
 
 
