@@ -191,13 +191,21 @@ def _rpy(homogeneous: bool) -> Callable[..., Any]:
 
     def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
         (roll, pitch, yaw), opts = _angles(ip, args, line, name, 3)
-        order = "zyx"
-        for o in opts:
-            order = (
-                {"arm": "xyz", "vehicle": "zyx", "camera": "yxz"}.get(o, o)
-                if o not in ("deg", "rad")
-                else order
+        orders = [
+            {"arm": "xyz", "vehicle": "zyx", "camera": "yxz"}.get(o, o)
+            for o in opts
+            if o not in ("deg", "rad")
+        ]
+        if len(orders) > 1:
+            raise ip.fail(line, f"{name}(...): give one rotation order, got {orders}")
+        if not orders:
+            ip.note(
+                line,
+                f"{name}(...) read with toolbox 10's default order 'zyx', "
+                "R = Rz(yaw) Ry(pitch) Rx(roll); older toolbox releases used "
+                "other defaults, so check a file written for them",
             )
+        order = orders[0] if orders else "zyx"
         # spatialmath-python / toolbox 10: the first named axis takes yaw.
         R = _rot(order[0], yaw) @ _rot(order[1], pitch) @ _rot(order[2], roll)
         return _homog(R) if homogeneous else R

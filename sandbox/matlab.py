@@ -25,8 +25,9 @@ Semantics, as the toolboxes define them:
   accepted and ignored with a note.
 * **Corke** ``rpy2tr(roll, pitch, yaw)`` is ``Rz(yaw) Ry(pitch) Rx(roll)``
   (order ``'zyx'``, the default of toolbox 10 and of spatialmath-python);
-  ``'xyz'`` gives ``Rx(yaw) Ry(pitch) Rz(roll)``.  Toolbox 9 and older used
-  ``'xyz'`` by default: pass the order explicitly when porting old files.
+  ``'xyz'`` gives ``Rx(yaw) Ry(pitch) Rz(roll)``, ``'yxz'``
+  ``Ry(yaw) Rx(pitch) Rz(roll)``.  Older toolbox releases used other
+  defaults, so a call without an order is noted.
 * **MathWorks** ``setFixedTransform(jnt, [a alpha d theta], "dh")`` sets
   ``ChildToJointTransform`` (the body moves as ``Rz(q)`` then the DH
   transform) and ``"mdh"`` sets ``JointToParentTransform``.  The documented

@@ -159,6 +159,21 @@ def test_rpy2tr_default_is_rz_yaw_ry_pitch_rx_roll():
     np.testing.assert_allclose(got, want, rtol=0, atol=1e-15)
 
 
+def test_rpy2tr_without_an_order_is_noted():
+    text = "r = SerialLink(Link('d', 1), 'tool', rpy2tr(0.1, 0.2, 0.3));"
+    assert any(
+        "rpy2tr(...) read with toolbox 10's default order 'zyx'" in n
+        for n in read(text).notes
+    )
+    text = "r = SerialLink(Link('d', 1), 'tool', rpy2tr(0.1, 0.2, 0.3, 'zyx'));"
+    assert not any("default order" in n for n in read(text).notes)
+    with pytest.raises(
+        MatlabError,
+        match=r"rpy2tr\(\.\.\.\): give one rotation order, got \['xyz', 'zyx'\]",
+    ):
+        load("x = rpy2tr(1, 2, 3, 'xyz', 'zyx');")
+
+
 def test_mathworks_transforms():
     got = value("x = trvec2tform([1 2 3]) * eul2tform([0.3 0.2 0.1]);")
     want = smb.transl(1, 2, 3) @ smb.trotz(0.3) @ smb.troty(0.2) @ smb.trotx(0.1)
