@@ -144,7 +144,7 @@ class Narrator:
     quick: bool = False
     stream: TextIO | None = None
     checks: list[dict[str, Any]] = field(default_factory=list, init=False)
-    images: list[dict[str, str]] = field(default_factory=list, init=False)
+    images: list[dict[str, Any]] = field(default_factory=list, init=False)
     files: list[str] = field(default_factory=list, init=False)
     _lines: list[str] = field(default_factory=list, init=False, repr=False)
     _step: int = field(default=0, init=False, repr=False)
@@ -638,14 +638,16 @@ def write_index(
                 f"<figcaption>{html.escape(image['caption'])}</figcaption></figure>"
             )
         md += ["", "Claims checked:", ""]
-        items = []
+        claim_items = []
         for c in summary["checks"]:
             mark = "pass" if c["passed"] else "FAIL"
             md.append(f"- [{mark}] {c['claim']}")
-            items.append(
+            claim_items.append(
                 f'<li class="{mark.lower()}">[{mark}] {html.escape(c["claim"])}</li>'
             )
-        body.append(f"<details><summary>Claims checked</summary><ul>{''.join(items)}")
+        body.append(
+            "<details><summary>Claims checked</summary><ul>" + "".join(claim_items)
+        )
         body.append("</ul></details></section>")
     page = (
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
