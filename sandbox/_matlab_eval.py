@@ -291,14 +291,7 @@ class Interpreter:
     # -- assignment ----------------------------------------------------------
     def assign(self, target: Node, value: Any, line: int) -> None:
         if target.kind == "name":
-            name = target.args[0]
-            if (
-                name in self.functions
-                and name not in self.vars
-                and name not in ("i", "j")
-            ):
-                self.note(line, f"variable {name!r} hides the function of that name")
-            self.vars[name] = value
+            self.vars[target.args[0]] = value
         elif target.kind == "field":
             base = self.eval(target.args[0])
             if not isinstance(base, MObject):

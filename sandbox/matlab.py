@@ -202,7 +202,7 @@ def _source_text(path_or_text: str | os.PathLike[str]) -> tuple[str, str, str]:
                 f"{where}, line 0: cannot read the file ({exc.strerror})"
             ) from None
         try:
-            text = raw.decode("utf-8")
+            text = raw.decode("utf-8-sig")
         except UnicodeDecodeError:
             text = raw.decode("latin-1")  # MATLAB editors often save Windows-1252
         return text, where, f"MATLAB file {path.name}"

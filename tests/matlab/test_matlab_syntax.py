@@ -759,6 +759,15 @@ def test_file_errors_name_the_file(tmp_path):
         load(str(tmp_path / "missing.m"))
 
 
+def test_utf8_bom_and_crlf_are_read(tmp_path):
+    path = tmp_path / "arm.m"
+    path.write_bytes(
+        b"\xef\xbb\xbf% arm\r\n"
+        b"r = SerialLink(Link([0 0 1 0]), ...\r\n 'name', 'x');\r\n"
+    )
+    assert load(path).name == "x"
+
+
 def test_latin1_file_is_read(tmp_path):
     path = tmp_path / "arm.m"
     path.write_bytes(
