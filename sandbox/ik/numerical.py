@@ -85,6 +85,9 @@ FIRST_PHASE_STARTS = 2
 #: Iterations per start in that first phase: a start from a good seed
 #: converges in about 8; the rest go to the second phase.
 FIRST_PHASE_ITER = 15
+#: Rows the second phase aims at: enough to amortize numpy's per-call cost,
+#: few enough that parallel starts are not wasted work.
+TAIL_BATCH_ROWS = 1024
 #: Below this many running rows, a batch phase hands its targets on.
 TAIL_ROWS = 8
 #: Starts run side by side for the few targets left after the first phase.
@@ -809,9 +812,12 @@ def _solve_phased(prep, Tt, q0, rng, tol_pos, tol_rot, max_iter, restarts, paral
     )  # fmt: skip
     left = np.flatnonzero(~done)
     if len(left) > TAIL_ROWS and restarts > first:
+        # side by side only as far as the batch stays about TAIL_BATCH_ROWS wide
+        p2 = int(np.clip(TAIL_BATCH_ROWS // len(left), 1, TAIL_PARALLEL))
+        p2 = max(p2, parallel)
         q2, E2, d2, i2, u2 = _solve(
             prep, Tt[left], q[left], rng, tol_pos, tol_rot, max_iter,
-            restarts - first, max(parallel, TAIL_PARALLEL), stop_below=TAIL_ROWS,
+            restarts - first, p2, stop_below=TAIL_ROWS,
         )  # fmt: skip
         better = d2 | (E2 < E[left])
         q[left[better]] = q2[better]
