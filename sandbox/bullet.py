@@ -57,7 +57,7 @@ from sandbox._checks import check_q
 from sandbox._io import atomic_write_bytes, atomic_write_text
 from sandbox.dh import DHRobot
 from sandbox.errors import BulletError, ShapeError
-from sandbox.spatial import pose_from_xyz_quat_xyzw
+from sandbox.spatial import invert_pose, pose_from_xyz_quat_xyzw
 from sandbox.urdf import to_urdf
 
 __all__ = ["BulletArm", "resolve_urdf_path", "PYBULLET_DATA_PREFIX"]
@@ -100,14 +100,6 @@ def resolve_urdf_path(path: str | Path) -> Path:
 
 def _pose(pos: Sequence[float], quat_xyzw: Sequence[float]) -> npt.NDArray[np.float64]:
     return pose_from_xyz_quat_xyzw(np.asarray(pos), np.asarray(quat_xyzw))
-
-
-def _inverse(T: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    out = np.eye(4)
-    R = T[:3, :3]
-    out[:3, :3] = R.T
-    out[:3, 3] = -R.T @ T[:3, 3]
-    return out
 
 
 class BulletArm:
@@ -255,7 +247,7 @@ class BulletArm:
         self._T_com_link = {}
         for link in set(self._names.values()) - {-1}:
             dyn = pb.getDynamicsInfo(self.body, link, physicsClientId=cid)
-            self._T_com_link[link] = _inverse(_pose(dyn[3], dyn[4]))
+            self._T_com_link[link] = invert_pose(_pose(dyn[3], dyn[4]))
 
     def close(self) -> None:
         """Disconnect the client (idempotent)."""
@@ -345,7 +337,7 @@ class BulletArm:
         if link == -1:
             pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=cid)
             dyn = pb.getDynamicsInfo(self.body, -1, physicsClientId=cid)
-            return _pose(pos, orn) @ _inverse(_pose(dyn[3], dyn[4]))
+            return _pose(pos, orn) @ invert_pose(_pose(dyn[3], dyn[4]))
         state = pb.getLinkState(
             self.body, link, computeForwardKinematics=True, physicsClientId=cid
         )

@@ -31,7 +31,7 @@ import numpy.typing as npt
 from sandbox._checks import check_rng
 from sandbox.dh import DHRobot, random_q
 from sandbox.errors import SandboxError
-from sandbox.spatial import orthonormalize, pose_error
+from sandbox.spatial import invert_pose, orthonormalize, pose_error
 
 __all__ = [
     "FKAgreement",
@@ -251,15 +251,6 @@ def format_agreement(rows: list[FKAgreement]) -> str:
 
 
 # -- a vendor URDF against a DH table ----------------------------------------------
-def _inv(T: npt.NDArray) -> npt.NDArray:
-    R, t = T[..., :3, :3], T[..., :3, 3]
-    out = np.zeros(T.shape)
-    out[..., :3, :3] = np.swapaxes(R, -1, -2)
-    out[..., :3, 3] = -np.einsum("...ji,...j->...i", R, t)
-    out[..., 3, 3] = 1.0
-    return out
-
-
 def _mean_pose(T: npt.NDArray) -> npt.NDArray:
     """The chordal mean of poses, shape (4, 4) from (m, 4, 4)."""
     out = np.eye(4)
@@ -421,11 +412,13 @@ def compare_vendor(
         V, Vf = vendor(Q)
     Td, Tdf = robot.fkine(Q), robot.fkine_all(Q)[:, 1:]
     raw_pos, raw_rot = pose_error(V, Td)
-    T_tool = hand_eye(_inv(Va) @ Vb, _inv(robot.fkine(Qa)) @ robot.fkine(Qb))
-    T_base = _mean_pose(V @ _inv(T_tool) @ _inv(Td))
+    T_tool = hand_eye(
+        invert_pose(Va) @ Vb, invert_pose(robot.fkine(Qa)) @ robot.fkine(Qb)
+    )
+    T_base = _mean_pose(V @ invert_pose(T_tool) @ invert_pose(Td))
     ee_pos, ee_rot = pose_error(T_base @ Td @ T_tool, V)
     offsets = np.stack(
-        [_mean_pose(_inv(T_base @ Tdf[:, k]) @ Vf[:, k]) for k in range(robot.n)]
+        [_mean_pose(invert_pose(T_base @ Tdf[:, k]) @ Vf[:, k]) for k in range(robot.n)]
     )
     f_pos, f_rot = pose_error(T_base @ Tdf @ offsets, Vf)  # (m, n)
     return VendorComparison(

@@ -27,6 +27,7 @@ __all__ = [
     "quat_xyzw_from_matrix",
     "matrix_from_quat_xyzw",
     "pose_from_xyz_quat_xyzw",
+    "invert_pose",
     "random_rotation",
 ]
 
@@ -146,6 +147,27 @@ def pose_from_xyz_quat_xyzw(
     T[..., :3, 3] = xyz
     T[..., 3, 3] = 1.0
     return T
+
+
+def invert_pose(T: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """Inverse of rigid transforms, (..., 4, 4): ``T_b_a`` from ``T_a_b``.
+
+    Uses the rigid structure, ``[R t; 0 1]^-1 = [R^T -R^T t; 0 1]``, which is
+    exact where ``np.linalg.inv`` only approximates it.
+
+    Examples
+    --------
+    >>> T = pose_from_xyz_quat_xyzw([0.1, 0.2, 0.3], [0.0, 0.0, 1.0, 0.0])
+    >>> bool(np.allclose(invert_pose(T) @ T, np.eye(4)))
+    True
+    """
+    T = np.asarray(T, dtype=np.float64)
+    R_t = np.swapaxes(T[..., :3, :3], -1, -2)
+    out = np.zeros(T.shape)
+    out[..., :3, :3] = R_t
+    out[..., :3, 3] = -(R_t @ T[..., :3, 3, None])[..., 0]
+    out[..., 3, 3] = 1.0
+    return out
 
 
 def random_rotation(
