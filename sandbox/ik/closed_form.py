@@ -59,6 +59,8 @@ __all__ = [
     "AnalyticBatch",
     "closed_form_family",
     "classify_singularity",
+    "singularity_distances",
+    "SINGULARITIES",
     "MAX_SOLUTIONS",
 ]
 
@@ -702,6 +704,49 @@ def analytic_batch(robot: DHRobot, T: npt.ArrayLike) -> AnalyticBatch:
 SINGULAR_ATOL = 1e-6
 
 
+#: Names of the columns of :func:`singularity_distances`, in order.
+SINGULARITIES = ("shoulder", "elbow", "wrist")
+
+
+def singularity_distances(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """How far each configuration is from the family's three singularities.
+
+    Parameters
+    ----------
+    robot : DHRobot
+        An arm of a closed-form family.
+    q : array_like, shape (..., 6)
+        Joint angles [rad], e.g. the samples of a path.
+
+    Returns
+    -------
+    dist : ndarray, shape (..., 3)
+        Columns in the order of :data:`SINGULARITIES`.  **shoulder** [m]:
+        ``|u|``, the distance of the point the arm places (wrist centre, or
+        ``o5`` for the UR layout) from the plane where the two shoulder
+        branches meet (:func:`_shoulder`).  **elbow** [unitless]:
+        ``|sin(beta)|`` of the planar 2R arm, 0 when stretched or folded.
+        **wrist** [unitless]: ``|sin(theta5)|``, 0 when axes 4 and 6
+        (spherical wrist) or axis 6 and the parallel axes (UR) line up.
+
+    Examples
+    --------
+    >>> import numpy as np, sandbox
+    >>> ur5 = sandbox.load_robot("ur5")
+    >>> path = np.linspace([0, -1, 1, 0, 0.5, 0], [0, -1, 1, 0, -0.5, 0], 3)
+    >>> singularity_distances(ur5, path)[:, 2].round(3)
+    array([0.479, 0.   , 0.479])
+    """
+    g = geometry(robot)
+    q = check_q(robot, q)
+    theta = q + g.offset
+    p = (g.pre @ robot.fkine(q) @ g.post)[..., :3, 3]
+    # u: the x component of p in Rz(theta1)^T, as in the theta1 step
+    u = p[..., 0] * np.cos(theta[..., 0]) + p[..., 1] * np.sin(theta[..., 0])
+    beta = g.ca2 * theta[..., 2] + g.phi3
+    return np.abs(np.stack([u, np.sin(beta), np.sin(theta[..., 4])], axis=-1))
+
+
 def classify_singularity(
     robot: DHRobot, q: npt.ArrayLike, atol: float = SINGULAR_ATOL
 ) -> tuple[str, ...]:
@@ -715,18 +760,18 @@ def classify_singularity(
         Joint angles [rad].
     atol : float
         How close counts: metres for the shoulder test, the sine of the angle
-        for the elbow and wrist tests.
+        for the elbow and wrist tests (:func:`singularity_distances`).
 
     Returns
     -------
     names : tuple of str
-        A subset of ``("shoulder", "elbow", "wrist")`` in that order, empty
-        away from singularities.  **shoulder**: the point the arm places (wrist
-        centre, or ``o5`` for the UR layout) has ``u = 0`` (:func:`_shoulder`):
-        the two shoulder branches meet.  **elbow**: the planar 2R arm is
-        stretched or folded, ``sin(beta) = 0``.  **wrist**: ``sin(theta5) =
-        0``, axes 4 and 6 (spherical wrist) or axis 6 and the parallel axes
-        (UR) line up.
+        A subset of :data:`SINGULARITIES` ``("shoulder", "elbow", "wrist")``
+        in that order, empty away from singularities.
+
+    Raises
+    ------
+    ShapeError
+        When ``q`` is not one configuration of 6 joints.
 
     Examples
     --------
@@ -734,32 +779,11 @@ def classify_singularity(
     >>> classify_singularity(sandbox.load_robot("puma560"), [0, 0.3, 0.2, 0, 0, 0])
     ('wrist',)
     """
-    g = geometry(robot)
     q = check_q(robot, q)
     if q.shape != (6,):
         raise ShapeError(
             f"q for classify_singularity needs shape (6,), got {q.shape}. "
-            "Classify one configuration at a time."
+            "Classify one configuration at a time, or use singularity_distances."
         )
-    theta = (q + g.offset).tolist()
-    t1, t2, t3, t4, t5, t6 = theta
-    names = []
-    # Re-run the forward chain of the solver: the point p and u.
-    T = robot.fkine(q)
-    M = g.pre @ T @ g.post
-    p = M[:3, 3]
-    c1, s1 = math.cos(t1), math.sin(t1)
-    if g.family == "ur":
-        # u of o5 is the x component of p in Rz(theta1)^T
-        u = p[0] * c1 + p[1] * s1
-        beta = g.ca2 * t3
-    else:
-        u = p[0] * c1 + p[1] * s1
-        beta = g.ca2 * t3 + g.phi3
-    if abs(u) <= atol:
-        names.append("shoulder")
-    if abs(math.sin(beta)) <= atol:
-        names.append("elbow")
-    if abs(math.sin(t5)) <= atol:
-        names.append("wrist")
-    return tuple(names)
+    dist = singularity_distances(robot, q)
+    return tuple(name for name, x in zip(SINGULARITIES, dist, strict=True) if x <= atol)

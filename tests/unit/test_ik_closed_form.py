@@ -450,3 +450,23 @@ def test_a_target_of_strings_is_refused():
 def test_info_names_the_family():
     info = cf.analytic_info(sandbox.load_robot("irb140"), np.eye(4))
     assert info.family == "spherical-wrist" and info.q.shape[1] == 6
+
+
+@pytest.mark.parametrize("name", ["ur5", "puma560_mdh"])
+def test_distances_along_a_path_find_the_singularity_the_jacobian_sees(name):
+    robot = sandbox.load_robot(name)
+    g = geometry(robot)
+    start = np.array([0.3, 0.4, -0.6, 0.5, 0.5, 0.7])
+    stop = start.copy()
+    start[4], stop[4] = 0.5 - g.offset[4], -0.5 - g.offset[4]  # theta5 crosses 0
+    path = np.linspace(start, stop, 21)
+    dist = cf.singularity_distances(robot, path)
+    assert dist.shape == (21, 3)
+    sigma = np.linalg.svd(robot.jacobian(path), compute_uv=False)[:, -1]
+    assert np.argmin(dist[:, 2]) == np.argmin(sigma) == 10
+    assert cf.classify_singularity(robot, path[10]) == ("wrist",)
+    for q, d in zip(path, dist, strict=True):
+        named = cf.classify_singularity(robot, q)
+        assert named == tuple(
+            n for n, x in zip(cf.SINGULARITIES, d, strict=True) if x <= cf.SINGULAR_ATOL
+        )
