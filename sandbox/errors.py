@@ -19,6 +19,7 @@ __all__ = [
     "TrajectoryError",
     "MatlabError",
     "GradingError",
+    "OutputError",
 ]
 
 
@@ -52,3 +53,7 @@ class MatlabError(SandboxError, ValueError):
 
 class GradingError(SandboxError):
     """A student file cannot be graded (missing, syntax error, timeout)."""
+
+
+class OutputError(SandboxError, OSError):
+    """An output file cannot be written (its folder is a file, it is a folder)."""
