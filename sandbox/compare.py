@@ -402,14 +402,11 @@ def compare_vendor(
         names = tuple(arm.link_names[i + 1] for i in arm.frame_indices)
         reading = "bullet-exact" if exact else "bullet-f32"
 
-        def vendor(QQ: npt.NDArray) -> tuple[npt.NDArray, npt.NDArray]:
-            ee = np.stack([arm.fk(q, exact=exact) for q in QQ])
-            frames = np.stack([arm.link_frames(q, exact=exact) for q in QQ])
-            return ee, frames
+        def vendor_ee(QQ: npt.NDArray) -> npt.NDArray:
+            return np.stack([arm.fk(q, exact=exact) for q in QQ])
 
-        Va, _ = vendor(Qa)
-        Vb, _ = vendor(Qb)
-        V, Vf = vendor(Q)
+        Va, Vb, V = vendor_ee(Qa), vendor_ee(Qb), vendor_ee(Q)
+        Vf = np.stack([arm.link_frames(q, exact=exact) for q in Q])
     Td, Tdf = robot.fkine(Q), robot.fkine_all(Q)[:, 1:]
     raw_pos, raw_rot = pose_error(V, Td)
     T_tool = hand_eye(
