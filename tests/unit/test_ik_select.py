@@ -131,17 +131,19 @@ def test_choose_path_matches_brute_force():
 
 
 def test_choose_path_stays_on_branch_where_greedy_switches():
-    # greedy takes the nearby other branch at waypoint 1 and then must stay
     robot = sandbox.DHRobot(
         [sandbox.DHLink(a=1.0), sandbox.DHLink(a=1.0)], name="planar2"
     )
-    sets = [
-        np.array([[0.0, 0.5]]),
-        np.array([[0.1, 0.5], [0.05, -0.5]]),
-        np.array([[0.2, 0.5], [2.5, -0.5]]),
-    ]
-    path = select.choose_path(robot, sets)
-    np.testing.assert_array_equal(path[:, 1], [0.5, 0.5, 0.5])
+    start = np.array([0.0, 0.5])
+    A, B = np.array([0.3, 0.5]), np.array([0.0, 0.3])  # B is nearer the start
+    A2, B2 = np.array([0.6, 0.5]), np.array([3.0, 0.3])
+    sets = [np.array([A, B]), np.array([A2, B2])]
+    # greedy: nearest to the previous configuration at each waypoint
+    greedy = [select.nearest(robot, sets[0], start)]
+    greedy.append(select.nearest(robot, sets[1], greedy[0]))
+    np.testing.assert_array_equal(greedy, [B, A2])  # switches between branches
+    path = select.choose_path(robot, sets, start)
+    np.testing.assert_array_equal(path, [A, A2])  # stays on one branch, shorter
 
 
 def test_choose_path_errors():
