@@ -187,3 +187,40 @@ def test_faster_than_baselines_100(robot) -> None:
     assert (vs_q < 1).sum() >= 95
     assert (vs_t <= 1 + TRAJ_TIE_RTOL).sum() >= 95
     assert (vs_t < 1).sum() >= 80
+
+
+# -- the numbers quoted in the docs (python -m pytest -m slow -s -k measured) ----
+@pytest.mark.slow
+def test_measured_limits_at_20khz() -> None:
+    """REFERENCE.md's setup: 6 joints, |qd| <= pi, |qdd| <= 2 pi, 20 kHz."""
+    v, a = math.pi, 2 * math.pi
+    rng = np.random.default_rng(0)
+    for m, count in ((5, 50), (20, 20)):
+        vr, ar, attempts = [], [], []
+        for _ in range(count):
+            traj = tr.plan(UR5, rng.uniform(-2.0, 2.0, (m, 6)), v, a)
+            T = traj.duration
+            _, _, qd, qdd = traj.at(np.linspace(0.0, T, int(20000 * T) + 1))
+            vr.append(np.abs(qd).max() / v)
+            ar.append(np.abs(qdd).max() / a)
+            attempts.append(traj.attempts)
+        print(
+            f"m={m}: {count} sets, max |qd|/vmax {max(vr):.5f}, max |qdd|/amax "
+            f"{max(ar):.5f}, plans per set {np.bincount(attempts)[1:].tolist()}"
+        )
+        assert max(vr) <= 1 + VEL_TOL and max(ar) <= 1 + ACC_TOL
+
+
+@pytest.mark.slow
+def test_measured_grid_cost() -> None:
+    """Duration at the default grid against a 4x finer one (one spline)."""
+    rng = np.random.default_rng(1)
+    ratios = []
+    for _ in range(10):
+        wp = rng.uniform(-2.0, 2.0, (5, 6))
+        kw = {"vmax": math.pi, "amax": 2 * math.pi, "rest_at_reversals": False}
+        coarse = tr.plan(UR5, wp, **kw)
+        fine = tr.plan(UR5, wp, **kw, grid_per_segment=4 * tr.GRID_PER_SEGMENT)
+        ratios.append(coarse.duration / fine.duration)
+    print(f"duration at grid {tr.GRID_PER_SEGMENT} / at 4x: {np.round(ratios, 5)}")
+    assert 0.999 < min(ratios) and max(ratios) < 1.002
