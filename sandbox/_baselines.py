@@ -72,6 +72,10 @@ class Baseline:
     segment_durations: npt.NDArray[np.float64]
     blend: npt.NDArray[np.float64]
 
+    def __post_init__(self) -> None:
+        for name in ("waypoints", "vmax", "amax", "segment_durations", "blend"):
+            getattr(self, name).setflags(write=False)  # a frozen value
+
     @property
     def duration(self) -> float:
         """[s] total, sum of the segment durations."""

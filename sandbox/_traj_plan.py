@@ -396,6 +396,8 @@ def plan(
             for k, ((_, s_wp, _), p) in enumerate(zip(paths, pieces, strict=True))
         ]
     )
+    for arr in (wp, vlim, alim, wp_times):
+        arr.setflags(write=False)  # a frozen value: its arrays are read-only
     return Trajectory(
         waypoints=wp,
         vmax=vlim,

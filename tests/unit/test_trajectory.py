@@ -363,3 +363,14 @@ def test_import_leaves_pyplot_alone() -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
     ).stdout.split()
     assert out == ["False", "False", "False", "True"]
+
+
+def test_values_are_frozen() -> None:
+    traj = tr.plan(UR5, wp_ur5(3), **LIM)
+    with pytest.raises(AttributeError):
+        traj.duration = 1.0  # type: ignore[misc]
+    with pytest.raises(ValueError, match="read-only"):
+        traj.waypoints[0, 0] = 1.0
+    base = tr.trapezoid(UR5, wp_ur5(3), **LIM)
+    with pytest.raises(ValueError, match="read-only"):
+        base.segment_durations[0] = 0.0
