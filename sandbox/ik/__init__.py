@@ -19,12 +19,24 @@ from typing import Any
 
 from sandbox.ik.result import IKResult
 
-__all__ = ["IKResult", "analytic", "analytic_batch", "numeric", "numeric_batch"]
+__all__ = [
+    "IKResult",
+    "analytic",
+    "analytic_batch",
+    "analytic_info",
+    "closed_form_family",
+    "classify_singularity",
+    "numeric",
+    "numeric_batch",
+]
 
 # public name -> module that defines it
 _WHERE = {
     "analytic": "closed_form",
     "analytic_batch": "closed_form",
+    "analytic_info": "closed_form",
+    "closed_form_family": "closed_form",
+    "classify_singularity": "closed_form",
     "numeric": "numerical",
     "numeric_batch": "numerical",
 }
