@@ -243,9 +243,10 @@ class BulletArm:
             [[infos[j][8], infos[j][9]] for j in self.joint_indices], dtype=np.float64
         ).reshape(self.n, 2)
         self.max_force = np.array([infos[j][10] for j in self.joint_indices])
-        # Local inertial frames T_link_com, to turn exact COM poses into link frames.
+        # T_com_link per link (root -1 included): the inverse of the local
+        # inertial frame T_link_com, to turn exact COM poses into link frames.
         self._T_com_link = {}
-        for link in set(self._names.values()) - {-1}:
+        for link in self._names.values():
             dyn = pb.getDynamicsInfo(self.body, link, physicsClientId=cid)
             self._T_com_link[link] = invert_pose(_pose(dyn[3], dyn[4]))
 
@@ -334,10 +335,9 @@ class BulletArm:
 
     def _link_pose(self, link: int, exact: bool) -> npt.NDArray[np.float64]:
         cid = self._cid()
-        if link == -1:
+        if link == -1:  # PyBullet places the root by its COM frame, exactly
             pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=cid)
-            dyn = pb.getDynamicsInfo(self.body, -1, physicsClientId=cid)
-            return _pose(pos, orn) @ invert_pose(_pose(dyn[3], dyn[4]))
+            return _pose(pos, orn) @ self._T_com_link[-1]
         state = pb.getLinkState(
             self.body, link, computeForwardKinematics=True, physicsClientId=cid
         )
