@@ -9,8 +9,9 @@ Learning goals
    time-optimal parameterization of one smooth path, and compare durations.
 2. Check the limits at every sample, not only where the planner looked:
    toppra's default (spline) parametrizer, sampled densely, exceeds the
-   limits between its grid points; the sandbox's planner stays within 0.1 %
-   (velocity) and 1 % (acceleration) at every sample.
+   limits it was given, because it re-fits a spline through toppra's
+   solution; the sandbox's planner stays within 0.1 % (velocity) and 1 %
+   (acceleration) at every sample.
 3. Replay the trajectory in PyBullet: resetting the joints reproduces our FK
    exactly, while position-control replay lags behind by centimetres.
 
