@@ -56,6 +56,11 @@ def run(args: argparse.Namespace) -> int:
             "compare: --urdf and --link go together, got only one. "
             "Example: --urdf pybullet_data:franka_panda/panda.urdf --link panda_link8"
         )
+    if args.exact and args.urdf is None:
+        raise SandboxError(
+            "compare --exact: expected --urdf FILE --link NAME with it, got none. "
+            "Without --urdf both PyBullet readings are always reported."
+        )
     robot = robot_from(args)
     if args.urdf is not None:
         result = compare.compare_vendor(

@@ -161,6 +161,7 @@ def test_cli_compare_vendor_wrong_table_exits_1(tmp_path: Path, capsys) -> None:
         (["compare", "ur5", "--samples", "0"], "--samples: expected a positive"),
         (["compare", "ur5", "--urdf", PANDA_URDF], "--urdf and --link go together"),
         (["compare", "ur5", "--urdf", "no.urdf", "--link", "x"], "no file at"),
+        (["compare", "ur5", "--exact"], "--exact: expected --urdf FILE --link NAME"),
     ],
 )
 def test_cli_compare_bad_input_exits_2(argv: list[str], match: str, capsys) -> None:
