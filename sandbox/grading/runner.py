@@ -61,8 +61,8 @@ class Run:
 
     Parameters
     ----------
-    run : Run
-        The outputs, one per case, and what the code imported.
+    outputs : list of Output
+        One per case, in the order of the cases.
     uses_sandbox : bool
         The student's code imported the ``sandbox`` package (a teacher may
         want to know: ``sandbox.dh`` holds the reference solutions).
