@@ -45,5 +45,5 @@ def import_toppra() -> ModuleType:
                 if isinstance(sys.modules.get("matplotlib.pyplot"), _DeferredPyplot):
                     del sys.modules["matplotlib.pyplot"]
                 if isinstance(getattr(matplotlib, "pyplot", None), _DeferredPyplot):
-                    del matplotlib.pyplot
+                    delattr(matplotlib, "pyplot")
         return importlib.import_module("toppra")
