@@ -280,3 +280,21 @@ def test_unusual_corke_table_is_mapped_link_by_link():
     assert got == pytest.approx(want, rel=1e-15, abs=0)
     assert d.theta == pytest.approx(-PI / 4 + 5 * DEG, abs=1e-15)
     assert e.qlim == pytest.approx((-150 * DEG, 150 * DEG))
+
+
+def test_contract_entry_point_is_reachable_from_the_package():
+    import subprocess
+    import sys
+
+    code = (
+        "import sandbox; "
+        "r = sandbox.matlab.load('a = SerialLink([Revolute(\\'a\\', 1)]);'); "
+        "print(r.n, type(r).__name__)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-W", "error", "-c", code],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert out.stdout.split() == ["1", "DHRobot"]
