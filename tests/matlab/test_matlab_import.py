@@ -295,6 +295,7 @@ def test_contract_entry_point_is_reachable_from_the_package():
         [sys.executable, "-W", "error", "-c", code],
         capture_output=True,
         text=True,
-        check=True,
+        check=False,
     )
+    assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["1", "DHRobot"]
