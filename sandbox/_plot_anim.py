@@ -18,7 +18,6 @@ from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.art3d import Line3D
 from PIL import Image
 
-from sandbox._checks import check_q
 from sandbox._io import atomic_write_bytes
 from sandbox._plot_arm import check_png_size
 from sandbox._plot_arm import robot as draw_robot
@@ -33,6 +32,8 @@ from sandbox._plot_common import (
     finish,
     format_q_deg,
     new_figure,
+    one_q,
+    path_q,
     reach,
 )
 from sandbox.dh import DHRobot
@@ -94,12 +95,7 @@ def animation(
     SandboxError
         A name that is not ``.gif``, or ``max_frames``/size out of range.
     """
-    q = check_q(robot, q)
-    if q.ndim != 2 or len(q) < 2:
-        raise ShapeError(
-            f"q for {robot.name or 'the robot'!r} needs shape (m, {robot.n}) with "
-            f"m >= 2 samples, got {q.shape}"
-        )
+    q = path_q(robot, q)
     path = Path(path)
     if path.suffix.lower() != ".gif":
         raise SandboxError(
@@ -223,12 +219,7 @@ def simulator_view(
     SandboxError
         When ``sandbox.bullet`` (pybullet) is not available.
     """
-    q = check_q(robot, q)
-    if q.ndim != 1:
-        raise ShapeError(
-            f"q for {robot.name or 'the robot'!r} needs shape ({robot.n},) here, "
-            f"got {q.shape}"
-        )
+    q = one_q(robot, q)
     width, height = check_png_size(width, height)
     try:
         from sandbox.bullet import BulletArm

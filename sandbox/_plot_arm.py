@@ -31,6 +31,8 @@ from sandbox._plot_common import (
     format_q_deg,
     labels_or_default,
     new_figure,
+    one_q,
+    path_q,
     reach,
 )
 from sandbox.dh import DHRobot, convert
@@ -285,12 +287,7 @@ def conventions(
     Figure or Path
         The figure, or the path written when ``path`` is given.
     """
-    q = check_q(robot, q)
-    if q.ndim != 1:
-        raise ShapeError(
-            f"q for {robot.name or 'the robot'!r} needs shape ({robot.n},) here, "
-            f"got {q.shape}"
-        )
+    q = one_q(robot, q)
     sdh, mdh = convert(robot, "standard"), convert(robot, "modified")
     fig = new_figure(15.0, 7.8)
     points, axes = [], []
@@ -347,12 +344,7 @@ def tool_path(
     Figure or Path
         The figure, or the path written when ``path`` is given.
     """
-    q = check_q(robot, q)
-    if q.ndim != 2 or len(q) < 2:
-        raise ShapeError(
-            f"q for {robot.name or 'the robot'!r} needs shape (m, {robot.n}) with "
-            f"m >= 2 samples, got {q.shape}"
-        )
+    q = path_q(robot, q)
     fig = new_figure(9.0, 8.0) if ax is None else figure_of(ax)
     if ax is None:
         ax = axes3d(fig, 1, 1, 1)

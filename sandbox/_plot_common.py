@@ -27,9 +27,10 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 from mpl_toolkits.mplot3d.axes3d import Axes3D  # also registers "3d"
 
+from sandbox._checks import check_q
 from sandbox._io import atomic_write_bytes
 from sandbox.dh import DHRobot
-from sandbox.errors import SandboxError
+from sandbox.errors import SandboxError, ShapeError
 from sandbox.units import deg_from_rad
 
 #: Dots per inch of every figure (size in pixels = size in inches * DPI).
@@ -98,6 +99,28 @@ def save(fig: Figure, path: str | os.PathLike[str]) -> Path:
     return atomic_write_bytes(path, png_bytes(fig))
 
 
+def one_q(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """``q`` checked to be one configuration, shape (n,)."""
+    q = check_q(robot, q)
+    if q.ndim != 1:
+        raise ShapeError(
+            f"q for {robot.name or 'the robot'!r} needs shape ({robot.n},) here, "
+            f"got {q.shape}"
+        )
+    return q
+
+
+def path_q(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """``q`` checked to be a joint path, shape (m, n) with m >= 2."""
+    q = check_q(robot, q)
+    if q.ndim != 2 or len(q) < 2:
+        raise ShapeError(
+            f"q for {robot.name or 'the robot'!r} needs shape (m, {robot.n}) with "
+            f"m >= 2 samples, got {q.shape}"
+        )
+    return q
+
+
 def figure_of(ax: Axes) -> Figure:
     """The (root) Figure an axes belongs to."""
     return cast(Figure, ax.get_figure(root=True))
@@ -123,7 +146,7 @@ def format_q_deg(robot: DHRobot, q: npt.ArrayLike, digits: int = 1) -> str:
 
 def convention_name(robot: DHRobot) -> str:
     return (
-        "standard DH (SDH)" if robot.convention == "standard" else ("modified DH (MDH)")
+        "standard DH (SDH)" if robot.convention == "standard" else "modified DH (MDH)"
     )
 
 

@@ -17,8 +17,14 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 
-from sandbox._checks import check_q
-from sandbox._plot_common import FONT, SERIES_COLOURS, figure_of, finish, new_figure
+from sandbox._plot_common import (
+    FONT,
+    SERIES_COLOURS,
+    figure_of,
+    finish,
+    new_figure,
+    path_q,
+)
 from sandbox.dh import DHRobot, condition_number, manipulability
 from sandbox.errors import SandboxError, ShapeError
 
@@ -367,12 +373,7 @@ def path_metrics(
     --------
     sandbox.dh.manipulability, sandbox.dh.condition_number
     """
-    q = check_q(robot, q)
-    if q.ndim != 2 or len(q) < 2:
-        raise ShapeError(
-            f"q for {robot.name or 'the robot'!r} needs shape (m, {robot.n}) with "
-            f"m >= 2 samples, got {q.shape}"
-        )
+    q = path_q(robot, q)
     if t is None:
         s, xlabel = np.linspace(0.0, 1.0, len(q)), "path parameter s [-]"
     else:
