@@ -32,9 +32,6 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-import toppra
-import toppra.algorithm
-import toppra.constraint
 from matplotlib.figure import Figure
 
 import sandbox
@@ -297,6 +294,8 @@ def step_3_time_optimal_with_toppra(nr) -> None:
 
 def _raw_toppra(robot, wp, n_check):
     """toppra with its defaults everywhere (grid, spline parametrizer)."""
+    # toppra, imported the way sandbox.trajectory does it (without pyplot).
+    toppra = trajectory.import_toppra()
     path = toppra.SplineInterpolator(np.linspace(0, 1, len(wp)), wp)
     constraints = [
         toppra.constraint.JointVelocityConstraint(np.c_[-robot.vmax, robot.vmax]),

@@ -69,6 +69,7 @@ import numpy as np
 import numpy.typing as npt
 
 from sandbox._baselines import Baseline, quintic, trapezoid
+from sandbox._toppra import import_toppra
 from sandbox._traj_cartesian import CartesianPath, cartesian_line
 from sandbox._traj_common import (
     ACC_TOL,
@@ -113,6 +114,7 @@ __all__ = [
     "Tracking",
     "replay",
     "bench_cases",
+    "import_toppra",
     "VEL_TOL",
     "ACC_TOL",
     "MARGIN_V",
