@@ -127,6 +127,7 @@ def robot(
         fig.subplots_adjust(left=0.0, right=0.95, bottom=0.03, top=0.9)
         if frames:
             axis_key(fig)
+    origins = robot.fkine_all(Q)[..., :3, 3]  # (k, n+1, 3)
     points = []
     for i, (qi, name) in enumerate(zip(Q, names, strict=True)):
         entry = f"{name}: q = {format_q_deg(robot, qi)}"
@@ -140,7 +141,7 @@ def robot(
                 gid=f"arm{i}",
                 frames=frames,
                 frame_labels=True,
-                labelled=robot.fkine_all(Q[:i])[..., :3, 3].reshape(-1, 3),
+                labelled=origins[:i].reshape(-1, 3),
                 alpha=1.0 if i == 0 else 0.8,
             )
         )

@@ -174,7 +174,7 @@ def axes3d(fig: Figure, *args: int) -> Axes3D:
 
 
 def axis_key(fig: Figure) -> None:
-    """A one-line key to the triad colours, bottom left of the figure."""
+    """A one-line key to the triad colours, top left of the figure."""
     fig.text(
         0.01,
         0.99,
