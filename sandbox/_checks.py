@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import warnings
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
-from sandbox.errors import SandboxError, ShapeError
+from sandbox.errors import SandboxError, ShapeError, TableError
 
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot
@@ -23,6 +23,28 @@ if TYPE_CHECKING:
 #: error: loose enough for values printed with 9 digits, tight enough to catch
 #: a matrix assembled from wrong entries.
 ORTHONORMAL_ATOL = 1e-6
+
+
+def check_robot(robot: Any, name: str = "robot") -> DHRobot:
+    """Return ``robot`` if it is a :class:`~sandbox.dh.DHRobot`, else raise.
+
+    Raises
+    ------
+    TableError
+        A name, a path or a list of links was given instead of a robot.
+    """
+    from sandbox.dh import DHRobot
+
+    if isinstance(robot, DHRobot):
+        return robot
+    hint = (
+        f" Load it first: sandbox.load_robot({robot!r})."
+        if isinstance(robot, (str, Path))
+        else ""
+    )
+    raise TableError(
+        f"{name}: expected a DHRobot, got {type(robot).__name__} {robot!r:.60}.{hint}"
+    )
 
 
 def check_q(
@@ -35,6 +57,8 @@ def check_q(
     ShapeError
         When the last axis is not ``robot.n`` long or a value is not finite.
     """
+    if not hasattr(robot, "n"):  # a name or a path given for the robot
+        check_robot(robot)
     try:
         arr = np.asarray(q, dtype=np.float64)
     except (TypeError, ValueError):

@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_rng
+from sandbox._checks import check_rng, check_robot
 from sandbox.dh import DHRobot, random_q
 from sandbox.errors import SandboxError
 from sandbox.spatial import invert_pose, orthonormalize, pose_error
@@ -73,6 +73,7 @@ VENDOR_TOL = (1e-6, 1e-6)
 
 
 def _samples(robot: DHRobot, samples: int, rng: np.random.Generator) -> npt.NDArray:
+    check_robot(robot)
     if not isinstance(samples, (int, np.integer)) or isinstance(samples, bool):
         raise SandboxError(f"samples: expected a positive integer, got {samples!r}")
     if samples < 1:

@@ -20,6 +20,7 @@ __all__ = [
     "MatlabError",
     "GradingError",
     "OutputError",
+    "UnitError",
 ]
 
 
@@ -57,3 +58,7 @@ class GradingError(SandboxError):
 
 class OutputError(SandboxError, OSError):
     """An output file cannot be written (its folder is a file, it is a folder)."""
+
+
+class UnitError(SandboxError, ValueError):
+    """A unit name, a pi expression or an encoder setting is not valid."""

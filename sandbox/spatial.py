@@ -17,6 +17,7 @@ import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
 from sandbox._checks import check_rng
+from sandbox.errors import ShapeError
 
 __all__ = [
     "rotation_angle",
@@ -30,6 +31,17 @@ __all__ = [
     "invert_pose",
     "random_rotation",
 ]
+
+
+def _poses(T: npt.ArrayLike, name: str) -> npt.NDArray[np.float64]:
+    """``T`` as float64 of shape (..., 4, 4) (a cheap shape gate, no rigidity test)."""
+    try:
+        arr = np.asarray(T, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ShapeError(f"{name} must be a 4x4 array of numbers, got {T!r}") from None
+    if arr.ndim < 2 or arr.shape[-2:] != (4, 4):
+        raise ShapeError(f"{name} needs shape (..., 4, 4), got {arr.shape}")
+    return arr
 
 
 def rotation_angle(R: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -65,8 +77,8 @@ def pose_error(
     >>> [float(e) for e in pose_error(T, np.eye(4))]
     [0.003, 0.0]
     """
-    T = np.asarray(T, dtype=np.float64)
-    T_target = np.asarray(T_target, dtype=np.float64)
+    T = _poses(T, "T")
+    T_target = _poses(T_target, "T_target")
     pos = np.linalg.norm(T[..., :3, 3] - T_target[..., :3, 3], axis=-1)
     R_rel = np.swapaxes(T[..., :3, :3], -1, -2) @ T_target[..., :3, :3]
     return pos, rotation_angle(R_rel)
@@ -82,8 +94,8 @@ def pose_error_vector(
     ``J @ dq ~ pose_error_vector(fkine(q), T_target)`` (the log map used by
     Newton / Levenberg-Marquardt IK).
     """
-    T = np.asarray(T, dtype=np.float64)
-    T_target = np.asarray(T_target, dtype=np.float64)
+    T = _poses(T, "T")
+    T_target = _poses(T_target, "T_target")
     dp = T_target[..., :3, 3] - T[..., :3, 3]
     R_err = T_target[..., :3, :3] @ np.swapaxes(T[..., :3, :3], -1, -2)
     flat = R_err.reshape(-1, 3, 3)

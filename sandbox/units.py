@@ -21,6 +21,8 @@ from decimal import Decimal
 import numpy as np
 import numpy.typing as npt
 
+from sandbox.errors import UnitError
+
 __all__ = [
     "LENGTH_UNITS",
     "ANGLE_UNITS",
@@ -51,11 +53,19 @@ def m_from_length(value: float, unit: str) -> float:
     >>> m_from_length(150.05, "mm")
     0.15005
     """
+    if unit not in LENGTH_UNITS:
+        raise UnitError(
+            f"length unit: expected one of {', '.join(LENGTH_UNITS)}, got {unit!r}"
+        )
     return float(Decimal(repr(float(value))).scaleb(LENGTH_UNITS[unit]))
 
 
 def rad_from_angle(value: float, unit: str) -> float:
     """An angle in a declared unit (``"rad"``, ``"deg"``) in radians."""
+    if unit not in ANGLE_UNITS:
+        raise UnitError(
+            f"angle unit: expected one of {', '.join(ANGLE_UNITS)}, got {unit!r}"
+        )
     return value * ANGLE_UNITS[unit]
 
 
@@ -99,7 +109,7 @@ def parse_pi(text: str) -> float:
     try:
         tree = ast.parse(text.strip(), mode="eval")
     except SyntaxError:
-        raise ValueError(
+        raise UnitError(
             f"expected a number or a pi expression such as 'pi/2', got {text!r}"
         ) from None
 
@@ -114,23 +124,23 @@ def parse_pi(text: str) -> float:
         if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
             left, right = walk(node.left), walk(node.right)
             if isinstance(node.op, ast.Pow) and abs(right) > 64:
-                raise ValueError(f"exponent too large in {text!r}")
+                raise UnitError(f"exponent too large in {text!r}")
             try:
                 return _BINARY[type(node.op)](left, right)
             except ZeroDivisionError:
-                raise ValueError(f"division by zero in {text!r}") from None
+                raise UnitError(f"division by zero in {text!r}") from None
         if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
             return _UNARY[type(node.op)](walk(node.operand))
-        raise ValueError(
+        raise UnitError(
             f"expected a number or a pi expression such as 'pi/2', got {text!r}"
         )
 
     try:
         value = walk(tree)
     except OverflowError:
-        raise ValueError(f"value of {text!r} overflows") from None
+        raise UnitError(f"value of {text!r} overflows") from None
     if isinstance(value, complex) or not math.isfinite(value):
-        raise ValueError(f"value of {text!r} is not a finite real number")
+        raise UnitError(f"value of {text!r} is not a finite real number")
     return float(value)
 
 
@@ -196,16 +206,16 @@ class EncoderConverter:
         gear = np.asarray(self.gear_ratio, dtype=np.float64)
         lead = np.asarray(self.lead, dtype=np.float64)
         if np.any(~np.isfinite(cpr)) or np.any(cpr <= 0):
-            raise ValueError(
+            raise UnitError(
                 "counts_per_rev must be positive and finite, "
                 f"got {self.counts_per_rev!r}"
             )
         if np.any(~np.isfinite(gear)) or np.any(gear == 0):
-            raise ValueError(
+            raise UnitError(
                 f"gear_ratio must be finite and nonzero, got {self.gear_ratio!r}"
             )
         if np.any(lead[np.isfinite(lead)] <= 0) or np.any(np.isinf(lead)):
-            raise ValueError(
+            raise UnitError(
                 f"lead must be positive (m per motor rev), got {self.lead!r}"
             )
 

@@ -60,6 +60,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 import numpy.typing as npt
 
+from sandbox._checks import check_robot
 from sandbox.dh import DHRobot, mdh_transform, sdh_transform
 
 __all__ = ["to_urdf", "rpy_from_matrix", "DEFAULT_EFFORT", "DEFAULT_VELOCITY"]
@@ -257,6 +258,7 @@ def to_urdf(robot: DHRobot, *, visuals: bool = True) -> str:
     >>> text.count('type="revolute"'), 'name="tool0"' in text
     (6, True)
     """
+    robot = check_robot(robot)
     r_joint, l_joint, r_link = _sizes(robot)
     joint_vis = _cylinder([0, 0, -l_joint / 2], [0, 0, l_joint / 2], r_joint, "joint")
     name = robot.name or "arm"
