@@ -16,6 +16,7 @@ import sandbox
 from sandbox.dh import random_q
 from sandbox.errors import SandboxError, ShapeError
 from sandbox.ik.numerical import (
+    load_compiled,
     numeric,
     numeric_batch,
     pinv_newton_steps,
@@ -48,7 +49,21 @@ def _check_solutions(robot, T, results):
     return ok
 
 
-def test_batch_success_rate_every_builtin(builtin_robot):
+@pytest.fixture(params=["numpy", "compiled"])
+def solver_path(request, monkeypatch):
+    """Run a test on the numpy path and on the optional compiled kernel."""
+    if request.param == "numpy":
+        monkeypatch.setenv("SANDBOX_NUMBA", "0")
+    else:
+        from sandbox import _numba
+
+        monkeypatch.delenv("SANDBOX_NUMBA", raising=False)
+        if not _numba.available():
+            pytest.skip("numba not installed")
+    return request.param
+
+
+def test_batch_success_rate_every_builtin(builtin_robot, solver_path):
     robot = builtin_robot
     q = random_q(robot, rng=11, size=300)
     T = robot.fkine(q)
@@ -58,7 +73,9 @@ def test_batch_success_rate_every_builtin(builtin_robot):
     assert ok.mean() >= SUCCESS_RATE, f"{robot.name}: {failed}"
 
 
-def test_single_success_every_builtin(builtin_robot):
+def test_single_success_every_builtin(builtin_robot, solver_path):
+    if solver_path == "compiled":
+        assert load_compiled()
     robot = builtin_robot
     q = random_q(robot, rng=21, size=25)
     T = robot.fkine(q)
@@ -69,7 +86,7 @@ def test_single_success_every_builtin(builtin_robot):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sandbox.list_robots())
-def test_batch_success_rate_thousands(name):
+def test_batch_success_rate_thousands(name, solver_path):
     robot = sandbox.load_robot(name)
     q = random_q(robot, rng=31, size=5000)
     T = robot.fkine(q)
@@ -247,3 +264,21 @@ def test_pinv_newton_bad_steps():
         SandboxError, match=r"pinv_newton_steps steps: expected an integer >= 0, got -1"
     ):
         pinv_newton_steps(robot, np.eye(4), np.zeros(6), -1)
+
+
+def test_compiled_and_numpy_paths_agree_on_success(monkeypatch):
+    from sandbox import _numba
+
+    if not _numba.available():
+        pytest.skip("numba not installed")
+    robot = sandbox.load_robot("panda")
+    T = robot.fkine(random_q(robot, rng=51, size=100))
+    compiled = numeric_batch(robot, T, rng=1)
+    monkeypatch.setenv("SANDBOX_NUMBA", "0")
+    plain = numeric_batch(robot, T, rng=1)
+    assert all(r.success for r in compiled) and all(r.success for r in plain)
+
+
+def test_load_compiled_reports_the_switch(monkeypatch):
+    monkeypatch.setenv("SANDBOX_NUMBA", "0")
+    assert load_compiled() is False
