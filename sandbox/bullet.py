@@ -113,8 +113,10 @@ class BulletArm:
         ``link1..link{n}`` are the DH frames.
     visuals : bool
         Load the visual geometry (default; :meth:`snapshot` needs it).
-        ``visuals=False`` opens a session about six times faster (3 ms
-        instead of 18 ms for the UR5) for kinematics only.
+        ``visuals=False`` loads the URDF several times faster (see
+        :func:`sandbox.urdf.to_urdf`), for kinematics only; a whole session
+        gains less, because ``connect`` costs the same either way (UR5,
+        medians on a busy 2-core machine: 20 ms instead of 32 ms).
 
     Raises
     ------
