@@ -113,10 +113,10 @@ class BulletArm:
         ``link1..link{n}`` are the DH frames.
     visuals : bool
         Load the visual geometry (default; :meth:`snapshot` needs it).
-        ``visuals=False`` loads the URDF several times faster (see
-        :func:`sandbox.urdf.to_urdf`), for kinematics only; a whole session
-        gains less, because ``connect`` costs the same either way (UR5,
-        medians on a busy 2-core machine: 20 ms instead of 32 ms).
+        ``visuals=False`` saves the 15-20 ms the visuals add to loading
+        the UR5 (see :func:`sandbox.urdf.to_urdf`), for kinematics only;
+        ``connect`` itself costs the same either way (8 to 40 ms measured
+        here, depending on the machine's load).
 
     Raises
     ------

@@ -233,10 +233,10 @@ def to_urdf(robot: DHRobot, *, visuals: bool = True) -> str:
     robot : DHRobot
         Any arm; base and tool transforms become fixed joints.
     visuals : bool
-        Write the visual geometry (default).  Without it PyBullet's
-        ``loadURDF`` is several times faster (UR5, medians measured on a busy
-        2-core machine: 4.6 ms instead of 20 ms, connect and disconnect
-        included), which pays off when only kinematics are wanted.
+        Write the visual geometry (default).  For the UR5 it adds about
+        15-20 ms to PyBullet's ``loadURDF`` (medians measured here), while
+        the file without it loads in well under a millisecond; this pays off
+        when only kinematics are wanted.
 
     Returns
     -------
