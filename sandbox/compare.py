@@ -635,7 +635,10 @@ def ik_methods(
         rows.append(
             _stats(robot, "analytic (batch)", p, r, ok, [per], tol_pos, tol_rot)
         )
-    # numeric
+    # numeric (with the optional compiled kernel when Numba is installed)
+    from sandbox.ik.numerical import load_compiled
+
+    path = "compiled kernel" if load_compiled() else "numpy"
     res, times = [], []
     for Ti in T:
         t0 = time.perf_counter()
@@ -651,6 +654,7 @@ def ik_methods(
             times,
             tol_pos,
             tol_rot,
+            path,
         )
     )
     t0 = time.perf_counter()
@@ -666,10 +670,11 @@ def ik_methods(
             [per],
             tol_pos,
             tol_rot,
+            path,
         )
     )
     if not has_closed_form:
-        rows[-2] = replace(rows[-2], note=f"no closed form: {why}")
+        rows[-2] = replace(rows[-2], note=f"{path}; no closed form: {why}")
     if bullet:
         from sandbox.bullet import BulletArm
         from sandbox.ik.pybullet_ik import bullet_ik, null_space_from_limits
