@@ -12,6 +12,8 @@ or ``quat_wxyz`` (pytransform3d), never ``q`` (a joint vector).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import numpy.typing as npt
 from scipy.spatial.transform import Rotation
@@ -29,6 +31,7 @@ __all__ = [
     "matrix_from_quat_xyzw",
     "pose_from_xyz_quat_xyzw",
     "invert_pose",
+    "rpy_from_matrix",
     "random_rotation",
 ]
 
@@ -187,3 +190,51 @@ def random_rotation(
 ) -> npt.NDArray[np.float64]:
     """Uniformly distributed rotation matrices, shape (3, 3) or (size, 3, 3)."""
     return Rotation.random(size, random_state=check_rng(rng)).as_matrix()
+
+
+#: cos(pitch) below which :func:`rpy_from_matrix` treats a rotation as gimbal
+#: locked: far above rounding noise (1e-16), far below any pitch a user means
+#: as different from +-pi/2 (1e-12 rad away).
+_GIMBAL_LOCK_COS = 1e-12
+
+
+def rpy_from_matrix(R: npt.ArrayLike) -> tuple[float, float, float]:
+    """Roll, pitch, yaw of a rotation, URDF convention ``R = Rz(y) Ry(p) Rx(r)``.
+
+    Parameters
+    ----------
+    R : array_like, shape (3, 3)
+        A rotation matrix.
+
+    Returns
+    -------
+    rpy : tuple of three floats
+        Fixed-axis x-y-z angles [rad].
+
+    Notes
+    -----
+    Yaw comes from the first column, then roll and pitch from
+    ``M = Rz(-yaw) R = Ry(p) Rx(r)``.  Because roll and pitch are read *after*
+    removing the chosen yaw, the three angles reproduce ``R`` to a few ulps
+    even at gimbal lock (pitch = +-pi/2), where scipy's ``as_euler`` warns and
+    reading the angles independently loses accuracy.  There, only roll - yaw
+    (or roll + yaw) is defined; yaw is set to 0, as scipy does.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> R = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+    >>> [round(v, 6) for v in rpy_from_matrix(R)]  # Ry(pi/2): gimbal lock
+    [0.0, 1.570796, 0.0]
+    """
+    R = np.asarray(R, dtype=np.float64)
+    # At gimbal lock the first column is +-z and yaw turns about the same axis
+    # as roll: take yaw = 0 (as scipy does), not the angle of rounding noise.
+    locked = math.hypot(R[0, 0], R[1, 0]) < _GIMBAL_LOCK_COS
+    yaw = 0.0 if locked else math.atan2(R[1, 0], R[0, 0])
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    Rz_t = np.array([[cy, sy, 0.0], [-sy, cy, 0.0], [0.0, 0.0, 1.0]])
+    M = Rz_t @ R
+    roll = math.atan2(-M[1, 2], M[1, 1])
+    pitch = math.atan2(-M[2, 0], M[0, 0])
+    return roll + 0.0, pitch + 0.0, yaw + 0.0  # + 0.0: no negative zeros

@@ -26,6 +26,7 @@ from scipy.spatial.transform import Rotation
 from sandbox._io import atomic_write_text
 from sandbox.dh import CONVENTIONS, JOINT_KINDS, DHLink, DHRobot
 from sandbox.errors import TableError
+from sandbox.spatial import rpy_from_matrix
 from sandbox.units import (
     ANGLE_UNITS,
     LENGTH_UNITS,
@@ -322,9 +323,13 @@ def pose_from_xyz_rpy(
 def xyz_rpy_from_pose(
     T: npt.ArrayLike,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """Inverse of :func:`pose_from_xyz_rpy`: ``(xyz [m], rpy [rad])``."""
+    """Inverse of :func:`pose_from_xyz_rpy`: ``(xyz [m], rpy [rad])``.
+
+    Exact also at gimbal lock (pitch = +-pi/2), where scipy's ``as_euler``
+    warns: see :func:`sandbox.spatial.rpy_from_matrix`.
+    """
     T = np.asarray(T, dtype=np.float64)
-    return T[:3, 3].copy(), Rotation.from_matrix(T[:3, :3]).as_euler("xyz")
+    return T[:3, 3].copy(), np.array(rpy_from_matrix(T[:3, :3]))
 
 
 # -- writing -------------------------------------------------------------------------

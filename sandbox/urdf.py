@@ -1,7 +1,8 @@
 """DH table -> URDF text, so that PyBullet and other URDF readers see our arm.
 
 Owns :func:`to_urdf` (the public contract) and the small pieces it needs
-(plain-float formatting, roll-pitch-yaw of a rotation, visual segments).  Does
+(plain-float formatting, visual segments; roll-pitch-yaw comes from
+:func:`sandbox.spatial.rpy_from_matrix`, re-exported here).  Does
 not own loading the URDF into PyBullet (:mod:`sandbox.bullet`) or comparing
 the two (:mod:`sandbox.compare`).
 
@@ -62,6 +63,7 @@ import numpy.typing as npt
 
 from sandbox._checks import check_robot
 from sandbox.dh import DHRobot, mdh_transform, sdh_transform
+from sandbox.spatial import rpy_from_matrix  # re-exported: sandbox.urdf.rpy_from_matrix
 
 __all__ = ["to_urdf", "rpy_from_matrix", "DEFAULT_EFFORT", "DEFAULT_VELOCITY"]
 
@@ -87,44 +89,6 @@ def _num(x: float) -> str:
     if value == 0.0:
         return "0"  # also turns -0.0 into 0
     return repr(value)
-
-
-def rpy_from_matrix(R: npt.ArrayLike) -> tuple[float, float, float]:
-    """Roll, pitch, yaw of a rotation, URDF convention ``R = Rz(y) Ry(p) Rx(r)``.
-
-    Parameters
-    ----------
-    R : array_like, shape (3, 3)
-        A rotation matrix.
-
-    Returns
-    -------
-    rpy : tuple of three floats
-        Fixed-axis x-y-z angles [rad].
-
-    Notes
-    -----
-    Yaw comes from the first column, then roll and pitch from
-    ``M = Rz(-yaw) R = Ry(p) Rx(r)``.  Because roll and pitch are read *after*
-    removing the chosen yaw, the three angles reproduce ``R`` to a few ulps
-    even at gimbal lock (pitch = +-pi/2), where scipy's ``as_euler`` warns and
-    reading the angles independently loses accuracy.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> R = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
-    >>> [round(v, 6) for v in rpy_from_matrix(R)]  # Ry(pi/2): gimbal lock
-    [0.0, 1.570796, 0.0]
-    """
-    R = np.asarray(R, dtype=np.float64)
-    yaw = math.atan2(R[1, 0], R[0, 0])
-    cy, sy = math.cos(yaw), math.sin(yaw)
-    Rz_t = np.array([[cy, sy, 0.0], [-sy, cy, 0.0], [0.0, 0.0, 1.0]])
-    M = Rz_t @ R
-    roll = math.atan2(-M[1, 2], M[1, 1])
-    pitch = math.atan2(-M[2, 0], M[0, 0])
-    return roll + 0.0, pitch + 0.0, yaw + 0.0  # + 0.0: no negative zeros
 
 
 def _origin(T: npt.ArrayLike) -> str:

@@ -228,3 +228,13 @@ def test_builtins_have_sources():
 def test_ur5_d1_is_the_published_value():
     """Universal Robots' CB3 manual, Table C.3: d1 = 0.089159 m (not 0.089459)."""
     assert sandbox.load_robot("ur5").links[0].d == 0.089159
+
+
+@pytest.mark.parametrize("pitch", [math.pi / 2, -math.pi / 2])
+def test_xyz_rpy_from_pose_at_gimbal_lock_is_exact_and_quiet(pitch: float) -> None:
+    # scipy's as_euler warns here (an error under -W error) and drops accuracy;
+    # `sandbox fk --deg` printed that warning for q2 = 90 deg on the UR5.
+    T = sandbox.tables.pose_from_xyz_rpy([0.1, 0.2, 0.3], [0.3, pitch, 0.7])
+    xyz, rpy = sandbox.tables.xyz_rpy_from_pose(T)
+    back = sandbox.tables.pose_from_xyz_rpy(xyz, rpy)
+    np.testing.assert_allclose(back, T, rtol=0, atol=1e-15)

@@ -235,3 +235,15 @@ def test_cli_urdf_bad_input_exits_2(argv: list[str], match: str, capsys) -> None
 def test_cli_urdf_output_is_a_folder(tmp_path: Path, capsys) -> None:
     assert main(["urdf", "ur5", "-o", str(tmp_path)]) == 2
     assert "expected a file name" in capsys.readouterr().err
+
+
+def test_rpy_from_matrix_at_gimbal_lock_puts_all_turn_in_roll() -> None:
+    # Rounding noise in the first column must not pick an arbitrary yaw: the
+    # UR5 at q2 = 90 deg printed rpy = [45, -90, 45] deg instead of [90, -90, 0].
+    T = sandbox.load_robot("ur5").fkine(np.radians([0, 90, 0, 0, 0, 0]))
+    roll, pitch, yaw = rpy_from_matrix(T[:3, :3])
+    assert yaw == 0.0
+    np.testing.assert_allclose([roll, pitch], [math.pi / 2, -math.pi / 2], atol=1e-9)
+    np.testing.assert_allclose(
+        _rot((roll, pitch, yaw)), T[:3, :3], rtol=0, atol=ROT_ATOL_RAD
+    )
