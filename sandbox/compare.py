@@ -31,7 +31,7 @@ import numpy.typing as npt
 from sandbox._checks import check_rng, check_robot
 from sandbox.dh import DHRobot, random_q
 from sandbox.errors import SandboxError
-from sandbox.spatial import invert_pose, orthonormalize, pose_error
+from sandbox.spatial import invert_pose, orthonormalize, pose_error, rpy_from_matrix
 
 __all__ = [
     "FKAgreement",
@@ -439,8 +439,6 @@ def compare_vendor(
 
 
 def _xyz_rpy_text(T: npt.NDArray) -> str:
-    from sandbox.urdf import rpy_from_matrix
-
     def clean(v: float, digits: int) -> str:
         text = f"{v:.{digits}f}"  # no "-0.000000" in print
         return text[1:] if text.startswith("-") and float(text) == 0 else text
