@@ -108,7 +108,7 @@ COMPILED_MIN_BATCH = 64
 #: Number of (q, pose) samples in the per-arm seed table.
 SEED_TABLE_SIZE = 8192
 #: How many nearest table entries are tried before random starts.
-NEAREST_SEEDS = 8
+NEAREST_SEEDS = 16
 #: Approximate nearest neighbours (within a factor 1 + eps of the nearest
 #: distance) are good enough for a start and about 3x cheaper to find.
 SEED_QUERY_EPS = 0.5
