@@ -81,11 +81,26 @@ def test_cases_separate_the_mistakes(name):
             )
 
 
+def _twists(name, args):
+    """The alpha values a case passes, for the exercises that take DH rows."""
+    if name.startswith("link-"):
+        return [args[1]]
+    if name in ("fkine", "jacobian"):
+        return [row[1] for row in args[0]]
+    return []
+
+
 @pytest.mark.parametrize("name", NAMES)
 def test_cases_cover_quarter_twists_and_are_seeded(name):
     spec = get_exercise(name)
     assert [c.args for c in case_list(spec, 7)] == [c.args for c in case_list(spec, 7)]
+    # The seed reaches the random cases (equal lists above prove nothing alone).
+    assert [c.args for c in case_list(spec, 7)] != [c.args for c in case_list(spec, 8)]
     assert len(case_list(spec)) >= 8
+    twists = [a for c in case_list(spec) for a in _twists(name, c.args)]
+    if twists:  # STYLE 11: alpha = +-pi/2 among the cases
+        assert any(np.isclose(a, np.pi / 2, rtol=0, atol=1e-12) for a in twists)
+        assert any(np.isclose(a, -np.pi / 2, rtol=0, atol=1e-12) for a in twists)
 
 
 def _student_files():
