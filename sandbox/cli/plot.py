@@ -72,23 +72,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _analytic():
-    try:
-        from sandbox.ik import analytic
-    except ImportError as exc:
-        if isinstance(exc, ModuleNotFoundError) and not (exc.name or "").startswith(
-            "sandbox.ik"
-        ):
-            raise
-        raise SandboxError(
-            "--solutions needs the closed-form IK (sandbox.ik.analytic), which is "
-            "not available in this installation"
-        ) from None
-    return analytic
-
-
 def run(args: argparse.Namespace) -> int:
     import sandbox.plot as plot
+    from sandbox.ik import analytic
 
     robot = robot_from(args)
     out = Path(args.output)
@@ -108,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
         if args.deg:
             rpy = rad_from_deg(rpy)
         T = pose_from_xyz_rpy(args.xyz, rpy)
-        solutions = np.asarray(_analytic()(robot, T), dtype=np.float64)
+        solutions = np.asarray(analytic(robot, T), dtype=np.float64)
         shown = robot if args.frames is None else convert(robot, _FRAMES[args.frames])
         written = plot.ik_solutions(shown, T, solutions, path=out)
         print(written)

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import sys
-
 import numpy as np
 import pytest
 from PIL import Image
@@ -12,7 +10,6 @@ import sandbox
 import sandbox.ik
 import sandbox.plot as plot
 from sandbox.cli import main
-from sandbox.errors import NoClosedForm
 from sandbox.units import rad_from_deg
 
 Q_DEG = ["0", "-90", "90", "0", "90", "0"]
@@ -140,11 +137,7 @@ def test_solutions_unreachable_exits_1(capsys, tmp_path, monkeypatch):
     assert "unreachable" in err
 
 
-def test_solutions_no_closed_form_exits_2(capsys, tmp_path, monkeypatch):
-    def analytic(robot, T):
-        raise NoClosedForm("'panda' (7 joints) has no closed-form IK")
-
-    monkeypatch.setattr(sandbox.ik, "analytic", analytic, raising=False)
+def test_solutions_no_closed_form_exits_2(capsys, tmp_path):
     code, _, err = run(
         capsys,
         "panda",
@@ -163,33 +156,6 @@ def test_solutions_no_closed_form_exits_2(capsys, tmp_path, monkeypatch):
     assert code == 2
     assert err.count("\n") == 1 and "no closed-form IK" in err
     assert not (tmp_path / "p.png").exists()
-
-
-def test_solutions_without_the_ik_module_is_a_clear_error(
-    capsys, tmp_path, monkeypatch
-):
-    monkeypatch.delattr(sandbox.ik, "analytic", raising=False)
-    monkeypatch.setitem(sys.modules, "sandbox.ik.closed_form", None)
-    code, _, err = run(
-        capsys,
-        "ur5",
-        "--solutions",
-        "--xyz",
-        "0.3",
-        "0",
-        "0.5",
-        "--rpy",
-        "0",
-        "0",
-        "0",
-        "-o",
-        str(tmp_path / "p.png"),
-    )
-    assert code == 2
-    assert err == (
-        "sandbox plot: error: --solutions needs the closed-form IK "
-        "(sandbox.ik.analytic), which is not available in this installation\n"
-    )
 
 
 @pytest.mark.parametrize(
