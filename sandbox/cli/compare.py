@@ -29,7 +29,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     add_robot(p)
     p.add_argument(
-        "--samples", type=int, default=100, metavar="N", help="random configurations"
+        "--samples",
+        type=int,
+        default=100,
+        metavar="N",
+        help="random configurations inside the joint limits (default 100)",
     )
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--json", action="store_true", help="print JSON")
