@@ -28,13 +28,24 @@ table of random configurations and their poses is built once (and cached);
 the first starts are the configurations whose poses are nearest to the target
 (a k-d tree over position and rotation), then uniformly random ones from the
 caller's seeded generator.  Rows of the batch solver are (target, start)
-pairs, so a single solve runs a few starts side by side at the cost of one.
+pairs; the few targets left after the first starts run several starts side
+by side, and the very last ones finish in the one-target solver.
 
-Internally FK and Jacobian use each link transform written as
-``cos(theta) Mc + sin(theta) Ms + M0 + d Md`` with constant 4x4 matrices taken
-from :func:`sandbox.dh.sdh_transform` / :func:`sandbox.dh.mdh_transform`; the
-errors reported in :class:`~sandbox.ik.result.IKResult` always come from the
-public :func:`sandbox.dh.fkine` and :func:`sandbox.spatial.pose_error`.
+Speed (measured here, 2 shared cores under a load average of 2 to 5, so
+numbers vary by about 2x; reproduce with ``sandbox.compare.ik_methods(robot,
+1000)`` or ``numeric_batch`` on ``robot.fkine(random_q(robot, size=N))``):
+with the optional compiled kernel (Numba, below) a single solve takes a
+median of 0.2-0.4 ms and batches of 1000-10000 targets 22-55 us per target;
+the numpy path alone 0.8-1.5 ms single and 40-130 us per target in batches.
+Success on random reachable targets at 1e-10 m / 1e-10 rad: >= 99.9% for
+every built-in arm (the slow tests run 5000 targets per arm on both paths).
+
+Internally, FK and the Jacobian are evaluated on frame columns, the way
+:mod:`sandbox._chain` does (Python floats for one configuration, (3, m) arrays
+for batches), and are tested against :func:`sandbox.dh.fkine` and
+:func:`sandbox.dh.jacobian`; the errors reported in
+:class:`~sandbox.ik.result.IKResult` always come from the public
+:func:`sandbox.dh.fkine` and :func:`sandbox.spatial.pose_error`.
 """
 
 from __future__ import annotations
@@ -50,7 +61,7 @@ from scipy.spatial import cKDTree
 
 from sandbox._chain import frames_single, link_constants
 from sandbox._checks import check_pose, check_q, check_rng
-from sandbox.dh import DHLink, DHRobot, mdh_transform, sdh_transform
+from sandbox.dh import DHLink, DHRobot
 from sandbox.errors import SandboxError
 from sandbox.ik.result import IKResult
 from sandbox.spatial import pose_error
@@ -119,83 +130,52 @@ SEED_ROT_WEIGHT = 0.25
 # -- the kinematics kernel (trusted inputs, (m, n) batches) ---------------------
 @dataclass(frozen=True)
 class _Kin:
-    """Constant matrices of the chain, so that FK is a few array operations."""
+    """The arm's constants in the forms the kernels below read them."""
 
     n: int
-    Mc: npt.NDArray[np.float64]  # (n, 4, 4)
-    Ms: npt.NDArray[np.float64]
-    M0: npt.NDArray[np.float64]
-    Md: npt.NDArray[np.float64]
-    theta0: npt.NDArray[np.float64]  # (n,)
-    d0: npt.NDArray[np.float64]
+    robot: DHRobot  # for the one-configuration chain of sandbox._chain
+    link_constants: tuple  # (a, cos alpha, sin alpha, has twist, has z offset)
+    theta: npt.NDArray[np.float64]  # theta column of the table (n,)
+    d0: npt.NDArray[np.float64]  # d of prismatic links, 0 for revolute ones
+    d_const: tuple[float, ...]  # d of each link
     revolute: npt.NDArray[np.bool_]
+    revolute_list: tuple[bool, ...]
+    any_prismatic: bool
     base: npt.NDArray[np.float64]
     tool: npt.NDArray[np.float64]
     axis_first: bool  # SDH: joint i moves about z of frame i-1
     lo: npt.NDArray[np.float64]
     hi: npt.NDArray[np.float64]
     mid: npt.NDArray[np.float64]
-    M_stack: npt.NDArray[np.float64]  # (n, 4, 16): rows Mc, Ms, Md, M0
-    any_prismatic: bool
     bounded: npt.NDArray[np.bool_]  # joints whose limits cannot be wrapped around
-    wraps: npt.NDArray[np.bool_]  # revolute joints with more than a turn of range
     any_bounded: bool
-    robot: DHRobot  # for the one-configuration chain of sandbox._chain
-    revolute_list: tuple[bool, ...]
-    tool_top: npt.NDArray[np.float64]  # a (4, 4) whose last row is [0, 0, 0, 1]
-    link_constants: tuple  # (a, cos alpha, sin alpha, has twist, has z offset)
-    d_const: tuple[float, ...]  # d of each revolute link
-    theta: npt.NDArray[np.float64]  # theta column of the table
+    wraps: npt.NDArray[np.bool_]  # revolute joints with more than a turn of range
 
 
 def _kin(robot: DHRobot) -> _Kin:
-    link = sdh_transform if robot.convention == "standard" else mdh_transform
-    a, alpha = robot._a, robot._alpha
     d, theta = robot._d, robot._theta
     revolute = ~robot.is_prismatic
-    zero = np.zeros_like(theta)
-    # revolute: A(theta) = cos Mc + sin Ms + M0 (exact trigonometric identity)
-    A_0 = link(a, alpha, d, zero)
-    A_90 = link(a, alpha, d, zero + math.pi / 2)
-    A_180 = link(a, alpha, d, zero + math.pi)
-    M0_r = 0.5 * (A_0 + A_180)
-    Mc_r = 0.5 * (A_0 - A_180)
-    Ms_r = A_90 - M0_r
-    # prismatic: A(d) = M0 + d Md at the fixed theta (linear in d)
-    P_0 = link(a, alpha, zero, theta)
-    Md_p = link(a, alpha, zero + 1.0, theta) - P_0
-    r = revolute[:, None, None]
     qlim = robot.qlim
-    Mc = np.where(r, Mc_r, 0.0)
-    Ms = np.where(r, Ms_r, 0.0)
-    M0 = np.where(r, M0_r, P_0)
-    Md = np.where(r, 0.0, Md_p)
+    bounded = ~revolute | (qlim[:, 1] - qlim[:, 0] < 2 * math.pi)
     return _Kin(
         n=robot.n,
-        Mc=Mc,
-        Ms=Ms,
-        M0=M0,
-        Md=Md,
-        M_stack=np.stack([Mc, Ms, Md, M0], axis=1).reshape(robot.n, 4, 16),
-        any_prismatic=bool(np.any(~revolute)),
-        bounded=~revolute | (qlim[:, 1] - qlim[:, 0] < 2 * math.pi),
-        wraps=revolute & (qlim[:, 1] - qlim[:, 0] > 2 * math.pi),
-        any_bounded=bool(np.any(~revolute | (qlim[:, 1] - qlim[:, 0] < 2 * math.pi))),
         robot=robot,
-        revolute_list=tuple(bool(v) for v in revolute),
-        tool_top=np.eye(4),
         link_constants=link_constants(tuple(robot.links)),
-        d_const=tuple(float(v) for v in d),
         theta=np.array(theta),
-        theta0=np.where(revolute, theta, 0.0),
         d0=np.where(revolute, 0.0, d),
+        d_const=tuple(float(v) for v in d),
         revolute=revolute,
+        revolute_list=tuple(bool(v) for v in revolute),
+        any_prismatic=bool(np.any(~revolute)),
         base=np.array(robot.base),
         tool=np.array(robot.tool),
         axis_first=robot.convention == "standard",
         lo=qlim[:, 0].copy(),
         hi=qlim[:, 1].copy(),
         mid=qlim.mean(axis=1),
+        bounded=bounded,
+        any_bounded=bool(np.any(bounded)),
+        wraps=revolute & (qlim[:, 1] - qlim[:, 0] > 2 * math.pi),
     )
 
 
@@ -677,7 +657,7 @@ def _fk_jac_one(
     """
     frames = frames_single(kin.robot, q)
     F = np.array(frames[-1]).reshape(3, 4)
-    T = kin.tool_top.copy()
+    T = np.eye(4)
     T[:3] = F[:, :3] @ kin.tool[:3]
     T[:3, 3] += F[:, 3]
     px, py, pz = T[0, 3], T[1, 3], T[2, 3]

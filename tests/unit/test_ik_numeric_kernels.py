@@ -1,0 +1,123 @@
+"""The internal kernels of sandbox.ik.numerical against the public definitions.
+
+Oracles: :func:`sandbox.dh.fkine`, :func:`sandbox.dh.jacobian` (itself checked
+against finite differences in test_dh.py) and
+:func:`sandbox.spatial.pose_error_vector` (scipy's rotation vector).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import sandbox
+from sandbox.dh import DHLink, DHRobot, random_q
+from sandbox.ik import numerical as nm
+from sandbox.spatial import pose_error_vector, random_rotation
+from sandbox.tables import pose_from_xyz_rpy
+
+#: [m, rad] kernels vs public FK/Jacobian: same chain, different operation
+#: order, metre-sized numbers over up to 8 links.
+KERNEL_ATOL = 1e-12
+#: [rad] log map near pi: the axis comes from (R + R^T)/2, accurate to about
+#: sqrt(eps) * |w| when the angle is within 1e-8 of pi, so a looser bound.
+LOG_NEAR_PI_ATOL = 1e-7
+
+
+def _random_arms(count, seed):
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        n = int(rng.integers(1, 9))
+        links = [
+            DHLink(
+                a=rng.uniform(-1, 1),
+                alpha=rng.choice([0.0, np.pi / 2, -np.pi / 2, rng.uniform(-3, 3)]),
+                d=rng.uniform(-1, 1),
+                theta=rng.uniform(-3, 3),
+                kind="prismatic" if rng.random() < 0.25 else "revolute",
+            )
+            for _ in range(n)
+        ]
+        yield DHRobot(
+            links,
+            convention=str(rng.choice(["standard", "modified"])),
+            base=pose_from_xyz_rpy(rng.uniform(-1, 1, 3), rng.uniform(-3, 3, 3)),
+            tool=pose_from_xyz_rpy(rng.uniform(-1, 1, 3), rng.uniform(-3, 3, 3)),
+        )
+
+
+def _arms():
+    return [sandbox.load_robot(n) for n in sandbox.list_robots()] + list(
+        _random_arms(20, 3)
+    )
+
+
+@pytest.mark.parametrize("robot", _arms(), ids=lambda r: r.name or "random")
+def test_fk_and_jacobian_kernels(robot):
+    kin = nm._kin(robot)
+    Q = random_q(robot, rng=4, size=12)
+    T, J = nm._fk_jac(kin, Q)
+    np.testing.assert_allclose(T, robot.fkine(Q), rtol=0, atol=KERNEL_ATOL)
+    np.testing.assert_allclose(J, robot.jacobian(Q), rtol=0, atol=KERNEL_ATOL)
+    for qi, Ti, Ji in zip(Q[:4], T, J, strict=False):
+        T1, J1 = nm._fk_jac_one(kin, qi)
+        np.testing.assert_allclose(T1, Ti, rtol=0, atol=KERNEL_ATOL)
+        np.testing.assert_allclose(J1, Ji, rtol=0, atol=KERNEL_ATOL)
+
+
+@pytest.mark.parametrize("robot", _arms()[:12], ids=lambda r: r.name or "random")
+def test_compiled_kernel_source_matches(robot):
+    # _nb_eval_py is plain Python: check it without compiling it
+    kin = nm._kin(robot)
+    prep_args = nm._prepare(robot).nb_args
+    theta, d, prismatic, a, ca, sa, twist, zoff, base, tool, standard = prep_args[:11]
+    Tt = robot.fkine(random_q(robot, rng=6))
+    for qi in random_q(robot, rng=5, size=3):
+        J = np.empty((6, robot.n))
+        e = np.empty(6)
+        E, p2, r2 = nm._nb_eval_py(
+            qi, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool, standard,
+            Tt, J, e,
+        )  # fmt: skip
+        T1, J1 = nm._fk_jac_one(kin, qi)
+        np.testing.assert_allclose(J, J1, rtol=0, atol=KERNEL_ATOL)
+        want = pose_error_vector(T1, Tt)
+        np.testing.assert_allclose(e, want, rtol=0, atol=1e-9)
+        assert abs(E - 0.5 * (p2 + r2)) <= 1e-15
+
+
+def test_log_error_matches_scipy_including_large_angles():
+    rng = np.random.default_rng(7)
+    T = np.tile(np.eye(4), (400, 1, 1))
+    Tt = np.tile(np.eye(4), (400, 1, 1))
+    T[:, :3, :3] = random_rotation(rng, 400)
+    Tt[:, :3, :3] = random_rotation(rng, 400)
+    T[:, :3, 3] = rng.uniform(-1, 1, (400, 3))
+    got = nm._log_error(T, Tt)
+    want = pose_error_vector(T, Tt)
+    # angles up to pi are drawn; away from pi within a few 1e-9 of scipy
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-9)
+    for k in range(20):
+        np.testing.assert_allclose(
+            nm._log_error_one(T[k], Tt[k]), want[k], rtol=0, atol=1e-9
+        )
+
+
+def test_log_error_at_pi_and_zero():
+    Rx_pi = np.diag([1.0, -1.0, -1.0, 1.0])
+    e = nm._log_error(np.eye(4)[None], Rx_pi[None])[0]
+    np.testing.assert_allclose(np.abs(e[3:]), [np.pi, 0, 0], atol=LOG_NEAR_PI_ATOL)
+    e0 = nm._log_error_one(np.eye(4), np.eye(4))
+    np.testing.assert_array_equal(e0, np.zeros(6))
+
+
+def test_spd_solve_matches_lapack():
+    rng = np.random.default_rng(8)
+    for n in (1, 6, 7):
+        J = rng.standard_normal((nm.SPD_VECTOR_ROWS + 10, 6, n))
+        H = np.swapaxes(J, 1, 2) @ J + 1e-3 * np.eye(n)
+        g = rng.standard_normal((len(J), n))
+        np.testing.assert_allclose(
+            nm._spd_solve(H, g), np.linalg.solve(H, g[..., None])[..., 0],
+            rtol=0, atol=1e-8,
+        )  # fmt: skip
