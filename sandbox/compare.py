@@ -205,7 +205,7 @@ def fk_vs_pytransform3d(
 
     Q = _samples(robot, samples, check_rng(rng))
     tm = UrdfTransformManager()
-    tm.load_urdf(to_urdf(robot))
+    tm.load_urdf(to_urdf(robot, visuals=False))  # kinematics only, as for PyBullet
     names = [f"link{i}" for i in range(1, robot.n + 1)] + ["tool0"]
     theirs = np.empty((len(Q), robot.n + 1, 4, 4))
     for k, q in enumerate(Q):
@@ -483,7 +483,7 @@ def format_vendor(v: VendorComparison) -> str:
 # -- IK methods side by side (appended by the numeric-IK work, issue 4) ----------
 #: PyBullet settings compared by :func:`ik_methods`: name -> bullet_ik keywords.
 #: "tuned" is what REFERENCE.md found to work best (IK_DLS, tiny damping).
-BULLET_IK_SETTINGS = {
+BULLET_IK_SETTINGS: dict[str, dict[str, Any]] = {
     "pybullet (defaults)": {},
     "pybullet (200 it, damping 1e-6)": {
         "max_iter": 200,
