@@ -166,7 +166,7 @@ def test_puma560_and_its_mdh_table_are_the_same_arm(rng):
     sdh, mdh = sandbox.load_robot("puma560"), sandbox.load_robot("puma560_mdh")
     q = dh.random_q(sdh, rng, 1000)
     np.testing.assert_allclose(sdh.fkine(q), mdh.fkine(q), rtol=0, atol=FK_ATOL_M)
-    # ... but their intermediate frames differ: that is the point of the two conventions.
+    # ... but their intermediate frames differ: the point of the two conventions.
     assert np.abs(sdh.fkine_all(q)[:, 1:-1] - mdh.fkine_all(q)[:, 1:-1]).max() > 0.1
 
 
@@ -298,7 +298,10 @@ def test_q_errors_name_the_robot_and_the_shape():
     ur5 = sandbox.load_robot("ur5")
     with pytest.raises(
         ShapeError,
-        match=r"q for 'UR5' needs shape \(\.\.\., 6\), got \(5,\)\. Did you drop a joint\?",
+        match=(
+            r"q for 'UR5' needs shape \(\.\.\., 6\), got \(5,\)\. "
+            r"Did you drop a joint\?"
+        ),
     ):
         ur5.fkine(np.zeros(5))
     with pytest.raises(

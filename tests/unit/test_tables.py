@@ -112,7 +112,8 @@ def bad(text: str) -> str:
     [
         (
             "[[links]]\na = 0\nalfa = 0\nd = 0\n",
-            r"t.toml, links\[0\] \(joint 1\).alfa: unknown key; expected one of .* Did you mean 'alpha'\?",
+            r"t.toml, links\[0\] \(joint 1\).alfa: unknown key; expected one of .* "
+            r"Did you mean 'alpha'\?",
         ),
         (
             "[[links]]\na = 0\nd = 0\n",
@@ -120,11 +121,13 @@ def bad(text: str) -> str:
         ),
         (
             '[[links]]\na = 0\nalpha = "90deg"\nd = 0\n',
-            r"links\[0\] \(joint 1\).alpha: expected a number or a pi expression such as 'pi/2', got '90deg'",
+            r"links\[0\] \(joint 1\).alpha: expected a number or a pi expression "
+            r"such as 'pi/2', got '90deg'",
         ),
         (
             '[[links]]\na = "0.1"\nalpha = 0\nd = 0\n',
-            r"links\[0\] \(joint 1\).a: expected a number in the length unit, got '0.1'",
+            r"links\[0\] \(joint 1\).a: expected a number in the length unit, "
+            r"got '0.1'",
         ),
         (
             "[[links]]\na = nan\nalpha = 0\nd = 0\n",
@@ -148,11 +151,13 @@ def bad(text: str) -> str:
         ),
         (
             bad('type = "rotary"\n'),
-            r"links\[0\] \(joint 1\).type: expected 'revolute' or 'prismatic', got 'rotary'",
+            r"links\[0\] \(joint 1\).type: expected 'revolute' or 'prismatic', "
+            r"got 'rotary'",
         ),
         (
             bad("qlim = [1.0, -1.0]\n"),
-            r"links\[0\] \(joint 1\).qlim: low must not exceed high, got \[1.0, -1.0\]. Are the limits reversed\?",
+            r"links\[0\] \(joint 1\).qlim: low must not exceed high, "
+            r"got \[1.0, -1.0\]. Are the limits reversed\?",
         ),
         (
             bad("qlim = [1.0]\n"),
