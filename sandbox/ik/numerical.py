@@ -52,6 +52,7 @@ from __future__ import annotations
 
 import functools
 import math
+import os
 from dataclasses import dataclass
 from typing import cast
 
@@ -1531,15 +1532,18 @@ def _nb_kernel(load: bool = True):
     """The compiled kernel, or None (no Numba, SANDBOX_NUMBA=0, or not loaded
     yet and ``load`` is False)."""
     global _NB_KERNEL, _nb_eval
+    if os.environ.get("SANDBOX_NUMBA", "1") == "0":
+        return None
+    if _NB_KERNEL is not None or not load:
+        return _NB_KERNEL
     from sandbox import _numba
 
     if not _numba.available():
         return None
-    if _NB_KERNEL is None and load:
-        import numba
+    import numba
 
-        _nb_eval = numba.njit(cache=True, nogil=True)(_nb_eval_py)
-        _NB_KERNEL = numba.njit(cache=True, nogil=True)(_nb_lm_py)
+    _nb_eval = numba.njit(cache=True, nogil=True)(_nb_eval_py)
+    _NB_KERNEL = numba.njit(cache=True, nogil=True)(_nb_lm_py)
     return _NB_KERNEL
 
 
