@@ -24,6 +24,7 @@ The student's file is only read: bytecode writing is off (``-B``).
 
 import importlib.util
 import json
+import os
 import sys
 import traceback
 
@@ -52,8 +53,12 @@ def _one_line(exc: BaseException, path: str) -> str:
 
 
 def _write(path: str, obj: dict) -> None:
-    with open(path, "w", encoding="utf-8") as fh:
+    """Write RESULT.json atomically: the grader sees all of it or none of it,
+    even when the student's code ends the process (``os._exit`` in a thread)."""
+    part = path + ".part"
+    with open(part, "w", encoding="utf-8") as fh:
         json.dump(obj, fh)
+    os.replace(part, path)
 
 
 def _value(result, np):
@@ -87,7 +92,7 @@ def main(argv: list[str]) -> int:
     cases = job["cases"]
     # Started with -S (no site: faster), so the import path comes from the
     # grader; the student's folder, not the grader's, comes first.
-    folder = student.rsplit("/", 1)[0] if "/" in student else "."
+    folder = os.path.dirname(student) or "."
     sys.path[:] = [folder, *job["path"]]
     try:
         spec = importlib.util.spec_from_file_location("student_solution", student)
