@@ -282,3 +282,18 @@ def test_compiled_and_numpy_paths_agree_on_success(monkeypatch):
 def test_load_compiled_reports_the_switch(monkeypatch):
     monkeypatch.setenv("SANDBOX_NUMBA", "0")
     assert load_compiled() is False
+
+
+def test_random_poses_never_nan_on_both_paths(solver_path):
+    # random poses within the reach bound: many are unreachable
+    robot = sandbox.load_robot("irb140")
+    rng = np.random.default_rng(61)
+    T = np.tile(np.eye(4), (80, 1, 1))
+    T[:, :3, :3] = sandbox.spatial.random_rotation(rng, 80)
+    T[:, :3, 3] = rng.uniform(-0.8, 0.8, (80, 3))
+    results = numeric_batch(robot, T, rng=2, restarts=5)
+    ok = _check_solutions(robot, T, results)
+    assert not ok.all()  # some are unreachable, and say so
+    assert all(
+        r.reason.startswith(("no solution", "target")) for r in results if not r.success
+    )
