@@ -31,6 +31,17 @@ from sandbox.dh import DHRobot, convert
 from sandbox.errors import ShapeError
 
 
+def _solutions(robot: DHRobot, solutions: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """``solutions`` as a float (k, n) array, k >= 0."""
+    Q = np.asarray(solutions, dtype=np.float64)
+    if Q.ndim != 2 or Q.shape[1] != robot.n:
+        raise ShapeError(
+            f"solutions for {robot.name or 'the robot'!r} need shape (k, "
+            f"{robot.n}), got {Q.shape}"
+        )
+    return Q
+
+
 def branch_labels(robot: DHRobot, solutions: npt.ArrayLike) -> list[str]:
     """Name each IK solution of a 6R arm by its branch.
 
@@ -39,12 +50,7 @@ def branch_labels(robot: DHRobot, solutions: npt.ArrayLike) -> list[str]:
     below the shoulder-wrist line (world z); ``wrist +``/``-``: the sign of
     sin(q5 + theta5).  Other arms get ``solution i``.
     """
-    Q = np.asarray(solutions, dtype=np.float64)
-    if Q.ndim != 2 or Q.shape[1] != robot.n:
-        raise ShapeError(
-            f"solutions for {robot.name or 'the robot'!r} need shape (k, "
-            f"{robot.n}), got {Q.shape}"
-        )
+    Q = _solutions(robot, solutions)
     if robot.n != 6 or robot.is_prismatic.any():
         return [f"solution {i + 1}" for i in range(len(Q))]
     sdh = convert(robot, "standard")
@@ -105,12 +111,7 @@ def ik_solutions(
     T = check_pose(T)
     if T.shape != (4, 4):
         raise ShapeError(f"T needs shape (4, 4), got {T.shape}")
-    Q = np.asarray(solutions, dtype=np.float64)
-    if Q.ndim != 2 or Q.shape[1] != robot.n:
-        raise ShapeError(
-            f"solutions for {robot.name or 'the robot'!r} need shape (k, "
-            f"{robot.n}), got {Q.shape}"
-        )
+    Q = _solutions(robot, solutions)
     xyz = ", ".join(f"{v:.3f}" for v in T[:3, 3])
     head = f"{robot.name or 'robot'}: IK solutions for the target at [{xyz}] m"
     if len(Q) == 0:
