@@ -3,6 +3,9 @@
 The lesson runs once (quick mode, fresh interpreter, ``-W error``); the
 claims that carry the lesson's point are looked up by their text, so a
 library change that silently drops one fails here.
+
+The default suite already runs every lesson (tests/lessons/test_lessons.py);
+this check of the claims by their text is marked slow.
 """
 
 from __future__ import annotations
@@ -12,6 +15,8 @@ import subprocess
 import sys
 
 import pytest
+
+pytestmark = pytest.mark.slow
 
 pytest.importorskip("pybullet")
 

@@ -1,9 +1,8 @@
 """Lesson 9 (time-optimal trajectories): its claims hold and its images are real.
 
-The lesson runs once (quick mode, fresh interpreter, ``-W error``).  ``import
-toppra`` imports ``matplotlib.pyplot`` (toppra 0.6.10, ``algorithm.py``), so
-this lesson cannot keep pyplot out of ``sys.modules``; what is checked here
-is that no pyplot figure was ever created.
+The lesson runs once (quick mode, fresh interpreter, ``-W error``) and its
+key claims are looked up by their text.  tests/lessons/test_lessons.py already
+runs every lesson in the default suite, so this deeper check is marked slow.
 """
 
 from __future__ import annotations
@@ -13,6 +12,8 @@ import subprocess
 import sys
 
 import pytest
+
+pytestmark = pytest.mark.slow
 
 pytest.importorskip("toppra")
 pytest.importorskip("pybullet")
