@@ -327,6 +327,7 @@ def _targets(robot: dh.DHRobot, count: int, seed: int) -> npt.NDArray[np.float64
 def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
     """IK per target: closed form, numeric, PyBullet (defaults and tuned), RTB LM."""
     from sandbox import ik
+    from sandbox.ik import numerical
     from sandbox.ik.closed_form import analytic_batch
     from sandbox.spatial import pose_error
 
@@ -367,13 +368,17 @@ def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
     def success_rate(results: list[Any]) -> float:
         return float(np.mean([r.success for r in results]))
 
+    # With Numba installed the solver has a compiled kernel; load it first so
+    # that the single solve is timed on the same path as the batch.
+    path = "Numba" if numerical.load_compiled() else "numpy"
+
     def numeric_single() -> Any:
         return ik.numeric(robot, next_T(), rng=0)
 
     cases.append(
         BenchCase(
             "ik",
-            "numeric LM (single)",
+            f"numeric LM (single, {path})",
             numeric_single,
             unit="target",
             reference=not has_closed_form,
@@ -387,7 +392,7 @@ def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
     cases.append(
         BenchCase(
             "ik",
-            f"numeric LM, batch of {targets}",
+            f"numeric LM, batch of {targets} ({path})",
             lambda: ik.numeric_batch(robot, T, rng=0),
             units=targets,
             unit="target",
