@@ -43,15 +43,17 @@ files shipped with PyBullet (``pybullet_data.getDataPath()``), for example
 
 from __future__ import annotations
 
+import importlib
 import io
+import os
+import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
-from types import TracebackType
+from types import ModuleType, TracebackType
 
 import numpy as np
 import numpy.typing as npt
-import pybullet as pb
 
 from sandbox._checks import check_q
 from sandbox._io import atomic_write_bytes, atomic_write_text
@@ -59,6 +61,31 @@ from sandbox.dh import DHRobot
 from sandbox.errors import BulletError, ShapeError
 from sandbox.spatial import invert_pose, pose_from_xyz_quat_xyzw
 from sandbox.urdf import to_urdf
+
+
+def _import_pybullet() -> ModuleType:
+    """Import pybullet without its "pybullet build time" banner.
+
+    The banner is a C-level print to file descriptor 2 when the extension
+    loads; a command's stderr would then hold two lines where the CLI
+    contract promises one.  Only that import is silenced: fd 2 is restored
+    right after, and nothing is redirected while the sandbox runs.
+    """
+    if "pybullet" in sys.modules:
+        return sys.modules["pybullet"]
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        with open(os.devnull, "wb") as null:
+            os.dup2(null.fileno(), 2)
+            return importlib.import_module("pybullet")
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+
+
+pb = _import_pybullet()
+
 
 __all__ = ["BulletArm", "resolve_urdf_path", "PYBULLET_DATA_PREFIX"]
 

@@ -97,6 +97,11 @@ def load_robot(robot: str | os.PathLike[str]) -> DHRobot:
     """
     text = os.fspath(robot)
     builtins = _robot_files()
+    if not text.strip():
+        raise TableError(
+            f"robot: expected a built-in name ({', '.join(sorted(builtins))}) or "
+            f"a path to a .toml table, got {text!r}"
+        )
     if text in builtins:
         return loads(builtins[text].read_text(encoding="utf-8"), f"robots/{text}.toml")
     path = Path(text)

@@ -429,6 +429,55 @@ CLI_CASES: list[CliCase] = [
     ),
     _c("matlab-out-is-dir", "import-matlab {m_ur5} -o {dir}", 2, r"a_folder"),
     _c("lesson-negative", "lesson -3", 2, r"-3"),
+    # -- second round: verdicts, oracles, empty names --------------------------------
+    _c(
+        "ik-numeric-unreachable",
+        "ik ur5 --xyz 5 0 0 --rpy 0 0 0 --method numeric",
+        1,
+        r"unreachable|beyond|fail",
+    ),
+    _c(
+        "ik-json-unreachable",
+        "ik ur5 --xyz 5 0 0 --rpy 0 0 0 --json",
+        1,
+        r'"solutions": \[\]',
+    ),
+    _c(
+        "ik-all-unreachable",
+        "ik panda --xyz 3 0 0 --rpy 0 0 0 --method all",
+        1,
+        r"unreachable|beyond|fail",
+    ),
+    _c(
+        "compare-vendor-missing",
+        "compare panda --urdf pybullet_data:nonexistent/arm.urdf --link l",
+        2,
+        r"nonexistent",
+    ),
+    _c(
+        "compare-vendor-link",
+        "compare panda --urdf pybullet_data:franka_panda/panda.urdf --link nope",
+        2,
+        r"nope",
+    ),
+    _c(
+        "traj-plot-under-file",
+        "traj panda {wp_panda} --plot {a_file}/t.png",
+        2,
+        r"a_file\.txt",
+    ),
+    _c("lesson-out-png", "lesson all --quick --out {png}", 2, r"not a folder"),
+    _c("fk-empty-robot", ("fk", "", *ZERO6), 2, r"built-in name.*got ''"),
+    _c("show-empty-robot", ("show", " "), 2, r"built-in name.*got ' '"),
+    _c("urdf-png-robot", "urdf {png}", 2, r"robot\.png"),
+    _c(
+        "plot-frames",
+        "plot ur5 0 0 0 0 0 0 --frames xyz -o {out}/f.png",
+        2,
+        r"invalid choice: 'xyz'",
+    ),
+    _c("matlab-robot-unknown", "import-matlab {m_ur5} --robot puma", 2, r"puma"),
+    _c("show-convention-flag", "show ur5 --convention sdh", 2, r"sdh"),
     # -- bench ---------------------------------------------------------------------
     _c(
         "bench-only",

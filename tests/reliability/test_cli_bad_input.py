@@ -81,6 +81,7 @@ def _subprocess(argv: list[str]) -> subprocess.CompletedProcess[str]:
 
 SUBPROCESS_IDS = (
     "show-png",
+    "compare-urdf-png",  # PyBullet imported: its build-time banner must not show
     "fk-too-few",
     "traj-nan",
     "urdf-out-under-file",
@@ -95,12 +96,7 @@ def test_real_process_one_line_no_traceback(case_id: str, files):
     case = next(c for c in CLI_CASES if c.id == case_id)
     argv = case.expand(files)
     proc = _subprocess(argv)
-    err = "\n".join(
-        line
-        for line in proc.stderr.splitlines()
-        if not line.startswith("pybullet build")
-    )
-    problem = verdict(case, proc.returncode, proc.stdout, err)
+    problem = verdict(case, proc.returncode, proc.stdout, proc.stderr)
     assert not problem, f"sandbox {' '.join(argv)}: {problem}"
     tally("bad_input_cli_ok")
 
@@ -110,3 +106,13 @@ def test_debug_shows_the_traceback(files):
     assert proc.returncode != 0
     assert "Traceback" in proc.stderr
     assert "TableError" in proc.stderr
+
+
+def test_pybullet_ik_prints_no_banner():
+    """A verdict run through PyBullet: stdout has the verdict, stderr stays empty."""
+    proc = _subprocess(
+        ["ik", "ur5", "--xyz", "5", "0", "0", "--rpy", "0", "0", "0", "--method",
+         "pybullet"]
+    )  # fmt: skip
+    assert proc.returncode == 1
+    assert proc.stderr == "", proc.stderr
