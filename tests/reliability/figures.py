@@ -6,7 +6,8 @@ Run from the repository root::
     python -m tests.reliability.figures --slow     # + slow fuzzing, 500 examples
     python -m tests.reliability.figures --json
 
-It runs ``tests/reliability`` in-process under pytest (warnings as errors,
+It runs ``tests/reliability`` (and the MATLAB reader's fuzz tests,
+``tests/matlab/test_matlab_fuzz.py``) in-process under pytest (warnings as errors,
 hypothesis seed 0 so the counts repeat), then prints: bad inputs tried (CLI
 and API) and the share answered correctly (exit code, one line naming the
 problem, no traceback; or a failure returned as data), fuzz cases run,
@@ -26,6 +27,8 @@ from collections import Counter
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+#: The MATLAB reader's own fuzz tests (its engineer's file), counted here too.
+MATLAB_FUZZ = HERE.parent / "matlab" / "test_matlab_fuzz.py"
 
 
 class _Outcomes:
@@ -53,6 +56,27 @@ class _Outcomes:
             self.failed.append(report.nodeid + " (teardown)")
 
 
+def _count_matlab_loads() -> None:
+    """Count every ``sandbox.matlab.load`` call (made by the MATLAB fuzz tests).
+
+    Installed before pytest imports the test module, whose
+    ``from sandbox.matlab import load`` then picks up the counting wrapper.
+    """
+    import sandbox.matlab as matlab
+    from tests.reliability._tally import tally
+
+    if getattr(matlab.load, "_counted", False):
+        return
+    real = matlab.load
+
+    def load(*args, **kwargs):
+        tally("fuzz_matlab")
+        return real(*args, **kwargs)
+
+    load._counted = True  # type: ignore[attr-defined]
+    matlab.load = load  # type: ignore[assignment]
+
+
 def collect(slow: bool = False, quiet: bool = True) -> dict:
     """Run the reliability suite; return the figures."""
     if slow:
@@ -62,8 +86,10 @@ def collect(slow: bool = False, quiet: bool = True) -> dict:
     from tests.reliability._tally import COUNTS
 
     COUNTS.clear()
+    _count_matlab_loads()
     plugin = _Outcomes()
-    args = [str(HERE), "-p", "no:cacheprovider", "--hypothesis-seed=0"]
+    paths = [str(HERE)] + [str(MATLAB_FUZZ)] * MATLAB_FUZZ.is_file()
+    args = [*paths, "-p", "no:cacheprovider", "--hypothesis-seed=0"]
     args += ["-q", "--no-header", "-p", "no:terminalreporter"] if quiet else []
     if slow:
         args += ["-m", "slow or not slow"]
@@ -79,7 +105,9 @@ def collect(slow: bool = False, quiet: bool = True) -> dict:
         "bad_inputs_api": COUNTS["bad_input_api"],
         "bad_inputs_answered_correctly": correct,
         "share_correct": round(correct / tried, 4) if tried else None,
-        "fuzz_cases": COUNTS["fuzz"],
+        "fuzz_cases": COUNTS["fuzz"] + COUNTS["fuzz_matlab"],
+        "fuzz_cases_tables_waypoints": COUNTS["fuzz"],
+        "fuzz_cases_matlab": COUNTS["fuzz_matlab"],
         "property_cases": COUNTS["property"],
         "tests": dict(plugin.outcomes),
         "known_bugs_xfail": plugin.xfailed,
@@ -100,7 +128,9 @@ def render(fig: dict) -> str:
         f"({100 * share:.1f}%)"
         if share is not None
         else "  answered correctly: -",
-        f"  fuzz cases run:          {fig['fuzz_cases']}",
+        f"  fuzz cases run:          {fig['fuzz_cases']} "
+        f"({fig['fuzz_cases_tables_waypoints']} tables and waypoints, "
+        f"{fig['fuzz_cases_matlab']} MATLAB reader)",
         f"  property cases run:      {fig['property_cases']}",
         f"  known bugs (xfail):      {len(fig['known_bugs_xfail'])}",
         f"  crashes:                 {fig['crashes']}",
