@@ -1,4 +1,5 @@
-"""The internal kernels of sandbox.ik.numerical against the public definitions.
+"""The internal kernels of numeric IK (sandbox.ik._lm_kernels, the compiled
+sandbox.ik._lm_numba) against the public definitions.
 
 Oracles: :func:`sandbox.dh.fkine`, :func:`sandbox.dh.jacobian` (itself checked
 against finite differences in test_dh.py) and
@@ -12,7 +13,9 @@ import pytest
 
 import sandbox
 from sandbox.dh import DHLink, DHRobot, random_q
-from sandbox.ik import numerical as nm
+from sandbox.ik import _lm_kernels as kern
+from sandbox.ik import _lm_numba as nb
+from sandbox.ik import _lm_seeds as seeds
 from sandbox.spatial import pose_error_vector, random_rotation
 from sandbox.tables import pose_from_xyz_rpy
 
@@ -54,13 +57,13 @@ def _arms():
 
 @pytest.mark.parametrize("robot", _arms(), ids=lambda r: r.name or "random")
 def test_fk_and_jacobian_kernels(robot):
-    kin = nm._kin(robot)
+    kin = kern._kin(robot)
     Q = random_q(robot, rng=4, size=12)
-    T, J = nm._fk_jac(kin, Q)
+    T, J = kern._fk_jac(kin, Q)
     np.testing.assert_allclose(T, robot.fkine(Q), rtol=0, atol=KERNEL_ATOL)
     np.testing.assert_allclose(J, robot.jacobian(Q), rtol=0, atol=KERNEL_ATOL)
     for qi, Ti, Ji in zip(Q[:4], T, J, strict=False):
-        T1, J1 = nm._fk_jac_one(kin, qi)
+        T1, J1 = kern._fk_jac_one(kin, qi)
         np.testing.assert_allclose(T1, Ti, rtol=0, atol=KERNEL_ATOL)
         np.testing.assert_allclose(J1, Ji, rtol=0, atol=KERNEL_ATOL)
 
@@ -68,18 +71,18 @@ def test_fk_and_jacobian_kernels(robot):
 @pytest.mark.parametrize("robot", _arms()[:12], ids=lambda r: r.name or "random")
 def test_compiled_kernel_source_matches(robot):
     # _nb_eval_py is plain Python: check it without compiling it
-    kin = nm._kin(robot)
-    prep_args = nm._prepare(robot).nb_args
+    kin = kern._kin(robot)
+    prep_args = seeds._prepare(robot).nb_args
     theta, d, prismatic, a, ca, sa, twist, zoff, base, tool, standard = prep_args[:11]
     Tt = robot.fkine(random_q(robot, rng=6))
     for qi in random_q(robot, rng=5, size=3):
         J = np.empty((6, robot.n))
         e = np.empty(6)
-        E, p2, r2 = nm._nb_eval_py(
+        E, p2, r2 = nb._nb_eval_py(
             qi, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool, standard,
             Tt, J, e,
         )  # fmt: skip
-        T1, J1 = nm._fk_jac_one(kin, qi)
+        T1, J1 = kern._fk_jac_one(kin, qi)
         np.testing.assert_allclose(J, J1, rtol=0, atol=KERNEL_ATOL)
         want = pose_error_vector(T1, Tt)
         np.testing.assert_allclose(e, want, rtol=0, atol=1e-9)
@@ -93,31 +96,31 @@ def test_log_error_matches_scipy_including_large_angles():
     T[:, :3, :3] = random_rotation(rng, 400)
     Tt[:, :3, :3] = random_rotation(rng, 400)
     T[:, :3, 3] = rng.uniform(-1, 1, (400, 3))
-    got = nm._log_error(T, Tt)
+    got = kern._log_error(T, Tt)
     want = pose_error_vector(T, Tt)
     # angles up to pi are drawn; away from pi within a few 1e-9 of scipy
     np.testing.assert_allclose(got, want, rtol=0, atol=1e-9)
     for k in range(20):
         np.testing.assert_allclose(
-            nm._log_error_one(T[k], Tt[k]), want[k], rtol=0, atol=1e-9
+            kern._log_error_one(T[k], Tt[k]), want[k], rtol=0, atol=1e-9
         )
 
 
 def test_log_error_at_pi_and_zero():
     Rx_pi = np.diag([1.0, -1.0, -1.0, 1.0])
-    e = nm._log_error(np.eye(4)[None], Rx_pi[None])[0]
+    e = kern._log_error(np.eye(4)[None], Rx_pi[None])[0]
     np.testing.assert_allclose(np.abs(e[3:]), [np.pi, 0, 0], atol=LOG_NEAR_PI_ATOL)
-    e0 = nm._log_error_one(np.eye(4), np.eye(4))
+    e0 = kern._log_error_one(np.eye(4), np.eye(4))
     np.testing.assert_array_equal(e0, np.zeros(6))
 
 
 def test_spd_solve_matches_lapack():
     rng = np.random.default_rng(8)
     for n in (1, 6, 7):
-        J = rng.standard_normal((nm.SPD_VECTOR_ROWS + 10, 6, n))
+        J = rng.standard_normal((kern.SPD_VECTOR_ROWS + 10, 6, n))
         H = np.swapaxes(J, 1, 2) @ J + 1e-3 * np.eye(n)
         g = rng.standard_normal((len(J), n))
         np.testing.assert_allclose(
-            nm._spd_solve(H, g), np.linalg.solve(H, g[..., None])[..., 0],
+            kern._spd_solve(H, g), np.linalg.solve(H, g[..., None])[..., 0],
             rtol=0, atol=1e-8,
         )  # fmt: skip

@@ -1,0 +1,340 @@
+"""Kinematics kernels of the numeric IK solver (trusted inputs, no checks).
+
+Owns the arm's constants in the form the solver reads them (:class:`_Kin`),
+FK and the geometric Jacobian on frame columns for (m, n) batches
+(:func:`_fk_jac`) and for one configuration (:func:`_fk_jac_one`), the
+pose error ``[p_t - p; log(R_t R^T)]`` (:func:`_log_error`,
+:func:`_log_error_one`), the symmetric positive definite solve of the
+Levenberg-Marquardt normal equations (:func:`_spd_solve`), and the joint-limit
+handling of a step (:func:`_limit_step`, :func:`_project`).
+
+Does not own the iteration (``sandbox.ik._lm_numpy``), the per-arm seed
+table (``sandbox.ik._lm_seeds``), the compiled kernel
+(``sandbox.ik._lm_numba``) or input checks and results
+(``sandbox.ik.numerical``).  These kernels are tested against the public
+:func:`sandbox.dh.fkine`, :func:`sandbox.dh.jacobian` and
+:func:`sandbox.spatial.pose_error` (``tests/unit/test_ik_numeric_kernels.py``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import cast
+
+import numpy as np
+import numpy.typing as npt
+
+from sandbox._chain import frames_single, link_constants
+from sandbox.dh import DHRobot
+
+#: From this many rows on, :func:`_spd_solve` uses its vectorized Cholesky.
+SPD_VECTOR_ROWS = 500
+#: Floor of a Cholesky pivot [m^2]: H = J^T J + lambda I has pivots of at
+#: least LAMBDA_MIN in exact arithmetic; rounding must not make one negative.
+SPD_PIVOT_MIN = 1e-300
+
+
+# -- the kinematics kernel (trusted inputs, (m, n) batches) ---------------------
+@dataclass(frozen=True)
+class _Kin:
+    """The arm's constants in the forms the kernels below read them."""
+
+    n: int
+    robot: DHRobot  # for the one-configuration chain of sandbox._chain
+    link_constants: tuple  # (a, cos alpha, sin alpha, has twist, has z offset)
+    theta: npt.NDArray[np.float64]  # theta column of the table (n,)
+    d0: npt.NDArray[np.float64]  # d of prismatic links, 0 for revolute ones
+    d_const: tuple[float, ...]  # d of each link
+    revolute: npt.NDArray[np.bool_]
+    revolute_list: tuple[bool, ...]
+    any_prismatic: bool
+    base: npt.NDArray[np.float64]
+    tool: npt.NDArray[np.float64]
+    axis_first: bool  # SDH: joint i moves about z of frame i-1
+    lo: npt.NDArray[np.float64]
+    hi: npt.NDArray[np.float64]
+    mid: npt.NDArray[np.float64]
+    bounded: npt.NDArray[np.bool_]  # joints whose limits cannot be wrapped around
+    any_bounded: bool
+    wraps: npt.NDArray[np.bool_]  # revolute joints with more than a turn of range
+
+
+def _kin(robot: DHRobot) -> _Kin:
+    d, theta = robot._d, robot._theta
+    revolute = ~robot.is_prismatic
+    qlim = robot.qlim
+    bounded = ~revolute | (qlim[:, 1] - qlim[:, 0] < 2 * math.pi)
+    return _Kin(
+        n=robot.n,
+        robot=robot,
+        link_constants=link_constants(tuple(robot.links)),
+        theta=np.array(theta),
+        d0=np.where(revolute, 0.0, d),
+        d_const=tuple(float(v) for v in d),
+        revolute=revolute,
+        revolute_list=tuple(bool(v) for v in revolute),
+        any_prismatic=bool(np.any(~revolute)),
+        base=np.array(robot.base),
+        tool=np.array(robot.tool),
+        axis_first=robot.convention == "standard",
+        lo=qlim[:, 0].copy(),
+        hi=qlim[:, 1].copy(),
+        mid=qlim.mean(axis=1),
+        bounded=bounded,
+        any_bounded=bool(np.any(bounded)),
+        wraps=revolute & (qlim[:, 1] - qlim[:, 0] > 2 * math.pi),
+    )
+
+
+def _fk_jac(
+    kin: _Kin, q: npt.NDArray[np.float64], want_jac: bool = True
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None]:
+    """Tool poses (m, 4, 4) and geometric Jacobians (m, 6, n) at q (m, n).
+
+    Evaluated on frame columns (as :mod:`sandbox._chain` does): a frame is
+    kept as its axes ``x, y, z`` and origin ``p``, each a (3, m) array, and
+    each elementary transform of the link updates only what it changes, so
+    every operation runs along the long axis m.
+    """
+    m, n = q.shape
+    qT = np.ascontiguousarray(q.T)
+    if kin.any_prismatic:  # a prismatic joint keeps its fixed theta
+        ang = np.where(kin.revolute[:, None], qT, 0.0) + kin.theta[:, None]
+    else:
+        ang = qT + kin.theta[:, None]
+    c_all, s_all = np.cos(ang), np.sin(ang)
+    B = kin.base
+    x, y, z, p = (np.repeat(B[:3, k, None], m, axis=1) for k in range(4))
+    standard = kin.axis_first
+    zs, ps = [], []
+    for i, (a, ca, sa, twist, z_offset) in enumerate(kin.link_constants):
+        if standard:
+            zs.append(z)
+            ps.append(p)
+        else:
+            if twist:
+                y, z = ca * y + sa * z, ca * z - sa * y
+            if a != 0.0:
+                p = p + a * x
+        c, s = c_all[i], s_all[i]
+        x, y = c * x + s * y, c * y - s * x
+        if z_offset:
+            d = qT[i] + kin.d0[i] if not kin.revolute_list[i] else kin.d_const[i]
+            p = p + d * z
+        if not standard:
+            zs.append(z)
+            ps.append(p)
+        else:
+            if a != 0.0:
+                p = p + a * x
+            if twist:
+                y, z = ca * y + sa * z, ca * z - sa * y
+    t = kin.tool
+    T = np.empty((m, 4, 4))
+    cols = []
+    for k in range(3):
+        cols.append(x * t[0, k] + y * t[1, k] + z * t[2, k])
+    p_tool = x * t[0, 3] + y * t[1, 3] + z * t[2, 3] + p
+    for k in range(3):
+        T[:, :3, k] = cols[k].T
+    T[:, :3, 3] = p_tool.T
+    T[:, 3] = (0.0, 0.0, 0.0, 1.0)
+    if not want_jac:
+        return T, None
+    J = np.empty((6, n, m))
+    for j in range(n):
+        zj = zs[j]
+        if kin.revolute_list[j]:
+            r = p_tool - ps[j]
+            J[0, j] = zj[1] * r[2] - zj[2] * r[1]
+            J[1, j] = zj[2] * r[0] - zj[0] * r[2]
+            J[2, j] = zj[0] * r[1] - zj[1] * r[0]
+            J[3:, j] = zj
+        else:
+            J[:3, j] = zj
+            J[3:, j] = 0.0
+    return T, np.ascontiguousarray(J.transpose(2, 0, 1))
+
+
+def _log_error(
+    T: npt.NDArray[np.float64], Tt: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """``[p_t - p; log(R_t R^T)]``, shape (m, 6), accurate near 0 and pi."""
+    e = np.empty((T.shape[0], 6))
+    e[:, :3] = Tt[:, :3, 3] - T[:, :3, 3]
+    R = Tt[:, :3, :3] @ np.swapaxes(T[:, :3, :3], 1, 2)
+    v = 0.5 * np.stack(
+        [R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]],
+        axis=1,
+    )
+    s = np.sqrt(np.einsum("ij,ij->i", v, v))
+    c = 0.5 * (R[:, 0, 0] + R[:, 1, 1] + R[:, 2, 2] - 1.0)
+    angle = np.arctan2(s, c)
+    safe = np.where(s > 0.0, s, 1.0)
+    w = v * np.where(s > 0.0, angle / safe, 1.0)[:, None]
+    far = c < 0.0
+    if np.any(far):
+        # beyond pi/2, sin is a poor guide: (R + R^T)/2 - c I = (1 - c) a a^T
+        Rf, cf, vf = R[far], c[far], v[far]
+        S = 0.5 * (Rf + np.swapaxes(Rf, 1, 2)) - cf[:, None, None] * np.eye(3)
+        k = np.argmax(np.diagonal(S, axis1=1, axis2=2), axis=1)
+        col = S[np.arange(len(k)), :, k]
+        axis = col / np.linalg.norm(col, axis=1, keepdims=True)
+        sign = np.where(np.einsum("ij,ij->i", axis, vf) < 0.0, -1.0, 1.0)
+        w[far] = axis * (sign * angle[far])[:, None]
+    e[:, 3:] = w
+    return e
+
+
+def _spd_solve(
+    H: npt.NDArray[np.float64], g: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """Solve ``H h = g`` for symmetric positive definite H (m, n, n), g (m, n).
+
+    For many rows, a Cholesky factorization ``H = L L^T`` written out over
+    the n x n entries, each a vector of length m (Golub & Van Loan,
+    *Matrix Computations*, Algorithm 4.2.1), then forward and back
+    substitution: about five times cheaper than ``numpy.linalg.solve``'s
+    per-matrix LAPACK calls for 6 x 6 systems.  For few rows, LAPACK.
+    """
+    m, n = g.shape
+    if m < SPD_VECTOR_ROWS:
+        return cast(npt.NDArray[np.float64], np.linalg.solve(H, g[..., None])[..., 0])
+    A = np.ascontiguousarray(H.transpose(1, 2, 0))  # (n, n, m)
+    b = np.ascontiguousarray(g.T)
+    L = np.zeros((n, n, m))
+    inv_diag = np.empty((n, m))
+    tmp = np.empty(m)
+    for j in range(n):
+        s = A[j, j].copy()
+        for k in range(j):
+            np.multiply(L[j, k], L[j, k], out=tmp)
+            s -= tmp
+        np.maximum(s, SPD_PIVOT_MIN, out=s)
+        np.sqrt(s, out=L[j, j])
+        np.divide(1.0, L[j, j], out=inv_diag[j])
+        for i in range(j + 1, n):
+            acc = A[i, j].copy()
+            for k in range(j):
+                np.multiply(L[i, k], L[j, k], out=tmp)
+                acc -= tmp
+            np.multiply(acc, inv_diag[j], out=L[i, j])
+    y = np.empty((n, m))
+    for i in range(n):
+        acc = b[i].copy()
+        for k in range(i):
+            np.multiply(L[i, k], y[k], out=tmp)
+            acc -= tmp
+        np.multiply(acc, inv_diag[i], out=y[i])
+    x = np.empty((n, m))
+    for i in reversed(range(n)):
+        acc = y[i].copy()
+        for k in range(i + 1, n):
+            np.multiply(L[k, i], x[k], out=tmp)
+            acc -= tmp
+        np.multiply(acc, inv_diag[i], out=x[i])
+    return np.ascontiguousarray(x.T)
+
+
+def _limit_step(
+    kin: _Kin,
+    q: npt.NDArray[np.float64],
+    h: npt.NDArray[np.float64],
+    J: npt.NDArray[np.float64],
+    e: npt.NDArray[np.float64],
+    lam: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
+    """Redo LM steps that leave the limits: blocked joints stop at their limit.
+
+    An active-set step (as in bound-constrained least squares): a joint whose
+    step would cross a limit it cannot wrap around moves to the limit and is
+    then held, and the other joints are re-solved for the remaining error
+    ``e - J_blocked dq_blocked``.  Clipping the plain step instead would
+    leave the free joints doing the wrong share of the work, and a start would
+    stall against the limit.  Shapes: q, h (m, n), J (m, 6, n), e (m, 6),
+    lam (m,).
+    """
+    target = q + h
+    viol = kin.bounded & ((target < kin.lo) | (target > kin.hi))
+    rows = np.flatnonzero(viol.any(axis=1))
+    if not len(rows):
+        return h
+    v = viol[rows]
+    d = np.where(v, np.clip(target[rows], kin.lo, kin.hi) - q[rows], 0.0)
+    Jr = J[rows]
+    e_left = e[rows] - np.einsum("ikj,ij->ik", Jr, d)
+    Jf = Jr * ~v[:, None, :]
+    g = np.einsum("ikj,ik->ij", Jf, e_left)
+    H = np.swapaxes(Jf, 1, 2) @ Jf + lam[rows, None, None] * np.eye(kin.n)
+    h = h.copy()
+    h[rows] = np.linalg.solve(H, g[..., None])[..., 0] + d
+    return h
+
+
+def _project(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Into the limits: a 2*pi-equivalent for revolute joints, else clipped."""
+    outside = (q < kin.lo) | (q > kin.hi)
+    if not np.any(outside):
+        return q
+    wrapped = kin.mid + np.remainder(q - kin.mid + math.pi, 2 * math.pi) - math.pi
+    q = np.where(outside & kin.revolute, wrapped, q)
+    return np.clip(q, kin.lo, kin.hi)
+
+
+# -- one configuration: the same kernels in Python floats ----------------------
+def _fk_jac_one(
+    kin: _Kin, q: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """:func:`_fk_jac` for one configuration (n,), in Python floats.
+
+    The frames come from :func:`sandbox._chain.frames_single` (the same chain,
+    evaluated on frame columns); the Jacobian columns ``[z x (p - o); z]``
+    are then a few float operations each, cheaper than numpy calls on
+    3-vectors.
+    """
+    frames = frames_single(kin.robot, q)
+    F = np.array(frames[-1]).reshape(3, 4)
+    T = np.eye(4)
+    T[:3] = F[:, :3] @ kin.tool[:3]
+    T[:3, 3] += F[:, 3]
+    px, py, pz = T[0, 3], T[1, 3], T[2, 3]
+    axes = frames[:-1] if kin.axis_first else frames[1:]
+    v0, v1, v2, w0, w1, w2 = [], [], [], [], [], []
+    for f, revolute in zip(axes, kin.revolute_list, strict=True):
+        zx, zy, zz = f[2], f[6], f[10]
+        if revolute:
+            rx, ry, rz = px - f[3], py - f[7], pz - f[11]
+            v0.append(zy * rz - zz * ry)
+            v1.append(zz * rx - zx * rz)
+            v2.append(zx * ry - zy * rx)
+            w0.append(zx)
+            w1.append(zy)
+            w2.append(zz)
+        else:
+            v0.append(zx)
+            v1.append(zy)
+            v2.append(zz)
+            w0.append(0.0)
+            w1.append(0.0)
+            w2.append(0.0)
+    return T, np.array([v0, v1, v2, w0, w1, w2])
+
+
+def _log_error_one(
+    T: npt.NDArray[np.float64], Tt: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """:func:`_log_error` for one pose pair, shape (6,)."""
+    if (Tt[0, 0] * T[0, 0] + Tt[1, 1] * T[1, 1] + Tt[2, 2] * T[2, 2]) < -0.5:
+        return _log_error(T[None], Tt[None])[0]  # far from aligned: the careful way
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = (
+        Tt[:3, :3] @ T[:3, :3].T
+    ).tolist()
+    c = 0.5 * (r00 + r11 + r22 - 1.0)
+    if c < 0.0:
+        return _log_error(T[None], Tt[None])[0]
+    vx, vy, vz = 0.5 * (r21 - r12), 0.5 * (r02 - r20), 0.5 * (r10 - r01)
+    s = math.sqrt(vx * vx + vy * vy + vz * vz)
+    f = math.atan2(s, c) / s if s > 0.0 else 1.0
+    dp = Tt[:3, 3] - T[:3, 3]
+    return np.array([dp[0], dp[1], dp[2], f * vx, f * vy, f * vz])

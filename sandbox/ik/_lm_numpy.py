@@ -1,0 +1,376 @@
+"""The Levenberg-Marquardt iteration of numeric IK, on numpy (the reference).
+
+Owns the solver's tuning constants and the iteration itself: over
+(target, start) rows of a batch (:func:`_solve`), one target at a time with
+scalar bookkeeping (:func:`_solve_one`), and the phased batch schedule that
+combines them (:func:`_solve_phased`).  Each iteration solves the
+normal equations ``(J^T J + lambda I) dq = J^T e``, accepts the step only if
+it lowers ``E = |e|^2 / 2``, and adapts ``lambda`` with the gain ratio
+(Madsen, Nielsen & Tingleff, *Methods for Non-Linear Least Squares
+Problems*, 2004, eq. 2.21 and Algorithm 3.16); the method is described in
+full in ``sandbox.ik.numerical``.
+
+Does not own FK, the Jacobian, the pose error or the limit handling
+(``sandbox.ik._lm_kernels``), the seed table (``sandbox.ik._lm_seeds``), the
+compiled copy of this iteration (``sandbox.ik._lm_numba``, which must take
+identical steps, and reads the constants here), or input checks and
+results (``sandbox.ik.numerical``).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import cast
+
+import numpy as np
+import numpy.typing as npt
+
+from sandbox._checks import check_rng
+from sandbox.ik._lm_kernels import (
+    _fk_jac,
+    _fk_jac_one,
+    _limit_step,
+    _log_error,
+    _log_error_one,
+    _project,
+    _spd_solve,
+)
+from sandbox.ik._lm_seeds import (
+    NEAREST_SEEDS,
+    SEED_QUERY_EPS,
+    _by_margin,
+    _features,
+    _Prepared,
+)
+
+#: Starting damping [m^2, i.e. units of J^T J] of every start.
+LAMBDA0 = 1e-3
+#: Smallest factor by which a very good step shrinks the damping (Nielsen's
+#: rule uses 1/3).
+SHRINK_MIN = 1.0 / 3.0
+#: Smallest damping [m^2]: keeps J^T J + lambda I invertible for a redundant
+#: arm (rank 6 < n) while leaving Gauss-Newton's quadratic convergence intact.
+LAMBDA_MIN = 1e-10
+#: Damping above which a start counts as stuck in a local minimum [same unit].
+LAMBDA_STUCK = 1e8
+#: Largest joint step per iteration [rad or m]: keeps a bad linearization from
+#: throwing the arm across the workspace before the damping has adapted.
+MAX_STEP = 1.0
+#: A start must halve E = |e|^2 / 2 every this many iterations, else it is
+#: taken to be stuck in a local minimum and the next start begins.
+PROGRESS_EVERY = 5
+#: Starts every target gets in the first, cheap phase of the batch solver.
+FIRST_PHASE_STARTS = 2
+#: Iterations per start in that first phase: a start from a good seed
+#: converges in about 8; the rest go to the second phase.
+FIRST_PHASE_ITER = 15
+#: Rows the second phase aims at: enough to amortize numpy's per-call cost,
+#: few enough that parallel starts are not wasted work.
+TAIL_BATCH_ROWS = 1024
+#: Below this many running rows, a batch phase hands its targets on.
+TAIL_ROWS = 8
+#: Starts run side by side for the few targets left after the first phase.
+TAIL_PARALLEL = 8
+#: Below this E [m^2] (errors of about 1e-4) a start is close and may converge
+#: slowly (linearly, near a singular target) without being cut off.
+E_CLOSE = 1e-8
+#: A close start may run this many times ``max_iter`` before it is given up.
+CLOSE_ITER_FACTOR = 4
+
+
+def _solve(
+    prep: _Prepared,
+    Tt: npt.NDArray[np.float64],
+    q0: npt.NDArray[np.float64] | None,
+    rng: np.random.Generator,
+    tol_pos: float,
+    tol_rot: float,
+    max_iter: int,
+    restarts: int,
+    parallel: int,
+    first_start: int = 0,
+    stop_below: int = 0,
+) -> tuple[
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.bool_],
+    npt.NDArray[np.int64],
+    npt.NDArray[np.int64],
+]:
+    """LM over (target, start) rows.
+
+    ``Tt`` (m, 4, 4) are trusted targets.  Each target runs starts
+    ``first_start .. restarts`` (0 is q0 if given, then the nearest
+    seed-table entries, then random ones), ``parallel`` at a time, and is
+    finished by the first start that meets both tolerances.  With
+    ``stop_below``, the loop returns as soon as fewer rows are running (a
+    nearly empty batch costs as much per iteration as a full one); the
+    running rows' current q then counts as their target's best.
+
+    Returns the best q (m, n), its E, converged (m,), iterations (m,) and the
+    number of starts used (m,).
+    """
+    kin = prep.kin
+    n = kin.n
+    m = Tt.shape[0]
+    n_starts = 1 + restarts
+    k_near = min(NEAREST_SEEDS, n_starts)
+    _, idx = prep.tree.query(
+        _features(Tt, max(prep.reach, 1e-3)), k=k_near, eps=SEED_QUERY_EPS
+    )
+    near = _by_margin(kin, prep.seed_q[np.asarray(idx).reshape(m, k_near)])
+    if q0 is not None:
+        near = np.concatenate([_project(kin, q0)[:, None, :], near], axis=1)
+    n_listed = near.shape[1]
+
+    def seed_of(target, k):
+        out = np.empty((len(target), n))
+        listed = k < n_listed
+        out[listed] = near[target[listed], k[listed]]
+        rand = ~listed
+        if np.any(rand):
+            out[rand] = rng.uniform(kin.lo, kin.hi, size=(int(rand.sum()), n))
+        return out
+
+    best_q = near[:, 0].copy()
+    best_E = np.full(m, np.inf)
+    done = np.zeros(m, dtype=bool)
+    iters = np.zeros(m, dtype=np.int64)
+    used = np.zeros(m, dtype=np.int64)
+
+    # Row slot j of a target takes starts first + j, first + j + p, ...
+    p = max(1, min(parallel, n_starts - first_start))
+    tgt = np.repeat(np.arange(m), p)
+    k = first_start + np.tile(np.arange(p), m)
+    keep = k < n_starts
+    tgt, k = tgt[keep], k[keep]
+    np.maximum.at(used, tgt, k + 1)
+    q = seed_of(tgt, k)
+    rows = len(tgt)
+    lam = np.full(rows, LAMBDA0)
+    nu = np.full(rows, 2.0)
+    E = np.full(rows, np.inf)  # inf marks a fresh start, not yet evaluated
+    E_check = np.full(rows, np.inf)  # E at the last progress check
+    e = np.zeros((rows, 6))
+    J = np.zeros((rows, 6, n))
+    g = np.zeros((rows, n))
+    it = np.zeros(rows, dtype=np.int64)
+    fresh = np.ones(rows, dtype=bool)
+    cand = q.copy()
+    diag = np.arange(n)
+    tol_p2, tol_r2 = (0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2
+
+    while len(tgt):
+        # evaluate the candidates (fresh starts have E = inf: always accepted)
+        Tc, Jc_ = _fk_jac(kin, cand)
+        Jc = cast(npt.NDArray[np.float64], Jc_)
+        ec = _log_error(Tc, Tt[tgt])
+        Ec = 0.5 * np.einsum("ij,ij->i", ec, ec)
+        accept = Ec < E
+        # gain ratio: actual / predicted decrease (Madsen et al. eq. 2.21)
+        h = cand - q
+        pred = 0.5 * np.einsum("ij,ij->i", h, lam[:, None] * h + g)
+        ok = (pred > 0) & ~fresh
+        rho = np.where(ok, (np.where(ok, E, 0.0) - Ec) / np.where(ok, pred, 1.0), 0.0)
+        shrink = np.maximum(SHRINK_MIN, 1.0 - (2.0 * rho - 1.0) ** 3)
+        lam = np.where(accept, lam * shrink, lam * nu)
+        lam = np.where(fresh, LAMBDA0, np.maximum(lam, LAMBDA_MIN))
+        nu = np.where(accept, 2.0, 2.0 * nu)
+        np.copyto(cand, q, where=~accept[:, None])  # cand is ours: reuse it
+        q = cand
+        np.copyto(ec, e, where=~accept[:, None])
+        e = ec
+        np.copyto(Jc, J, where=~accept[:, None, None])
+        J = Jc
+        E = np.where(accept, Ec, E)
+        it += ~fresh
+        conv = (np.einsum("ij,ij->i", e[:, :3], e[:, :3]) <= tol_p2) & (
+            np.einsum("ij,ij->i", e[:, 3:], e[:, 3:]) <= tol_r2
+        )
+        if np.any(conv):
+            done[tgt[conv]] = True
+            best_q[tgt[conv]] = q[conv]
+            best_E[tgt[conv]] = E[conv]
+        # a start is spent when out of iterations, stuck (damping huge), or
+        # not halving E every PROGRESS_EVERY iterations (a local minimum)
+        check = (it % PROGRESS_EVERY == 0) & ~fresh
+        slow = check & (E > 0.5 * E_check) & (E > E_CLOSE)
+        E_check = np.where(check | fresh, E, E_check)
+        close = E <= E_CLOSE
+        out_of_iter = (it >= max_iter) & ~close | (it >= CLOSE_ITER_FACTOR * max_iter)
+        spent = (out_of_iter | (lam > LAMBDA_STUCK) | slow) & ~conv
+        finished = done[tgt]
+        leaving = spent | finished
+        if np.any(leaving):
+            np.add.at(iters, tgt[leaving], it[leaving])
+            s = np.flatnonzero(spent & ~finished)
+            s = s[np.argsort(-E[s])]  # the lowest E is written last
+            better = E[s] < best_E[tgt[s]]
+            best_E[tgt[s[better]]] = E[s[better]]
+            best_q[tgt[s[better]]] = q[s[better]]
+            k = np.where(spent, k + p, k)
+            stay = ~finished & (k < n_starts)
+            sel = np.flatnonzero(stay)
+            tgt, k, q, lam, nu, E, E_check, e, J, it, spent = (
+                tgt[sel], k[sel], q[sel], lam[sel], nu[sel], E[sel],
+                E_check[sel], e[sel], J[sel], it[sel], spent[sel],
+            )  # fmt: skip
+            if not len(tgt):
+                break
+            if len(tgt) < stop_below:
+                np.add.at(iters, tgt, it)
+                order = np.argsort(-E)
+                better = E[order] < best_E[tgt[order]]
+                sel = order[better]
+                best_E[tgt[sel]] = E[sel]
+                best_q[tgt[sel]] = q[sel]
+                break
+            if np.any(spent):
+                np.maximum.at(used, tgt[spent], k[spent] + 1)
+                q[spent] = seed_of(tgt[spent], k[spent])
+                E[spent], it[spent] = np.inf, 0
+        fresh = np.isinf(E)
+        # the LM step of every running row; fresh starts are evaluated as is
+        g = np.einsum("ikj,ik->ij", J, e)
+        H = np.ascontiguousarray(np.swapaxes(J, 1, 2)) @ J
+        H[:, diag, diag] += lam[:, None]
+        h = _spd_solve(H, g)
+        h = _limit_step(kin, q, h, J, e, lam)
+        big = np.abs(h).max(axis=1)
+        h *= np.minimum(1.0, MAX_STEP / np.where(big > 0, big, 1.0))[:, None]
+        cand = _project(kin, q + h)
+        if np.any(fresh):
+            cand[fresh] = q[fresh]
+
+    return best_q, best_E, done, iters, used
+
+
+# -- one target: the same method, with scalar bookkeeping ----------------------
+def _lam_arr(lam: float) -> npt.NDArray[np.float64]:
+    return np.array([lam])
+
+
+def _solve_one(
+    prep: _Prepared,
+    Tt: npt.NDArray[np.float64],
+    q0: npt.NDArray[np.float64] | None,
+    rng: np.random.Generator | int | None,
+    tol_pos: float,
+    tol_rot: float,
+    max_iter: int,
+    restarts: int,
+) -> tuple[npt.NDArray[np.float64], bool, int, int]:
+    """One target, starts one after another; returns q, converged, iterations, starts.
+
+    The same Levenberg-Marquardt iteration as :func:`_solve` (read that one
+    first); here each start is a plain Python loop over small arrays.
+    """
+    kin = prep.kin
+    n = kin.n
+    n_starts = 1 + restarts
+    k_near = min(NEAREST_SEEDS, n_starts)
+    _, idx = prep.tree.query(
+        _features(Tt[None], max(prep.reach, 1e-3))[0], k=k_near, eps=SEED_QUERY_EPS
+    )
+    seeds = list(_by_margin(kin, prep.seed_q[np.atleast_1d(idx)][None])[0])
+    if q0 is not None:
+        seeds.insert(0, _project(kin, q0))
+    tol_p2, tol_r2 = (0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2
+    eye = np.eye(n)
+    best_q, best_E = seeds[0], math.inf
+    total = 0
+    for start in range(n_starts):
+        if start < len(seeds):
+            q = seeds[start]
+        else:
+            if not isinstance(rng, np.random.Generator):
+                rng = check_rng(rng)  # made only when a random start is needed
+            q = rng.uniform(kin.lo, kin.hi)
+        T, J = _fk_jac_one(kin, q)
+        e = _log_error_one(T, Tt)
+        E = 0.5 * float(e @ e)
+        lam, nu, E_check = LAMBDA0, 2.0, E
+        it = 0
+        while True:
+            ep, er = e[:3], e[3:]
+            if float(ep @ ep) <= tol_p2 and float(er @ er) <= tol_r2:
+                return q, True, total + it, start + 1
+            if it >= CLOSE_ITER_FACTOR * max_iter or (it >= max_iter and E > E_CLOSE):
+                break
+            if lam > LAMBDA_STUCK:
+                break
+            if it and it % PROGRESS_EVERY == 0:
+                if E > 0.5 * E_check and E > E_CLOSE:
+                    break
+                E_check = E
+            it += 1
+            g = J.T @ e
+            h = cast(npt.NDArray[np.float64], np.linalg.solve(J.T @ J + lam * eye, g))
+            if kin.any_bounded and np.any(
+                kin.bounded & ((q + h < kin.lo) | (q + h > kin.hi))
+            ):
+                h = _limit_step(kin, q[None], h[None], J[None], e[None], _lam_arr(lam))
+                h = h[0]
+            big = float(np.abs(h).max())
+            if big > MAX_STEP:
+                h *= MAX_STEP / big
+            cand = _project(kin, q + h)
+            Tc, Jc = _fk_jac_one(kin, cand)
+            ec = _log_error_one(Tc, Tt)
+            Ec = 0.5 * float(ec @ ec)
+            if Ec < E:
+                h = cand - q
+                pred = 0.5 * float(h @ (lam * h + g))
+                rho = (E - Ec) / pred if pred > 0 else 0.0
+                lam *= max(SHRINK_MIN, 1.0 - (2.0 * rho - 1.0) ** 3)
+                nu = 2.0
+                q, J, e, E = cand, Jc, ec, Ec
+            else:
+                lam *= nu
+                nu *= 2.0
+            lam = max(lam, LAMBDA_MIN)
+        total += it
+        if E < best_E:
+            best_q, best_E = q, E
+    return best_q, False, total, n_starts
+
+
+def _solve_phased(prep, Tt, q0, rng, tol_pos, tol_rot, max_iter, restarts, parallel):
+    """Cheap first starts for all targets, then many starts side by side.
+
+    Most targets are solved by one of their first starts.  The rest would run
+    their restarts one after another in a nearly empty batch, where each
+    iteration costs as much as in a full one; so the second phase runs
+    :data:`TAIL_PARALLEL` starts at a time per target, and the last
+    :data:`TAIL_ROWS` or so targets finish in the one-target solver, each
+    continuing from where the batch left it.
+    """
+    first = min(restarts, FIRST_PHASE_STARTS - 1)
+    q, E, done, iters, used = _solve(
+        prep, Tt, q0, rng, tol_pos, tol_rot, min(max_iter, FIRST_PHASE_ITER), first,
+        parallel, stop_below=TAIL_ROWS,
+    )  # fmt: skip
+    left = np.flatnonzero(~done)
+    if len(left) > TAIL_ROWS and restarts > first:
+        # side by side only as far as the batch stays about TAIL_BATCH_ROWS wide
+        p2 = int(np.clip(TAIL_BATCH_ROWS // len(left), 1, TAIL_PARALLEL))
+        p2 = max(p2, parallel)
+        q2, E2, d2, i2, u2 = _solve(
+            prep, Tt[left], q[left], rng, tol_pos, tol_rot, max_iter,
+            restarts - first, p2, stop_below=TAIL_ROWS,
+        )  # fmt: skip
+        better = d2 | (E2 < E[left])
+        q[left[better]] = q2[better]
+        done[left] = d2
+        iters[left] += i2
+        used[left] += u2
+        left = left[~d2]
+    for i in left:
+        budget = max(0, restarts - int(used[i]))
+        qi, ok, it, starts = _solve_one(
+            prep, Tt[i], q[i], rng, tol_pos, tol_rot, max_iter, budget
+        )
+        q[i], done[i] = qi, ok
+        iters[i] += it
+        used[i] += starts
+    return q, done, iters, used
