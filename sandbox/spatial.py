@@ -36,6 +36,14 @@ __all__ = [
 ]
 
 
+def _finite(x: npt.ArrayLike, name: str) -> npt.NDArray[np.float64]:
+    """``x`` as float64, finite (NaN or inf would make scipy/LAPACK fail late)."""
+    arr = np.asarray(x, dtype=np.float64)
+    if not np.all(np.isfinite(arr)):
+        raise ShapeError(f"{name} must be finite, got NaN or inf")
+    return arr
+
+
 def _poses(T: npt.ArrayLike, name: str) -> npt.NDArray[np.float64]:
     """``T`` as float64 of shape (..., 4, 4) (a cheap shape gate, no rigidity test)."""
     try:
@@ -123,7 +131,7 @@ def orthonormalize(R: npt.ArrayLike) -> npt.NDArray[np.float64]:
     >>> bool(np.allclose(R.T @ R, np.eye(3)))
     True
     """
-    R = np.asarray(R, dtype=np.float64)
+    R = _finite(R, "R")
     U, _, Vt = np.linalg.svd(R)
     det = np.linalg.det(U @ Vt)
     D = np.ones(R.shape[:-2] + (3,))
@@ -139,14 +147,21 @@ def rotation_drift(R: npt.ArrayLike) -> npt.NDArray[np.float64]:
 
 def quat_xyzw_from_matrix(R: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """Rotation matrices (..., 3, 3) -> unit quaternions (..., 4), order x, y, z, w."""
-    R = np.asarray(R, dtype=np.float64)
-    quat = Rotation.from_matrix(R.reshape(-1, 3, 3)).as_quat()
+    R = _finite(R, "R")
+    try:
+        quat = Rotation.from_matrix(R.reshape(-1, 3, 3)).as_quat()
+    except ValueError as exc:  # scipy: a null or left-handed frame
+        raise ShapeError(f"R is not a rotation matrix: {exc}".split("\n")[0]) from None
     return quat.reshape(R.shape[:-2] + (4,))
 
 
 def matrix_from_quat_xyzw(quat_xyzw: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """Quaternions (..., 4) in x, y, z, w order -> rotation matrices (..., 3, 3)."""
-    quat = np.asarray(quat_xyzw, dtype=np.float64)
+    quat = _finite(quat_xyzw, "quat_xyzw")
+    if quat.shape[-1:] != (4,) or np.any(np.linalg.norm(quat, axis=-1) == 0):
+        raise ShapeError(
+            f"quat_xyzw needs shape (..., 4) and a nonzero norm, got shape {quat.shape}"
+        )
     R = Rotation.from_quat(quat.reshape(-1, 4)).as_matrix()
     return R.reshape(quat.shape[:-1] + (3, 3))
 

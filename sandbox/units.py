@@ -82,6 +82,10 @@ _UNARY: dict[type, Callable[[float], float]] = {
 }
 
 
+#: Longest text :func:`parse_pi` reads (a table value, not a program).
+PI_TEXT_MAX = 200
+
+
 def parse_pi(text: str) -> float:
     """Read a number or an arithmetic expression in ``pi``; never evaluates code.
 
@@ -106,9 +110,14 @@ def parse_pi(text: str) -> float:
     >>> round(parse_pi("-3*pi/4"), 6)
     -2.356194
     """
+    if len(text) > PI_TEXT_MAX:
+        raise UnitError(
+            f"expected a short pi expression such as 'pi/2' (at most {PI_TEXT_MAX} "
+            f"characters), got {len(text)} characters: {text[:40]!r}..."
+        )
     try:
         tree = ast.parse(text.strip(), mode="eval")
-    except SyntaxError:
+    except (SyntaxError, RecursionError, MemoryError):
         raise UnitError(
             f"expected a number or a pi expression such as 'pi/2', got {text!r}"
         ) from None
@@ -139,6 +148,8 @@ def parse_pi(text: str) -> float:
         value = walk(tree)
     except OverflowError:
         raise UnitError(f"value of {text!r} overflows") from None
+    except RecursionError:
+        raise UnitError(f"expression {text!r} is nested too deeply") from None
     if isinstance(value, complex) or not math.isfinite(value):
         raise UnitError(f"value of {text!r} is not a finite real number")
     return float(value)
@@ -233,6 +244,13 @@ class EncoderConverter:
     def counts_from_q(self, q: npt.ArrayLike) -> npt.NDArray[np.int64]:
         """Joint values (rad, m) -> nearest integer counts, shape of ``q``."""
         scaled = np.asarray(q, dtype=np.float64) * self.counts_per_unit
+        # counts must fit an int64 (2**63 is exact in float64)
+        if not np.all(np.abs(scaled) < 2.0**63):
+            bad = scaled[~(np.abs(scaled) < 2.0**63)].flat[0]
+            raise UnitError(
+                "encoder counts: expected finite joint values whose counts fit in "
+                f"64 bits, got {float(bad)!r} counts"
+            )
         return np.rint(scaled).astype(np.int64)
 
     def q_from_counts(self, counts: npt.ArrayLike) -> npt.NDArray[np.float64]:

@@ -41,6 +41,7 @@ class Returns:
     id: str
     call: Callable[[dict[str, Path]], Any]
     ok: Callable[[Any], bool]  # True when the returned failure is well formed
+    xfail: str = ""
 
 
 def ur5() -> DHRobot:
@@ -109,6 +110,15 @@ def _compare():
 #: or 'links') instead of a TableError; fix: robot = check_robot(robot) from
 #: sandbox._checks at the entry (check_q already does it).
 NAME_BUG = "robot given as a name: AttributeError instead of TableError"
+#: Trajectory.at([nan]) returns NaN positions (NaN in, NaN out, no error).
+TIME_NAN_BUG = "Trajectory.at(NaN time) returns NaN samples instead of refusing"
+#: sample_times(nan, rate) raises a bare ValueError (int(nan)).
+SAMPLE_TIMES_BUG = "sample_times(NaN duration): bare ValueError, not TrajectoryError"
+#: limit_usage(..., vmax=0): RuntimeWarning divide by zero (an error under -W error).
+LIMIT_USAGE_BUG = "limit_usage with a zero limit: divide-by-zero warning, no check"
+#: numeric IK on a 1e300 m target: RuntimeWarning overflow in dot (error under
+#: -W error) before reach_bound refuses it; result is success=False otherwise.
+OVERFLOW_BUG = "numeric IK, absurd 1e300 m target: overflow warning in the solver"
 
 
 def _grading():
@@ -482,6 +492,33 @@ RAISES: list[Raises] = [
         E.SandboxError,
         "shape|rows|samples",
     ),
+    Raises(
+        "trajectory-at-nan",
+        lambda f: _tr().plan(panda(), WP).at([NAN]),
+        E.SandboxError,
+        "finite",
+        xfail=TIME_NAN_BUG,
+    ),
+    Raises(
+        "sample-times-nan",
+        lambda f: _tr().sample_times(NAN, 100.0),
+        E.TrajectoryError,
+        "duration",
+        xfail=SAMPLE_TIMES_BUG,
+    ),
+    Raises(
+        "limit-usage-zero-vmax",
+        lambda f: _tr().limit_usage(
+            np.array([0.0, 1.0]),
+            np.ones((2, 7)),
+            np.ones((2, 7)),
+            np.zeros(7),
+            np.ones(7),
+        ),
+        E.TrajectoryError,
+        "vmax",
+        xfail=LIMIT_USAGE_BUG,
+    ),
     # -- plotting ------------------------------------------------------------------
     Raises(
         "plot-robot-count",
@@ -601,6 +638,17 @@ RETURNS: list[Returns] = [
     Returns(
         "numeric-unreachable-panda",
         lambda f: _ik().numeric(panda(), _pose(0, 0, 3), rng=0),
+        _failed_result,
+    ),
+    Returns(
+        "numeric-absurd-target",
+        lambda f: _ik().numeric(ur5(), _pose(1e300, 0, 0), rng=0),
+        _failed_result,
+        xfail=OVERFLOW_BUG,
+    ),
+    Returns(  # a target typed in millimetres: far beyond reach, a clean verdict
+        "numeric-mm-for-m",
+        lambda f: _ik().numeric(ur5(), _pose(400.0, 100.0, 300.0), rng=0),
         _failed_result,
     ),
 ]

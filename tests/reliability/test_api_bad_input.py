@@ -20,7 +20,7 @@ def files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     return make_files(tmp_path_factory.mktemp("api_bad_inputs"))
 
 
-def _param(case: Raises):
+def _param(case: Raises | Returns):
     marks = [pytest.mark.xfail(strict=True, reason=case.xfail)] if case.xfail else []
     return pytest.param(case, id=case.id, marks=marks)
 
@@ -43,7 +43,7 @@ def test_api_raises_a_precise_error(case: Raises, files):
     tally("bad_input_api_ok")
 
 
-@pytest.mark.parametrize("case", RETURNS, ids=[c.id for c in RETURNS])
+@pytest.mark.parametrize("case", [_param(c) for c in RETURNS])
 def test_api_returns_a_failure_as_data(case: Returns, files):
     tally("bad_input_api")
     result = case.call(files)
