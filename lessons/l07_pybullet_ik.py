@@ -65,7 +65,7 @@ def _raw(arm, T, **kwargs):
     pos = T[:3, 3].tolist()
     orn = spatial.quat_xyzw_from_matrix(T[:3, :3]).tolist()
     out = pb.calculateInverseKinematics(
-        arm.body, arm.ee_index, pos, orn, physicsClientId=arm._cid(), **kwargs
+        arm.body, arm.ee_index, pos, orn, physicsClientId=arm.client, **kwargs
     )
     return np.asarray(out, dtype=np.float64)
 

@@ -18,7 +18,9 @@ Attributes of an open session: ``client`` (the ``physicsClientId``), ``body``
 (the body id), ``n`` (movable joints on the chain to the end effector),
 ``joint_indices`` (their PyBullet joint indices, base to tip), ``ee_index``
 (the end-effector link index), ``frame_indices`` (the links after joints
-1..n), ``qlim`` (n, 2) as PyBullet read it, and ``link_index(name)``.
+1..n), ``qlim`` (n, 2) as PyBullet read it, and ``link_index(name)``.  Code
+that calls PyBullet itself takes the id from ``client_id()`` (which refuses a
+closed session) and checks joint vectors with ``check_q(q)``.
 
 Rules it follows (STYLE.md section 8):
 
@@ -302,7 +304,18 @@ class BulletArm:
         except Exception:  # noqa: S110 - interpreter shutdown: nothing to do
             pass
 
-    def _cid(self) -> int:
+    def client_id(self) -> int:
+        """Return the open session's ``physicsClientId``.
+
+        For direct PyBullet calls: the same value as the attribute ``client``,
+        which reads None once the session is closed, whereas this method
+        refuses a closed session.
+
+        Raises
+        ------
+        BulletError
+            If the session is closed.
+        """
         if self.client is None:
             raise BulletError(
                 "BulletArm: the session is closed; open a new one with "
@@ -339,7 +352,19 @@ class BulletArm:
         return self._names[name]
 
     # -- kinematics ------------------------------------------------------------
-    def _check_q(self, q: npt.ArrayLike, name: str = "q") -> npt.NDArray[np.float64]:
+    def check_q(self, q: npt.ArrayLike, name: str = "q") -> npt.NDArray[np.float64]:
+        """Return ``q`` as float64 of shape (..., n) for this arm, or raise.
+
+        For an arm built from a :class:`~sandbox.dh.DHRobot` this is
+        :func:`sandbox._checks.check_q` on that robot; for an arm loaded with
+        :meth:`from_urdf`, the last axis must be ``n`` and every value finite.
+
+        Raises
+        ------
+        ShapeError
+            On a wrong last axis or non-finite values; the message names
+            ``name``.
+        """
         if self.robot is not None:
             arr = check_q(self.robot, q, name)
         else:
@@ -353,8 +378,8 @@ class BulletArm:
 
     def set_q(self, q: npt.ArrayLike) -> None:
         """Reset the joints to ``q`` (shape (n,), rad or m) with zero velocity."""
-        cid = self._cid()
-        q = self._check_q(q)
+        cid = self.client_id()
+        q = self.check_q(q)
         if q.shape != (self.n,):
             raise ShapeError(
                 f"set_q needs one configuration, shape ({self.n},), got {q.shape}"
@@ -363,7 +388,7 @@ class BulletArm:
             pb.resetJointState(self.body, j, float(value), 0.0, physicsClientId=cid)
 
     def _link_pose(self, link: int, exact: bool) -> npt.NDArray[np.float64]:
-        cid = self._cid()
+        cid = self.client_id()
         if link == -1:  # PyBullet places the root by its COM frame, exactly
             pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=cid)
             return _pose(pos, orn) @ self._T_com_link[-1]
@@ -430,9 +455,9 @@ class BulletArm:
             reaches ``t[k]``, so it lags behind (gains and timing, bullet3
             issues 2333, 2140).
         """
-        cid = self._cid()
+        cid = self.client_id()
         t = np.asarray(t, dtype=np.float64)
-        q = self._check_q(q)
+        q = self.check_q(q)
         if t.ndim != 1 or q.shape != (t.size, self.n):
             raise ShapeError(
                 f"replay needs t of shape (m,) and q of shape (m, {self.n}), got "
@@ -474,7 +499,7 @@ class BulletArm:
 
     def joint_positions(self) -> npt.NDArray[np.float64]:
         """Current joint values as PyBullet holds them, shape (n,)."""
-        cid = self._cid()
+        cid = self.client_id()
         states = pb.getJointStates(
             self.body, list(self.joint_indices), physicsClientId=cid
         )
@@ -510,7 +535,7 @@ class BulletArm:
         """
         from PIL import Image
 
-        cid = self._cid()
+        cid = self.client_id()
         if not self._visuals:
             raise BulletError(
                 "snapshot: expected a session with visual geometry, got one opened "

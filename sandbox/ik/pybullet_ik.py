@@ -61,7 +61,7 @@ def movable_joints(arm: BulletArm) -> tuple[int, ...]:
     value per joint in this tuple: the arm's own joints and any others (a
     gripper's fingers in a vendor URDF).
     """
-    cid = arm._cid()
+    cid = arm.client_id()
     return tuple(
         j
         for j in range(pb.getNumJoints(arm.body, physicsClientId=cid))
@@ -119,7 +119,7 @@ def null_space_from_limits(
     rest : array_like, shape (dof,), optional
         Preferred configuration; default the middle of the limits.
     """
-    cid = arm._cid()
+    cid = arm.client_id()
     lim = np.array(
         [
             pb.getJointInfo(arm.body, j, physicsClientId=cid)[8:10]
@@ -239,7 +239,7 @@ def bullet_ik(
         raise BulletError(
             f"bullet_ik resolves: expected an integer >= 1, got {resolves!r}"
         )
-    cid = arm._cid()
+    cid = arm.client_id()
     dofs = movable_joints(arm)
     dof = len(dofs)
     where = [dofs.index(j) for j in arm.joint_indices]
@@ -259,7 +259,7 @@ def bullet_ik(
     if q_start is None:
         q = np.clip(np.zeros(robot.n), qlim[:, 0], qlim[:, 1])
     else:
-        q = arm._check_q(q_start, "q_start").copy()
+        q = arm.check_q(q_start, "q_start").copy()
         if q.shape != (arm.n,):
             raise BulletError(
                 f"bullet_ik q_start: expected shape ({arm.n},), got {q.shape}"
