@@ -142,7 +142,7 @@ def _nb_eval_py(q, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool,
 def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, a, ca, sa, twist, zoff,
               base, tool, standard, lo, hi, mid, bounded, tol_p2, tol_r2,
               max_iter, params, out_q, out_conv, out_iters, out_starts):  # fmt: skip
-    """The LM iteration of :func:`_solve_one` over every target, compiled."""
+    """The LM iteration of ``_lm_numpy._solve_one`` over every target, compiled."""
     lam0, lam_min, lam_stuck, max_step, e_close, shrink_min = (
         params[0], params[1], params[2], params[3], params[4], params[5],
     )  # fmt: skip
