@@ -29,9 +29,9 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_rng, check_robot
+from sandbox._checks import check_pose, check_rng, check_robot
 from sandbox.dh import DHRobot, random_q
-from sandbox.errors import SandboxError
+from sandbox.errors import SandboxError, ShapeError
 from sandbox.spatial import invert_pose, orthonormalize, pose_error, rpy_from_matrix
 
 __all__ = [
@@ -286,6 +286,12 @@ def hand_eye(A: npt.NDArray, D: npt.NDArray) -> npt.NDArray:
     """
     from scipy.spatial.transform import Rotation
 
+    A, D = check_pose(A, "A"), check_pose(D, "D")
+    if A.ndim != 3 or A.shape != D.shape or len(A) < 2:
+        raise ShapeError(
+            f"hand_eye: A and D need the same shape (m, 4, 4) with m >= 2, got "
+            f"{A.shape} and {D.shape}"
+        )
     a = Rotation.from_matrix(A[:, :3, :3]).as_rotvec()
     d = Rotation.from_matrix(D[:, :3, :3]).as_rotvec()
     H = d.T @ a  # sum of d_i a_i^T

@@ -23,6 +23,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
+from sandbox._checks import check_robot
 from sandbox._io import atomic_write_text
 from sandbox.dh import CONVENTIONS, JOINT_KINDS, DHLink, DHRobot
 from sandbox.errors import TableError
@@ -95,6 +96,11 @@ def load_robot(robot: str | os.PathLike[str]) -> DHRobot:
     >>> load_robot("ur5").n
     6
     """
+    if not isinstance(robot, (str, os.PathLike)):
+        raise TableError(
+            f"robot: expected a built-in name or a path to a .toml table, got "
+            f"{type(robot).__name__} {robot!r:.60}"
+        )
     text = os.fspath(robot)
     builtins = _robot_files()
     if not text.strip():
@@ -207,6 +213,15 @@ def loads(text: str, where: str = "<table>") -> DHRobot:
     ------
     TableError
     """
+    if not isinstance(text, str):
+        raise TableError(
+            f"{where}: expected the TOML text as a str, got {type(text).__name__}"
+            + (
+                " (decode it first: data.decode('utf-8'))"
+                if isinstance(text, bytes)
+                else ""
+            )
+        )
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -370,6 +385,7 @@ def dumps(robot: DHRobot) -> str:
     that saving and loading gives exactly the same links.  Base and tool go
     through xyz/rpy, which reproduces them to about 1e-16.
     """
+    robot = check_robot(robot)
     lines = [
         f"name = {_string(robot.name)}",
         f"convention = {_string(robot.convention)}",

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from sandbox.errors import GradingError
 from sandbox.grading.report import Check, Failure, Finding, GradeReport
 from sandbox.grading.runner import DEFAULT_TIMEOUT_S, Output, run_student
 from sandbox.grading.spec import LESSONS, Case, ExerciseSpec, Mistake
@@ -329,6 +330,13 @@ def grade(
     """
     from sandbox.grading.exercises import get_exercise
 
+    if not isinstance(exercise, (str, ExerciseSpec)):
+        raise GradingError(
+            f"exercise: expected a name such as 'link-sdh' or an ExerciseSpec, got "
+            f"{type(exercise).__name__} {exercise!r:.40}"
+        )
+    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool):
+        raise GradingError(f"seed: expected an integer, got {seed!r}")
     spec = get_exercise(exercise) if isinstance(exercise, str) else exercise
     cases = case_list(spec, seed)
     run = run_student(path, spec.function, [c.args for c in cases], timeout=timeout)

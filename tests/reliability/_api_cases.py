@@ -110,6 +110,8 @@ def _compare():
 #: or 'links') instead of a TableError; fix: robot = check_robot(robot) from
 #: sandbox._checks at the entry (check_q already does it).
 NAME_BUG = "robot given as a name: AttributeError instead of TableError"
+#: write_csv writes NaN samples into the file as "nan" (a NaN leaving via a file).
+CSV_NAN_BUG = "write_csv writes non-finite samples as 'nan' instead of refusing"
 #: Trajectory.at([nan]) returns NaN positions (NaN in, NaN out, no error).
 TIME_NAN_BUG = "Trajectory.at(NaN time) returns NaN samples instead of refusing"
 #: sample_times(nan, rate) raises a bare ValueError (int(nan)).
@@ -209,6 +211,26 @@ RAISES: list[Raises] = [
         lambda f: DHRobot([DHLink()], tool=_skewed()),
         E.SandboxError,
         "tool|rigid|orthonormal",
+    ),
+    Raises("load-int", lambda f: sandbox.load_robot(5), E.TableError, "got int 5"),
+    Raises("load-none", lambda f: sandbox.load_robot(None), E.TableError, "NoneType"),
+    Raises(
+        "loads-bytes",
+        lambda f: sandbox.tables.loads(b"name = 'x'"),
+        E.TableError,
+        "decode",
+    ),
+    Raises(
+        "dumps-name",
+        lambda f: sandbox.tables.dumps("ur5"),
+        E.TableError,
+        r"load_robot\('ur5'\)",
+    ),
+    Raises(
+        "save-to-folder",
+        lambda f: sandbox.tables.save(ur5(), f["dir"]),
+        E.OutputError,
+        "folder",
     ),
     # -- FK and Jacobian -----------------------------------------------------------
     Raises(
@@ -544,6 +566,27 @@ RAISES: list[Raises] = [
         E.SandboxError,
         "shape|qdd",
     ),
+    Raises(
+        "hand-eye-shapes",
+        lambda f: _compare().hand_eye(EYE, np.eye(3)),
+        E.ShapeError,
+        r"\(\.\.\., 4, 4\)",
+    ),
+    Raises(
+        "hand-eye-empty",
+        lambda f: _compare().hand_eye(np.zeros((0, 4, 4)), np.zeros((0, 4, 4))),
+        E.ShapeError,
+        "m >= 2",
+    ),
+    Raises(
+        "write-csv-nan",
+        lambda f: _tr().write_csv(
+            f["out"] / "nan.csv", panda(), [0.0], WP[:1] * NAN, WP[:1], WP[:1]
+        ),
+        E.SandboxError,
+        "finite",
+        xfail=CSV_NAN_BUG,
+    ),
     # -- grading -------------------------------------------------------------------
     Raises(
         "grade-unknown",
@@ -568,6 +611,18 @@ RAISES: list[Raises] = [
         lambda f: _grading().grade("link-sdh", f["student_nofunc"], timeout=-1),
         E.GradingError,
         "timeout",
+    ),
+    Raises(
+        "grade-exercise-int",
+        lambda f: _grading().grade(5, f["png_py"]),
+        E.GradingError,
+        "exercise",
+    ),
+    Raises(
+        "grade-seed-text",
+        lambda f: _grading().grade("link-sdh", f["student_nofunc"], seed="x"),
+        E.GradingError,
+        "seed",
     ),
     # -- units and spatial ---------------------------------------------------------
     Raises(
