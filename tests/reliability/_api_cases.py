@@ -123,6 +123,17 @@ LIMIT_USAGE_BUG = "limit_usage with a zero limit: divide-by-zero warning, no che
 OVERFLOW_BUG = "numeric IK, absurd 1e300 m target: overflow warning in the solver"
 
 
+def _with_arm(use: Callable[[Any], Any]) -> Any:
+    with _bullet().BulletArm(ur5(), visuals=False) as arm:
+        return use(arm)
+
+
+def _closed_arm() -> Any:
+    arm = _bullet().BulletArm(ur5(), visuals=False)
+    arm.close()
+    return arm
+
+
 def _grading():
     import sandbox.grading as grading
 
@@ -392,6 +403,30 @@ RAISES: list[Raises] = [
         lambda f: _bullet().BulletArm.from_urdf(f["png"]),
         E.BulletError,
         "robot.png",
+    ),
+    Raises(
+        "bullet-fk-count",
+        lambda f: _with_arm(lambda arm: arm.fk([0.0] * 5)),
+        E.ShapeError,
+        r"got \(5,\)",
+    ),
+    Raises(
+        "bullet-set-q-nan",
+        lambda f: _with_arm(lambda arm: arm.set_q([NAN] * 6)),
+        E.ShapeError,
+        "finite",
+    ),
+    Raises(
+        "bullet-link-unknown",
+        lambda f: _with_arm(lambda arm: arm.link_index("tool1")),
+        E.BulletError,
+        "tool1",
+    ),
+    Raises(
+        "bullet-closed-session",
+        lambda f: _closed_arm().fk([0.0] * 6),
+        E.BulletError,
+        "closed",
     ),
     Raises(
         "matlab-garbage",

@@ -52,6 +52,14 @@ def test_lesson_twice_same_numbers_and_png_bytes(tmp_path, capsys):
         assert code == 0
         runs.append(out / "l01_units")
     capsys.readouterr()
+    # every file written stays inside the folder given with --out
+    stray = [
+        p
+        for p in tmp_path.rglob("*")
+        if p.is_file()
+        and not any(p.is_relative_to(tmp_path / f"run{k}") for k in (0, 1))
+    ]
+    assert not stray, stray
     a, b = (_files(r) for r in runs)
     assert sorted(a) == sorted(b)
     pngs = [name for name in a if name.endswith(".png")]

@@ -295,3 +295,24 @@ def test_grader_never_modifies_student_files(tmp_path):
     assert not list(folder.rglob("__pycache__")), (
         "bytecode written next to a student file"
     )
+
+
+def test_folder_outputs_stay_inside_the_folder(tmp_path, capsys):
+    """urdf --all and a graded folder write only inside the folder they were given."""
+    import shutil
+
+    from sandbox.cli import main
+
+    students = tmp_path / "class"
+    students.mkdir()
+    shutil.copy(RIGHT / "right" / "link-sdh.py", students / "ana.py")
+    shutil.copy(RIGHT / "right" / "link-sdh.py", students / "ben.py")
+    before = {p for p in tmp_path.parent.rglob("*") if p.is_file()}
+    assert main(["urdf", "--all", "-o", str(tmp_path / "urdf")]) == 0
+    assert main(["grade", "link-sdh", str(students)]) == 0
+    capsys.readouterr()
+    new = {p for p in tmp_path.parent.rglob("*") if p.is_file()} - before
+    assert new and all(
+        p.is_relative_to(tmp_path / "urdf") or p.is_relative_to(students) for p in new
+    ), sorted(map(str, new))
+    assert {p.suffix for p in new} <= {".urdf", ".csv"}
