@@ -33,8 +33,10 @@ LIMIT_COLOUR = "#d62728"
 #: (an exact 0 has no place on a log axis).
 ERROR_FLOOR = 1e-17
 #: A peak counts as over its limit (drawn in red) beyond this relative excess:
-#: toppra's own samples overshoot by ~1e-3 (REFERENCE.md), rounding by ~1e-15.
-PEAK_RTOL = 1e-6
+#: the velocity tolerance the planner promises (sandbox.trajectory.VEL_TOL,
+#: 0.1%), so a trajectory the planner accepts is not painted as a violation
+#: while toppra's raw defaults (0.3% and 6.6% over, lesson 9) still are.
+PEAK_RTOL = 1e-3
 
 
 def _array(value: npt.ArrayLike, shape: tuple[int, ...], name: str) -> np.ndarray:
