@@ -116,6 +116,22 @@ def frames_single(robot: DHRobot, q: npt.NDArray[np.float64]) -> list[list[float
 
 
 # -- batches, (N, 3) columns ------------------------------------------------------
+def _rotate(u, v, c, s, t1, t2) -> None:
+    """In place: ``u, v <- c u + s v,  c v - s u`` (t1, t2 are scratch)."""
+    np.multiply(s, v, out=t1)
+    np.multiply(s, u, out=t2)
+    u *= c
+    u += t1
+    v *= c
+    v -= t2
+
+
+def _translate(p, length, axis, t1) -> None:
+    """In place: ``p <- p + length * axis``."""
+    np.multiply(length, axis, out=t1)
+    p += t1
+
+
 def _chain_block(
     robot: DHRobot,
     c_all: npt.NDArray[np.float64],
@@ -127,31 +143,33 @@ def _chain_block(
     """Write frames of one chunk into ``out``: (N, n+1, 4, 4) or (N, 4, 4).
 
     Columns are held as (3, N) arrays and joint values as contiguous (N,)
-    rows, so every operation broadcasts along the fast axis.
+    rows, so every operation broadcasts along the fast axis, and updated in
+    place with two scratch arrays: no temporaries are allocated per link.
+    The arithmetic is the same, in the same order, as :func:`frames_single`.
     """
     N = c_all.shape[0]
     B = robot.base
     x, y, z, p = (np.repeat(B[:3, k, None], N, axis=1) for k in range(4))
+    t1, t2 = np.empty((3, N)), np.empty((3, N))
     c_all, s_all, d_all = (np.ascontiguousarray(v.T) for v in (c_all, s_all, d_all))
     standard = robot.convention == "standard"
     if all_frames:
         out[:, 0] = B
     for i, (a, ca, sa, twist, z_offset) in enumerate(robot._link_constants):
         c, s, d = c_all[i], s_all[i], d_all[i]
-        if not standard and twist:
-            y, z = ca * y + sa * z, ca * z - sa * y
+        if not standard and twist:  # MDH: Rx(alpha) Tx(a) first
+            _rotate(y, z, ca, sa, t1, t2)
         if not standard and a != 0.0:
-            p = p + a * x
-        x, y = c * x + s * y, c * y - s * x
-        if z_offset:
-            p = p + d * z
-        if standard and a != 0.0:
-            p = p + a * x
+            _translate(p, a, x, t1)
+        _rotate(x, y, c, s, t1, t2)  # Rz(theta)
+        if z_offset:  # Tz(d)
+            _translate(p, d, z, t1)
+        if standard and a != 0.0:  # SDH: Tx(a) Rx(alpha) last
+            _translate(p, a, x, t1)
         if standard and twist:
-            y, z = ca * y + sa * z, ca * z - sa * y
+            _rotate(y, z, ca, sa, t1, t2)
         if all_frames:
-            frame = out[:, i + 1]
-            _store(frame, x, y, z, p)
+            _store(out[:, i + 1], x, y, z, p)
     if not all_frames:
         _store(out, x, y, z, p)
 
