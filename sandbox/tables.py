@@ -233,9 +233,9 @@ def loads(text: str, where: str = "<table>") -> DHRobot:
     rd.check_keys(units, _UNIT_KEYS, "units")
     length_unit = units.get("length", "m")
     angle_unit = units.get("angle", "rad")
-    if length_unit not in LENGTH_UNITS:
+    if not isinstance(length_unit, str) or length_unit not in LENGTH_UNITS:
         raise rd.fail("units.length", f"expected 'm' or 'mm', got {length_unit!r}")
-    if angle_unit not in ANGLE_UNITS:
+    if not isinstance(angle_unit, str) or angle_unit not in ANGLE_UNITS:
         raise rd.fail("units.angle", f"expected 'rad' or 'deg', got {angle_unit!r}")
     lu, au = length_unit, angle_unit
 

@@ -207,3 +207,26 @@ def test_saved_tables_load_back_identically(robot):
     assert back.name == robot.name
     np.testing.assert_allclose(back.base, robot.base, rtol=0, atol=1e-15)
     np.testing.assert_allclose(back.tool, robot.tool, rtol=0, atol=1e-15)
+
+
+#: Values of every TOML type (and a few strange numbers), for the key x value grid.
+EVERY_TYPE = ("[]", "{}", "{ a = 1 }", "true", "1979-05-27", '"text"', "1e400", "-0",
+              "[[1]]", '["pi", "pi", "pi"]', '"pi/0"', "nan")  # fmt: skip
+
+
+@pytest.mark.parametrize("name", ["ur5", "stanford", "panda"])
+def test_every_key_with_every_value_type(name):
+    """Each ``key = value`` line of a table, its value replaced by each type.
+
+    Deterministic (runs every time): found ``[units] length = []`` raising
+    ``TypeError: unhashable type: 'list'`` from the unit lookup.
+    """
+    lines = TEXTS[name].splitlines(keepends=True)
+    keyed = [j for j, line in enumerate(lines) if KEY_LINE.match(line)]
+    for j in keyed:
+        m = KEY_LINE.match(lines[j])
+        assert m is not None
+        indent, key, eq, _ = m.groups()
+        for value in EVERY_TYPE:
+            mutated_lines = [*lines[:j], f"{indent}{key}{eq}{value}\n", *lines[j + 1 :]]
+            check("".join(mutated_lines))
