@@ -126,8 +126,8 @@ def step_3_pinv_vs_damped(nr: Narrator) -> None:
         f"""Start {Q5_START:g} rad from the singularity (q5 = {Q5_START:g}) and
         ask for a pose {Q5_TARGET:g} rad away in q5 and {Q4_CHANGE:g} rad in q4.
         Plain Newton takes dq = pinv(J) e
-        (sandbox.ik.numerical.pinv_newton_steps); damped least squares takes dq = J^T (J J^T + lambda^2 I)^-1 e
-        with lambda = {DLS_LAMBDA:g}."""
+        (sandbox.ik.numerical.pinv_newton_steps); damped least squares
+        takes dq = J^T (J J^T + lambda^2 I)^-1 e with lambda = {DLS_LAMBDA:g}."""
     )
     h = numerical.pinv_newton_steps(robot, T, q0, N_STEPS)
     q, dls_step, dls_rot = q0.copy(), [], [spatial.pose_error(robot.fkine(q0), T)[1]]
