@@ -76,3 +76,30 @@ def test_no_reliability_file_shadows_another_test_module():
         if p.parent != Path(__file__).parent
     }
     assert not ours & others
+
+
+FAILING_PROPERTY = """
+from hypothesis import given, strategies as st
+
+
+@given(st.integers())
+def test_fails(i):
+    assert i < 5
+"""
+
+
+def test_a_failing_property_is_reported_not_an_internal_error(tmp_path):
+    """Under the project's warnings-as-errors, a failing hypothesis test must show
+    its falsifying example (exit 1), not crash the whole run (INTERNALERROR,
+    exit 3): hypothesis' patch writer imports libcst, which warns through
+    mypy_extensions."""
+    (tmp_path / "test_failing_property.py").write_text(FAILING_PROPERTY, "utf-8")
+    proc = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+         "-c", str(ROOT / "pyproject.toml"), "--rootdir", str(tmp_path),
+         str(tmp_path / "test_failing_property.py")],
+        capture_output=True, text=True, cwd=tmp_path, timeout=120, check=False,
+    )  # fmt: skip
+    assert "INTERNALERROR" not in proc.stdout + proc.stderr, proc.stdout[-2000:]
+    assert proc.returncode == 1, proc.stdout[-2000:]
+    assert "Falsifying example" in proc.stdout
