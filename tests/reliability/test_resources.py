@@ -308,6 +308,7 @@ def test_folder_outputs_stay_inside_the_folder(tmp_path, capsys):
     shutil.copy(RIGHT / "right" / "link-sdh.py", students / "ana.py")
     shutil.copy(RIGHT / "right" / "link-sdh.py", students / "ben.py")
     before = {p for p in tmp_path.parent.rglob("*") if p.is_file()}
+    hashes = _digest(students)
     assert main(["urdf", "--all", "-o", str(tmp_path / "urdf")]) == 0
     assert main(["grade", "link-sdh", str(students)]) == 0
     capsys.readouterr()
@@ -316,3 +317,5 @@ def test_folder_outputs_stay_inside_the_folder(tmp_path, capsys):
         p.is_relative_to(tmp_path / "urdf") or p.is_relative_to(students) for p in new
     ), sorted(map(str, new))
     assert {p.suffix for p in new} <= {".urdf", ".csv"}
+    # folder grading adds its CSV and leaves every submission as it was
+    assert {k: v for k, v in _digest(students).items() if k.endswith(".py")} == hashes
