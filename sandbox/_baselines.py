@@ -35,6 +35,7 @@ from sandbox._traj_common import (
     LimitReport,
     check_limits,
     check_waypoints,
+    finite_times,
     limit_usage,
     sample_times,
 )
@@ -88,7 +89,7 @@ class Baseline:
 
     def at(self, times: npt.ArrayLike) -> tuple[npt.NDArray[np.float64], ...]:
         """Evaluate at times [s] (clipped): ``t (k,), q, qd, qdd (k, n)``."""
-        t = np.clip(np.asarray(times, dtype=np.float64).reshape(-1), 0, self.duration)
+        t = np.clip(finite_times(times), 0, self.duration)
         starts = self.waypoint_times
         seg = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, starts.size - 2)
         T = self.segment_durations[seg]

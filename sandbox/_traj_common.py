@@ -233,8 +233,16 @@ def limit_usage(
     LimitReport
     """
     t = np.asarray(t, dtype=np.float64)
-    vr = np.abs(np.asarray(qd, dtype=np.float64)) / np.asarray(vmax, dtype=np.float64)
-    ar = np.abs(np.asarray(qdd, dtype=np.float64)) / np.asarray(amax, dtype=np.float64)
+    limits = {}
+    for name, value in (("vmax", vmax), ("amax", amax)):
+        arr = np.asarray(value, dtype=np.float64)
+        if not np.all(arr > 0):  # also catches NaN
+            raise TrajectoryError(
+                f"limit_usage {name}: expected positive limits, got {arr.tolist()!r}"
+            )
+        limits[name] = arr
+    vr = np.abs(np.asarray(qd, dtype=np.float64)) / limits["vmax"]
+    ar = np.abs(np.asarray(qdd, dtype=np.float64)) / limits["amax"]
     iv, ia = vr.argmax(axis=0), ar.argmax(axis=0)
     cols = np.arange(vr.shape[1])
     return LimitReport(
@@ -247,10 +255,27 @@ def limit_usage(
     )
 
 
+def finite_times(times: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """Sample times as a flat float64 array; NaN or inf is a TrajectoryError."""
+    try:
+        t = np.asarray(times, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise TrajectoryError(f"times must be numbers [s], got {times!r}") from None
+    if not np.all(np.isfinite(t)):
+        raise TrajectoryError(
+            f"times must be finite numbers [s], got {t[~np.isfinite(t)][0]!r}"
+        )
+    return t
+
+
 def sample_times(duration: float, rate: float) -> npt.NDArray[np.float64]:
     """Times ``0, 1/rate, ...`` up to ``duration``, which is always included."""
     if not (isinstance(rate, (int, float)) and math.isfinite(rate) and rate > 0):
         raise TrajectoryError(f"rate must be a positive number of Hz, got {rate!r}")
+    if not (math.isfinite(duration) and duration >= 0):
+        raise TrajectoryError(
+            f"duration must be a finite number of seconds >= 0, got {duration!r}"
+        )
     k = int(math.floor(duration * rate + 1e-9))
     t = np.arange(k + 1) / rate
     if duration - t[-1] > 1e-12:

@@ -156,6 +156,12 @@ def write_csv(
             raise TrajectoryError(
                 f"{name} needs shape ({t.shape[0]}, {robot.n}), got {b.shape}"
             )
+    for name, b in zip(("t", "q", "qd", "qdd"), [t, *blocks], strict=True):
+        if not np.all(np.isfinite(b)):
+            raise TrajectoryError(
+                f"write_csv {name}: samples must be finite, got NaN or inf; "
+                "nothing was written"
+            )
     counts = None if encoder is None else encoder.counts_from_q(blocks[0])
     if deg:
         revolute = ~robot.is_prismatic

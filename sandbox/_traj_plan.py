@@ -17,6 +17,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.interpolate import CubicSpline
 
+from sandbox._checks import check_robot
 from sandbox._toppra import import_toppra
 from sandbox._traj_common import (
     ACC_TOL,
@@ -325,6 +326,7 @@ def plan(
     (1.5, True)
     """
     t_start = time.perf_counter()
+    robot = check_robot(robot)
     wp = check_waypoints(robot, waypoints)
     vlim, alim = check_limits(robot, vmax, amax)
     if not (isinstance(grid_per_segment, int) and grid_per_segment >= 1):

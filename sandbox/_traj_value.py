@@ -12,7 +12,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.interpolate import CubicSpline
 
-from sandbox._traj_common import LimitReport, sample_times
+from sandbox._traj_common import LimitReport, finite_times, sample_times
 
 __all__ = ["Trajectory"]
 
@@ -121,7 +121,7 @@ class Trajectory:
         q, qd, qdd : ndarray, shape (k, n)
             rad, rad/s, rad/s^2 (m, m/s, m/s^2 for prismatic joints).
         """
-        t = np.clip(np.asarray(times, dtype=np.float64).reshape(-1), 0, self.duration)
+        t = np.clip(finite_times(times), 0, self.duration)
         starts = np.array([p.t0 for p in self._pieces])
         which = np.clip(
             np.searchsorted(starts, t, side="right") - 1, 0, starts.size - 1

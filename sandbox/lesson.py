@@ -211,8 +211,12 @@ class Narrator:
 
     def path(self, name: str) -> Path:
         """Path of a file in this lesson's folder (for functions that write one)."""
-        if Path(name).name != name:
-            raise SandboxError(f"lesson file names must be plain names, got {name!r}")
+        # "..", "." and "" pass the Path(name).name test but leave the folder.
+        if Path(name).name != name or name in ("", ".", ".."):
+            raise SandboxError(
+                f"lesson file names must be plain names such as 'frames.png', "
+                f"got {name!r}"
+            )
         return Path(self.out_dir) / name
 
     def save(self, fig: Any, name: str, *, caption: str = "") -> Path:

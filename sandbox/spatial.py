@@ -23,6 +23,7 @@ from sandbox.errors import ShapeError
 
 __all__ = [
     "rotation_angle",
+    "distance",
     "pose_error",
     "pose_error_vector",
     "orthonormalize",
@@ -76,6 +77,16 @@ def rotation_angle(R: npt.ArrayLike) -> npt.NDArray[np.float64]:
     return np.arctan2(sin, cos)
 
 
+def distance(a: npt.ArrayLike, b: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """Euclidean distance of 3-vectors, shape (...,), without overflow.
+
+    ``hypot`` scales before squaring, so a target typed in the wrong unit
+    (1e300 m) gives a huge distance rather than an overflow to inf.
+    """
+    v = np.asarray(a, dtype=np.float64) - np.asarray(b, dtype=np.float64)
+    return np.hypot(np.hypot(v[..., 0], v[..., 1]), v[..., 2])
+
+
 def pose_error(
     T: npt.ArrayLike, T_target: npt.ArrayLike
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
@@ -90,7 +101,7 @@ def pose_error(
     """
     T = _poses(T, "T")
     T_target = _poses(T_target, "T_target")
-    pos = np.linalg.norm(T[..., :3, 3] - T_target[..., :3, 3], axis=-1)
+    pos = distance(T[..., :3, 3], T_target[..., :3, 3])
     R_rel = np.swapaxes(T[..., :3, :3], -1, -2) @ T_target[..., :3, :3]
     return pos, rotation_angle(R_rel)
 

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from sandbox._checks import check_robot
 from sandbox.dh import DHRobot, convert, sdh_transform
 from sandbox.errors import NoClosedForm
 
@@ -258,6 +259,7 @@ def geometry(robot: DHRobot) -> Geometry:
         When the arm is in neither family; the message says which condition
         fails, with the offending table value.
     """
+    robot = check_robot(robot)
     hit = _CACHE.get(id(robot))
     if hit is not None and hit[0]() is robot:
         return hit[1]

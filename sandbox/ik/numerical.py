@@ -62,7 +62,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_pose, check_q, check_rng
+from sandbox._checks import check_pose, check_q, check_rng, check_robot
 from sandbox.dh import DHLink, DHRobot
 from sandbox.errors import SandboxError
 from sandbox.ik._lm_numba import _nb_kernel, _solve_compiled
@@ -70,7 +70,7 @@ from sandbox.ik._lm_numpy import _solve_one, _solve_phased
 from sandbox.ik._lm_seeds import _prepare, _Prepared, reach_bound
 from sandbox.ik._naive import NewtonHistory, pinv_newton_steps, position_only_slsqp
 from sandbox.ik.result import IKResult
-from sandbox.spatial import pose_error
+from sandbox.spatial import distance, pose_error
 
 __all__ = [
     "numeric",
@@ -189,6 +189,7 @@ def numeric_batch(
     [True, True, True]
     """
     _check_settings(tol_pos, tol_rot, max_iter, restarts)
+    robot = check_robot(robot)
     T = check_pose(T)
     if T.ndim != 3:
         raise SandboxError(
@@ -203,7 +204,7 @@ def numeric_batch(
         q0_arr = check_q(robot, q0, name="q0")
         q0_arr = np.broadcast_to(q0_arr, (m, robot.n)).copy()
     # targets beyond the reach bound fail at once
-    dist = np.linalg.norm(T[:, :3, 3] - prep.base_origin, axis=1)
+    dist = distance(T[:, :3, 3], prep.base_origin)
     far = dist > prep.reach + tol_pos
     q = np.zeros((m, robot.n))
     conv = np.zeros(m, dtype=bool)
@@ -346,6 +347,7 @@ def numeric(
     >>> numeric(robot, far).reason
     'target 0.807 m beyond reach (2 m from the base, reach at most 1.19 m)'
     """
+    robot = check_robot(robot)
     T = check_pose(T)
     if T.shape != (4, 4):
         raise SandboxError(
@@ -360,7 +362,7 @@ def numeric(
             )
     _check_settings(tol_pos, tol_rot, max_iter, restarts)
     prep = _prepare(robot)
-    dist = float(np.linalg.norm(T[:3, 3] - prep.base_origin))
+    dist = float(distance(T[:3, 3], prep.base_origin))
     far = dist > prep.reach + tol_pos
     if far:
         q, iters, starts = (prep.kin.mid if q0 is None else q0), 0, 0
