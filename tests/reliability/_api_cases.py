@@ -106,21 +106,12 @@ def _compare():
     return compare
 
 
-#: Robot given by name: AttributeError ('str' object has no attribute 'name'
-#: or 'links') instead of a TableError; fix: robot = check_robot(robot) from
-#: sandbox._checks at the entry (check_q already does it).
-NAME_BUG = "robot given as a name: AttributeError instead of TableError"
-#: write_csv writes NaN samples into the file as "nan" (a NaN leaving via a file).
-CSV_NAN_BUG = "write_csv writes non-finite samples as 'nan' instead of refusing"
-#: Trajectory.at([nan]) returns NaN positions (NaN in, NaN out, no error).
-TIME_NAN_BUG = "Trajectory.at(NaN time) returns NaN samples instead of refusing"
-#: sample_times(nan, rate) raises a bare ValueError (int(nan)).
-SAMPLE_TIMES_BUG = "sample_times(NaN duration): bare ValueError, not TrajectoryError"
-#: limit_usage(..., vmax=0): RuntimeWarning divide by zero (an error under -W error).
-LIMIT_USAGE_BUG = "limit_usage with a zero limit: divide-by-zero warning, no check"
-#: numeric IK on a 1e300 m target: RuntimeWarning overflow in dot (error under
-#: -W error) before reach_bound refuses it; result is success=False otherwise.
-OVERFLOW_BUG = "numeric IK, absurd 1e300 m target: overflow warning in the solver"
+# Found by this matrix and fixed (commit f7c0f93): a robot given by name to
+# ik.analytic/ik.numeric/trajectory.plan (AttributeError), Trajectory.at(NaN)
+# (NaN out), sample_times(NaN) (bare ValueError), limit_usage(vmax=0)
+# (divide-by-zero warning), write_csv of NaN samples ("nan" in the file) and
+# numeric IK on a 1e300 m target (overflow warning).  A new known bug gets
+# ``xfail="reason"`` on its case until its owner fixes it.
 
 
 def _with_arm(use: Callable[[Any], Any]) -> Any:
@@ -369,21 +360,18 @@ RAISES: list[Raises] = [
         lambda f: _ik().analytic("ur5", EYE),
         E.TableError,
         r"expected a DHRobot",
-        xfail=NAME_BUG,
     ),
     Raises(
         "numeric-name",
         lambda f: _ik().numeric("ur5", EYE),
         E.TableError,
         r"expected a DHRobot",
-        xfail=NAME_BUG,
     ),
     Raises(
         "plan-name",
         lambda f: _tr().plan("panda", WP),
         E.TableError,
         r"expected a DHRobot",
-        xfail=NAME_BUG,
     ),
     # -- URDF, PyBullet, MATLAB ----------------------------------------------------
     Raises(
@@ -554,14 +542,12 @@ RAISES: list[Raises] = [
         lambda f: _tr().plan(panda(), WP).at([NAN]),
         E.SandboxError,
         "finite",
-        xfail=TIME_NAN_BUG,
     ),
     Raises(
         "sample-times-nan",
         lambda f: _tr().sample_times(NAN, 100.0),
         E.TrajectoryError,
         "duration",
-        xfail=SAMPLE_TIMES_BUG,
     ),
     Raises(
         "limit-usage-zero-vmax",
@@ -574,7 +560,6 @@ RAISES: list[Raises] = [
         ),
         E.TrajectoryError,
         "vmax",
-        xfail=LIMIT_USAGE_BUG,
     ),
     # -- plotting ------------------------------------------------------------------
     Raises(
@@ -620,7 +605,6 @@ RAISES: list[Raises] = [
         ),
         E.SandboxError,
         "finite",
-        xfail=CSV_NAN_BUG,
     ),
     # -- grading -------------------------------------------------------------------
     Raises(
@@ -734,7 +718,6 @@ RETURNS: list[Returns] = [
         "numeric-absurd-target",
         lambda f: _ik().numeric(ur5(), _pose(1e300, 0, 0), rng=0),
         _failed_result,
-        xfail=OVERFLOW_BUG,
     ),
     Returns(  # a target typed in millimetres: far beyond reach, a clean verdict
         "numeric-mm-for-m",

@@ -246,12 +246,7 @@ def test_lesson_file_names_cannot_escape_the_folder(tmp_path, name):
     assert not (tmp_path / "escape.png").exists()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="Narrator.path accepts '..' and '' (Path('..').name == '..'): "
-    "out_dir/'..' is the parent folder; report to the lead (lesson.py)",
-)
-@pytest.mark.parametrize("name", ["..", ""])
+@pytest.mark.parametrize("name", ["..", "", "."])  # found here, fixed in lesson.py
 def test_lesson_file_name_dotdot_is_refused(tmp_path, name):
     from sandbox.lesson import Narrator
 
