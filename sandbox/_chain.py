@@ -47,8 +47,14 @@ CHUNK = 8192
 def _joint_angles_offsets(
     robot: DHRobot, q: npt.NDArray[np.float64]
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """cos(theta), sin(theta) and d of every link, shape (..., n) each."""
+    """cos(theta), sin(theta), shape (..., n), and d, (..., n) or (n,).
+
+    With no prismatic joint, d is the table's constant column.
+    """
     prismatic = robot.is_prismatic
+    if not prismatic.any():
+        theta = q + robot._theta
+        return np.cos(theta), np.sin(theta), robot._d
     theta = np.where(prismatic, robot._theta, q + robot._theta)
     d = np.where(prismatic, q + robot._d, robot._d)
     return np.cos(theta), np.sin(theta), d
