@@ -70,7 +70,8 @@ def _count_matlab_loads() -> None:
     real = matlab.load
 
     def load(*args, **kwargs):
-        tally("fuzz_matlab")
+        if sys._getframe(1).f_code.co_filename == str(MATLAB_FUZZ):
+            tally("fuzz_matlab")  # only the fuzz file's calls, not the API cases
         return real(*args, **kwargs)
 
     load._counted = True  # type: ignore[attr-defined]
