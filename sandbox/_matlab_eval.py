@@ -724,6 +724,8 @@ def _text(ip: Interpreter, value: Any, line: int) -> str:
 
 
 def _num2str(v: float) -> str:
+    if not math.isfinite(v):  # as MATLAB's num2str: NaN, Inf, -Inf
+        return "NaN" if math.isnan(v) else ("Inf" if v > 0 else "-Inf")
     if v == int(v) and abs(v) < 1e15:
         return str(int(v))
     return f"{v:.5g}"

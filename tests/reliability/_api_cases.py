@@ -114,10 +114,6 @@ def _compare():
 # ``xfail="reason"`` on its case until its owner fixes it.
 
 
-#: Found by the MATLAB reader's own slow fuzz run (token soup, seed 0):
-#: _matlab_eval._num2str calls int(v) on NaN/inf (ValueError/OverflowError),
-#: surfacing as the defensive "internal error of the reader".
-NUM2STR_BUG = "MATLAB: string + NaN/inf -> 'internal error' (int(nan) in _num2str)"
 
 
 def _with_arm(use: Callable[[Any], Any]) -> Any:
@@ -433,14 +429,12 @@ RAISES: list[Raises] = [
         lambda f: _matlab().load('x = "a" + NaN'),
         E.MatlabError,
         r"^(?!.*internal error)",
-        xfail=NUM2STR_BUG,
     ),
     Raises(
         "matlab-string-plus-inf",
         lambda f: _matlab().load('x = "a" + inf'),
         E.MatlabError,
         r"^(?!.*internal error)",
-        xfail=NUM2STR_BUG,
     ),
     Raises(
         "matlab-missing",
