@@ -27,6 +27,7 @@ loop in :mod:`sandbox._numba`, which repeats the same operations.
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -79,18 +80,29 @@ def link_constants(links: tuple) -> tuple[tuple[float, float, float, bool, bool]
 
 
 # -- one configuration, Python floats ---------------------------------------------
-def frames_single(robot: DHRobot, q: npt.NDArray[np.float64]) -> list[list[float]]:
+def frames_single(
+    robot: DHRobot, q: npt.NDArray[np.float64], last_only: bool = False
+) -> list[list[float]]:
     """Frames 0..n of one configuration, q of shape (n,).
 
     Returns n+1 rows of 12 floats, ``[x0 y0 z0 p0 x1 y1 z1 p1 x2 y2 z2 p2]``
-    (the top three rows of each 4x4 frame); see :func:`as_matrix`.
+    (the top three rows of each 4x4 frame; see :func:`as_matrix`), or only
+    the row of frame n with ``last_only``.  Everything is Python floats and
+    ``math``, whose cos/sin are the same C library calls numpy makes.
     """
-    c_all, s_all, d_all = (v.tolist() for v in _joint_angles_offsets(robot, q))
-    B = robot.base
-    x0, x1, x2 = float(B[0, 0]), float(B[1, 0]), float(B[2, 0])
-    y0, y1, y2 = float(B[0, 1]), float(B[1, 1]), float(B[2, 1])
-    z0, z1, z2 = float(B[0, 2]), float(B[1, 2]), float(B[2, 2])
-    p0, p1, p2 = float(B[0, 3]), float(B[1, 3]), float(B[2, 3])
+    c_all, s_all, d_all = [], [], []
+    for qi, theta0, d0, prismatic in zip(
+        q.tolist(), robot._theta_list, robot._d_list, robot._prismatic_list, strict=True
+    ):
+        theta, d = (theta0, qi + d0) if prismatic else (qi + theta0, d0)
+        c_all.append(math.cos(theta))
+        s_all.append(math.sin(theta))
+        d_all.append(d)
+    B = robot._base_list
+    x0, x1, x2 = B[0][0], B[1][0], B[2][0]
+    y0, y1, y2 = B[0][1], B[1][1], B[2][1]
+    z0, z1, z2 = B[0][2], B[1][2], B[2][2]
+    p0, p1, p2 = B[0][3], B[1][3], B[2][3]
     out = [[x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2]]
     standard = robot.convention == "standard"
     for (a, ca, sa, twist, z_offset), c, s, d in zip(
@@ -117,7 +129,10 @@ def frames_single(robot: DHRobot, q: npt.NDArray[np.float64]) -> list[list[float
                 ca * y0 + sa * z0, ca * y1 + sa * z1, ca * y2 + sa * z2,
                 ca * z0 - sa * y0, ca * z1 - sa * y1, ca * z2 - sa * y2,
             )  # fmt: skip
-        out.append([x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2])
+        if not last_only:
+            out.append([x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2])
+    if last_only:
+        return [[x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2]]
     return out
 
 
@@ -214,14 +229,14 @@ def tool_single(robot: DHRobot, row: list[float]) -> list[float]:
     """``frame_n @ tool`` for one 12-float row (same operation order as batch)."""
     if robot._tool_is_identity:
         return row
-    t = robot.tool
+    t0, t1, t2 = robot._tool_list[:3]
     out = []
     for r in range(3):
         x, y, z, p = row[4 * r : 4 * r + 4]
         for k in range(3):
-            out.append(x * t[0, k] + y * t[1, k] + z * t[2, k])
-        out.append(x * t[0, 3] + y * t[1, 3] + z * t[2, 3] + p)
-    return [float(v) for v in out]
+            out.append(x * t0[k] + y * t1[k] + z * t2[k])
+        out.append(x * t0[3] + y * t1[3] + z * t2[3] + p)
+    return out
 
 
 def tool_batch(

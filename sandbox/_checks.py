@@ -7,6 +7,7 @@ trust what these return.
 
 from __future__ import annotations
 
+import math
 import warnings
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -72,7 +73,13 @@ def check_q(
             f"{name} for {robot.name or 'the robot'!r} needs shape (..., {robot.n}), "
             f"got {got}.{hint}"
         )
-    if not np.all(np.isfinite(arr)):
+    # One configuration: a Python-level check is 1 us cheaper than numpy's.
+    finite = (
+        all(map(math.isfinite, arr.tolist()))
+        if arr.ndim == 1
+        else bool(np.isfinite(arr).all())
+    )
+    if not finite:
         bad = np.argwhere(~np.isfinite(arr))[0]
         raise ShapeError(
             f"{name} for {robot.name or 'the robot'!r} must be finite, got "

@@ -200,6 +200,12 @@ class DHRobot:
     _prismatic: npt.NDArray[np.bool_] = field(init=False, repr=False)
     _tool_is_identity: bool = field(init=False, repr=False)
     _link_constants: tuple = field(init=False, repr=False)
+    # The same columns as Python lists, for the one-configuration path.
+    _theta_list: list = field(init=False, repr=False)
+    _d_list: list = field(init=False, repr=False)
+    _prismatic_list: list = field(init=False, repr=False)
+    _base_list: list = field(init=False, repr=False)
+    _tool_list: list = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         links = tuple(self.links)
@@ -234,6 +240,11 @@ class DHRobot:
         set_(self, "_prismatic", prismatic)
         set_(self, "_tool_is_identity", bool(np.array_equal(self.tool, np.eye(4))))
         set_(self, "_link_constants", _fast.link_constants(links))
+        set_(self, "_theta_list", [lk.theta for lk in links])
+        set_(self, "_d_list", [lk.d for lk in links])
+        set_(self, "_prismatic_list", [lk.is_prismatic for lk in links])
+        set_(self, "_base_list", self.base.tolist())
+        set_(self, "_tool_list", self.tool.tolist())
 
     # -- description ---------------------------------------------------------
     @property
@@ -479,7 +490,7 @@ def fkine(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """
     q = check_q(robot, q)
     if q.ndim == 1:
-        last = _fast.frames_single(robot, q)[-1]
+        last = _fast.frames_single(robot, q, last_only=True)[-1]
         return _fast.as_matrix(_fast.tool_single(robot, last))
     return _fast.tool_batch(robot, _fast.frames_batch(robot, q, all_frames=False))
 
