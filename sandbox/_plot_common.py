@@ -4,11 +4,10 @@ Private helpers of :mod:`sandbox.plot`.  Everything is built on
 ``matplotlib.figure.Figure`` with an explicit ``FigureCanvasAgg``; nothing
 here imports ``matplotlib.pyplot``.
 
-pytransform3d's frame artist (``pytransform3d.plot_utils.Frame``) cannot be
-used: importing anything from ``pytransform3d.plot_utils`` imports
-``matplotlib.pyplot`` (its package ``__init__`` does, in pytransform3d 3.x).
-:func:`draw_frame` draws the same triad the same way (x red, y green, z blue,
-label offset along the diagonal of the triad) with plain ``Line3D`` artists.
+Frame triads are pytransform3d's frame artist
+(``pytransform3d.plot_utils.Frame``: x red, y green, z blue), always added to
+our own axes.  Its package ``__init__`` imports ``matplotlib.pyplot``, which
+the artist never uses, so it is imported through ``sandbox._nopyplot``.
 """
 
 from __future__ import annotations
@@ -29,6 +28,7 @@ from mpl_toolkits.mplot3d.axes3d import Axes3D  # also registers "3d"
 
 from sandbox._checks import check_q
 from sandbox._io import atomic_write_bytes
+from sandbox._nopyplot import import_without_pyplot
 from sandbox.dh import DHRobot
 from sandbox.errors import SandboxError, ShapeError
 from sandbox.units import deg_from_rad
@@ -37,8 +37,6 @@ from sandbox.units import deg_from_rad
 DPI = 100
 #: Font sizes chosen to stay legible on a classroom projector.
 FONT = {"title": 15, "label": 13, "tick": 11, "legend": 11, "frame": 11}
-#: Triad axis colours, as pytransform3d draws them.
-AXIS_COLOURS = ("#d62728", "#2ca02c", "#1f77b4")
 #: Colours of successive configurations / series.
 SERIES_COLOURS = (
     "#222222",
@@ -200,6 +198,11 @@ def equal_3d(
     ax.set_box_aspect((1, 1, 1), zoom=zoom)
 
 
+def _frame_artist() -> type:
+    """pytransform3d's ``Frame`` artist, imported without pyplot."""
+    return import_without_pyplot("pytransform3d.plot_utils").Frame
+
+
 def draw_frame(
     ax: Axes3D,
     T: npt.NDArray[np.float64],
@@ -217,16 +220,12 @@ def draw_frame(
     """
     p = T[:3, 3]
     ends = p + s * T[:3, :3].T  # row k: end of axis k
-    for k, (name, colour) in enumerate(zip("xyz", AXIS_COLOURS, strict=True)):
-        (line,) = ax.plot(
-            [p[0], ends[k, 0]],
-            [p[1], ends[k, 1]],
-            [p[2], ends[k, 2]],
-            color=colour,
-            linewidth=linewidth,
-            alpha=alpha,
-            solid_capstyle="round",
-        )
+    frame = _frame_artist()(T, s=s, linewidth=linewidth, alpha=alpha)
+    frame.add_frame(ax)  # the x, y, z Line3D artists, on our axes
+    for name, line in zip(
+        "xyz", (frame.x_axis, frame.y_axis, frame.z_axis), strict=True
+    ):
+        line.set_solid_capstyle("round")
         line.set_gid(f"{gid}:{name}")
     if label is not None:
         pos = p + 0.55 * s * T[:3, :3].sum(axis=1)

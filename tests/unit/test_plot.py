@@ -99,9 +99,9 @@ def test_skeleton_and_triads_are_fkine_all(builtin_robot, rng):
                 atol=1e-9,
                 err_msg=f"robot={name} frame {i} axis {axis}",
             )
-    # Triad colours as pytransform3d: x red, y green, z blue.
-    assert lines["arm0:frame0:x"].get_color() == "#d62728"
-    assert lines["arm0:frame0:z"].get_color() == "#1f77b4"
+    # The triads are pytransform3d's Frame artist: x red, y green, z blue.
+    assert lines["arm0:frame0:x"].get_color() == "r"
+    assert lines["arm0:frame0:z"].get_color() == "b"
     ax = fig.axes[0]
     assert ax.get_xlabel() == "x [m]" and ax.get_zlabel() == "z [m]"
     assert name in ax.get_title() and "deg" in ax.get_title()
