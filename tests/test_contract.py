@@ -133,3 +133,16 @@ def test_cli_debug_shows_the_traceback():
         timeout=60,
     )
     assert proc.returncode != 0 and "Traceback" in proc.stderr
+
+
+def test_cli_options_may_come_before_the_joint_values(tmp_path, capsys):
+    """argparse alone refuses 'plot ur5 --deg 0 -90 ...' (nargs='*')."""
+    out = tmp_path / "a.png"
+    assert (
+        main(["plot", "ur5", "--deg", "0", "-90", "0", "-90", "0", "0", "-o", str(out)])
+        == 0
+    )
+    assert out.is_file()
+    out2 = tmp_path / "b.png"
+    assert main(["plot", "ur5", "-o", str(out2), "0", "0", "0", "0", "0", "0"]) == 0
+    assert out2.is_file()

@@ -69,10 +69,33 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _parse(parser: argparse.ArgumentParser, argv: list[str]) -> argparse.Namespace:
+    """Parse, letting options and joint values come in any order.
+
+    argparse fills a ``nargs="*"`` positional (``sandbox plot ROBOT Q..``) at
+    its first chance, so ``plot ur5 --deg 0 -90 ...`` would leave the values
+    unrecognised.  Such leftovers are parsed again by the sub-command's own
+    parser in intermixed mode (which argparse refuses for a parser that has
+    sub-commands, hence the two steps).
+    """
+    args, extras = parser.parse_known_args(argv)
+    if extras and args.command is not None:
+        actions = [
+            a for a in parser._actions if isinstance(a, argparse._SubParsersAction)
+        ]
+        command_parser = actions[0].choices[args.command]
+        rest = argv[argv.index(args.command) + 1 :]
+        for key, value in vars(command_parser.parse_intermixed_args(rest)).items():
+            setattr(args, key, value)
+    elif extras:
+        parser.error(f"unrecognized arguments: {' '.join(extras)}")
+    return args
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = _parse(parser, list(sys.argv[1:] if argv is None else argv))
     if args.command is None:
         parser.print_help()
         return 2
