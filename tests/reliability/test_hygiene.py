@@ -102,4 +102,6 @@ def test_a_failing_property_is_reported_not_an_internal_error(tmp_path):
     )  # fmt: skip
     assert "INTERNALERROR" not in proc.stdout + proc.stderr, proc.stdout[-2000:]
     assert proc.returncode == 1, proc.stdout[-2000:]
-    assert "Falsifying example" in proc.stdout
+    # The shrunk example is shown ("Falsifying example: ... i=5" in hypothesis
+    # 6.15x, "Failing test case: test_fails(i=5,)" in 6.17x).
+    assert "i=5" in proc.stdout, proc.stdout[-2000:]
