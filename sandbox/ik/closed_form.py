@@ -46,6 +46,7 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from sandbox import _numba
 from sandbox._checks import ORTHONORMAL_ATOL, check_pose, check_q
 from sandbox.dh import DHRobot
 from sandbox.errors import ShapeError
@@ -677,6 +678,14 @@ def analytic_batch(robot: DHRobot, T: npt.ArrayLike) -> AnalyticBatch:
     NoClosedForm, ShapeError
         As for :func:`analytic`.
 
+    Notes
+    -----
+    With Numba installed (and ``SANDBOX_NUMBA`` not ``0``), batches of at
+    least ``sandbox._numba.MIN_BATCH`` targets run a compiled loop over the
+    same steps (:mod:`sandbox.ik._closed_form_numba`); it calls libm like
+    :func:`analytic` does, so off the exact singularities it matches this
+    numpy path to 1e-13 (more loosely within about 1e-3 of one).
+
     Examples
     --------
     >>> import numpy as np, sandbox
@@ -690,8 +699,12 @@ def analytic_batch(robot: DHRobot, T: npt.ArrayLike) -> AnalyticBatch:
     arr = check_pose(T)
     lead = arr.shape[:-2]
     M = g.pre @ arr.reshape(-1, 4, 4) @ g.post
-    theta, ok = _theta_batch(g, M)
-    q, valid, dropped = _finish(g, theta, ok)
+    if M.shape[0] >= _numba.MIN_BATCH and _numba.available():
+        from sandbox.ik import _closed_form_numba
+
+        q, valid, dropped = _closed_form_numba.solve_batch(g, M)
+    else:
+        q, valid, dropped = _finish(g, *_theta_batch(g, M))
     return AnalyticBatch(
         q=q.reshape(lead + (MAX_SOLUTIONS, 6)),
         valid=valid.reshape(lead + (MAX_SOLUTIONS,)),
