@@ -146,7 +146,7 @@ def _check_size(ip: Interpreter, line: int, count: float) -> None:
 
 #: Functions the reader refuses by name, with the reason.
 REFUSED = {
-    "eval": "eval(...) runs arbitrary code; the reader does not",
+    "eval": "MATLAB's eval runs arbitrary code; the reader does not",
     "evalin": "evalin(...) runs arbitrary code; the reader does not",
     "evalc": "evalc(...) runs arbitrary code; the reader does not",
     "feval": "feval(...) calls functions by name; the reader does not",
@@ -230,12 +230,12 @@ class Interpreter:
         kind = node.kind
         if kind == "assign":
             target, expr = node.args
-            self.assign(target, self.eval(expr), node.line)
+            self.assign(target, self.evaluate(expr), node.line)
         elif kind == "expr":
-            self.eval(node.args[0], statement=True)
+            self.evaluate(node.args[0], statement=True)
         elif kind == "for":
             var, rng, body = node.args
-            values = self.eval(rng)
+            values = self.evaluate(rng)
             if isinstance(values, np.ndarray):
                 columns = [num(values[:, [k]]) for k in range(values.shape[1])]
                 if values.shape[0] == 1:
@@ -256,7 +256,7 @@ class Interpreter:
         elif kind == "if":
             clauses, orelse = node.args
             for cond, body in clauses:
-                if self.truth(self.eval(cond), cond.line):
+                if self.truth(self.evaluate(cond), cond.line):
                     self.run(body)
                     break
             else:
@@ -293,7 +293,7 @@ class Interpreter:
         if target.kind == "name":
             self.vars[target.args[0]] = value
         elif target.kind == "field":
-            base = self.eval(target.args[0])
+            base = self.evaluate(target.args[0])
             if not isinstance(base, MObject):
                 raise self.fail(
                     line,
@@ -321,7 +321,7 @@ class Interpreter:
     def lookup_target(self, node: Node) -> Any:
         if node.kind == "name":
             return self.vars.get(node.args[0])
-        return self.eval(node)
+        return self.evaluate(node)
 
     def set_numeric(
         self, current: Any, idx: list[Any], value: Any, line: int
@@ -397,7 +397,7 @@ class Interpreter:
                 continue
             self._end.append((holder, k, len(arg_nodes)))
             try:
-                out.append(self.eval(arg))
+                out.append(self.evaluate(arg))
             finally:
                 self._end.pop()
         return out
@@ -448,7 +448,7 @@ class Interpreter:
         raise self.fail(line, "indexing with more than two subscripts is not supported")
 
     # -- expressions ---------------------------------------------------------
-    def eval(self, node: Node, statement: bool = False) -> Any:
+    def evaluate(self, node: Node, statement: bool = False) -> Any:
         kind = node.kind
         line = node.line
         if kind == "num":
@@ -457,7 +457,7 @@ class Interpreter:
             text, dq = node.args
             return MString(text) if dq else text
         if kind == "paren":
-            return self.eval(node.args[0])
+            return self.evaluate(node.args[0])
         if kind == "name":
             return self.name(node.args[0], [], line, statement)
         if kind == "end":
@@ -477,21 +477,21 @@ class Interpreter:
             return self.matrix(node)
         if kind == "unop":
             op, operand = node.args
-            return unary(self, op, self.eval(operand), line)
+            return unary(self, op, self.evaluate(operand), line)
         if kind == "binop":
             op, left, right = node.args
             if op in ("&&", "||"):
-                lhs = self.truth(self.eval(left), line)
+                lhs = self.truth(self.evaluate(left), line)
                 if op == "&&" and not lhs:
                     return num(0)
                 if op == "||" and lhs:
                     return num(1)
-                return num(float(self.truth(self.eval(right), line)))
-            return binary(self, op, self.eval(left), self.eval(right), line)
+                return num(float(self.truth(self.evaluate(right), line)))
+            return binary(self, op, self.evaluate(left), self.evaluate(right), line)
         if kind == "range":
             return self.range_(node)
         if kind == "transpose":
-            value = self.eval(node.args[0])
+            value = self.evaluate(node.args[0])
             if not isinstance(value, np.ndarray):
                 raise self.fail(line, f"cannot transpose {describe(value)}")
             return value.T.copy()
@@ -504,7 +504,7 @@ class Interpreter:
                 and (base_node.args[0] not in self.vars)
             ):
                 return self.functions[qualified](self, [], line)
-            base = self.eval(base_node)
+            base = self.evaluate(base_node)
             if isinstance(base, MObject):
                 result = base.method(fname, [], self, line)
                 if result is not NotImplemented:
@@ -540,7 +540,7 @@ class Interpreter:
                 raise self.fail(line, REFUSED[name])
             if name not in self.functions:
                 raise self.fail(line, _unknown(name))
-            args = [self.eval(a) if a.kind != "colon" else COLON for a in arg_nodes]
+            args = [self.evaluate(a) if a.kind != "colon" else COLON for a in arg_nodes]
             return self.functions[name](self, args, line)
         if target.kind == "field":
             base_node, fname = target.args
@@ -550,25 +550,25 @@ class Interpreter:
                 and qualified in self.functions
                 and (base_node.args[0] not in self.vars)
             ):
-                args = [self.eval(a) for a in arg_nodes if a.kind != "colon"]
+                args = [self.evaluate(a) for a in arg_nodes if a.kind != "colon"]
                 return self.functions[qualified](self, args, line)
-            base = self.eval(base_node)
+            base = self.evaluate(base_node)
             if isinstance(base, MObject):
-                args = [self.eval(a) for a in arg_nodes if a.kind != "colon"]
+                args = [self.evaluate(a) for a in arg_nodes if a.kind != "colon"]
                 result = base.method(fname, args, self, line)
                 if result is not NotImplemented:
                     return result
                 holder = base.get(fname, self, line)
                 return self.index_value(holder, self.indices(holder, arg_nodes), line)
             raise self.fail(line, f"{describe(base)} has no field {fname!r}")
-        holder = self.eval(target)
+        holder = self.evaluate(target)
         return self.index_value(holder, self.indices(holder, arg_nodes), line)
 
     def matrix(self, node: Node) -> Any:
         line = node.line
         rows = []
         for row_nodes in node.args[0]:
-            items = [self.eval(n) for n in row_nodes]
+            items = [self.evaluate(n) for n in row_nodes]
             rows.append(items)
         flat = [v for row in rows for v in row]
         if not flat:
@@ -613,9 +613,13 @@ class Interpreter:
     def range_(self, node: Node) -> np.ndarray:
         first, step, last = node.args
         line = node.line
-        a = scalar(self.eval(first), self, line, "range start")
-        s = 1.0 if step is None else scalar(self.eval(step), self, line, "range step")
-        b = scalar(self.eval(last), self, line, "range end")
+        a = scalar(self.evaluate(first), self, line, "range start")
+        s = (
+            1.0
+            if step is None
+            else scalar(self.evaluate(step), self, line, "range step")
+        )
+        b = scalar(self.evaluate(last), self, line, "range end")
         if s == 0 or (b - a) / s < 0:
             return num(np.zeros((1, 0)))
         count = math.floor((b - a) / s + 1e-10) + 1

@@ -330,7 +330,7 @@ def test_mathworks_home_position_is_noted():
 
 # -- refusals: every message pinned ------------------------------------------------
 REFUSALS = [
-    ("x = eval('1');", r"<text>, line 1: eval\(\.\.\.\) runs arbitrary code"),
+    ("x = eval('1');", r"<text>, line 1: MATLAB's eval runs arbitrary code"),
     ("x = 1;\nf = @(q) q + 1;", r"line 2: function handles \('@'\) are not supported"),
     ("x = frobnicate(3);", r"line 1: unknown function or variable 'frobnicate'"),
     ("x = y + 1;", r"line 1: unknown function or variable 'y'"),
@@ -753,7 +753,7 @@ def test_every_refusal_names_a_line():
 def test_file_errors_name_the_file(tmp_path):
     path = tmp_path / "arm.m"
     path.write_text("L = Link([0 0 1 0]);\nx = eval('2');\n", encoding="utf-8")
-    with pytest.raises(MatlabError, match=r"arm\.m, line 2: eval\(\.\.\.\)"):
+    with pytest.raises(MatlabError, match=r"arm\.m, line 2: MATLAB's eval runs"):
         load(path)
     with pytest.raises(MatlabError, match=r"missing\.m, line 0: no such file"):
         load(str(tmp_path / "missing.m"))
