@@ -7,11 +7,9 @@ runs every lesson in the default suite, so this deeper check is marked slow.
 
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
-
 import pytest
+
+from tests.lessons._quick_run import run_quick
 
 pytestmark = pytest.mark.slow
 
@@ -30,29 +28,12 @@ IMAGES = {
     "replay_error.png",
 }
 
-_RUNNER = """
-import json, sys, importlib
-module = importlib.import_module(sys.argv[1])
-code = module.main(["--out", sys.argv[2], "--quick", "--quiet", "--seed", "3"])
-plt = sys.modules.get("matplotlib.pyplot")
-print(json.dumps({"code": code, "figures": plt.get_fignums() if plt else []}))
-"""
-
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory) -> dict:
-    out = tmp_path_factory.mktemp("l09") / "l09_time_optimal"
-    proc = subprocess.run(
-        [sys.executable, "-W", "error", "-c", _RUNNER, MODULE, str(out)],
-        capture_output=True,
-        text=True,
-        timeout=BUDGET_S,
-        cwd=out.parent,
+    return run_quick(
+        MODULE, tmp_path_factory.mktemp("l09") / "l09_time_optimal", BUDGET_S
     )
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    result = json.loads(proc.stdout.strip().splitlines()[-1])
-    summary = json.loads((out / "summary.json").read_text())
-    return {"proc": proc, "result": result, "summary": summary, "out": out}
 
 
 def _claims(summary: dict) -> dict[str, bool]:
@@ -61,16 +42,13 @@ def _claims(summary: dict) -> dict[str, bool]:
 
 def test_every_claim_holds(run) -> None:
     failed = [c for c, ok in _claims(run["summary"]).items() if not ok]
-    assert run["result"]["code"] == 0 and not failed, failed
+    assert run["code"] == 0 and not failed, failed
     assert run["summary"]["checks_total"] >= 15
 
 
-def test_no_pyplot_figure_and_no_noise(run) -> None:
-    assert run["result"]["figures"] == []
-    noise = [
-        ln for ln in run["proc"].stderr.splitlines() if "pybullet build time" not in ln
-    ]
-    assert not noise, run["proc"].stderr
+def test_no_pyplot_and_no_noise(run) -> None:
+    assert not run["pyplot"]
+    assert not run["noise"], run["proc"].stderr
 
 
 def test_images_are_real_pngs(run) -> None:

@@ -7,26 +7,17 @@ change that breaks a lesson's claim fails CI.
 
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 from sandbox.lesson import discover
+from tests.lessons._quick_run import run_quick
 
 LESSONS = discover()
 #: Wall-clock budget of one quick lesson in a fresh interpreter [s]; the whole
 #: set must stay under two minutes at full size on a shared 2-core machine.
 QUICK_BUDGET_S = 60
-
-_RUNNER = """
-import json, sys, importlib
-module = importlib.import_module(sys.argv[1])
-code = module.main(["--out", sys.argv[2], "--quick", "--quiet", "--seed", "3"])
-print(json.dumps({"code": code, "pyplot": "matplotlib.pyplot" in sys.modules}))
-"""
 
 
 def test_lessons_are_found_in_order() -> None:
@@ -50,20 +41,13 @@ def test_lesson_docstring_follows_the_skeleton(info) -> None:
 
 @pytest.mark.parametrize("info", LESSONS, ids=[i.slug for i in LESSONS])
 def test_lesson_runs_and_every_claim_holds(info, tmp_path: Path) -> None:
-    out = tmp_path / info.slug
-    proc = subprocess.run(
-        [sys.executable, "-W", "error", "-c", _RUNNER, info.module, str(out)],
-        capture_output=True,
-        text=True,
-        timeout=QUICK_BUDGET_S,
-        cwd=tmp_path,
-    )
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    result = json.loads(proc.stdout.strip().splitlines()[-1])
-    summary = json.loads((out / "summary.json").read_text())
+    run = run_quick(info.module, tmp_path / info.slug, QUICK_BUDGET_S)
+    out, summary = run["out"], run["summary"]
     failed = [c["claim"] for c in summary["checks"] if not c["passed"]]
-    assert result["code"] == 0 and not failed, f"failed claims: {failed}\n{proc.stdout}"
-    assert not result["pyplot"], "the lesson imported matplotlib.pyplot"
+    assert run["code"] == 0 and not failed, (
+        f"failed claims: {failed}\n{run['proc'].stdout}"
+    )
+    assert not run["pyplot"], "the lesson imported matplotlib.pyplot"
     assert summary["checks_total"] >= 3
     assert summary["images"], "every lesson draws at least one real image"
     for image in summary["images"]:
@@ -71,5 +55,4 @@ def test_lesson_runs_and_every_claim_holds(info, tmp_path: Path) -> None:
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, image
     assert (out / "transcript.txt").read_text().count("Step ") >= 3
     # pybullet prints its build time on import; nothing else may appear
-    noise = [ln for ln in proc.stderr.splitlines() if "pybullet build time" not in ln]
-    assert not noise, proc.stderr
+    assert not run["noise"], run["proc"].stderr
