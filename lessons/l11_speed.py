@@ -96,7 +96,7 @@ def step_2_cost_against_batch_size(nr: Narrator) -> dict[str, list[float]]:
         Q = dh.random_q(robot, nr.rng, n)
         curves[ours].append(_per_config(lambda Q=Q: robot.fkine(Q), n))
         curves["textbook (N, n, 4, 4) product"].append(
-            _per_config(lambda Q=Q: dh._chain_by_matrices(robot, Q), n)
+            _per_config(lambda Q=Q: dh.chain_by_matrices(robot, Q), n)
         )
     table = [f"{'N':>8}  {'sandbox fkine':>14}  {'textbook product':>17}"]
     for n, fast, slow in zip(sizes, *curves.values(), strict=True):
@@ -134,8 +134,8 @@ def step_3_memory(nr: Narrator) -> None:
     n = 20_000 if nr.quick else 50_000
     Q = dh.random_q(robot, nr.rng, n)
     out_mib = n * 16 * 8 / 2**20
-    chunked = bench._peak_bytes(lambda: robot.fkine(Q)) / 2**20
-    textbook = bench._peak_bytes(lambda: dh._chain_by_matrices(robot, Q)) / 2**20
+    chunked = bench.peak_bytes(lambda: robot.fkine(Q)) / 2**20
+    textbook = bench.peak_bytes(lambda: dh.chain_by_matrices(robot, Q)) / 2**20
     nr.show_value(f"output T for N = {n}", out_mib, "MiB")
     nr.show_value("peak memory, sandbox fkine (chunked)", chunked, "MiB")
     nr.show_value("peak memory, textbook product (all at once)", textbook, "MiB")

@@ -45,19 +45,26 @@ SMALL_BATCH = 8
 CHUNK = 8192
 
 
-def _joint_angles_offsets(
+def joint_values(
     robot: DHRobot, q: npt.NDArray[np.float64]
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """cos(theta), sin(theta), shape (..., n), and d, (..., n) or (n,).
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """(theta, d) of every link at q: the joint variable adds to its offset.
 
-    With no prismatic joint, d is the table's constant column.
+    theta is (..., n); d is (..., n), or the table's constant column (n,)
+    when no joint is prismatic (it then broadcasts against theta).
     """
     prismatic = robot.is_prismatic
     if not prismatic.any():
-        theta = q + robot._theta
-        return np.cos(theta), np.sin(theta), robot._d
+        return q + robot._theta, robot._d
     theta = np.where(prismatic, robot._theta, q + robot._theta)
-    d = np.where(prismatic, q + robot._d, robot._d)
+    return theta, np.where(prismatic, q + robot._d, robot._d)
+
+
+def _joint_angles_offsets(
+    robot: DHRobot, q: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """cos(theta), sin(theta) and d of every link (see :func:`joint_values`)."""
+    theta, d = joint_values(robot, q)
     return np.cos(theta), np.sin(theta), d
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import importlib.metadata
 import importlib.util
+import itertools
 import math
 import os
 import platform
@@ -45,6 +46,7 @@ __all__ = [
     "trajectory_cases",
     "run",
     "naive_fkine",
+    "peak_bytes",
 ]
 
 #: Seconds one timed repeat should last at least (amortises timer overhead).
@@ -310,7 +312,8 @@ def fk_batch_cases(
     return cases
 
 
-def _peak_bytes(fn: Callable[[], Any]) -> int:
+def peak_bytes(fn: Callable[[], Any]) -> int:
+    """Peak memory [bytes] allocated (and seen by tracemalloc) while ``fn`` runs."""
     tracemalloc.start()
     try:
         fn()
@@ -334,12 +337,7 @@ def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
     robot = load_robot(robot_name)
     T = _targets(robot, targets, 3)
     cases: list[BenchCase] = []
-    it = iter(range(10**9))
-
-    def cycle(items: npt.NDArray[np.float64]) -> Callable[[], Any]:
-        return lambda: items[next(it) % len(items)]
-
-    next_T = cycle(T)
+    next_T = itertools.cycle(T).__next__  # a different target on every call
     try:
         ik.analytic(robot, T[0])
         has_closed_form = True
@@ -552,7 +550,7 @@ def run(
                 med, lo, hi = time_call(case.fn, repeat=repeat)
                 extra = _evaluate_extra(case)
                 if case.unit == "configuration" and case.extra.get("N", 0) >= 10_000:
-                    extra["peak_MiB"] = round(_peak_bytes(case.fn) / 2**20, 1)
+                    extra["peak_MiB"] = round(peak_bytes(case.fn) / 2**20, 1)
                 measured.append(
                     (case, med / case.units, (lo / case.units, hi / case.units), extra)
                 )

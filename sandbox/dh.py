@@ -40,6 +40,7 @@ __all__ = [
     "sdh_transform",
     "mdh_transform",
     "link_transforms",
+    "chain_by_matrices",
     "fkine_all",
     "fkine",
     "jacobian",
@@ -408,16 +409,6 @@ _LINK_TRANSFORM = {"standard": sdh_transform, "modified": mdh_transform}
 
 
 # -- the chain ------------------------------------------------------------------
-def _joint_dh(
-    robot: DHRobot, q: npt.NDArray[np.float64]
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """(d, theta) of every link at q: the joint variable adds to its offset."""
-    prismatic = robot.is_prismatic
-    theta = np.where(prismatic, robot._theta, q + robot._theta)
-    d = np.where(prismatic, q + robot._d, robot._d)
-    return d, theta
-
-
 def link_transforms(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """Every link transform ``A_i(q_i)``, shape (..., n, 4, 4).
 
@@ -428,21 +419,20 @@ def link_transforms(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]
         Joint coordinates; rad for revolute joints, m for prismatic joints.
     """
     q = check_q(robot, q)
-    d, theta = _joint_dh(robot, q)
+    theta, d = _fast.joint_values(robot, q)
     return _LINK_TRANSFORM[robot.convention](robot._a, robot._alpha, d, theta)
 
 
-def _chain_by_matrices(
-    robot: DHRobot, q: npt.NDArray[np.float64]
-) -> npt.NDArray[np.float64]:
+def chain_by_matrices(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """``base @ A_1 @ ... @ A_i`` for i = 0..n, shape (..., n+1, 4, 4).
 
-    The chain as the textbook writes it.  :func:`fkine` and friends compute
-    the same product faster in ``sandbox._chain`` (a test keeps them equal to
-    1e-15); this version stays as the readable definition.
+    The chain as the textbook writes it: every 4x4 link matrix, then the
+    products.  :func:`fkine_all` computes the same frames faster in
+    ``sandbox._chain`` (a test keeps the two equal to 1e-14); this version is
+    the readable definition, and lesson 11 measures what it costs.
     """
     A = link_transforms(robot, q)
-    frames = np.empty(q.shape[:-1] + (robot.n + 1, 4, 4))
+    frames = np.empty(A.shape[:-3] + (robot.n + 1, 4, 4))
     frames[..., 0, :, :] = robot.base
     for i in range(robot.n):
         frames[..., i + 1, :, :] = frames[..., i, :, :] @ A[..., i, :, :]

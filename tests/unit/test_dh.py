@@ -316,7 +316,7 @@ def test_q_errors_name_the_robot_and_the_shape():
 def test_fast_chain_equals_the_product_of_link_matrices(robot, seed):
     """sandbox._chain reorganises the product; it must not change it."""
     q = dh.random_q(robot, seed, 7)
-    want = dh._chain_by_matrices(robot, q)
+    want = dh.chain_by_matrices(robot, q)
     np.testing.assert_allclose(robot.fkine_all(q), want, rtol=0, atol=1e-14)
     np.testing.assert_allclose(
         robot.fkine(q), want[:, -1] @ robot.tool, rtol=0, atol=1e-14
