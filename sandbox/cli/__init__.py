@@ -59,13 +59,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"sandbox.cli.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name != f"sandbox.cli.{name}":
-                raise
-            continue  # a command not built yet
-        module.register(sub)
+        importlib.import_module(f"sandbox.cli.{name}").register(sub)
     return parser
 
 
