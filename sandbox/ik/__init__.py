@@ -45,7 +45,11 @@ _SUBMODULES = {"closed_form", "numerical", "select", "pybullet_ik", "result"}
 
 def __getattr__(name: str) -> Any:
     if name in _WHERE:
-        return getattr(importlib.import_module(f"sandbox.ik.{_WHERE[name]}"), name)
+        value = getattr(importlib.import_module(f"sandbox.ik.{_WHERE[name]}"), name)
+        # Bind it here, so later look-ups skip this hook (it costs about 3 us
+        # per call, a tenth of a closed-form solve).
+        globals()[name] = value
+        return value
     if name in _SUBMODULES:
         return importlib.import_module(f"sandbox.ik.{name}")
     raise AttributeError(f"module 'sandbox.ik' has no attribute {name!r}")
