@@ -16,9 +16,13 @@ Usage::
 
 Attributes of an open session: ``client`` (the ``physicsClientId``), ``body``
 (the body id), ``n`` (movable joints on the chain to the end effector),
-``joint_indices`` (their PyBullet joint indices, base to tip), ``ee_index``
-(the end-effector link index), ``frame_indices`` (the links after joints
-1..n), ``qlim`` (n, 2) as PyBullet read it, and ``link_index(name)``.  Code
+``joint_indices`` (their PyBullet joint indices, base to tip),
+``dof_indices`` (every movable joint of the body in index order, a vendor
+URDF's gripper fingers included: what ``calculateInverseKinematics`` takes and
+returns one value for; read once when the body is loaded), ``arm_in_dofs``
+(where ``joint_indices`` sit in ``dof_indices``), ``ee_index`` (the
+end-effector link index), ``frame_indices`` (the links after joints 1..n),
+``qlim`` (n, 2) as PyBullet read it, and ``link_index(name)``.  Code
 that calls PyBullet itself takes the id from ``client_id()`` (which refuses a
 closed session) and checks joint vectors with ``check_q(q)``.
 
@@ -266,6 +270,18 @@ class BulletArm:
             j = infos[j][16]
         self.joint_indices: tuple[int, ...] = tuple(reversed(chain))
         self.n = len(self.joint_indices)
+        # Every movable joint of the body, in index order: the joints
+        # calculateInverseKinematics takes and returns one value for (a
+        # vendor URDF's gripper fingers too).  Read once per session: the body
+        # never changes while the session is open.
+        self.dof_indices: tuple[int, ...] = tuple(
+            int(info[0]) for info in infos if info[2] != pb.JOINT_FIXED
+        )
+        # Where joint_indices sit inside dof_indices.
+        self.arm_in_dofs: tuple[int, ...] = tuple(
+            self.dof_indices.index(j) for j in self.joint_indices
+        )
+        self._reset_velocities = [[0.0]] * self.n
         if frame_links is None:
             self.frame_indices = self.joint_indices
         else:
@@ -384,8 +400,17 @@ class BulletArm:
             raise ShapeError(
                 f"set_q needs one configuration, shape ({self.n},), got {q.shape}"
             )
-        for j, value in zip(self.joint_indices, q, strict=True):
-            pb.resetJointState(self.body, j, float(value), 0.0, physicsClientId=cid)
+        if not self.n:
+            return
+        # One call for all joints (a third of the time of n resetJointState
+        # calls); the same positions and zero velocities.
+        pb.resetJointStatesMultiDof(
+            self.body,
+            self.joint_indices,
+            [[v] for v in q.tolist()],
+            targetVelocities=self._reset_velocities,
+            physicsClientId=cid,
+        )
 
     def _link_pose(self, link: int, exact: bool) -> npt.NDArray[np.float64]:
         cid = self.client_id()

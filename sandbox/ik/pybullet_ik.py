@@ -32,6 +32,7 @@ What the wrapper does, and why (REFERENCE.md, "What PyBullet's IK does"):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,14 +60,55 @@ def movable_joints(arm: BulletArm) -> tuple[int, ...]:
 
     ``calculateInverseKinematics`` returns (and its list arguments take) one
     value per joint in this tuple: the arm's own joints and any others (a
-    gripper's fingers in a vendor URDF).
+    gripper's fingers in a vendor URDF).  Read from the body once, when the
+    session loaded it (``arm.dof_indices``); a closed session raises.
     """
-    cid = arm.client_id()
-    return tuple(
-        j
-        for j in range(pb.getNumJoints(arm.body, physicsClientId=cid))
-        if pb.getJointInfo(arm.body, j, physicsClientId=cid)[2] != pb.JOINT_FIXED
+    arm.client_id()  # refuses a closed session
+    return arm.dof_indices
+
+
+#: [1] how far from orthonormal (max |R^T R - I|) a target rotation may be for
+#: the direct quaternion formula; a sloppier (still valid) one goes through
+#: scipy, which first finds the nearest rotation.
+_QUAT_FAST_ORTHO = 1e-12
+
+
+def _quat_xyzw(R: npt.NDArray[np.float64]) -> list[float]:
+    """Quaternion (x, y, z, w) of one rotation matrix, as a list for PyBullet.
+
+    For a rotation orthonormal to :data:`_QUAT_FAST_ORTHO`: the formula scipy
+    applies after orthogonalizing (the largest of the diagonal and the trace
+    picks the branch, so the same sign as ``Rotation.from_matrix``), in plain
+    floats, about 15 times faster than scipy for one matrix.  Otherwise
+    :func:`sandbox.spatial.quat_xyzw_from_matrix`.
+    """
+    M = R.tolist()
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = M
+    ortho = max(  # the entries of R^T R - I on and above the diagonal
+        abs(r00 * r00 + r10 * r10 + r20 * r20 - 1.0),
+        abs(r01 * r01 + r11 * r11 + r21 * r21 - 1.0),
+        abs(r02 * r02 + r12 * r12 + r22 * r22 - 1.0),
+        abs(r00 * r01 + r10 * r11 + r20 * r21),
+        abs(r00 * r02 + r10 * r12 + r20 * r22),
+        abs(r01 * r02 + r11 * r12 + r21 * r22),
     )
+    if not ortho <= _QUAT_FAST_ORTHO:
+        return [float(v) for v in quat_xyzw_from_matrix(R)]
+    trace = r00 + r11 + r22
+    decision = (r00, r11, r22, trace)
+    choice = max(range(4), key=decision.__getitem__)
+    quat = [0.0, 0.0, 0.0, 0.0]
+    if choice == 3:
+        quat = [r21 - r12, r02 - r20, r10 - r01, 1.0 + trace]
+    else:
+        i = choice
+        j, k = (i + 1) % 3, (i + 2) % 3
+        quat[i] = 1.0 - trace + 2.0 * M[i][i]
+        quat[j] = M[j][i] + M[i][j]
+        quat[k] = M[k][i] + M[i][k]
+        quat[3] = M[k][j] - M[j][k]
+    norm = math.sqrt(sum(v * v for v in quat))
+    return [v / norm for v in quat]
 
 
 @dataclass(frozen=True)
@@ -240,9 +282,9 @@ def bullet_ik(
             f"bullet_ik resolves: expected an integer >= 1, got {resolves!r}"
         )
     cid = arm.client_id()
-    dofs = movable_joints(arm)
+    dofs = arm.dof_indices  # read once per session (movable_joints)
     dof = len(dofs)
-    where = [dofs.index(j) for j in arm.joint_indices]
+    where = arm.arm_in_dofs
     kwargs: dict = {}
     if null_space is not None:
         null_space.check(dof)
@@ -265,11 +307,13 @@ def bullet_ik(
                 f"bullet_ik q_start: expected shape ({arm.n},), got {q.shape}"
             )
     pos = T[:3, 3].tolist()
-    orn = None if position_only else quat_xyzw_from_matrix(T[:3, :3]).tolist()
+    orn = None if position_only else _quat_xyzw(T[:3, :3])
     reason = ""
     for _ in range(resolves):
         arm.set_q(q)
-        current = [pb.getJointState(arm.body, j, physicsClientId=cid)[0] for j in dofs]
+        current = [
+            state[0] for state in pb.getJointStates(arm.body, dofs, physicsClientId=cid)
+        ]
         args = (arm.body, arm.ee_index, pos) + (() if orn is None else (orn,))
         out = pb.calculateInverseKinematics(
             *args,
@@ -280,7 +324,7 @@ def bullet_ik(
             physicsClientId=cid,
             **kwargs,
         )
-        answer = np.asarray(out, dtype=np.float64)[where]
+        answer = np.array([out[i] for i in where], dtype=np.float64)
         if not np.all(np.isfinite(answer)):
             reason = "PyBullet returned NaN; keeping the last finite configuration"
             break

@@ -12,7 +12,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-pytest.importorskip("pybullet")
+pb = pytest.importorskip("pybullet")
 
 import sandbox  # noqa: E402
 from sandbox.bullet import BulletArm  # noqa: E402
@@ -20,11 +20,12 @@ from sandbox.dh import DHLink, DHRobot, random_q  # noqa: E402
 from sandbox.errors import BulletError  # noqa: E402
 from sandbox.ik.pybullet_ik import (  # noqa: E402
     NullSpace,
+    _quat_xyzw,
     bullet_ik,
     movable_joints,
     null_space_from_limits,
 )
-from sandbox.spatial import pose_error  # noqa: E402
+from sandbox.spatial import pose_error, quat_xyzw_from_matrix  # noqa: E402
 
 pytestmark = pytest.mark.oracle
 
@@ -151,3 +152,60 @@ def test_dh_link_untouched():
     # guard: dataclasses.replace above must not mutate the built-in table
     assert sandbox.load_robot("ur5").links[0].qlim != (-0.1, 0.1)
     assert isinstance(sandbox.load_robot("ur5").links[0], DHLink)
+
+
+def test_target_quaternion_is_scipys(targets):
+    # The direct formula gives scipy's quaternion bit for bit (same branch,
+    # same sign) for rotations orthonormal to rounding, and a rotation that is
+    # only orthonormal to 1e-7 (9 printed digits) goes through scipy.
+    from scipy.spatial.transform import Rotation
+
+    Rs = [*Rotation.random(2000, random_state=5).as_matrix(), *targets[:, :3, :3]]
+    Rs += [np.eye(3), np.diag([1.0, -1, -1]), np.diag([-1.0, 1, -1])]
+    Rs += [np.diag([-1.0, -1, 1])]
+    for R in Rs:
+        assert _quat_xyzw(R) == quat_xyzw_from_matrix(R).tolist()
+    sloppy = np.round(Rs[0], 7)
+    assert _quat_xyzw(sloppy) == quat_xyzw_from_matrix(sloppy).tolist()
+
+
+def test_vendor_urdf_with_fixed_joints_and_fingers():
+    # pybullet_data's Panda: 9 movable joints (7 arm, 2 fingers) among fixed
+    # ones; the answer is the 7 arm joints, picked from PyBullet's 9 values.
+    robot = sandbox.load_robot("panda")
+    q_true = np.array([0.1, -0.3, 0.2, -1.5, 0.1, 1.2, 0.3])
+    q_start = q_true + 0.05
+    T = robot.fkine(q_true)
+    kw = dict(max_iter=200, threshold=1e-12, joint_damping=1e-6)
+    with BulletArm.from_urdf(
+        "pybullet_data:franka_panda/panda.urdf", ee_link="panda_link8"
+    ) as arm:
+        cid = arm.client
+        dofs = [
+            j
+            for j in range(pb.getNumJoints(arm.body, physicsClientId=cid))
+            if pb.getJointInfo(arm.body, j, physicsClientId=cid)[2] != pb.JOINT_FIXED
+        ]
+        assert movable_joints(arm) == tuple(dofs) and len(dofs) == 9
+        res = bullet_ik(arm, T, q_start, robot=robot, tol_pos=1e-6, tol_rot=1e-6, **kw)
+        fingers = [pb.getJointState(arm.body, j, physicsClientId=cid)[0]
+                   for j in dofs[7:]]  # fmt: skip
+        out = pb.calculateInverseKinematics(
+            arm.body, arm.ee_index, T[:3, 3].tolist(),
+            quat_xyzw_from_matrix(T[:3, :3]).tolist(),
+            currentPositions=q_start.tolist() + fingers, maxNumIterations=200,
+            residualThreshold=1e-12, jointDamping=[1e-6] * 9, physicsClientId=cid,
+        )  # fmt: skip
+        # a second session has its own indices (and the first still works)
+        with BulletArm(sandbox.load_robot("ur5"), visuals=False) as ur5:
+            assert len(movable_joints(ur5)) == 6 and movable_joints(arm) == tuple(dofs)
+            again = bullet_ik(
+                arm, T, q_start, robot=robot, tol_pos=1e-6, tol_rot=1e-6, **kw
+            )
+    np.testing.assert_array_equal(res.q, np.asarray(out)[:7])
+    np.testing.assert_array_equal(again.q, res.q)
+    assert res.q.shape == (7,)
+    pos, rot = pose_error(robot.fkine(res.q), T)  # judged by our FK of 7 joints
+    assert res.pos_err == float(pos) and res.rot_err == float(rot)
+    with pytest.raises(BulletError, match="session is closed"):
+        movable_joints(arm)

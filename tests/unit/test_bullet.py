@@ -171,3 +171,55 @@ def test_snapshot_writes_a_png(tmp_path: Path) -> None:
     background = img[0, 0]
     assert (np.abs(img.astype(int) - background).sum(axis=-1) > 60).mean() > 0.01
     assert not list((tmp_path / "sub").glob(".*tmp"))  # written atomically
+
+
+def _movable_by_query(arm: BulletArm) -> tuple[int, ...]:
+    """Every movable joint of the body, asked of PyBullet now (not the cache)."""
+    cid = arm.client_id()
+    return tuple(
+        j
+        for j in range(pb.getNumJoints(arm.body, physicsClientId=cid))
+        if pb.getJointInfo(arm.body, j, physicsClientId=cid)[2] != pb.JOINT_FIXED
+    )
+
+
+def test_movable_joint_indices_are_read_once_per_session() -> None:
+    # The vendor Panda has fixed joints (panda_joint8, the hand, the grasp
+    # target) between and after its movable ones, and two finger joints that
+    # are movable but not on the chain to the flange.
+    panda = BulletArm.from_urdf(
+        "pybullet_data:franka_panda/panda.urdf", ee_link="panda_link8"
+    )
+    with BulletArm(UR5, visuals=False) as ur5, panda:
+        assert panda.dof_indices == _movable_by_query(panda)
+        assert len(panda.dof_indices) == 9 and panda.n == 7
+        assert ur5.dof_indices == _movable_by_query(ur5) and len(ur5.dof_indices) == 6
+        for arm in (ur5, panda):
+            assert isinstance(arm.dof_indices, tuple)
+            assert tuple(arm.dof_indices[i] for i in arm.arm_in_dofs) == (
+                arm.joint_indices
+            )
+        fingers = set(panda.dof_indices) - set(panda.joint_indices)
+        names = {pb.getJointInfo(panda.body, j, physicsClientId=panda.client)[1]
+                 for j in fingers}  # fmt: skip
+        assert names == {b"panda_finger_joint1", b"panda_finger_joint2"}
+
+
+def test_set_q_resets_positions_exactly_and_velocities_to_zero() -> None:
+    q = np.array([0.3, -1.1, 1.0, -0.4, 1.3, 0.5])
+    with BulletArm(UR5, visuals=False) as arm:
+        cid, joints = arm.client, list(arm.joint_indices)
+        pb.resetJointStatesMultiDof(
+            arm.body, joints, [[2.0]] * 6, targetVelocities=[[3.0]] * 6,
+            physicsClientId=cid,
+        )  # fmt: skip
+        arm.set_q(q)
+        states = pb.getJointStates(arm.body, joints, physicsClientId=cid)
+        assert [s[0] for s in states] == q.tolist()
+        assert [s[1] for s in states] == [0.0] * 6
+    with BulletArm.from_urdf("pybullet_data:franka_panda/panda.urdf") as arm:
+        cid = arm.client
+        finger = pb.getJointState(arm.body, 9, physicsClientId=cid)[0]
+        arm.set_q(np.full(7, 0.25))
+        assert arm.joint_positions().tolist() == [0.25] * 7
+        assert pb.getJointState(arm.body, 9, physicsClientId=cid)[0] == finger
