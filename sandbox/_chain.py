@@ -20,14 +20,21 @@ the loop over its elements agree to the last bit: Python floats for one
 configuration (numpy's per-call overhead would dominate), and ``(N, 3)``
 arrays for batches, processed in chunks of :data:`CHUNK` rows so that the
 temporaries stay in cache (REFERENCE.md: one-shot N = 1e6 is 3x slower per
-configuration than 8192-row chunks).  Sines and cosines come from numpy in
-both paths.  With Numba installed, large batches go through the compiled
-loop in :mod:`sandbox._numba`, which repeats the same operations.
+configuration than 8192-row chunks).  With Numba installed, large batches go
+through the compiled loop in :mod:`sandbox._numba`, which repeats the same
+operations.
+
+Cosines and sines of the joint angles come from :func:`cos_sin` in every
+path, one tangent of the half angle per joint.  numpy evaluates ``tan`` with
+SIMD instructions (SVML, on AVX-512 machines) but ``sin`` and ``cos`` with one
+C library call per element: here that is about 24 ns per 6-joint
+configuration instead of about 180 ns, most of the cost of a numpy FK batch
+(``sandbox bench``).  The identity is exact; the rounding stays within a few
+1e-16 of ``np.cos`` and ``np.sin`` (tested).
 """
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -60,12 +67,33 @@ def joint_values(
     return theta, np.where(prismatic, q + robot._d, robot._d)
 
 
-def _joint_angles_offsets(
+def cos_sin(
+    theta: npt.NDArray[np.float64],
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """cos(theta) and sin(theta) from ``t = tan(theta / 2)`` (Weierstrass).
+
+    ``cos = (1 - t^2) / (1 + t^2)`` and ``sin = 2 t / (1 + t^2)``: one numpy
+    ``tan`` (vectorised) instead of a ``cos`` and a ``sin`` (one libm call per
+    element); see the module docstring.  At theta = pi, t is about 1.6e16 and
+    the formulas still give cos = -1 and sin = 1.2e-16, as ``np.sin`` does.
+    """
+    t = np.tan(0.5 * theta)
+    tt = t * t
+    one_plus = 1.0 + tt
+    return (1.0 - tt) / one_plus, (2.0 * t) / one_plus
+
+
+def _joint_rows(
     robot: DHRobot, q: npt.NDArray[np.float64]
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """cos(theta), sin(theta) and d of every link (see :func:`joint_values`)."""
+    """cos(theta), sin(theta) and d of every link of a chunk q (N, n), link-major.
+
+    Returns (n, N) rows (d may be the (n,) table column, see
+    :func:`joint_values`), so that link i's values are one contiguous row.
+    """
     theta, d = joint_values(robot, q)
-    return np.cos(theta), np.sin(theta), d
+    c, s = cos_sin(np.ascontiguousarray(theta.T))
+    return c, s, np.ascontiguousarray(d.T)
 
 
 def link_constants(links: tuple) -> tuple[tuple[float, float, float, bool, bool], ...]:
@@ -94,17 +122,23 @@ def frames_single(
 
     Returns n+1 rows of 12 floats, ``[x0 y0 z0 p0 x1 y1 z1 p1 x2 y2 z2 p2]``
     (the top three rows of each 4x4 frame; see :func:`as_matrix`), or only
-    the row of frame n with ``last_only``.  Everything is Python floats and
-    ``math``, whose cos/sin are the same C library calls numpy makes.
+    the row of frame n with ``last_only``.  Everything is Python floats except
+    the one numpy ``tan`` of :func:`cos_sin`, whose remaining operations are
+    repeated here on floats (same IEEE operations, same bits).
     """
-    c_all, s_all, d_all = [], [], []
+    theta_all, d_all = [], []
     for qi, theta0, d0, prismatic in zip(
         q.tolist(), robot._theta_list, robot._d_list, robot._prismatic_list, strict=True
     ):
         theta, d = (theta0, qi + d0) if prismatic else (qi + theta0, d0)
-        c_all.append(math.cos(theta))
-        s_all.append(math.sin(theta))
+        theta_all.append(theta)
         d_all.append(d)
+    c_all, s_all = [], []
+    for t in np.tan(np.multiply(0.5, theta_all)).tolist():
+        tt = t * t
+        one_plus = 1.0 + tt
+        c_all.append((1.0 - tt) / one_plus)
+        s_all.append((2.0 * t) / one_plus)
     B = robot._base_list
     x0, x1, x2 = B[0][0], B[1][0], B[2][0]
     y0, y1, y2 = B[0][1], B[1][1], B[2][1]
@@ -170,16 +204,18 @@ def _chain_block(
 ) -> None:
     """Write frames of one chunk into ``out``: (N, n+1, 4, 4) or (N, 4, 4).
 
-    Columns are held as (3, N) arrays and joint values as contiguous (N,)
-    rows, so every operation broadcasts along the fast axis, and updated in
+    Columns are held as (3, N) arrays and joint values as (n, N) rows (from
+    :func:`_joint_rows`), so every operation broadcasts along the fast axis,
+    and updated in
     place with two scratch arrays: no temporaries are allocated per link.
     The arithmetic is the same, in the same order, as :func:`frames_single`.
     """
-    N = c_all.shape[0]
+    N = c_all.shape[1]
     B = robot.base
-    x, y, z, p = (np.repeat(B[:3, k, None], N, axis=1) for k in range(4))
+    pose = np.empty((4, 3, N))  # the columns x, y, z, p of every frame
+    pose[:] = B[:3, :4].T[:, :, None]
+    x, y, z, p = pose
     t1, t2 = np.empty((3, N)), np.empty((3, N))
-    c_all, s_all, d_all = (np.ascontiguousarray(v.T) for v in (c_all, s_all, d_all))
     standard = robot.convention == "standard"
     if all_frames:
         out[:, 0] = B
@@ -197,15 +233,14 @@ def _chain_block(
         if standard and twist:
             _rotate(y, z, ca, sa, t1, t2)
         if all_frames:
-            _store(out[:, i + 1], x, y, z, p)
+            _store(out[:, i + 1], pose)
     if not all_frames:
-        _store(out, x, y, z, p)
+        _store(out, pose)
 
 
-def _store(frame: npt.NDArray[np.float64], *columns: npt.NDArray[np.float64]) -> None:
-    """Write (3, N) columns x, y, z, p into frames of shape (N, 4, 4)."""
-    for k, col in enumerate(columns):
-        frame[:, :3, k] = col.T
+def _store(frame: npt.NDArray[np.float64], pose: npt.NDArray[np.float64]) -> None:
+    """Write columns x, y, z, p, ``pose`` (4, 3, N), into frames (N, 4, 4)."""
+    frame[:, :3, :] = pose.transpose(2, 1, 0)  # one copy, not four
     frame[:, 3, 3] = 1.0
 
 
@@ -227,7 +262,7 @@ def frames_batch(
     out = np.zeros(shape)
     for start in range(0, N, CHUNK):
         block = slice(start, start + CHUNK)
-        c, s, d = _joint_angles_offsets(robot, flat[block])
+        c, s, d = _joint_rows(robot, flat[block])
         _chain_block(robot, c, s, d, out[block], all_frames)
     return out.reshape(lead + shape[1:])
 
