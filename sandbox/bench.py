@@ -403,25 +403,59 @@ def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
     return cases
 
 
+#: PyBullet IK settings the bench times: name -> bullet_ik keywords.
+_BULLET_IK_SETTINGS: dict[str, dict[str, Any]] = {
+    "defaults (20 it, 1e-4)": {},
+    "200 it, threshold 1e-12": {"max_iter": 200, "threshold": 1e-12},
+    "DLS, jointDamping 1e-6, 200 it": {
+        "max_iter": 200,
+        "threshold": 1e-12,
+        "joint_damping": 1e-6,
+    },
+}
+
+
 def _bullet_ik_cases(
     robot: Any, T: Any, next_T: Any, pose_error: Any
 ) -> list[BenchCase]:
+    """PyBullet IK per target: our wrapper and the bare call, same settings.
+
+    ``PyBullet <settings>`` times :func:`sandbox.ik.pybullet_ik.bullet_ik`
+    whole: checks, joint reset, ``calculateInverseKinematics``, our FK of the
+    answer, its pose error and the limit check.  ``PyBullet <settings>, raw
+    call`` times ``calculateInverseKinematics`` alone, the target position
+    and quaternion prepared beforehand, with the same seed (zeros, given as
+    ``currentPositions``, so no reset is needed: the body's state does not
+    change the answer), iterations, threshold and damping.  Both success
+    rates are judged the same way: our FK within 1e-6 m and 1e-6 rad, inside
+    the joint limits.
+    """
+    import pybullet as pb
+
     from sandbox.bullet import BulletArm
-    from sandbox.ik.pybullet_ik import bullet_ik
+    from sandbox.ik.pybullet_ik import DEFAULT_MAX_ITER, DEFAULT_THRESHOLD, bullet_ik
+    from sandbox.spatial import quat_xyzw_from_matrix
 
     arm = BulletArm(robot, visuals=False).__enter__()
+    cid, body, ee, dof = arm.client, arm.body, arm.ee_index, len(arm.dof_indices)
+    where = list(arm.arm_in_dofs)
     q0 = np.zeros(robot.n)
-    settings = {
-        "PyBullet defaults (20 it, 1e-4)": {},
-        "PyBullet 200 it, threshold 1e-12": {"max_iter": 200, "threshold": 1e-12},
-        "PyBullet DLS, jointDamping 1e-6, 200 it": {
-            "max_iter": 200,
-            "threshold": 1e-12,
-            "joint_damping": 1e-6,
-        },
-    }
+    seed = [0.0] * dof
+    tol = 1e-6
+    qlim = robot.qlim
+    targets = [
+        (t[:3, 3].tolist(), quat_xyzw_from_matrix(t[:3, :3]).tolist()) for t in T
+    ]
+    next_target = itertools.cycle(targets).__next__
+
+    def judged(q: npt.NDArray[np.float64]) -> float:
+        """Share of answers (rows of q) within tolerance by our FK, in limits."""
+        pos, rot = pose_error(robot.fkine(q), T)
+        inside = np.all((q >= qlim[:, 0]) & (q <= qlim[:, 1]), axis=-1)
+        return float(np.mean((pos <= tol) & (rot <= tol) & inside))
+
     cases: list[BenchCase] = []
-    for name, kw in settings.items():
+    for name, kw in _BULLET_IK_SETTINGS.items():
 
         def solve(kw: dict[str, Any] = kw, t: Any = None) -> Any:
             return bullet_ik(
@@ -429,24 +463,62 @@ def _bullet_ik_cases(
                 next_T() if t is None else t,
                 q0,
                 robot=robot,
-                tol_pos=1e-6,
-                tol_rot=1e-6,
+                tol_pos=tol,
+                tol_rot=tol,
                 **kw,
             )
 
         def rate(solve: Any = solve) -> float:
             return float(np.mean([solve(t=t).success for t in T]))
 
+        raw_kw: dict[str, Any] = {
+            "maxNumIterations": kw.get("max_iter", DEFAULT_MAX_ITER),
+            "residualThreshold": kw.get("threshold", DEFAULT_THRESHOLD),
+        }
+        if "joint_damping" in kw:
+            raw_kw["jointDamping"] = [kw["joint_damping"]] * dof
+
+        def raw(raw_kw: dict[str, Any] = raw_kw, target: Any = None) -> Any:
+            pos, orn = next_target() if target is None else target
+            return pb.calculateInverseKinematics(
+                body,
+                ee,
+                pos,
+                orn,
+                currentPositions=seed,
+                physicsClientId=cid,
+                **raw_kw,
+            )
+
+        def raw_rate(raw: Any = raw) -> float:
+            out = np.array([raw(target=tg) for tg in targets], dtype=np.float64)
+            return judged(out[:, where])
+
         cases.append(
             BenchCase(
                 "ik",
-                name,
+                f"PyBullet {name}",
                 solve,
                 unit="target",
                 extra={
                     "success": rate,
                     "session": arm,
                     "success_tol": "1e-6 m / 1e-6 rad",
+                    "timed": "bullet_ik: reset + IK + our FK check",
+                },
+            )
+        )
+        cases.append(
+            BenchCase(
+                "ik",
+                f"PyBullet {name}, raw call",
+                raw,
+                unit="target",
+                extra={
+                    "success": raw_rate,
+                    "session": arm,
+                    "success_tol": "1e-6 m / 1e-6 rad",
+                    "timed": "calculateInverseKinematics alone, same seed",
                 },
             )
         )
