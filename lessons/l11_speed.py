@@ -4,8 +4,9 @@ Learning goals
 --------------
 1. Measure the cost of the per-link loop a first MATLAB port writes against
    one vectorized call over a whole batch of configurations.
-2. See how the cost per configuration falls with the batch size, and why
-   memory (not arithmetic) decides the cost of very large batches.
+2. See how the cost per configuration falls with the batch size, that
+   "vectorized" is not always "SIMD" (which numpy functions does your build
+   run on vector registers?), and why memory decides for very large batches.
 3. Compare the throughput of closed-form, numeric and PyBullet IK, with the
    success rate next to each time: a fast wrong answer is not fast.
 
@@ -128,7 +129,38 @@ def step_2_cost_against_batch_size(nr: Narrator) -> dict[str, list[float]]:
     return curves
 
 
-def step_3_memory(nr: Narrator) -> None:
+def step_3_trig_inside(nr: Narrator) -> None:
+    nr.step("Inside the batch: sines and cosines, and which numpy calls are SIMD")
+    from sandbox._chain import cos_sin
+
+    n = 2_000 if nr.quick else 10_000
+    theta = np.ascontiguousarray(dh.random_q(sandbox.load_robot(ROBOT), nr.rng, n).T)
+    nr.say(
+        "Every configuration of a 6-joint arm needs 6 cosines and 6 sines.  "
+        "np.cos and np.sin take the whole array at once, but a numpy build "
+        "may still evaluate them one element at a time with the C library, "
+        "while other functions (np.tan, here) run on SIMD registers.  The "
+        "sandbox's FK takes both from one tangent of the half angle, "
+        "t = tan(theta/2): cos = (1 - t^2)/(1 + t^2), sin = 2t/(1 + t^2)."
+    )
+    t_libm = _per_config(lambda: (np.cos(theta), np.sin(theta)), n, repeat=5)
+    t_half = _per_config(lambda: cos_sin(theta), n, repeat=5)
+    c, s = cos_sin(theta)
+    err = max(np.abs(c - np.cos(theta)).max(), np.abs(s - np.sin(theta)).max())
+    nr.show_value("np.cos + np.sin, 6 joints, per configuration", t_libm * 1e9, "ns")
+    nr.show_value("one np.tan and 5 arithmetic passes (cos_sin)", t_half * 1e9, "ns")
+    nr.show_value("ratio on this machine", t_libm / t_half, "x")
+    nr.show_value("largest difference from np.cos / np.sin", err, "")
+    nr.check(err < 4.5e-16, "the half-angle formulas agree with np.cos/np.sin to 2 ulp")
+    nr.say(
+        "The ratio is a property of this numpy build and this CPU (about 7x on "
+        "the project's AVX-512 machine; near 1 where tan is not vectorized "
+        "either).  Measure before you choose a formula for speed, and check "
+        "the answer against the plain one, as here."
+    )
+
+
+def step_4_memory(nr: Narrator) -> None:
     nr.step("Memory: why very large batches are cut into chunks")
     robot = sandbox.load_robot(ROBOT)
     n = 20_000 if nr.quick else 50_000
@@ -153,7 +185,7 @@ def _time_per_target(solve, targets) -> tuple[float, list]:
     return (time.perf_counter() - start) / len(targets), results
 
 
-def step_4_ik_throughput(nr: Narrator) -> None:
+def step_5_ik_throughput(nr: Narrator) -> None:
     nr.step("IK throughput, with the success rate next to the time")
     from sandbox.bullet import BulletArm
     from sandbox.ik.closed_form import analytic_batch
@@ -257,8 +289,9 @@ def main(argv: list[str] | None = None) -> int:
     nr = Narrator.from_argv(argv, __file__, __doc__)
     step_1_loop_versus_batch(nr)
     step_2_cost_against_batch_size(nr)
-    step_3_memory(nr)
-    step_4_ik_throughput(nr)
+    step_3_trig_inside(nr)
+    step_4_memory(nr)
+    step_5_ik_throughput(nr)
     return nr.finish()
 
 
