@@ -31,6 +31,7 @@ import numpy as np
 import numpy.typing as npt
 
 from sandbox import _chain as _fast
+from sandbox import _numba
 from sandbox._checks import check_pose, check_q, check_rng
 from sandbox.errors import TableError
 
@@ -504,9 +505,14 @@ def jacobian(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     Column i is ``[z x (p - o); z]`` for a revolute joint and ``[z; 0]`` for a
     prismatic one, with ``z`` and ``o`` the axis and origin of joint i (Spong,
     *Robot Modeling and Control*, eq. 4.61).  Joint i moves along z of frame
-    i-1 in SDH and of frame i in MDH.
+    i-1 in SDH and of frame i in MDH.  With Numba installed, batches of at
+    least ``sandbox._numba.MIN_BATCH`` configurations run the same formula
+    compiled (:func:`sandbox._numba.jacobian_batch`, equal to this code to
+    1e-13).
     """
     q = check_q(robot, q)
+    if _numba.wanted(q):
+        return _numba.jacobian_batch(robot, q)
     frames = _chain(robot, q)
     p_tool = _fast.tool_batch(robot, frames[..., -1, :, :])[..., :3, 3]
     axis_frames = (
