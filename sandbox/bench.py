@@ -284,29 +284,38 @@ def _bullet_fk_cases(robot: dh.DHRobot, q: npt.NDArray[np.float64]) -> list[Benc
 
 
 def fk_batch_cases(
-    robot_name: str = "ur5", sizes: tuple[int, ...] = (100, 10_000, 1_000_000)
+    robot_name: str = "ur5",
+    sizes: tuple[int, ...] = (100, 10_000, 1_000_000),
+    jacobian_sizes: tuple[int, ...] = (10_000,),
 ) -> list[BenchCase]:
-    """FK of N configurations at once, numpy path and (if installed) Numba."""
+    """FK (tool pose) and Jacobian of N configurations at once, numpy path and
+    (if installed) Numba; the compiled kernels run on one thread."""
     robot = load_robot(robot_name)
     cases: list[BenchCase] = []
-    for N in sizes:
+    paths = [("numpy", False)] + ([("numba", True)] if _numba.available() else [])
+    work = [("fkine", robot.fkine, N) for N in sizes]
+    work += [("jacobian", robot.jacobian, N) for N in jacobian_sizes]
+    for what, fn, N in work:
         Q = dh.random_q(robot, 2, N)
-        paths = [("numpy", False)] + ([("numba", True)] if _numba.available() else [])
         for label, on in paths:
 
-            def run(Q: npt.NDArray[np.float64] = Q, on: bool = on) -> Any:
+            def run(
+                Q: npt.NDArray[np.float64] = Q,
+                on: bool = on,
+                fn: Callable[[Any], Any] = fn,
+            ) -> Any:
                 with _numba_switched(on):
-                    return robot.fkine(Q)
+                    return fn(Q)
 
             cases.append(
                 BenchCase(
                     "fk batch",
-                    f"fkine batch N={N} ({label})",
+                    f"{what} batch N={N} ({label})",
                     run,
                     units=N,
                     unit="configuration",
-                    reference=(N == sizes[0] and not on),
-                    extra={"N": N, "path": label},
+                    reference=(what == "fkine" and N == sizes[0] and not on),
+                    extra={"N": N, "path": label} | ({"threads": 1} if on else {}),
                 )
             )
     return cases

@@ -47,6 +47,19 @@ def test_fk_cases_compute_fk():
                 c.extra["session"].close()
 
 
+def test_fk_batch_cases_compute_fk_and_jacobian():
+    robot = sandbox.load_robot("ur5")
+    cases = bench.fk_batch_cases(sizes=(100,), jacobian_sizes=(100,))
+    assert cases[0].reference and sum(c.reference for c in cases) == 1
+    for case in cases:
+        assert case.group == "fk batch" and case.units == 100
+        got = case.fn()
+        Q = dh.random_q(robot, 2, 100)
+        want = robot.jacobian(Q) if case.name.startswith("jacobian") else robot.fkine(Q)
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-13, err_msg=case.name)
+    assert {c.name.split()[0] for c in cases} == {"fkine", "jacobian"}
+
+
 def test_quick_fk_run_and_json(capsys):
     code = main(["bench", "--quick", "--only", "fk", "--json"])
     data = json.loads(capsys.readouterr().out)
@@ -54,6 +67,7 @@ def test_quick_fk_run_and_json(capsys):
     names = [r["name"] for r in data["results"]]
     assert "sandbox fkine (public API)" in names
     assert any("N=10000" in n for n in names)
+    assert any(n.startswith("jacobian batch N=10000") for n in names)
     for r in data["results"]:
         assert r["seconds"] > 0 and r["spread"][0] <= r["seconds"] <= r["spread"][1]
 
