@@ -342,6 +342,7 @@ def plan(
     ]
     toppra_seconds = 0.0
     per_seg = grid_per_segment
+    attempt_log: list[tuple[int, float, float, float, float]] = []
     frac = np.linspace(0.0, 1.0, CHECK_PER_INTERVAL)
     for attempt in range(1, MAX_ATTEMPTS + 1):
         pieces: list[_Piece] = []
@@ -366,12 +367,17 @@ def plan(
             t0 += float(piece.ts[-1])
         optimality = min(1 - margin_v, math.sqrt(1 - margin_a))
         t_all, qd_all, qdd_all = (
-            np.concatenate([c[i] for c in checked]) for i in range(3)
+            checked[0]
+            if len(checked) == 1  # one piece: no copy
+            else (np.concatenate([c[i] for c in checked]) for i in range(3))
         )
         report = limit_usage(
             t_all, qd_all, qdd_all, vlim, alim,
             margin_v=margin_v, margin_a=margin_a, optimality=optimality,
         )  # fmt: skip
+        attempt_log.append(
+            (per_seg, margin_v, margin_a, report.max_vel_ratio, report.max_acc_ratio)
+        )
         if report.within():
             break
         # Widen each margin to the observed excess (plus a little) and refine
@@ -413,6 +419,7 @@ def plan(
         plan_seconds=time.perf_counter() - t_start,
         toppra_seconds=toppra_seconds,
         _pieces=tuple(pieces),
+        _attempt_log=tuple(attempt_log),
     )
 
 

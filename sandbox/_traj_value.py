@@ -93,6 +93,12 @@ class Trajectory:
     plan_seconds: float
     toppra_seconds: float
     _pieces: tuple[_Piece, ...] = field(repr=False)
+    # One row per plan made: (grid intervals per segment asked, margin_v,
+    # margin_a, max |qd|/vmax, max |qdd|/amax found by the post-check); what
+    # the benchmark replays to time toppra alone on the same grids and limits.
+    _attempt_log: tuple[tuple[int, float, float, float, float], ...] = field(
+        default=(), repr=False
+    )
 
     @property
     def n(self) -> int:

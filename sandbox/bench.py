@@ -580,8 +580,10 @@ def trajectory_cases(quick: bool = False) -> list[BenchCase]:
     from sandbox import trajectory
 
     cases: list[BenchCase] = []
-    for name, fn in trajectory.bench_cases(quick=quick):
-        cases.append(BenchCase("trajectory", name, fn, reference=not cases))
+    for name, fn, notes in trajectory.bench_cases(quick=quick):
+        cases.append(
+            BenchCase("trajectory", name, fn, reference=not cases, extra=notes)
+        )
     return cases
 
 

@@ -62,6 +62,7 @@ toppra is imported inside the planning function through
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -190,18 +191,32 @@ def replay(
 # -- what the benchmark times ------------------------------------------------------
 def bench_cases(
     quick: bool = False,
-) -> list[tuple[str, Any]]:
-    """Named zero-argument callables for ``sandbox bench`` to time.
+) -> list[tuple[str, Callable[[], Any], dict[str, Any]]]:
+    """Named zero-argument callables for ``sandbox bench`` to time, with notes.
 
     Each case times a rest-to-rest trajectory for a 6-joint arm (UR5 table,
     |qd| <= pi rad/s, |qdd| <= 2 pi rad/s^2) through seeded random
-    waypoints in [-2, 2] rad: ``plan/m=<waypoints>/grid=<intervals per
-    segment>`` is the whole of :func:`plan` (checks, toppra, dense
-    post-check, re-plans if any) with one spline (``rest_at_reversals=False``)
-    so that ``toppra/...``, the bare toppra call on the same spline and grid,
-    is its like-for-like reference: the difference is this module's overhead.
-    A plan case returns the :class:`Trajectory` (``attempts``, ``grid_size``,
-    ``toppra_seconds`` tell what was timed).
+    waypoints in [-2, 2] rad, on one spline (``rest_at_reversals=False``):
+
+    * ``plan/m=<waypoints>/grid=<intervals per segment asked>`` is the whole
+      of :func:`plan`: checks, path, toppra, the dense post-check, and the
+      re-plans the post-check asks for (a coarse grid lets samples exceed
+      vmax between grid points, so plan re-plans on a grid twice as fine
+      with a wider margin: the notes say how many plans and which grids).
+    * ``toppra/...`` is its like-for-like reference: the bare toppra calls
+      (interpolator, constraints, ``TOPPRA``, ``compute_parameterization``)
+      on the same spline, the same grid(s) and the same shrunk limits as
+      every plan :func:`plan` made, found by planning once beforehand.  The
+      difference is this module's overhead.
+    * ``toppra first solve/...`` (only where plan re-planned) is toppra on the
+      grid asked for alone: what the re-plan costs.
+
+    The grid asked for is raised to at least ``GRID_MIN`` intervals and a
+    multiple of 20 per segment (``_grid``); the notes give the grid points.
+    A plan case returns the :class:`Trajectory`, a toppra case the last
+    solve's ``(sd, problem_data)``.  The note ``outside toppra`` is a
+    callable: the median over 3 plans of ``plan_seconds - toppra_seconds``,
+    both measured inside the same call.
 
     Parameters
     ----------
@@ -210,8 +225,11 @@ def bench_cases(
 
     Returns
     -------
-    list of (str, callable)
+    list of (str, callable, dict)
+        Name, the callable timed, notes (values or callables returning them).
     """
+    import statistics
+
     from sandbox.tables import load_robot
 
     robot = load_robot("ur5")
@@ -221,20 +239,77 @@ def bench_cases(
     else:
         sizes = [(5, 40), (5, 80), (5, GRID_PER_SEGMENT), (5, 320)]
         sizes += [(20, GRID_PER_SEGMENT), (50, GRID_PER_SEGMENT)]
-    cases: list[tuple[str, Any]] = []
+    cases: list[tuple[str, Callable[[], Any], dict[str, Any]]] = []
     for m, per_seg in sizes:
         wp = np.random.default_rng(m).uniform(-2.0, 2.0, (m, 6))
         s_wp, spline = _path(wp)
-        grid = _grid(s_wp, per_seg)
 
-        def full(wp=wp, per_seg=per_seg) -> Trajectory:
+        def full(wp: Any = wp, per_seg: int = per_seg) -> Trajectory:
             return plan(
                 robot, wp, vlim, alim, grid_per_segment=per_seg, rest_at_reversals=False
             )
 
-        def raw(spline=spline, grid=grid) -> Any:
-            return _solve(spline, grid, vlim, alim * (1 - MARGIN_A))
+        def outside(full: Callable[[], Trajectory] = full) -> str:
+            runs = [full() for _ in range(3)]
+            gap = statistics.median(r.plan_seconds - r.toppra_seconds for r in runs)
+            return f"{1e3 * gap:.2f} ms"
 
-        cases.append((f"plan/m={m}/grid={per_seg}", full))
-        cases.append((f"toppra/m={m}/grid={per_seg}", raw))
+        made = full()._attempt_log
+        solves = [
+            (_grid(s_wp, k), vlim * (1 - mv), alim * (1 - ma))
+            for k, mv, ma, _, _ in made
+        ]
+
+        def raw(solves: Any = solves, spline: Any = spline) -> Any:
+            for grid, v, a in solves:
+                out = _solve(spline, grid, v, a)
+            return out
+
+        def per_segment(grid: npt.NDArray[np.float64], m: int = m) -> int:
+            return (grid.size - 1) // (m - 1)
+
+        points = " + ".join(
+            f"{g.size} ({per_segment(g)}/segment)" for g, _, _ in solves
+        )
+        plan_notes: dict[str, Any] = {
+            "timed": "plan() whole",
+            "plans": len(made),
+            "grid points": points,
+            "outside toppra": outside,
+        }
+        if len(made) > 1:
+            plan_notes["re-planned"] = (
+                f"first plan reached {made[0][3]:.4f} x vmax, {made[0][4]:.4f} x "
+                f"amax (allowed 1 + {VEL_TOL:g}, 1 + {ACC_TOL:g})"
+            )
+        same = "the same spline, grid(s) and limits as plan"
+        cases.append((f"plan/m={m}/grid={per_seg}", full, plan_notes))
+        cases.append(
+            (
+                f"toppra/m={m}/grid={per_seg}",
+                raw,
+                {
+                    "timed": "bare toppra: the "
+                    + ("solve" if len(solves) == 1 else f"{len(solves)} solves")
+                    + " plan made",
+                    "grid points": points,
+                    "like for like": same,
+                },
+            )
+        )
+        if len(solves) > 1:
+
+            def first(solves: Any = solves[:1], spline: Any = spline) -> Any:
+                return raw(solves, spline)
+
+            cases.append(
+                (
+                    f"toppra first solve/m={m}/grid={per_seg}",
+                    first,
+                    {
+                        "timed": "bare toppra, the first plan's solve only",
+                        "grid points": points.split(" + ")[0],
+                    },
+                )
+            )
     return cases

@@ -311,19 +311,60 @@ def test_write_csv_checks_shapes(tmp_path) -> None:
 
 def test_bench_cases_run() -> None:
     cases = tr.bench_cases(quick=True)
-    names = [n for n, _ in cases]
+    names = [n for n, _, _ in cases]
     assert names == [
         "plan/m=5/grid=40",
         "toppra/m=5/grid=40",
+        "toppra first solve/m=5/grid=40",
         f"plan/m=5/grid={tr.GRID_PER_SEGMENT}",
         f"toppra/m=5/grid={tr.GRID_PER_SEGMENT}",
     ]
-    traj = cases[2][1]()
+    by_name = {n: (fn, notes) for n, fn, notes in cases}
+    traj = by_name[f"plan/m=5/grid={tr.GRID_PER_SEGMENT}"][0]()
     assert traj.report.within() and traj.attempts == 1
-    sd, _ = cases[3][1]()
+    sd, _ = by_name[f"toppra/m=5/grid={tr.GRID_PER_SEGMENT}"][0]()
     # like for like: the same grid, and the same answer as plan's toppra call
     assert sd is not None and sd.size == traj.grid_size
     np.testing.assert_allclose(sd, traj._pieces[0].sd, rtol=0, atol=1e-12)
+    notes = by_name[f"plan/m=5/grid={tr.GRID_PER_SEGMENT}"][1]
+    assert notes["plans"] == 1 and notes["grid points"] == "641 (160/segment)"
+    assert notes["outside toppra"]().endswith(" ms")
+
+
+def test_bench_toppra_case_replays_every_plan_made() -> None:
+    # grid=40 is raised to 60 intervals per segment (GRID_MIN) and samples
+    # exceed vmax between its grid points, so plan re-plans; the toppra case
+    # makes the same two solves and ends with plan's answer.
+    by_name = {n: (fn, notes) for n, fn, notes in tr.bench_cases(quick=True)}
+    traj = by_name["plan/m=5/grid=40"][0]()
+    log = traj._attempt_log
+    assert traj.attempts == len(log) == 2 and traj.report.within()
+    assert log[0][:3] == (40, tr.MARGIN_V, tr.MARGIN_A) and log[1][0] == 80
+    assert log[0][3] > 1 + tr.VEL_TOL  # why it re-planned
+    assert log[1][1:] == (
+        traj.report.margin_v,
+        traj.report.margin_a,
+        traj.report.max_vel_ratio,
+        traj.report.max_acc_ratio,
+    )
+    sd, _ = by_name["toppra/m=5/grid=40"][0]()
+    assert sd.size == traj.grid_size == 321
+    np.testing.assert_allclose(sd, traj._pieces[0].sd, rtol=0, atol=1e-12)
+    first, _ = by_name["toppra first solve/m=5/grid=40"][0]()
+    assert first.size == 241
+    notes = by_name["plan/m=5/grid=40"][1]
+    assert notes["plans"] == 2
+    assert notes["grid points"] == "241 (60/segment) + 321 (80/segment)"
+    assert "first plan reached 1.00" in notes["re-planned"]
+    assert by_name["toppra/m=5/grid=40"][1]["grid points"] == notes["grid points"]
+
+
+def test_attempt_log_of_a_one_plan_trajectory() -> None:
+    traj = tr.plan(UR5, wp_ur5(3), **LIM)
+    assert traj.attempts == len(traj._attempt_log) == 1
+    k, mv, ma, rv, ra = traj._attempt_log[0]
+    assert (k, mv, ma) == (tr.GRID_PER_SEGMENT, tr.MARGIN_V, tr.MARGIN_A)
+    assert (rv, ra) == (traj.report.max_vel_ratio, traj.report.max_acc_ratio)
 
 
 def test_rest_where_the_binding_joint_reverses() -> None:
