@@ -6,9 +6,12 @@ batches of at least :data:`sandbox._numba.MIN_BATCH` targets go through
 :func:`solve_batch`, a loop over targets that repeats the steps of
 :mod:`sandbox.ik.closed_form` (same names, same elementary operations in the
 same order) and its ``_finish`` (duplicates, offsets, joint limits), filling
-the same 8 branch slots.  The one shortcut: the angles whose sign is the branch
-sign (theta5, and the 2R angles) are computed once per pair, which is bitwise
-the same because libm's ``atan2`` and ``sin`` are odd and ``cos`` even.
+the same 8 branch slots, and its ``_rigid`` test of each target (the caller
+falls back to ``check_pose`` for the message).  Like the reference, it takes
+one arctangent for two branches wherever an exact identity allows: the second
+shoulder root, the mirrored elbow and the flipped wrist (see ``_shoulder``,
+``_planar_2r``, ``_opposite``); about 20 libm ``atan2`` calls per UR target
+(was 25 before those identities), at ~20 ns each most of the kernel's time.
 
 It calls libm like :func:`sandbox.ik.closed_form.analytic` does, and equals it
 to 1e-13 on every target.  numpy's SIMD ``arctan2`` and ``hypot`` differ from
@@ -33,6 +36,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from sandbox._checks import ORTHONORMAL_ATOL
+
 if TYPE_CHECKING:
     from sandbox.ik._geometry import Geometry
 
@@ -53,20 +58,23 @@ load_seconds: float | None = None
 _A, _D = 0, 6
 _SA1, _CA2, _SA3, _CA3, _SA4, _SA5, _H, _L3, _PHI3 = range(12, 21)
 _OFFSET, _LO, _HI = 21, 27, 33
-_N_CONSTS = 39
+_TOL = 39
+_N_CONSTS = 40
 
 
-def _solve_py(M, consts, ur, limited, q_out, valid_out, dropped_out):
+def _solve_py(M, consts, ur, limited, q_out, valid_out, dropped_out, rigid_out):
     """All 8 slots of every target M (m, 4, 4) into q_out, valid_out, dropped_out.
 
     ``q_out`` (m, 8, 6), ``valid_out`` (m, 8) and ``dropped_out`` (m,) must
     come zeroed.  Slot ``4 i_shoulder + 2 i_1 + i_2`` as in closed_form.
+    ``rigid_out`` (m,) says which targets pass closed_form._rigid.
     """
     a, d = consts[_A : _A + 6], consts[_D : _D + 6]
     sa1, ca2, sa3, ca3 = consts[_SA1], consts[_CA2], consts[_SA3], consts[_CA3]
     sa4, sa5, h, L3, phi3 = (
         consts[_SA4], consts[_SA5], consts[_H], consts[_L3], consts[_PHI3],
     )  # fmt: skip
+    tol = consts[_TOL]
     a2 = a[1]
     theta = np.empty((8, 6))
     ok = np.zeros(8, dtype=np.bool_)
@@ -79,6 +87,24 @@ def _solve_py(M, consts, ur, limited, q_out, valid_out, dropped_out):
         y0, y1, y2 = T[0, 1], T[1, 1], T[2, 1]
         n0, n1, n2 = T[0, 2], T[1, 2], T[2, 2]
         p0, p1, p2 = T[0, 3], T[1, 3], T[2, 3]
+        # closed_form._rigid
+        gram = (
+            abs(x0 * x0 + x1 * x1 + x2 * x2 - 1.0)
+            + abs(y0 * y0 + y1 * y1 + y2 * y2 - 1.0)
+            + abs(n0 * n0 + n1 * n1 + n2 * n2 - 1.0)
+            + abs(x0 * y0 + x1 * y1 + x2 * y2)
+            + abs(x0 * n0 + x1 * n1 + x2 * n2)
+            + abs(y0 * n0 + y1 * n1 + y2 * n2)
+        )
+        det = (
+            x0 * (y1 * n2 - y2 * n1)
+            - x1 * (y0 * n2 - y2 * n0)
+            + x2 * (y0 * n1 - y1 * n0)
+        )
+        last = abs(T[3, 0]) + abs(T[3, 1]) + abs(T[3, 2]) + abs(T[3, 3] - 1.0)
+        rigid_out[m] = (
+            gram <= tol and det > 0 and last <= tol and math.isfinite(p0 + p1 + p2)
+        )
         ok[:] = False
         # _shoulder: joint 1, the same reachability for both roots
         r2 = p0 * p0 + p1 * p1
@@ -88,40 +114,40 @@ def _solve_py(M, consts, ur, limited, q_out, valid_out, dropped_out):
         if disc <= SNAP_RTOL * scale:
             disc = 0.0
         direction = math.atan2(p1, p0)
+        y = -sa1 * h
+        gamma_plus = math.atan2(y, np.sqrt(disc))
         for i1 in range(2):
-            u = signs[i1] * np.sqrt(disc)
-            theta1 = direction - math.atan2(-sa1 * h, u)
+            # the root -u mirrors +u
+            gamma = gamma_plus if i1 == 0 else math.copysign(math.pi, y) - gamma_plus
+            theta1 = direction - gamma
             c1, s1 = np.cos(theta1), np.sin(theta1)
+            # _arm_point: the wrist centre, or o5, in frame 1
+            X5 = p0 * c1 + p1 * s1 - a[0]
+            Y5 = sa1 * (p2 - d[0])
             if ur:
-                # _ur_wrist: |theta5| and what joint 6 needs, for both k5
+                # _ur_wrist: the branch k5 = +1
+                xbx, xby = x0 * c1 + x1 * s1, -x0 * s1 + x1 * c1
+                ybx, yby = y0 * c1 + y1 * s1, -y0 * s1 + y1 * c1
                 nbx, nby = n0 * c1 + n1 * s1, -n0 * s1 + n1 * c1
-                t5_abs = math.atan2(
-                    math.hypot(nbx, n2), sa1 * ca2 * ca3 * sa4 * sa5 * nby
-                )
-                c5, s5_abs = np.cos(t5_abs), np.sin(t5_abs)
-                xby, yby = -x0 * s1 + x1 * c1, -y0 * s1 + y1 * c1
+                t5 = math.atan2(math.hypot(nbx, n2), sa1 * ca2 * ca3 * sa4 * sa5 * nby)
+                K = ca2 * ca3 * sa1 * sa4
+                t6 = math.atan2(K * yby, -K * xby)
+                c5, s5, c6, s6 = np.cos(t5), np.sin(t5), np.cos(t6), np.sin(t6)
+                z4X, z4Y = sa5 * (s6 * xbx + c6 * ybx), sa1 * sa5 * (s6 * x2 + c6 * y2)
+                ss = sa5 * s5
+                x4X = c5 * (c6 * xbx - s6 * ybx) + ss * nbx
+                x4Y = sa1 * (c5 * (c6 * x2 - s6 * y2) + ss * n2)
+                WX, WY = d[4] * z4X + a[3] * x4X, d[4] * z4Y + a[3] * x4Y
+                phi = math.atan2(x4Y, x4X)
                 for i5 in range(2):
                     k5 = signs[i5]
-                    # atan2, sin are odd and cos even (bitwise in libm), so
-                    # theta5 = atan2(k5 |.|, .) = k5 |theta5|
-                    t5, s5 = k5 * t5_abs, k5 * s5_abs
-                    K = k5 * ca2 * ca3 * sa1 * sa4
-                    t6 = math.atan2(K * yby, -K * xby)
-                    c6, s6 = np.cos(t6), np.sin(t6)
-                    z4x = sa5 * (s6 * x0 + c6 * y0)
-                    z4y = sa5 * (s6 * x1 + c6 * y1)
-                    z4z = sa5 * (s6 * x2 + c6 * y2)
-                    ss = sa5 * s5
-                    x4x = c5 * (c6 * x0 - s6 * y0) + ss * n0
-                    x4y = c5 * (c6 * x1 - s6 * y1) + ss * n1
-                    x4z = c5 * (c6 * x2 - s6 * y2) + ss * n2
-                    kz = ca2 * ca3 * sa1 * d[3]
-                    o3x = p0 - d[4] * z4x - a[3] * x4x - kz * s1
-                    o3y = p1 - d[4] * z4y - a[3] * x4y + kz * c1
-                    o3z = p2 - d[4] * z4z - a[3] * x4z
-                    X = o3x * c1 + o3y * s1 - a[0]
-                    Y = sa1 * (o3z - d[0])
-                    phi = math.atan2(sa1 * x4z, x4x * c1 + x4y * s1)
+                    X, Y = X5 - k5 * WX, Y5 - k5 * WY  # o3 = o5 -+ W
+                    # _wrist_flip
+                    t5k, t6k, phik = t5, t6, phi
+                    if i5 == 1:
+                        t5k = -t5
+                        t6k = t6 - math.copysign(math.pi, t6)
+                        phik = phi - math.copysign(math.pi, phi)
                     # _elbow: law of cosines
                     c = (X * X + Y * Y - a2 * a2 - L3 * L3) / (2.0 * a2 * L3)
                     if not abs(c) <= 1.0 + REACH_RTOL:
@@ -130,29 +156,27 @@ def _solve_py(M, consts, ur, limited, q_out, valid_out, dropped_out):
                         c = math.copysign(1.0, c)
                     s_abs = np.sqrt(max(1.0 - c * c, 0.0))
                     psi = math.atan2(Y, X)
-                    # _planar_2r for both k3, again by the oddness of atan2
+                    # _planar_2r for both k3, by the oddness of atan2
                     inner = math.atan2(L3 * s_abs, a2 + L3 * c)
                     beta = math.atan2(s_abs, c)
                     for i3 in range(2):
                         k3 = signs[i3]
                         t2 = psi - k3 * inner
                         t3 = ca2 * (k3 * beta - phi3)
-                        t4 = ca2 * ca3 * (phi - t2 - ca2 * t3)  # _ur_theta4
+                        t4 = ca2 * ca3 * (phik - t2 - ca2 * t3)  # _ur_theta4
                         j = 4 * i1 + 2 * i5 + i3
                         theta[j, 0], theta[j, 1], theta[j, 2] = theta1, t2, t3
-                        theta[j, 3], theta[j, 4], theta[j, 5] = t4, t5, t6
+                        theta[j, 3], theta[j, 4], theta[j, 5] = t4, t5k, t6k
                         ok[j] = True
                 continue
-            # _sw_arm: the wrist centre in frame 1; _elbow: law of cosines
-            X = p0 * c1 + p1 * s1 - a[0]
-            Y = sa1 * (p2 - d[0])
-            c = (X * X + Y * Y - a2 * a2 - L3 * L3) / (2.0 * a2 * L3)
+            # _elbow: law of cosines
+            c = (X5 * X5 + Y5 * Y5 - a2 * a2 - L3 * L3) / (2.0 * a2 * L3)
             if not abs(c) <= 1.0 + REACH_RTOL:
                 continue
             if abs(c) >= 1.0 - SNAP_RTOL:
                 c = math.copysign(1.0, c)
             s_abs = np.sqrt(max(1.0 - c * c, 0.0))
-            psi = math.atan2(Y, X)
+            psi = math.atan2(Y5, X5)
             inner = math.atan2(L3 * s_abs, a2 + L3 * c)
             beta = math.atan2(s_abs, c)
             for i3 in range(2):
@@ -160,7 +184,7 @@ def _solve_py(M, consts, ur, limited, q_out, valid_out, dropped_out):
                 # _planar_2r (atan2 is odd: atan2(k3 |.|, .) = k3 atan2(|.|, .))
                 t2 = psi - k3 * inner
                 t3 = ca2 * (k3 * beta - phi3)
-                # _sw_wrist: R_3_6 = R_0_3^T R, then ZYZ-like angles
+                # _sw_wrist: R_3_6 = R_0_3^T R, then ZYZ-like angles (k5 = +1)
                 t23 = t2 + ca2 * t3
                 c23, s23 = np.cos(t23), np.sin(t23)
                 cg, sg = ca2 * ca3, ca2 * sa3
@@ -175,18 +199,20 @@ def _solve_py(M, consts, ur, limited, q_out, valid_out, dropped_out):
                 w1, w2 = sa1 * x2, -sa1 * v1
                 u0, u1 = c23 * v0 + s23 * w1, -s23 * v0 + c23 * w1
                 ex, ey, ez = u0, cg * u1 + sg * w2, -sg * u1 + cg * w2
-                t5_abs = math.atan2(math.hypot(nx, ny), -sa4 * sa5 * nz)
-                c5, s5_abs = np.cos(t5_abs), np.sin(t5_abs)
+                t5 = math.atan2(math.hypot(nx, ny), -sa4 * sa5 * nz)
+                t4 = math.atan2(sa5 * ny, sa5 * nx)
+                c4, s4, c5, s5 = np.cos(t4), np.sin(t4), np.cos(t5), np.sin(t5)
+                e0, e1 = c4 * ex + s4 * ey, -s4 * ex + c4 * ey
+                t6 = math.atan2(-sa5 * sa4 * e1, c5 * e0 + s5 * sa4 * ez)
                 for i5 in range(2):
-                    k5 = signs[i5]
-                    t5, s5 = k5 * t5_abs, k5 * s5_abs
-                    t4 = math.atan2(k5 * sa5 * ny, k5 * sa5 * nx)
-                    c4, s4 = np.cos(t4), np.sin(t4)
-                    e0, e1 = c4 * ex + s4 * ey, -s4 * ex + c4 * ey
-                    t6 = math.atan2(-sa5 * sa4 * e1, c5 * e0 + s5 * sa4 * ez)
+                    t4k, t5k, t6k = t4, t5, t6  # _wrist_flip
+                    if i5 == 1:
+                        t4k = t4 - math.copysign(math.pi, t4)
+                        t5k = -t5
+                        t6k = t6 - math.copysign(math.pi, t6)
                     j = 4 * i1 + 2 * i3 + i5
                     theta[j, 0], theta[j, 1], theta[j, 2] = theta1, t2, t3
-                    theta[j, 3], theta[j, 4], theta[j, 5] = t4, t5, t6
+                    theta[j, 3], theta[j, 4], theta[j, 5] = t4k, t5k, t6k
                     ok[j] = True
         # _finish: the second of two sibling duplicates goes
         valid = valid_out[m]
@@ -241,6 +267,7 @@ def _load() -> Any:
         _kernel(
             np.eye(4)[None], np.ones(_N_CONSTS), True, np.zeros(6, np.bool_),
             np.zeros((1, 8, 6)), np.zeros((1, 8), np.bool_), np.zeros(1, np.int64),
+            np.zeros(1, np.bool_),
         )  # fmt: skip
         load_seconds = time.perf_counter() - start
     return _kernel
@@ -248,8 +275,12 @@ def _load() -> Any:
 
 def solve_batch(
     g: Geometry, M: npt.NDArray[np.float64]
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_], npt.NDArray[np.int64]]:
-    """``_finish(g, *_theta_batch(g, M))`` compiled: q (m, 8, 6), valid, dropped."""
+) -> tuple[
+    npt.NDArray[np.float64], npt.NDArray[np.bool_], npt.NDArray[np.int64],
+    npt.NDArray[np.bool_],
+]:  # fmt: skip
+    """``_finish(g, *_theta_batch(g, M))`` compiled: q (m, 8, 6), valid, dropped,
+    and which targets pass ``closed_form._rigid``."""
     kernel = _load()
     consts = np.zeros(_N_CONSTS)
     consts[_A : _A + 6] = g.a
@@ -260,13 +291,16 @@ def solve_batch(
     consts[_OFFSET : _OFFSET + 6] = g.offset
     consts[_LO : _LO + 6] = g.qlim[:, 0]
     consts[_HI : _HI + 6] = g.qlim[:, 1]
+    consts[_TOL] = ORTHONORMAL_ATOL
     limited = np.zeros(6, dtype=np.bool_)
     limited[list(g.limited)] = True
     m = M.shape[0]
     q = np.zeros((m, 8, 6))
     valid = np.zeros((m, 8), dtype=np.bool_)
     dropped = np.zeros(m, dtype=np.int64)
+    rigid = np.empty(m, dtype=np.bool_)
     kernel(
-        np.ascontiguousarray(M), consts, g.family == "ur", limited, q, valid, dropped
-    )
-    return q, valid, dropped
+        np.ascontiguousarray(M), consts, g.family == "ur", limited, q, valid, dropped,
+        rigid,
+    )  # fmt: skip
+    return q, valid, dropped, rigid

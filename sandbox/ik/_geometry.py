@@ -86,6 +86,7 @@ class Geometry:
     qlim: npt.NDArray[np.float64]  # shape (6, 2)
     limited: tuple[int, ...]  # joints whose limits do not hold all of [-pi, pi]
     offset_list: tuple[float, ...]  # the same as Python floats, for speed
+    has_offset: bool  # some theta offset is not 0
     qlim_list: tuple[tuple[float, float], ...]
     pre_is_identity: bool
 
@@ -211,6 +212,7 @@ def _build(robot: DHRobot, sdh: DHRobot, family: str) -> Geometry:
             j for j, (lo, hi) in enumerate(robot.qlim) if lo > -math.pi or hi < math.pi
         ),
         offset_list=tuple(lk.theta for lk in links),
+        has_offset=any(lk.theta != 0.0 for lk in links),
         qlim_list=tuple((float(lo), float(hi)) for lo, hi in robot.qlim),
         pre_is_identity=bool(np.array_equal(sdh.base, np.eye(4))),
     )

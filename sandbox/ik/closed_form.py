@@ -38,6 +38,7 @@ Branch order: ``index = 4 i_shoulder + 2 i_1 + i_2`` with
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 from types import SimpleNamespace
@@ -100,6 +101,7 @@ _MATH = SimpleNamespace(
     clip=lambda x, lo, hi: min(max(x, lo), hi),
     where=lambda cond, x, y: x if cond else y,
     copysign=math.copysign,
+    isfinite=math.isfinite,
 )
 _NUMPY = SimpleNamespace(
     sin=np.sin,
@@ -112,6 +114,7 @@ _NUMPY = SimpleNamespace(
     clip=np.clip,
     where=np.where,
     copysign=np.copysign,
+    isfinite=np.isfinite,
 )
 
 # Each step below works on Python floats (``xp = _MATH``, the fast single
@@ -128,6 +131,8 @@ def _shoulder(g: Geometry, xp, px, py, k1):
     -sa1 h``.  With ``r^2 = px^2 + py^2`` its x component is ``u = +-sqrt(r^2 -
     h^2)``, and ``theta1 = atan2(py, px) - atan2(-sa1 h, u)`` (Hawkins' theta1
     step; with h = 0 it is Siciliano's ``atan2(py, px)`` and its opposite).
+    The root ``-u`` mirrors ``u`` about the y axis, ``atan2(y, -u) =
+    copysign(pi, y) - atan2(y, u)``, so one arctangent serves both.
     Unreachable when ``r < |h|``; ``u = 0`` is the shoulder singularity.
     """
     h = g.h
@@ -135,44 +140,60 @@ def _shoulder(g: Geometry, xp, px, py, k1):
     disc, scale = r2 - h * h, r2 + h * h
     ok = disc >= -REACH_RTOL * scale - _REACH_FLOOR_M2
     disc = xp.where(disc <= SNAP_RTOL * scale, 0.0, disc)
-    u = k1 * xp.sqrt(disc)
-    return xp.atan2(py, px) - xp.atan2(-g.sa1 * h, u), ok
+    y = -g.sa1 * h
+    gamma = xp.atan2(y, xp.sqrt(disc))  # the root u >= 0
+    gamma = xp.where(k1 > 0, gamma, xp.copysign(math.pi, y) - gamma)
+    return xp.atan2(py, px) - gamma, ok
+
+
+def _opposite(xp, angle, k):
+    """``angle`` for ``k = +1``; for ``k = -1`` the opposite direction.
+
+    ``atan2(-y, -x) = atan2(y, x) - copysign(pi, atan2(y, x))``, in [-pi, pi]
+    like the arctangent it replaces.  The wrist flip (``theta5 -> -theta5``)
+    negates the arguments of the arctangents that give joints 4 and 6, so
+    their flipped values cost no second arctangent.
+    """
+    return angle - (0.5 - 0.5 * k) * xp.copysign(math.pi, angle)
 
 
 def _elbow(g: Geometry, xp, X, Y):
-    """The elbow angle ``beta`` of the planar 2R arm, up to its sign.
+    """The triangle of the planar 2R arm, for the elbow branch ``sin(beta) >= 0``.
 
     ``(X, Y) = Rz(t2) [(a2, 0) + Rz(beta) (L3, 0)]``, so by the law of cosines
     ``X^2 + Y^2 = a2^2 + L3^2 + 2 a2 L3 cos(beta)`` (Craig ch. 4; Siciliano
-    sec. 2.12).  Returns ``cos(beta)``, ``|sin(beta)|``, the direction
-    ``atan2(Y, X)`` of the point and whether it is reachable (the cosine
-    within +-1).  ``sin(beta) = 0``, the arm stretched or folded, is the elbow
-    singularity.
+    sec. 2.12).  Returns the direction ``psi = atan2(Y, X)`` of the point, the
+    inner angle of the triangle at joint 2, ``atan2(L3 |sin beta|, a2 + L3 cos
+    beta)``, the elbow angle ``|beta|``, ``|sin(beta)|`` and whether the point
+    is reachable (the cosine within +-1).  ``sin(beta) = 0``, the arm
+    stretched or folded, is the elbow singularity.
     """
     a2, L3 = g.a[1], g.L3
     c = (X * X + Y * Y - a2 * a2 - L3 * L3) / (2.0 * a2 * L3)
     ok = xp.abs(c) <= 1.0 + REACH_RTOL
     c = xp.where(xp.abs(c) >= 1.0 - SNAP_RTOL, xp.copysign(1.0, c), c)
-    return c, xp.sqrt(xp.maximum(1.0 - c * c, 0.0)), xp.atan2(Y, X), ok
+    s_abs = xp.sqrt(xp.maximum(1.0 - c * c, 0.0))
+    inner = xp.atan2(L3 * s_abs, a2 + L3 * c)
+    return xp.atan2(Y, X), inner, xp.atan2(s_abs, c), s_abs, ok
 
 
-def _planar_2r(g: Geometry, xp, psi, c, s_abs, k3):
+def _planar_2r(g: Geometry, psi, inner, beta_abs, k3):
     """Joints 2 and 3 for the elbow branch ``sin(beta) = k3 |sin(beta)|``.
 
     ``theta2`` is the direction ``psi`` to the point minus the inner angle of
-    the triangle; ``beta = ca2 theta3 + phi3`` (``phi3`` tilts the forearm
-    when ``d4`` is not along it, as the Puma's ``a3`` does).
+    the triangle; the other branch mirrors the triangle about the line to the
+    point, which negates both angles (atan2 is odd).  ``beta = ca2 theta3 +
+    phi3`` (``phi3`` tilts the forearm when ``d4`` is not along it, as the
+    Puma's ``a3`` does).
     """
-    a2, L3 = g.a[1], g.L3
-    s = k3 * s_abs
-    theta2 = psi - xp.atan2(L3 * s, a2 + L3 * c)
-    theta3 = g.ca2 * (xp.atan2(s, c) - g.phi3)
-    return theta2, theta3
+    return psi - k3 * inner, g.ca2 * (k3 * beta_abs - g.phi3)
 
 
 # -- the spherical wrist (Pieper) -----------------------------------------------
-def _sw_arm(g: Geometry, xp, p, theta1):
-    """The planar coordinates of the wrist centre in frame 1.
+def _arm_point(g: Geometry, xp, p, theta1):
+    """The planar coordinates of ``p`` in frame 1, where joints 2 and 3 turn.
+
+    ``p`` is the wrist centre of the spherical wrist, ``o5`` of the UR layout.
 
     ``Rz(theta1)^T (W - o1)`` with ``o1 = (a1 cos t1, a1 sin t1, d1)``, then
     ``Rx(alpha1)^T`` turns ``(x, y, z)`` into ``(x, sa1 z, -sa1 y)``.
@@ -183,7 +204,7 @@ def _sw_arm(g: Geometry, xp, p, theta1):
     return X, Y, c1, s1
 
 
-def _sw_wrist(g: Geometry, xp, R, c1, s1, theta2, theta3, k5):
+def _sw_wrist(g: Geometry, xp, R, c1, s1, theta2, theta3):
     """Joints 4-6 from ``R_3_6 = R_0_3^T R = Rz(t4) Rx(a4) Rz(t5) Rx(a5) Rz(t6)``.
 
     With ``cos alpha4 = cos alpha5 = 0`` the z column of ``R_3_6`` is
@@ -191,7 +212,9 @@ def _sw_wrist(g: Geometry, xp, R, c1, s1, theta2, theta3, k5):
     the xy plane and its z, ``theta4`` from its direction (as for ZYZ Euler
     angles, Craig ch. 2).  ``theta6`` is then read from what remains of the x
     column, ``Rz(t6)`` alone, which stays exact when ``sin t5 = 0`` (the wrist
-    singularity, where only ``t4 + t6`` matters).
+    singularity, where only ``t4 + t6`` matters).  Returns ``(theta4, theta5,
+    theta6)`` of the branch ``k5 = +1``; the flipped wrist ``(t4 + pi, -t5, t6 +
+    pi)`` gives the same ``R_3_6`` (Craig ch. 4), see :func:`_wrist_flip`.
     """
     sa1, sa4, sa5 = g.sa1, g.sa4, g.sa5
     # R_0_3 = Rz(t1) Rx(alpha1) Rz(t2 + ca2 t3) Rx(alpha2 + alpha3); the last
@@ -209,8 +232,8 @@ def _sw_wrist(g: Geometry, xp, R, c1, s1, theta2, theta3, k5):
 
     nx, ny, nz = to_frame3(R[2])  # z column of R_3_6
     ex, ey, ez = to_frame3(R[0])  # x column of R_3_6
-    theta5 = xp.atan2(k5 * xp.hypot(nx, ny), -sa4 * sa5 * nz)
-    theta4 = xp.atan2(k5 * sa5 * ny, k5 * sa5 * nx)
+    theta5 = xp.atan2(xp.hypot(nx, ny), -sa4 * sa5 * nz)
+    theta4 = xp.atan2(sa5 * ny, sa5 * nx)
     c4, s4, c5, s5 = xp.cos(theta4), xp.sin(theta4), xp.cos(theta5), xp.sin(theta5)
     # x column through Rz(t4)^T, Rx(alpha4)^T, Rz(t5)^T, Rx(alpha5)^T = Rz(t6) e1
     t0, t1, t2 = c4 * ex + s4 * ey, -s4 * ex + c4 * ey, ez
@@ -219,47 +242,53 @@ def _sw_wrist(g: Geometry, xp, R, c1, s1, theta2, theta3, k5):
 
 
 # -- the UR layout (Hawkins 2013) ----------------------------------------------
-def _ur_wrist(g: Geometry, xp, R, p, c1, s1, k5):
-    """Joints 5 and 6, then the planar problem left for joints 2, 3, 4.
+def _ur_wrist(g: Geometry, xp, R, c1, s1):
+    """Joints 5 and 6 for the wrist branch ``k5 = +1``, and what the wrist adds
+    to the planar arm.
 
-    Seen in ``Rz(theta1)^T`` the parallel axes point along ``-sa1 y``.  The
-    tool z axis ``n`` (axis 6) makes the angle ``theta5`` with them:
-    ``cos t5 = sa1 ca2 ca3 sa4 sa5 n_y`` and ``|sin t5| = hypot(n_x, n_z)``
-    (Hawkins' theta5 step).  Seen from the tool, the parallel axes are ``(sa4 sin
-    t5 cos t6, -sa4 sin t5 sin t6, .)``, which gives ``theta6`` (Hawkins'
-    theta6 step; free when ``sin t5 = 0``, the wrist singularity).  Knowing t5 and t6,
-    axis 5 is ``z4 = sa5 (sin t6 x + cos t6 y)`` and ``x4 = cos t5 (cos t6 x -
-    sin t6 y) + sa5 sin t5 n``; walking back ``o3 = o5 - d5 z4 - d4 z3 - a4
-    x4`` leaves the planar 3R arm of joints 2-4 (Hawkins' theta3, theta2, theta4 steps).
+    Seen in ``Rz(theta1)^T`` (components ``b``) the parallel axes point along
+    ``-sa1 y``.  The tool z axis ``n`` (axis 6) makes the angle ``theta5``
+    with them: ``cos t5 = sa1 ca2 ca3 sa4 sa5 n_y`` and ``|sin t5| = hypot(n_x,
+    n_z)`` (Hawkins' theta5 step).  Seen from the tool, the parallel axes are
+    ``(sa4 sin t5 cos t6, -sa4 sin t5 sin t6, .)``, which gives ``theta6``
+    (Hawkins' theta6 step; free when ``sin t5 = 0``, the wrist singularity).
+    Knowing t5 and t6, axis 5 is ``z4 = sa5 (sin t6 x + cos t6 y)`` and ``x4 =
+    cos t5 (cos t6 x - sin t6 y) + sa5 sin t5 n``.
+
+    Walking back, ``o3 = o5 - d5 z4 - a4 x4 - d4 z3`` (Hawkins' theta3 step).
+    ``z3`` is normal to the plane of joints 2-4 (frame 1, where a vector ``v``
+    has the coordinates ``(v_bx, sa1 v_z)``), so there ``o3 = o5 - W`` with
+    ``W`` the image of ``d5 z4 + a4 x4``; ``phi``, the direction of ``x4`` in
+    that plane, is ``theta2 + ca2 theta3 + ca2 ca3 theta4``.
+
+    The other branch, ``-theta5``, turns ``theta6`` by pi (the sign of ``sin
+    t5`` flips both arguments of its arctangent), which negates ``z4`` and
+    ``x4``: ``-W``, and ``phi`` turned by pi (:func:`_wrist_flip`).
     """
     sa1, sa5 = g.sa1, g.sa5
-    a, d = g.a, g.d  # c1, s1: cos and sin of theta1
-    x, y, n = R
+    x, y, n = R  # c1, s1: cos and sin of theta1
+    xbx, xby = x[0] * c1 + x[1] * s1, -x[0] * s1 + x[1] * c1
+    ybx, yby = y[0] * c1 + y[1] * s1, -y[0] * s1 + y[1] * c1
     nbx, nby = n[0] * c1 + n[1] * s1, -n[0] * s1 + n[1] * c1
-    theta5 = xp.atan2(k5 * xp.hypot(nbx, n[2]), sa1 * g.ca2 * g.ca3 * g.sa4 * sa5 * nby)
-    K = k5 * g.ca2 * g.ca3 * sa1 * g.sa4
-    xby, yby = -x[0] * s1 + x[1] * c1, -y[0] * s1 + y[1] * c1
+    theta5 = xp.atan2(xp.hypot(nbx, n[2]), sa1 * g.ca2 * g.ca3 * g.sa4 * sa5 * nby)
+    K = g.ca2 * g.ca3 * sa1 * g.sa4
     theta6 = xp.atan2(K * yby, -K * xby)
     c5, s5, c6, s6 = xp.cos(theta5), xp.sin(theta5), xp.cos(theta6), xp.sin(theta6)
-    # axes of frame 4 in frame 0
-    z4x = sa5 * (s6 * x[0] + c6 * y[0])
-    z4y = sa5 * (s6 * x[1] + c6 * y[1])
-    z4z = sa5 * (s6 * x[2] + c6 * y[2])
+    # z4 and x4 in the plane of joints 2-4
+    z4X, z4Y = sa5 * (s6 * xbx + c6 * ybx), sa1 * sa5 * (s6 * x[2] + c6 * y[2])
     ss = sa5 * s5
-    x4x = c5 * (c6 * x[0] - s6 * y[0]) + ss * n[0]
-    x4y = c5 * (c6 * x[1] - s6 * y[1]) + ss * n[1]
-    x4z = c5 * (c6 * x[2] - s6 * y[2]) + ss * n[2]
-    # o3 = o5 - d5 z4 - a4 x4 - d4 z3, with z3 (the direction of the parallel
-    # axes) = ca2 ca3 sa1 (sin t1, -cos t1, 0)
-    kz = g.ca2 * g.ca3 * sa1 * d[3]
-    o3x = p[0] - d[4] * z4x - a[3] * x4x - kz * s1
-    o3y = p[1] - d[4] * z4y - a[3] * x4y + kz * c1
-    o3z = p[2] - d[4] * z4z - a[3] * x4z
-    X = o3x * c1 + o3y * s1 - a[0]
-    Y = sa1 * (o3z - d[0])
-    # direction of x4 in frame 1: phi = theta2 + ca2 theta3 + ca2 ca3 theta4
-    phi = xp.atan2(sa1 * x4z, x4x * c1 + x4y * s1)
-    return theta5, theta6, X, Y, phi
+    x4X = c5 * (c6 * xbx - s6 * ybx) + ss * nbx
+    x4Y = sa1 * (c5 * (c6 * x[2] - s6 * y[2]) + ss * n[2])
+    d5, a4 = g.d[4], g.a[3]
+    W = (d5 * z4X + a4 * x4X, d5 * z4Y + a4 * x4Y)
+    return theta5, theta6, xp.atan2(x4Y, x4X), W
+
+
+def _wrist_flip(xp, k5, theta5, turned_a, turned_b):
+    """The wrist branch ``k5`` from the branch ``+1``: ``k5 theta5``, and the
+    two angles ``turned`` (joints 4 and 6, or 6 and ``phi``) turned by pi for
+    ``k5 = -1`` (:func:`_opposite`)."""
+    return k5 * theta5, _opposite(xp, turned_a, k5), _opposite(xp, turned_b, k5)
 
 
 def _ur_theta4(g: Geometry, phi, theta2, theta3):
@@ -295,32 +324,35 @@ def _theta_scalar(g: Geometry, M: list[list[float]]):
         if not ok1:  # r < |h|: no shoulder branch reaches
             return [None] * MAX_SOLUTIONS, False
         theta1s.append(theta1)
+        X5, Y5, c1, s1 = _arm_point(g, xp, p, theta1)
         if g.family == "ur":
-            c1, s1 = math.cos(theta1), math.sin(theta1)
-            for k5 in _SIGNS:
-                t5, t6, X, Y, phi = _ur_wrist(g, xp, R, p, c1, s1, k5)
-                c, s_abs, psi, ok = _elbow(g, xp, X, Y)
+            t5, t6, phi, W = _ur_wrist(g, xp, R, c1, s1)
+            suspect |= abs(math.sin(t5)) <= _SUSPECT
+            flips = ((t5, t6, phi), _wrist_flip(xp, -1.0, t5, t6, phi))
+            for k5, (t5k, t6k, phik) in zip(_SIGNS, flips, strict=True):
+                X, Y = X5 - k5 * W[0], Y5 - k5 * W[1]  # o3 = o5 -+ W
+                psi, inner, beta, s_abs, ok = _elbow(g, xp, X, Y)
                 if not ok:
                     rows.extend((None, None))
                     continue
-                suspect |= s_abs <= _SUSPECT or abs(math.sin(t5)) <= _SUSPECT
+                suspect |= s_abs <= _SUSPECT
                 for k3 in _SIGNS:
-                    t2, t3 = _planar_2r(g, xp, psi, c, s_abs, k3)
-                    t4 = _ur_theta4(g, phi, t2, t3)
-                    rows.append((theta1, t2, t3, t4, t5, t6))
+                    t2, t3 = _planar_2r(g, psi, inner, beta, k3)
+                    t4 = _ur_theta4(g, phik, t2, t3)
+                    rows.append((theta1, t2, t3, t4, t5k, t6k))
         else:
-            X, Y, c1, s1 = _sw_arm(g, xp, p, theta1)
-            c, s_abs, psi, ok = _elbow(g, xp, X, Y)
+            psi, inner, beta, s_abs, ok = _elbow(g, xp, X5, Y5)
             if not ok:
                 rows.extend((None,) * 4)
                 continue
             suspect |= s_abs <= _SUSPECT
             for k3 in _SIGNS:
-                t2, t3 = _planar_2r(g, xp, psi, c, s_abs, k3)
-                for k5 in _SIGNS:
-                    t4, t5, t6 = _sw_wrist(g, xp, R, c1, s1, t2, t3, k5)
-                    suspect |= abs(math.sin(t5)) <= _SUSPECT
-                    rows.append((theta1, t2, t3, t4, t5, t6))
+                t2, t3 = _planar_2r(g, psi, inner, beta, k3)
+                t4, t5, t6 = _sw_wrist(g, xp, R, c1, s1, t2, t3)
+                suspect |= abs(math.sin(t5)) <= _SUSPECT
+                t5k, t4k, t6k = _wrist_flip(xp, -1.0, t5, t4, t6)
+                rows.append((theta1, t2, t3, t4, t5, t6))
+                rows.append((theta1, t2, t3, t4k, t5k, t6k))
     suspect |= abs(math.remainder(theta1s[0] - theta1s[1], TAU)) <= _SUSPECT
     return rows, suspect
 
@@ -336,17 +368,19 @@ def _theta_batch(g: Geometry, M: npt.NDArray[np.float64]):
     kB = np.array(_SIGNS).reshape(2, 1)
     kC = np.array(_SIGNS)
     theta1, ok1 = _shoulder(g, xp, p[0], p[1], kA)
+    X5, Y5, c1, s1 = _arm_point(g, xp, p, theta1)
     if g.family == "ur":
-        c1, s1 = xp.cos(theta1), xp.sin(theta1)
-        t5, t6, X, Y, phi = _ur_wrist(g, xp, R, p, c1, s1, kB)
-        c, s_abs, psi, ok = _elbow(g, xp, X, Y)
-        t2, t3 = _planar_2r(g, xp, psi, c, s_abs, kC)
+        t5, t6, phi, W = _ur_wrist(g, xp, R, c1, s1)
+        X, Y = X5 - kB * W[0], Y5 - kB * W[1]  # o3 = o5 -+ W
+        t5, t6, phi = _wrist_flip(xp, kB, t5, t6, phi)
+        psi, inner, beta, _, ok = _elbow(g, xp, X, Y)
+        t2, t3 = _planar_2r(g, psi, inner, beta, kC)
         t4 = _ur_theta4(g, phi, t2, t3)
     else:
-        X, Y, c1, s1 = _sw_arm(g, xp, p, theta1)
-        c, s_abs, psi, ok = _elbow(g, xp, X, Y)
-        t2, t3 = _planar_2r(g, xp, psi, c, s_abs, kB)
-        t4, t5, t6 = _sw_wrist(g, xp, R, c1, s1, t2, t3, kC)
+        psi, inner, beta, _, ok = _elbow(g, xp, X5, Y5)
+        t2, t3 = _planar_2r(g, psi, inner, beta, kB)
+        t4, t5, t6 = _sw_wrist(g, xp, R, c1, s1, t2, t3)
+        t5, t4, t6 = _wrist_flip(xp, kC, t5, t4, t6)
     m = M.shape[0]
     shape = (m, 2, 2, 2)
     theta = np.empty(shape + (6,))
@@ -436,7 +470,8 @@ def _finish_rows(g: Geometry, rows, suspect: bool = True):
     """The single-target :func:`_finish`: (q (k, 6), dropped).
 
     The duplicate screen runs on Python floats (numpy costs about 1 us per
-    call on arrays this small); the kept rows then go through numpy once.
+    call on arrays this small); the kept rows then go through numpy once
+    (``np.fromiter`` builds the array in half the time of ``np.array``).
     """
     rem = math.remainder
     j4, j2, j1 = _LEVEL_JOINT[g.family]  # the joint that tells siblings apart
@@ -458,8 +493,10 @@ def _finish_rows(g: Geometry, rows, suspect: bool = True):
             keep.append(row)
     if not keep:
         return np.empty((0, 6)), 0
-    q = np.array(keep)
-    q -= g.offset
+    q = np.fromiter(itertools.chain.from_iterable(keep), np.float64, 6 * len(keep))
+    q = q.reshape(-1, 6)
+    if g.has_offset:  # (subtracting zeros changes nothing)
+        q -= g.offset
     _wrap(q, out=q)
     if not g.limited:
         return q, 0
@@ -486,29 +523,47 @@ def _fit_limits_row(g: Geometry, q: list[float]) -> bool:
 
 
 # -- input -----------------------------------------------------------------
-def _rigid_rows(T: npt.NDArray[np.float64]) -> list[list[float]] | None:
-    """``T`` (4, 4) as nested lists if it is a finite rigid transform, else None.
+def _rigid(xp, rows):
+    """Whether ``rows`` (4 rows of 4) is a finite rigid transform.
 
-    A pure-Python version of :func:`sandbox._checks.check_pose` (which costs
-    about 35 us); on any doubt the caller falls back to it for the message.
+    A sufficient test for :func:`sandbox._checks.check_pose` (which costs
+    about 35 us per call, and 0.5 us per target of a batch): the six entries
+    of ``R^T R - I`` sum to at most what check_pose allows for the largest,
+    ``det R > 0``, the last row is ``[0, 0, 0, 1]``.  On any doubt the caller
+    falls back to check_pose, for its verdict and its message.  Works on
+    Python floats and on arrays of many targets alike.
     """
-    rows = T.tolist()
     (x0, y0, z0, p0), (x1, y1, z1, p1), (x2, y2, z2, p2), r3 = rows
     tol = ORTHONORMAL_ATOL
     gram = (
-        abs(x0 * x0 + x1 * x1 + x2 * x2 - 1.0)
-        + abs(y0 * y0 + y1 * y1 + y2 * y2 - 1.0)
-        + abs(z0 * z0 + z1 * z1 + z2 * z2 - 1.0)
-        + abs(x0 * y0 + x1 * y1 + x2 * y2)
-        + abs(x0 * z0 + x1 * z1 + x2 * z2)
-        + abs(y0 * z0 + y1 * z1 + y2 * z2)
+        xp.abs(x0 * x0 + x1 * x1 + x2 * x2 - 1.0)
+        + xp.abs(y0 * y0 + y1 * y1 + y2 * y2 - 1.0)
+        + xp.abs(z0 * z0 + z1 * z1 + z2 * z2 - 1.0)
+        + xp.abs(x0 * y0 + x1 * y1 + x2 * y2)
+        + xp.abs(x0 * z0 + x1 * z1 + x2 * z2)
+        + xp.abs(y0 * z0 + y1 * z1 + y2 * z2)
     )
     # det = x . (y cross z)
     det = x0 * (y1 * z2 - y2 * z1) - x1 * (y0 * z2 - y2 * z0) + x2 * (y0 * z1 - y1 * z0)
-    last = abs(r3[0]) + abs(r3[1]) + abs(r3[2]) + abs(r3[3] - 1.0)
-    if gram <= tol and det > 0 and last <= tol and math.isfinite(p0 + p1 + p2):
-        return rows
-    return None
+    last = xp.abs(r3[0]) + xp.abs(r3[1]) + xp.abs(r3[2]) + xp.abs(r3[3] - 1.0)
+    return (gram <= tol) & (det > 0) & (last <= tol) & xp.isfinite(p0 + p1 + p2)
+
+
+def _rigid_rows(T: npt.NDArray[np.float64]) -> list[list[float]] | None:
+    """``T`` (4, 4) as nested lists if :func:`_rigid` says so, else None."""
+    rows = T.tolist()
+    return rows if _rigid(_MATH, rows) else None
+
+
+def _pose_stack(T: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """``T`` as a float64 array (..., 4, 4), rigid or not (see :func:`_rigid`)."""
+    try:
+        arr = np.asarray(T, dtype=np.float64)
+    except (TypeError, ValueError):
+        arr = None
+    if arr is None or arr.ndim < 2 or arr.shape[-2:] != (4, 4):
+        return check_pose(T)  # raises the precise message
+    return arr
 
 
 def _stripped_target(g: Geometry, T: npt.ArrayLike) -> list[list[float]]:
@@ -696,14 +751,20 @@ def analytic_batch(robot: DHRobot, T: npt.ArrayLike) -> AnalyticBatch:
     ((3, 8, 6), [4, 4, 4], [4, 4, 4])
     """
     g = geometry(robot)
-    arr = check_pose(T)
+    arr = _pose_stack(T)
     lead = arr.shape[:-2]
-    M = g.pre @ arr.reshape(-1, 4, 4) @ g.post
+    flat = arr.reshape(-1, 4, 4)
+    # as _stripped_target does it, so that both see the same M
+    M = flat @ g.post if g.pre_is_identity else g.pre @ flat @ g.post
     if M.shape[0] >= _numba.MIN_BATCH and _numba.available():
         from sandbox.ik import _closed_form_numba
 
-        q, valid, dropped = _closed_form_numba.solve_batch(g, M)
+        q, valid, dropped, rigid = _closed_form_numba.solve_batch(g, M)
+        if not rigid.all():
+            check_pose(T)  # raises the precise message, unless borderline
     else:
+        if not _rigid(_NUMPY, np.moveaxis(M, 0, -1)).all():
+            check_pose(T)
         q, valid, dropped = _finish(g, *_theta_batch(g, M))
     return AnalyticBatch(
         q=q.reshape(lead + (MAX_SOLUTIONS, 6)),
