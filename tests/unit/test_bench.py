@@ -78,3 +78,30 @@ def test_full_quick_run(capsys):
     out = capsys.readouterr().out
     for group in ("fk single", "fk batch", "ik", "trajectory"):
         assert f"\n{group}\n" in out
+
+
+def test_bullet_ik_cases_pair_the_wrapper_with_the_raw_call():
+    # Like for like: the raw calculateInverseKinematics case gets the same
+    # target, seed and settings as the bullet_ik case, so the same answer.
+    import itertools
+
+    from sandbox.spatial import pose_error
+
+    robot = sandbox.load_robot("ur5")
+    T = robot.fkine(dh.random_q(robot, 3, 6))
+    cases = bench._bullet_ik_cases(robot, T, itertools.cycle(T).__next__, pose_error)
+    try:
+        names = [c.name for c in cases]
+        assert len(names) == 6 and names[1::2] == [n + ", raw call" for n in names[::2]]
+        arm = cases[0].extra["session"]
+        for wrapped, raw in zip(cases[::2], cases[1::2], strict=True):
+            assert "bullet_ik" in wrapped.extra["timed"]
+            assert "calculateInverseKinematics alone" in raw.extra["timed"]
+            for _ in range(len(T)):  # both cycle through the same targets
+                res, out = wrapped.fn(), raw.fn()
+                np.testing.assert_array_equal(
+                    res.q, np.asarray(out)[list(arm.arm_in_dofs)]
+                )
+            assert wrapped.extra["success"]() == raw.extra["success"]()
+    finally:
+        cases[0].extra["session"].close()
