@@ -362,15 +362,7 @@ def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
                 reference=True,
             )
         )
-        cases.append(
-            BenchCase(
-                "ik",
-                f"closed form, batch of {targets}",
-                lambda: analytic_batch(robot, T),
-                units=targets,
-                unit="target",
-            )
-        )
+        cases += _closed_form_batch_cases(robot, T, analytic_batch)
 
     def success_rate(results: list[Any]) -> float:
         return float(np.mean([r.success for r in results]))
@@ -422,6 +414,39 @@ _BULLET_IK_SETTINGS: dict[str, dict[str, Any]] = {
         "joint_damping": 1e-6,
     },
 }
+
+
+def _closed_form_batch_cases(
+    robot: Any, T: Any, analytic_batch: Any, large: int = 10_000
+) -> list[BenchCase]:
+    """analytic_batch on the bench's targets and on ``large`` targets, numpy
+    path and (if installed, for batches it would take) the compiled loop on
+    one thread: the two sizes separate the fixed cost from the per-target
+    cost."""
+    batches = [T, _targets(robot, large, 4)] if large > len(T) else [T]
+    cases = []
+    for batch in batches:
+        m = len(batch)
+        paths = [("numpy", False)]
+        if _numba.available() and m >= _numba.MIN_BATCH:
+            paths.append(("Numba, 1 thread", True))
+        for label, on in paths:
+
+            def run(batch: Any = batch, on: bool = on) -> Any:
+                with _numba_switched(on):
+                    return analytic_batch(robot, batch)
+
+            cases.append(
+                BenchCase(
+                    "ik",
+                    f"closed form, batch of {m} ({label})",
+                    run,
+                    units=m,
+                    unit="target",
+                    extra={"N": m, "path": label} | ({"threads": 1} if on else {}),
+                )
+            )
+    return cases
 
 
 def _bullet_ik_cases(

@@ -105,3 +105,36 @@ def test_bullet_ik_cases_pair_the_wrapper_with_the_raw_call():
             assert wrapped.extra["success"]() == raw.extra["success"]()
     finally:
         cases[0].extra["session"].close()
+
+
+def test_closed_form_batch_cases_time_the_path_they_name(monkeypatch):
+    # Both sizes, numpy and (when installed) the compiled loop, which the
+    # name and extra["threads"] report; each case returns the batch result.
+    from sandbox import _numba
+    from sandbox.ik import closed_form as cf
+
+    robot = sandbox.load_robot("ur5")
+    T = robot.fkine(dh.random_q(robot, 3, 70))
+    used = []
+
+    def spy(g, M):
+        used.append(len(M))
+        return solve_batch(g, M)
+
+    if _numba.available():
+        from sandbox.ik import _closed_form_numba
+
+        solve_batch = _closed_form_numba.solve_batch
+        monkeypatch.setattr(_closed_form_numba, "solve_batch", spy)
+    cases = bench._closed_form_batch_cases(robot, T, cf.analytic_batch, large=100)
+    paths = ["numpy"] + (["Numba, 1 thread"] if _numba.available() else [])
+    assert [c.name for c in cases] == [
+        f"closed form, batch of {m} ({p})" for m in (70, 100) for p in paths
+    ]
+    for case in cases:
+        used.clear()
+        out = case.fn()
+        assert out.q.shape == (case.units, 8, 6) and out.valid.any(axis=-1).all()
+        compiled = case.extra["path"] != "numpy"
+        assert used == ([case.units] if compiled else [])
+        assert case.extra.get("threads") == (1 if compiled else None)
