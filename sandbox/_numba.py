@@ -13,20 +13,24 @@ loops here:
   Control*, eq. 4.61), from the same chain.
 
 Both equal the numpy path to 1e-13 (tests/unit/test_numba_kernel.py; in
-practice within a few 1e-16).  Set the environment variable
-``SANDBOX_NUMBA=0`` to switch them off.
+practice within about 1e-15: the two paths compute sines and cosines
+differently, so they agree to an ulp or so, not to the last bit).  Set the
+environment variable ``SANDBOX_NUMBA=0`` to switch them off.
 
-**Where the time goes.**  For a 6-joint arm the arithmetic of the chain is
-about 40 ns per configuration; the sines and cosines were most of the rest.
-libm's ``sincos`` branches on which quarter turn its argument falls in, so on
-random joint angles it costs ~20 ns per joint (6 joints: ~120 ns) and cannot
-be vectorised.  :func:`_sincos_py` is the same algorithm written without
-branches -- Cody-Waite reduction by pi/2 and the fdlibm minimax polynomials
-(``k_sin.c``, ``k_cos.c``) -- so LLVM compiles it to SIMD code at ~2 ns per
-angle.  It agrees with numpy's sin and cos to 1 ulp of 1 (1.1e-16) for
-``|x| <= TRIG_LIMIT``; larger angles go to libm (a test checks both).  No
-``fastmath``: the operation order is the one written, so results do not depend
-on what the compiler reassociates.
+**Where the time goes** (UR5, measured with ``sandbox bench``).  The chain's
+arithmetic is about 40 ns per configuration; the sines and cosines were most
+of the rest.  libm's ``sincos`` costs ~8 ns per angle for |x| < 0.7 but ~20 ns
+on the UR5's +-2 pi (it branches on the argument's range), ~120 ns for six
+joints, and a loop calling it cannot be vectorised.  :func:`_sincos_py` is the
+same method written without branches -- Cody-Waite reduction by pi/2 and the
+fdlibm minimax polynomials (``k_sin.c``, ``k_cos.c``) -- which LLVM compiles to
+SIMD code at ~2 ns per angle.  It agrees with the C library's sin and cos to
+1.1e-16 for ``|x| <= TRIG_LIMIT``; larger angles go to libm (tests check both).
+No ``fastmath``: the operations run in the order written, which is what makes
+the error analysis (and the agreement with the numpy path) hold.  The
+compiled Jacobian never builds the (N, n+1, 4, 4) frames that the numpy
+Jacobian starts from: it keeps each joint's axis and origin while walking the
+chain.  Everything runs on one thread (no ``prange``).
 
 Numba is imported on the first large batch, not with ``import sandbox``; the
 compiled code is cached on disk (``cache=True``), so the compile time (a few
@@ -39,6 +43,7 @@ from __future__ import annotations
 import importlib.util
 import os
 import time
+import weakref
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -47,8 +52,12 @@ import numpy.typing as npt
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot
 
-#: Below this many configurations the numpy path is about as fast: the
-#: compiled call costs a few microseconds of argument packing and dispatch.
+#: Batches of at least this many configurations use the compiled kernels (FK,
+#: Jacobian, and closed-form IK in sandbox.ik._closed_form_numba).  For FK and
+#: the Jacobian the compiled call is already faster at N = 9 (UR5: ~8 us
+#: against ~55 us for the numpy batch, whose cost below 100 is mostly fixed
+#: per-call overhead); 64 keeps small batches on the reference path that the
+#: lessons read, and one threshold for all kernels.
 MIN_BATCH = 64
 #: Configurations whose angles go through the trig loop at once: (BLOCK, n)
 #: angles, cosines and sines (3 x 12 KiB for 6 joints) stay in L1.
@@ -64,10 +73,19 @@ TRIG_LIMIT = 1e5
 _TWO_OVER_PI = 6.36619772367581382433e-01
 _PIO2_HI = 1.57079632673412561417e00  # first 33 bits of pi/2: n * _PIO2_HI is exact
 _PIO2_LO = 6.07710050650619224932e-11  # pi/2 - _PIO2_HI
-_S1, _S2, _S3 = -1.66666666666666324348e-01, 8.33333333332248946124e-03, -1.98412698298579493134e-04  # fmt: skip  # noqa: E501
-_S4, _S5, _S6 = 2.75573137070700676789e-06, -2.50507602534068634195e-08, 1.58969099521155010221e-10  # fmt: skip  # noqa: E501
-_C1, _C2, _C3 = 4.16666666666666019037e-02, -1.38888888888741095749e-03, 2.48015872894767294178e-05  # fmt: skip  # noqa: E501
-_C4, _C5, _C6 = -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.13596475577881948265e-11  # fmt: skip  # noqa: E501
+# fdlibm k_sin.c and k_cos.c: minimax on |r| <= pi/4, error below 2^-58.
+_S1 = -1.66666666666666324348e-01
+_S2 = 8.33333333332248946124e-03
+_S3 = -1.98412698298579493134e-04
+_S4 = 2.75573137070700676789e-06
+_S5 = -2.50507602534068634195e-08
+_S6 = 1.58969099521155010221e-10
+_C1 = 4.16666666666666019037e-02
+_C2 = -1.38888888888741095749e-03
+_C3 = 2.48015872894767294178e-05
+_C4 = -2.75573143513906633035e-07
+_C5 = 2.08757232129817482790e-09
+_C6 = -1.13596475577881948265e-11
 
 
 def _sincos_py(
@@ -83,10 +101,12 @@ def _sincos_py(
         n = np.rint(x[i] * _TWO_OVER_PI)
         r = (x[i] - n * _PIO2_HI) - n * _PIO2_LO  # first difference is exact
         z = r * r
-        sin_r = r + (z * r) * (_S1 + z * (_S2 + z * (_S3 + z * (_S4 + z * (_S5 + z * _S6)))))  # fmt: skip  # noqa: E501
+        poly_s = _S1 + z * (_S2 + z * (_S3 + z * (_S4 + z * (_S5 + z * _S6))))
+        sin_r = r + (z * r) * poly_s
+        poly_c = _C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * (_C5 + z * _C6))))
         half = 0.5 * z
         w = 1.0 - half  # (1 - w) - half recovers the rounding error of w
-        cos_r = w + (((1.0 - w) - half) + (z * z) * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * (_C5 + z * _C6))))))  # fmt: skip  # noqa: E501
+        cos_r = w + (((1.0 - w) - half) + (z * z) * poly_c)
         quarter = np.int64(n) & 3
         odd = (quarter & 1) == 1
         sin_x = cos_r if odd else sin_r
@@ -98,7 +118,7 @@ def _sincos_py(
             c[i], s[i] = np.cos(x[i]), np.sin(x[i])
 
 
-def _block_trig_py(q, start, m, theta0, prismatic, th, c, s):  # type: ignore[no-untyped-def]
+def _block_trig_py(q, start, m, theta0, prismatic, th, c, s):
     """cos and sin of the joint angles of rows start..start+m of q, flat (m*n)."""
     n = q.shape[1]
     for k in range(m):
@@ -108,7 +128,7 @@ def _block_trig_py(q, start, m, theta0, prismatic, th, c, s):  # type: ignore[no
 
 
 # -- the chain, one link at a time (same steps as sandbox._chain) --------------------
-def _link_py(T, c, s, d, a, ca, sa, twist, z_offset, standard):  # type: ignore[no-untyped-def]
+def _link_py(T, c, s, d, a, ca, sa, twist, z_offset, standard):
     """Pose T (x0 x1 x2 y0 y1 y2 z0 z1 z2 p0 p1 p2) times the link transform.
 
     SDH: Rz(theta) Tz(d) Tx(a) Rx(alpha); MDH: Rx(alpha) Tx(a) Rz(theta)
@@ -139,7 +159,7 @@ def _link_py(T, c, s, d, a, ca, sa, twist, z_offset, standard):  # type: ignore[
     return (x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2)
 
 
-def _base_pose_py(base):  # type: ignore[no-untyped-def]
+def _base_pose_py(base):
     """The 4x4 base as the 12-tuple pose of :func:`_link_py`."""
     return (
         base[0, 0], base[1, 0], base[2, 0], base[0, 1], base[1, 1], base[2, 1],
@@ -147,7 +167,7 @@ def _base_pose_py(base):  # type: ignore[no-untyped-def]
     )  # fmt: skip
 
 
-def _store_py(f, T):  # type: ignore[no-untyped-def]
+def _store_py(f, T):
     """Write pose T into the 4x4 f, every element: out comes from np.empty."""
     f[0, 0], f[1, 0], f[2, 0], f[3, 0] = T[0], T[1], T[2], 0.0
     f[0, 1], f[1, 1], f[2, 1], f[3, 1] = T[3], T[4], T[5], 0.0
@@ -156,14 +176,16 @@ def _store_py(f, T):  # type: ignore[no-untyped-def]
 
 
 # -- the kernels ---------------------------------------------------------------------
-def _frames_py(q, theta0, d0, prismatic, a, ca, sa, twist, z_offset, base,
-               standard, out):  # type: ignore[no-untyped-def]  # fmt: skip
+def _frames_py(q, links, base, standard, out):
     """Frames of every row of q into out; see the module docstring.
 
-    ``out`` is (N, n+1, 4, 4) for all frames 0..n, or (N, 1, 4, 4) for the
-    last frame only.
+    ``links`` is the table of :func:`_link_table`; ``out`` is (N, n+1, 4, 4)
+    for all frames 0..n, or (N, 1, 4, 4) for the last frame only.
     """
     N, n = q.shape
+    theta0, d0, prismatic = links[_THETA], links[_D], links[_PRISMATIC]
+    a, ca, sa = links[_A], links[_CA], links[_SA]
+    twist, z_offset = links[_TWIST], links[_Z_OFFSET]
     every = out.shape[1] > 1
     th, c, s = np.empty(BLOCK * n), np.empty(BLOCK * n), np.empty(BLOCK * n)
     B = _base_pose(base)
@@ -184,14 +206,16 @@ def _frames_py(q, theta0, d0, prismatic, a, ca, sa, twist, z_offset, base,
                 _store(out[row, 0], T)
 
 
-def _jacobian_py(q, theta0, d0, prismatic, a, ca, sa, twist, z_offset, base,
-                 tool, standard, out):  # type: ignore[no-untyped-def]  # fmt: skip
+def _jacobian_py(q, links, base, tool, standard, out):
     """Geometric Jacobian (N, 6, n) of every row of q into out (Spong eq. 4.61).
 
     Joint i turns about (or slides along) z of frame i-1 in SDH, of frame i
     in MDH: the axis z and origin o are taken before or after link i.
     """
     N, n = q.shape
+    theta0, d0, prismatic = links[_THETA], links[_D], links[_PRISMATIC]
+    a, ca, sa = links[_A], links[_CA], links[_SA]
+    twist, z_offset = links[_TWIST], links[_Z_OFFSET]
     th, c, s = np.empty(BLOCK * n), np.empty(BLOCK * n), np.empty(BLOCK * n)
     zo = np.empty((n, 6))  # axis z and origin o of every joint
     B = _base_pose(base)
@@ -266,44 +290,41 @@ def _load(name: str) -> Any:
                 globals()[helper] = inline(globals()[helper + "_py"])
         kernel = jit(_frames_py if name == "frames" else _jacobian_py)
         # Compile (or load from cache) now, so the first timing is honest.
-        kernel(*_tables(_TINY), *([np.eye(4)] if name == "jacobian" else []), True,
-               np.zeros((1, 2, 4, 4)) if name == "frames" else np.zeros((1, 6, 1)))  # fmt: skip  # noqa: E501
+        q, links, pose = np.zeros((1, 1)), np.zeros((8, 1)), np.eye(4)
+        if name == "frames":
+            kernel(q, links, pose, True, np.empty((1, 2, 4, 4)))
+        else:
+            kernel(q, links, pose, pose, True, np.empty((1, 6, 1)))
         _kernels[name] = kernel
         load_seconds = (load_seconds or 0.0) + time.perf_counter() - start
     return _kernels[name]
 
 
-class _Tiny:
-    """A one-joint stand-in for DHRobot, to compile the kernels with."""
-
-    n = 1
-    _theta = _d = np.zeros(1)
-    is_prismatic = np.zeros(1, bool)
-    _link_constants = ((0.0, 1.0, 0.0, False, False),)
-    base = np.eye(4)
+# Rows of the link table handed to the kernels (flags as 0.0 / 1.0).
+_THETA, _D, _PRISMATIC, _A, _CA, _SA, _TWIST, _Z_OFFSET = range(8)
+_tables: dict[int, tuple[Any, tuple]] = {}
 
 
-_TINY: Any = _Tiny()
+def _link_table(robot: DHRobot) -> tuple:
+    """(links (8, n), base, tool) of robot as writable float64 arrays, cached.
 
-
-def _tables(robot: DHRobot, q: npt.NDArray[np.float64] | None = None) -> tuple:
-    """The kernels' arguments before ``standard``: q and the link table."""
-    # Writable copies of the (read-only) table arrays: Numba compiles one
-    # version per array type, and read-only is a different type.
-    consts = robot._link_constants
-    flat = np.zeros((1, 1)) if q is None else q.reshape(-1, robot.n)
-    return (
-        np.ascontiguousarray(flat, dtype=np.float64),
-        np.array(robot._theta, dtype=np.float64),
-        np.array(robot._d, dtype=np.float64),
-        np.array(robot.is_prismatic, dtype=np.bool_),
-        np.array([c[0] for c in consts], dtype=np.float64),
-        np.array([c[1] for c in consts], dtype=np.float64),
-        np.array([c[2] for c in consts], dtype=np.float64),
-        np.array([c[3] for c in consts], dtype=np.bool_),
-        np.array([c[4] for c in consts], dtype=np.bool_),
-        np.array(robot.base, dtype=np.float64),
+    Building them costs ~4 us, as much as the kernel on 70 configurations, and
+    a DHRobot never changes, so they are kept until the robot is collected.
+    Writable copies: Numba compiles one version per array type, and the
+    robot's read-only arrays are a different type.
+    """
+    key = id(robot)
+    hit = _tables.get(key)
+    if hit is not None and hit[0]() is robot:
+        return hit[1]
+    columns = zip(*robot._link_constants, strict=True)  # a, ca, sa, twist, z_offset
+    links = np.array(
+        [robot._theta, robot._d, robot.is_prismatic, *columns], dtype=np.float64
     )
+    base, tool = np.array(robot.base, dtype=float), np.array(robot.tool, dtype=float)
+    arrays = (links, base, tool)
+    _tables[key] = (weakref.ref(robot, lambda _: _tables.pop(key, None)), arrays)
+    return arrays
 
 
 def frames_batch(
@@ -311,11 +332,12 @@ def frames_batch(
 ) -> npt.NDArray[np.float64]:
     """Frames 0..n of q (..., n) as (..., n+1, 4, 4), or frame n, (..., 4, 4)."""
     kernel = _load("frames")
-    args = _tables(robot, q)
+    links, base, _ = _link_table(robot)
+    flat = np.ascontiguousarray(q.reshape(-1, robot.n), dtype=np.float64)
     # np.empty, not np.zeros: the kernel writes every element, and zeroing
     # 128 MB first (N = 1e6) would cost as much as a third of the FK.
-    out = np.empty((args[0].shape[0], robot.n + 1 if all_frames else 1, 4, 4))
-    kernel(*args, robot.convention == "standard", out)
+    out = np.empty((flat.shape[0], robot.n + 1 if all_frames else 1, 4, 4))
+    kernel(flat, links, base, robot.convention == "standard", out)
     shape = (robot.n + 1, 4, 4) if all_frames else (4, 4)
     return out.reshape(q.shape[:-1] + shape)
 
@@ -325,8 +347,8 @@ def jacobian_batch(
 ) -> npt.NDArray[np.float64]:
     """Geometric Jacobian of q (..., n) at the tool point, (..., 6, n)."""
     kernel = _load("jacobian")
-    args = _tables(robot, q)
-    out = np.empty((args[0].shape[0], 6, robot.n))
-    tool = np.array(robot.tool, dtype=np.float64)
-    kernel(*args, tool, robot.convention == "standard", out)
+    links, base, tool = _link_table(robot)
+    flat = np.ascontiguousarray(q.reshape(-1, robot.n), dtype=np.float64)
+    out = np.empty((flat.shape[0], 6, robot.n))
+    kernel(flat, links, base, tool, robot.convention == "standard", out)
     return out.reshape(q.shape[:-1] + (6, robot.n))
