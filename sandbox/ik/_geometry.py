@@ -261,10 +261,10 @@ def geometry(robot: DHRobot) -> Geometry:
         When the arm is in neither family; the message says which condition
         fails, with the offending table value.
     """
-    robot = check_robot(robot)
     hit = _CACHE.get(id(robot))
-    if hit is not None and hit[0]() is robot:
+    if hit is not None and hit[0]() is robot:  # (so robot is a DHRobot)
         return hit[1]
+    robot = check_robot(robot)
     geo = _detect(robot)
     if len(_CACHE) >= _CACHE_MAX:
         _CACHE.clear()

@@ -38,7 +38,6 @@ Branch order: ``index = 4 i_shoulder + 2 i_1 + i_2`` with
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass
 from types import SimpleNamespace
@@ -466,6 +465,9 @@ def _same(u, v) -> bool:
     )
 
 
+_ROW = np.dtype((np.float64, 6))  # one joint vector, for np.fromiter
+
+
 def _finish_rows(g: Geometry, rows, suspect: bool = True):
     """The single-target :func:`_finish`: (q (k, 6), dropped).
 
@@ -493,8 +495,7 @@ def _finish_rows(g: Geometry, rows, suspect: bool = True):
             keep.append(row)
     if not keep:
         return np.empty((0, 6)), 0
-    q = np.fromiter(itertools.chain.from_iterable(keep), np.float64, 6 * len(keep))
-    q = q.reshape(-1, 6)
+    q = np.fromiter(keep, _ROW, len(keep))
     if g.has_offset:  # (subtracting zeros changes nothing)
         q -= g.offset
     _wrap(q, out=q)
