@@ -25,7 +25,7 @@ from typing import cast
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._chain import frames_single, link_constants
+from sandbox._chain import as_matrix, frames_single, link_constants, tool_single
 from sandbox.dh import DHRobot
 
 #: From this many rows on, :func:`_spd_solve` uses its vectorized Cholesky.
@@ -58,6 +58,11 @@ class _Kin:
     bounded: npt.NDArray[np.bool_]  # joints whose limits cannot be wrapped around
     any_bounded: bool
     wraps: npt.NDArray[np.bool_]  # revolute joints with more than a turn of range
+    # lo, hi, mid and bounded as floats and bools, for the one-configuration path
+    lo_list: tuple[float, ...]
+    hi_list: tuple[float, ...]
+    mid_list: tuple[float, ...]
+    bounded_list: tuple[bool, ...]
 
 
 def _kin(robot: DHRobot) -> _Kin:
@@ -84,6 +89,10 @@ def _kin(robot: DHRobot) -> _Kin:
         bounded=bounded,
         any_bounded=bool(np.any(bounded)),
         wraps=revolute & (qlim[:, 1] - qlim[:, 0] > 2 * math.pi),
+        lo_list=tuple(qlim[:, 0].tolist()),
+        hi_list=tuple(qlim[:, 1].tolist()),
+        mid_list=tuple(qlim.mean(axis=1).tolist()),
+        bounded_list=tuple(bool(v) for v in bounded),
     )
 
 
@@ -283,58 +292,125 @@ def _project(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
 
 
 # -- one configuration: the same kernels in Python floats ----------------------
-def _fk_jac_one(
-    kin: _Kin, q: npt.NDArray[np.float64]
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """:func:`_fk_jac` for one configuration (n,), in Python floats.
+# numpy costs about a microsecond per call whatever the size, so for one
+# configuration the 3-vectors and 6-vectors below are Python floats and lists.
 
-    The frames come from :func:`sandbox._chain.frames_single` (the same chain,
-    evaluated on frame columns); the Jacobian columns ``[z x (p - o); z]``
-    are then a few float operations each, cheaper than numpy calls on
-    3-vectors.
+
+def _pose_one(kin: _Kin, q: list[float]) -> tuple[list[list[float]], list[float]]:
+    """Frames 0..n of q and the tool pose, as 12-float rows.
+
+    The frames come from :func:`sandbox._chain.frames_single` (the same chain
+    as :func:`_fk_jac`, on floats), the tool row from
+    :func:`sandbox._chain.tool_single`.
     """
-    frames = frames_single(kin.robot, q)
-    F = np.array(frames[-1]).reshape(3, 4)
-    T = np.eye(4)
-    T[:3] = F[:, :3] @ kin.tool[:3]
-    T[:3, 3] += F[:, 3]
-    px, py, pz = T[0, 3], T[1, 3], T[2, 3]
+    frames = frames_single(kin.robot, np.array(q))
+    return frames, tool_single(kin.robot, frames[-1])
+
+
+def _jac_cols(
+    kin: _Kin, frames: list[list[float]], tool: list[float]
+) -> list[list[float]]:
+    """The geometric Jacobian from :func:`_pose_one`'s rows, as n columns of 6.
+
+    Column j is ``[z_j x (p - o_j); z_j]`` for a revolute joint and
+    ``[z_j; 0]`` for a prismatic one (z_j, o_j: the joint's axis and origin).
+    """
+    px, py, pz = tool[3], tool[7], tool[11]
     axes = frames[:-1] if kin.axis_first else frames[1:]
-    v0, v1, v2, w0, w1, w2 = [], [], [], [], [], []
+    cols = []
     for f, revolute in zip(axes, kin.revolute_list, strict=True):
         zx, zy, zz = f[2], f[6], f[10]
         if revolute:
             rx, ry, rz = px - f[3], py - f[7], pz - f[11]
-            v0.append(zy * rz - zz * ry)
-            v1.append(zz * rx - zx * rz)
-            v2.append(zx * ry - zy * rx)
-            w0.append(zx)
-            w1.append(zy)
-            w2.append(zz)
+            cols.append(
+                [zy * rz - zz * ry, zz * rx - zx * rz, zx * ry - zy * rx, zx, zy, zz]
+            )
         else:
-            v0.append(zx)
-            v1.append(zy)
-            v2.append(zz)
-            w0.append(0.0)
-            w1.append(0.0)
-            w2.append(0.0)
-    return T, np.array([v0, v1, v2, w0, w1, w2])
+            cols.append([zx, zy, zz, 0.0, 0.0, 0.0])
+    return cols
+
+
+def _error_one(tool: list[float], target: list[float]) -> list[float]:
+    """:func:`_log_error` for one pose pair given as 12-float rows, a list of 6."""
+    (x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2) = tool
+    (a0, b0, c0, t0, a1, b1, c1, t1, a2, b2, c2, t2) = target
+    # R_t R^T: only the trace and the skew part are needed
+    r00 = a0 * x0 + b0 * y0 + c0 * z0
+    r11 = a1 * x1 + b1 * y1 + c1 * z1
+    r22 = a2 * x2 + b2 * y2 + c2 * z2
+    c = 0.5 * (r00 + r11 + r22 - 1.0)
+    if c < 0.0:  # beyond pi/2: the careful way (rare, numpy)
+        T = np.array(tool + [0.0, 0.0, 0.0, 1.0]).reshape(1, 4, 4)
+        Tt = np.array(target + [0.0, 0.0, 0.0, 1.0]).reshape(1, 4, 4)
+        return _log_error(T, Tt)[0].tolist()
+    r21 = a2 * x1 + b2 * y1 + c2 * z1
+    r12 = a1 * x2 + b1 * y2 + c1 * z2
+    r02 = a0 * x2 + b0 * y2 + c0 * z2
+    r20 = a2 * x0 + b2 * y0 + c2 * z0
+    r10 = a1 * x0 + b1 * y0 + c1 * z0
+    r01 = a0 * x1 + b0 * y1 + c0 * z1
+    vx, vy, vz = 0.5 * (r21 - r12), 0.5 * (r02 - r20), 0.5 * (r10 - r01)
+    s = math.sqrt(vx * vx + vy * vy + vz * vz)
+    f = math.atan2(s, c) / s if s > 0.0 else 1.0
+    return [t0 - p0, t1 - p1, t2 - p2, f * vx, f * vy, f * vz]
+
+
+def _project_one(kin: _Kin, q: list[float]) -> list[float]:
+    """:func:`_project` for one configuration, on floats."""
+    out = []
+    for v, lo, hi, mid, revolute in zip(
+        q, kin.lo_list, kin.hi_list, kin.mid_list, kin.revolute_list, strict=True
+    ):
+        if v < lo or v > hi:
+            if revolute:
+                v = mid + (v - mid + math.pi) % (2 * math.pi) - math.pi
+            v = min(max(v, lo), hi)
+        out.append(v)
+    return out
+
+
+def _limit_step_one(
+    kin: _Kin,
+    q: list[float],
+    h: list[float],
+    JtJ: npt.NDArray[np.float64],
+    g: npt.NDArray[np.float64],
+    lam: float,
+) -> list[float]:
+    """:func:`_limit_step` for one configuration, from ``J^T J`` and ``g = J^T e``.
+
+    The free joints' right-hand side ``J_f^T (e - J d)`` is ``(g - J^T J d)_f``
+    (d: the blocked joints' steps to their limits), so J itself is not needed.
+    """
+    d, free = [], []
+    for i, (qi, hi_, lo, hi, bounded) in enumerate(
+        zip(q, h, kin.lo_list, kin.hi_list, kin.bounded_list, strict=True)
+    ):
+        target = qi + hi_
+        if bounded and (target < lo or target > hi):
+            d.append(min(max(target, lo), hi) - qi)
+        else:
+            d.append(0.0)
+            free.append(i)
+    if len(free) == len(q) or not free:
+        return h if free else d
+    rhs = (g - JtJ @ d)[free]
+    H = JtJ[np.ix_(free, free)] + lam * np.eye(len(free))
+    for i, step in zip(free, np.linalg.solve(H, rhs).tolist(), strict=True):
+        d[i] = step
+    return d
+
+
+def _fk_jac_one(
+    kin: _Kin, q: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """:func:`_fk_jac` for one configuration (n,): T (4, 4) and J (6, n)."""
+    frames, tool = _pose_one(kin, q.tolist())
+    return as_matrix(tool), np.array(_jac_cols(kin, frames, tool)).T.reshape(6, kin.n)
 
 
 def _log_error_one(
     T: npt.NDArray[np.float64], Tt: npt.NDArray[np.float64]
 ) -> npt.NDArray[np.float64]:
-    """:func:`_log_error` for one pose pair, shape (6,)."""
-    if (Tt[0, 0] * T[0, 0] + Tt[1, 1] * T[1, 1] + Tt[2, 2] * T[2, 2]) < -0.5:
-        return _log_error(T[None], Tt[None])[0]  # far from aligned: the careful way
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = (
-        Tt[:3, :3] @ T[:3, :3].T
-    ).tolist()
-    c = 0.5 * (r00 + r11 + r22 - 1.0)
-    if c < 0.0:
-        return _log_error(T[None], Tt[None])[0]
-    vx, vy, vz = 0.5 * (r21 - r12), 0.5 * (r02 - r20), 0.5 * (r10 - r01)
-    s = math.sqrt(vx * vx + vy * vy + vz * vz)
-    f = math.atan2(s, c) / s if s > 0.0 else 1.0
-    dp = Tt[:3, 3] - T[:3, 3]
-    return np.array([dp[0], dp[1], dp[2], f * vx, f * vy, f * vz])
+    """:func:`_log_error` for one pose pair (4, 4), shape (6,)."""
+    return np.array(_error_one(T[:3].ravel().tolist(), Tt[:3].ravel().tolist()))

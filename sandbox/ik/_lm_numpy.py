@@ -27,12 +27,15 @@ import numpy.typing as npt
 
 from sandbox._checks import check_rng
 from sandbox.ik._lm_kernels import (
+    _error_one,
     _fk_jac,
-    _fk_jac_one,
+    _jac_cols,
     _limit_step,
+    _limit_step_one,
     _log_error,
-    _log_error_one,
+    _pose_one,
     _project,
+    _project_one,
     _spd_solve,
 )
 from sandbox.ik._lm_seeds import (
@@ -245,11 +248,7 @@ def _solve(
     return best_q, best_E, done, iters, used
 
 
-# -- one target: the same method, with scalar bookkeeping ----------------------
-def _lam_arr(lam: float) -> npt.NDArray[np.float64]:
-    return np.array([lam])
-
-
+# -- one target: the same method on Python floats ------------------------------
 def _solve_one(
     prep: _Prepared,
     Tt: npt.NDArray[np.float64],
@@ -263,7 +262,11 @@ def _solve_one(
     """One target, starts one after another; returns q, converged, iterations, starts.
 
     The same Levenberg-Marquardt iteration as :func:`_solve` (read that one
-    first); here each start is a plain Python loop over small arrays.
+    first).  For one target numpy's cost per call, not the arithmetic,
+    dominates, so q, e and the step are Python lists, and numpy does only
+    the normal equations: one product ``[J e]^T [J e]`` gives both ``J^T J``
+    and ``g = J^T e``, then one ``numpy.linalg.solve``.  The Jacobian is
+    built only for accepted steps; a rejected candidate needs just its error.
     """
     kin = prep.kin
     n = kin.n
@@ -275,26 +278,29 @@ def _solve_one(
     seeds = list(_by_margin(kin, prep.seed_q[np.atleast_1d(idx)][None])[0])
     if q0 is not None:
         seeds.insert(0, _project(kin, q0))
+    target = Tt[:3].ravel().tolist()
     tol_p2, tol_r2 = (0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2
     eye = np.eye(n)
-    best_q, best_E = seeds[0], math.inf
+    best_q, best_E = seeds[0].tolist(), math.inf
     total = 0
     for start in range(n_starts):
         if start < len(seeds):
-            q = seeds[start]
+            q = seeds[start].tolist()
         else:
             if not isinstance(rng, np.random.Generator):
                 rng = check_rng(rng)  # made only when a random start is needed
-            q = rng.uniform(kin.lo, kin.hi)
-        T, J = _fk_jac_one(kin, q)
-        e = _log_error_one(T, Tt)
-        E = 0.5 * float(e @ e)
+            q = rng.uniform(kin.lo, kin.hi).tolist()
+        frames, tool = _pose_one(kin, q)
+        e = _error_one(tool, target)
+        Jcols = _jac_cols(kin, frames, tool)
+        p2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
+        r2 = e[3] * e[3] + e[4] * e[4] + e[5] * e[5]
+        E = 0.5 * (p2 + r2)
         lam, nu, E_check = LAMBDA0, 2.0, E
         it = 0
         while True:
-            ep, er = e[:3], e[3:]
-            if float(ep @ ep) <= tol_p2 and float(er @ er) <= tol_r2:
-                return q, True, total + it, start + 1
+            if p2 <= tol_p2 and r2 <= tol_r2:
+                return np.array(q), True, total + it, start + 1
             if it >= CLOSE_ITER_FACTOR * max_iter or (it >= max_iter and E > E_CLOSE):
                 break
             if lam > LAMBDA_STUCK:
@@ -304,27 +310,31 @@ def _solve_one(
                     break
                 E_check = E
             it += 1
-            g = J.T @ e
-            h = cast(npt.NDArray[np.float64], np.linalg.solve(J.T @ J + lam * eye, g))
-            if kin.any_bounded and np.any(
-                kin.bounded & ((q + h < kin.lo) | (q + h > kin.hi))
-            ):
-                h = _limit_step(kin, q[None], h[None], J[None], e[None], _lam_arr(lam))
-                h = h[0]
-            big = float(np.abs(h).max())
+            Je = np.array(Jcols + [e])  # [J e]^T, (n + 1, 6)
+            M = Je.dot(Je.T)  # [[J^T J, J^T e], [e^T J, e^T e]]
+            JtJ, g_arr = M[:n, :n], M[:n, n]
+            h = np.linalg.solve(JtJ + lam * eye, g_arr).tolist()
+            if kin.any_bounded:
+                h = _limit_step_one(kin, q, h, JtJ, g_arr, lam)
+            big = max(map(abs, h))
             if big > MAX_STEP:
-                h *= MAX_STEP / big
-            cand = _project(kin, q + h)
-            Tc, Jc = _fk_jac_one(kin, cand)
-            ec = _log_error_one(Tc, Tt)
-            Ec = 0.5 * float(ec @ ec)
+                h = [hi * (MAX_STEP / big) for hi in h]
+            cand = _project_one(kin, [qi + hi for qi, hi in zip(q, h, strict=True)])
+            frames, tool = _pose_one(kin, cand)
+            ec = _error_one(tool, target)
+            p2c = ec[0] * ec[0] + ec[1] * ec[1] + ec[2] * ec[2]
+            r2c = ec[3] * ec[3] + ec[4] * ec[4] + ec[5] * ec[5]
+            Ec = 0.5 * (p2c + r2c)
             if Ec < E:
-                h = cand - q
-                pred = 0.5 * float(h @ (lam * h + g))
+                pred = 0.0
+                for ci, qi, gi in zip(cand, q, g_arr.tolist(), strict=True):
+                    pred += (ci - qi) * (lam * (ci - qi) + gi)
+                pred *= 0.5
                 rho = (E - Ec) / pred if pred > 0 else 0.0
                 lam *= max(SHRINK_MIN, 1.0 - (2.0 * rho - 1.0) ** 3)
                 nu = 2.0
-                q, J, e, E = cand, Jc, ec, Ec
+                q, e, E, p2, r2 = cand, ec, Ec, p2c, r2c
+                Jcols = _jac_cols(kin, frames, tool)
             else:
                 lam *= nu
                 nu *= 2.0
@@ -332,7 +342,7 @@ def _solve_one(
         total += it
         if E < best_E:
             best_q, best_E = q, E
-    return best_q, False, total, n_starts
+    return np.array(best_q), False, total, n_starts
 
 
 def _solve_phased(prep, Tt, q0, rng, tol_pos, tol_rot, max_iter, restarts, parallel):
