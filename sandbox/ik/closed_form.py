@@ -495,7 +495,7 @@ def _finish_rows(g: Geometry, rows, suspect: bool = True):
             keep.append(row)
     if not keep:
         return np.empty((0, 6)), 0
-    q = np.fromiter(keep, _ROW, len(keep))
+    q: npt.NDArray[np.float64] = np.fromiter(keep, _ROW, len(keep))
     if g.has_offset:  # (subtracting zeros changes nothing)
         q -= g.offset
     _wrap(q, out=q)
