@@ -4,13 +4,14 @@ Both run the same operations, but numpy's SIMD ``arctan2`` and ``hypot``
 differ from libm's (which the compiled loop and :func:`analytic` call) by an
 ulp on some inputs.  Away from singularities that stays below 1e-13; near one
 it is amplified by the conditioning, about 1 / distance (measured: error x
-distance <= 4e-15 on 60 000 targets).  On the wrist singularity (q5 = 0) the
-free angle is the arctangent of rounding noise, so the numpy batch picks
-another, equally valid, representative (and can disagree with its own
-single-target path).  So: the compiled batch equals :func:`analytic_info` to
-1e-13 on every target; it equals the numpy batch to ``max(1e-13, 1e-14 /
-distance)`` with identical slots off the exact singularity; on it, every
-solution of both batch paths reproduces the target.
+distance <= 4e-15 on 60 000 targets, 1.1e-14 on one random arm where two
+singularities are near).  On the wrist singularity (q5 = 0) the free angle is
+the arctangent of rounding noise, so the numpy batch picks another, equally
+valid, representative (and can disagree with its own single-target path).
+So: the compiled batch equals :func:`analytic_info` to 1e-13 on every target;
+it equals the numpy batch to ``max(1e-13, 3e-14 / distance)`` with identical
+slots off the exact singularity; on it, every solution of both batch paths
+reproduces the target.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from hypothesis import strategies as st
 
 import sandbox
 from sandbox import _numba, dh
+from sandbox.dh import DHLink, DHRobot
 from sandbox.ik import closed_form as cf
 from sandbox.spatial import pose_error
 from tests.property.test_ik_closed_form_props import closed_form_arm
@@ -34,8 +36,10 @@ from sandbox.ik import _closed_form_numba  # noqa: E402
 #: [rad] the issue asks for 1e-13.
 NUMBA_ATOL = 1e-13
 #: [rad x distance] the ulp difference amplified near a singularity (module
-#: docstring); 2.5x the worst measured.
-CONDITIONED_ATOL = 1e-14
+#: docstring); 3x the worst found (1.08e-14, test_a_found_arm_agrees: two
+#: singularities 0.024 and 0.028 away compound; 4e-15 on 60 000 targets of
+#: the built-in arms).
+CONDITIONED_ATOL = 3e-14
 CLOSED_FORM_ARMS = ["ur3", "ur5", "ur10", "ur5e", "puma560", "puma560_mdh", "irb140"]
 N_REGULAR, N_SINGULAR, N_FAR = 300, 100, 100
 
@@ -93,6 +97,31 @@ def test_builtin_arms_agree(name, monkeypatch):
 def test_random_arms_of_both_families_agree(robot, seed):
     with pytest.MonkeyPatch.context() as mp:
         check_agree(robot, targets(robot, seed), mp)
+
+
+def test_a_found_arm_agrees(monkeypatch):
+    # Found by hypothesis: a UR layout with a tilted base where one target has
+    # the elbow and the wrist both ~0.025 from singular; numpy's arctan2 ulp
+    # then grows to 4.5e-13 (error x distance 1.08e-14), before and after the
+    # one-arctangent-per-pair identities alike.
+    rows = [
+        (0.08194946773476519, 1.5707963267948966, 0.0, 1.0),
+        (
+            0.5429972452929126,
+            3.141592653589793,
+            0.0351993250678852,
+            0.24738594779999712,
+        ),
+        (0.5, 3.141592653589793, 0.0, 0.0),
+        (0.3, 4.71238898038469, -0.14446456572258046, 0.0),
+        (0.0, -1.5707963267948966, 0.0, 0.0),
+        (-0.26090159632044424, 0.0, 0.0, 0.0),
+    ]
+    c, s = -0.9904796851137996, 0.1376589749230636
+    base = np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1.0]])
+    links = [DHLink(a=a, alpha=al, d=d, theta=th) for a, al, d, th in rows]
+    robot = DHRobot(links, convention="standard", name="ur", base=base)
+    check_agree(robot, targets(robot, 0), monkeypatch)
 
 
 def test_small_batches_and_switch_off_use_numpy(monkeypatch):
