@@ -87,7 +87,7 @@ def _kin(robot: DHRobot) -> _Kin:
         hi=qlim[:, 1].copy(),
         mid=qlim.mean(axis=1),
         bounded=bounded,
-        any_bounded=bool(np.any(bounded)),
+        any_bounded=bool(bounded.any()),
         wraps=revolute & (qlim[:, 1] - qlim[:, 0] > 2 * math.pi),
         lo_list=tuple(qlim[:, 0].tolist()),
         hi_list=tuple(qlim[:, 1].tolist()),
@@ -139,31 +139,36 @@ def _fk_jac(
                 p = p + a * x
             if twist:
                 y, z = ca * y + sa * z, ca * z - sa * y
-    t = kin.tool
+    # the tool: [x y z p] @ tool (skipped when it is the identity)
+    F = np.stack([x, y, z, p], axis=1)  # (3, 4, m): the top three rows of T
+    if not kin.robot._tool_is_identity:
+        F = np.einsum("ikm,kj->ijm", F, kin.tool)
     T = np.empty((m, 4, 4))
-    cols = []
-    for k in range(3):
-        cols.append(x * t[0, k] + y * t[1, k] + z * t[2, k])
-    p_tool = x * t[0, 3] + y * t[1, 3] + z * t[2, 3] + p
-    for k in range(3):
-        T[:, :3, k] = cols[k].T
-    T[:, :3, 3] = p_tool.T
+    T[:, :3] = F.transpose(2, 0, 1)
     T[:, 3] = (0.0, 0.0, 0.0, 1.0)
     if not want_jac:
         return T, None
+    # columns [z_j x (p - o_j); z_j] of every joint at once, on (n, m) arrays
+    Z = np.array(zs)  # (n, 3, m)
+    r = F[:, 3] - np.array(ps)
+    zx, zy, zz = Z[:, 0], Z[:, 1], Z[:, 2]
+    rx, ry, rz = r[:, 0], r[:, 1], r[:, 2]
     J = np.empty((6, n, m))
+    J[0] = zy * rz - zz * ry
+    J[1] = zz * rx - zx * rz
+    J[2] = zx * ry - zy * rx
+    J[3:] = Z.transpose(1, 0, 2)
     for j in range(n):
-        zj = zs[j]
-        if kin.revolute_list[j]:
-            r = p_tool - ps[j]
-            J[0, j] = zj[1] * r[2] - zj[2] * r[1]
-            J[1, j] = zj[2] * r[0] - zj[0] * r[2]
-            J[2, j] = zj[0] * r[1] - zj[1] * r[0]
-            J[3:, j] = zj
-        else:
-            J[:3, j] = zj
+        if not kin.revolute_list[j]:  # prismatic: [z_j; 0]
+            J[:3, j] = Z[j]
             J[3:, j] = 0.0
     return T, np.ascontiguousarray(J.transpose(2, 0, 1))
+
+
+#: Flat indices of R21, R02, R10 and of R12, R20, R01 in a 3x3 matrix: the
+#: vee of R - R^T (np.take with an index array is the cheapest gather).
+_VEE_PLUS = np.array([7, 2, 3])
+_VEE_MINUS = np.array([5, 6, 1])
 
 
 def _log_error(
@@ -173,17 +178,15 @@ def _log_error(
     e = np.empty((T.shape[0], 6))
     e[:, :3] = Tt[:, :3, 3] - T[:, :3, 3]
     R = Tt[:, :3, :3] @ np.swapaxes(T[:, :3, :3], 1, 2)
-    v = 0.5 * np.stack(
-        [R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]],
-        axis=1,
-    )
+    # sin(angle) axis = vee((R - R^T) / 2); cos(angle) = (trace R - 1) / 2
+    Rf = R.reshape(-1, 9)
+    v = 0.5 * (Rf.take(_VEE_PLUS, axis=1) - Rf.take(_VEE_MINUS, axis=1))
     s = np.sqrt(np.einsum("ij,ij->i", v, v))
-    c = 0.5 * (R[:, 0, 0] + R[:, 1, 1] + R[:, 2, 2] - 1.0)
+    c = 0.5 * (np.einsum("mii->m", R) - 1.0)
     angle = np.arctan2(s, c)
-    safe = np.where(s > 0.0, s, 1.0)
-    w = v * np.where(s > 0.0, angle / safe, 1.0)[:, None]
+    w = v * np.divide(angle, s, out=np.ones_like(s), where=s > 0.0)[:, None]
     far = c < 0.0
-    if np.any(far):
+    if far.any():
         # beyond pi/2, sin is a poor guide: (R + R^T)/2 - c I = (1 - c) a a^T
         Rf, cf, vf = R[far], c[far], v[far]
         S = 0.5 * (Rf + np.swapaxes(Rf, 1, 2)) - cf[:, None, None] * np.eye(3)
@@ -209,7 +212,7 @@ def _spd_solve(
     """
     m, n = g.shape
     if m < SPD_VECTOR_ROWS:
-        return cast(npt.NDArray[np.float64], np.linalg.solve(H, g[..., None])[..., 0])
+        return cast("npt.NDArray[np.float64]", np.linalg.solve(H, g[..., None])[..., 0])
     A = np.ascontiguousarray(H.transpose(1, 2, 0))  # (n, n, m)
     b = np.ascontiguousarray(g.T)
     L = np.zeros((n, n, m))
@@ -284,7 +287,7 @@ def _limit_step(
 def _project(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Into the limits: a 2*pi-equivalent for revolute joints, else clipped."""
     outside = (q < kin.lo) | (q > kin.hi)
-    if not np.any(outside):
+    if not outside.any():
         return q
     wrapped = kin.mid + np.remainder(q - kin.mid + math.pi, 2 * math.pi) - math.pi
     q = np.where(outside & kin.revolute, wrapped, q)

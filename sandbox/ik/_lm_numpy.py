@@ -131,7 +131,7 @@ def _solve(
         listed = k < n_listed
         out[listed] = near[target[listed], k[listed]]
         rand = ~listed
-        if np.any(rand):
+        if rand.any():
             out[rand] = rng.uniform(kin.lo, kin.hi, size=(int(rand.sum()), n))
         return out
 
@@ -160,14 +160,14 @@ def _solve(
     it = np.zeros(rows, dtype=np.int64)
     fresh = np.ones(rows, dtype=bool)
     cand = q.copy()
-    diag = np.arange(n)
+    Tt_rows = Tt[tgt]  # each row's target, kept in step with the rows
     tol_p2, tol_r2 = (0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2
 
     while len(tgt):
         # evaluate the candidates (fresh starts have E = inf: always accepted)
         Tc, Jc_ = _fk_jac(kin, cand)
-        Jc = cast(npt.NDArray[np.float64], Jc_)
-        ec = _log_error(Tc, Tt[tgt])
+        Jc = cast("npt.NDArray[np.float64]", Jc_)
+        ec = _log_error(Tc, Tt_rows)
         Ec = 0.5 * np.einsum("ij,ij->i", ec, ec)
         accept = Ec < E
         # gain ratio: actual / predicted decrease (Madsen et al. eq. 2.21)
@@ -190,7 +190,7 @@ def _solve(
         conv = (np.einsum("ij,ij->i", e[:, :3], e[:, :3]) <= tol_p2) & (
             np.einsum("ij,ij->i", e[:, 3:], e[:, 3:]) <= tol_r2
         )
-        if np.any(conv):
+        if conv.any():
             done[tgt[conv]] = True
             best_q[tgt[conv]] = q[conv]
             best_E[tgt[conv]] = E[conv]
@@ -204,7 +204,7 @@ def _solve(
         spent = (out_of_iter | (lam > LAMBDA_STUCK) | slow) & ~conv
         finished = done[tgt]
         leaving = spent | finished
-        if np.any(leaving):
+        if leaving.any():
             np.add.at(iters, tgt[leaving], it[leaving])
             s = np.flatnonzero(spent & ~finished)
             s = s[np.argsort(-E[s])]  # the lowest E is written last
@@ -214,9 +214,9 @@ def _solve(
             k = np.where(spent, k + p, k)
             stay = ~finished & (k < n_starts)
             sel = np.flatnonzero(stay)
-            tgt, k, q, lam, nu, E, E_check, e, J, it, spent = (
+            tgt, k, q, lam, nu, E, E_check, e, J, it, spent, Tt_rows = (
                 tgt[sel], k[sel], q[sel], lam[sel], nu[sel], E[sel],
-                E_check[sel], e[sel], J[sel], it[sel], spent[sel],
+                E_check[sel], e[sel], J[sel], it[sel], spent[sel], Tt_rows[sel],
             )  # fmt: skip
             if not len(tgt):
                 break
@@ -228,7 +228,7 @@ def _solve(
                 best_E[tgt[sel]] = E[sel]
                 best_q[tgt[sel]] = q[sel]
                 break
-            if np.any(spent):
+            if spent.any():
                 np.maximum.at(used, tgt[spent], k[spent] + 1)
                 q[spent] = seed_of(tgt[spent], k[spent])
                 E[spent], it[spent] = np.inf, 0
@@ -236,13 +236,13 @@ def _solve(
         # the LM step of every running row; fresh starts are evaluated as is
         g = np.einsum("ikj,ik->ij", J, e)
         H = np.ascontiguousarray(np.swapaxes(J, 1, 2)) @ J
-        H[:, diag, diag] += lam[:, None]
+        H.reshape(len(H), n * n)[:, :: n + 1] += lam[:, None]  # the diagonal, as a view
         h = _spd_solve(H, g)
         h = _limit_step(kin, q, h, J, e, lam)
         big = np.abs(h).max(axis=1)
         h *= np.minimum(1.0, MAX_STEP / np.where(big > 0, big, 1.0))[:, None]
         cand = _project(kin, q + h)
-        if np.any(fresh):
+        if fresh.any():
             cand[fresh] = q[fresh]
 
     return best_q, best_E, done, iters, used
