@@ -1,9 +1,10 @@
 """The benchmark behind ``sandbox bench``: speed measured side by side, honestly.
 
-Every case runs in this one process, one after the other, so that ratios
-compare like with like on a shared and noisy machine.  Each case is timed
-``repeat`` times (each time over enough calls to last a few milliseconds) and
-reported as the **median** with the spread (min..max of the repeats).
+Every case runs in this one process, so that ratios compare like with like
+on a shared and noisy machine.  Each case is timed ``repeat`` times (each time
+over enough calls to last a few milliseconds), the cases of a group taking
+their repeats in turns (:func:`time_interleaved`), and reported as the
+**median** with the spread (min..max of the repeats).
 Groups (FK single, FK batch, IK, trajectories) name a reference case and print
 the ratio of every case to it.
 
@@ -39,6 +40,7 @@ __all__ = [
     "BenchCase",
     "BenchResult",
     "time_call",
+    "time_interleaved",
     "machine_info",
     "fk_single_cases",
     "fk_batch_cases",
@@ -117,6 +119,33 @@ def time_call(fn: Callable[[], Any], repeat: int = 7) -> tuple[float, float, flo
             fn()
         samples.append((time.perf_counter() - start) / number)
     return statistics.median(samples), min(samples), max(samples)
+
+
+def time_interleaved(
+    fns: list[Callable[[], Any]], repeat: int = 7
+) -> list[tuple[float, float, float]]:
+    """:func:`time_call` for several functions, their repeats taken in turns.
+
+    Round r times repeat r of every function before repeat r + 1 of any, so a
+    swing in the machine's load falls on all of them alike and the ratios
+    between them stay fair (one block per function would give the whole
+    swing to one of them).
+    """
+    numbers = []
+    for fn in fns:
+        fn()  # warm-up, not timed
+        start = time.perf_counter()
+        fn()
+        once = max(time.perf_counter() - start, 1e-9)
+        numbers.append(max(1, int(MIN_REPEAT_SECONDS / once)))
+    samples: list[list[float]] = [[] for _ in fns]
+    for _ in range(repeat):
+        for fn, number, out in zip(fns, numbers, samples, strict=True):
+            start = time.perf_counter()
+            for _ in range(number):
+                fn()
+            out.append((time.perf_counter() - start) / number)
+    return [(statistics.median(x), min(x), max(x)) for x in samples]
 
 
 def _version(dist: str) -> str:
@@ -651,11 +680,13 @@ def run(
             if "session" in c.extra
         }
         try:
+            if progress:
+                progress(f"{group}: {len(cases)} cases, {repeat} rounds in turns")
+            timings = time_interleaved([c.fn for c in cases], repeat=repeat)
             measured = []
-            for case in cases:
+            for case, (med, lo, hi) in zip(cases, timings, strict=True):
                 if progress:
                     progress(f"{group}: {case.name}")
-                med, lo, hi = time_call(case.fn, repeat=repeat)
                 extra = _evaluate_extra(case)
                 if case.unit == "configuration" and case.extra.get("N", 0) >= 10_000:
                     extra["peak_MiB"] = round(peak_bytes(case.fn) / 2**20, 1)
