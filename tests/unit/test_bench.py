@@ -7,6 +7,7 @@ tests); what is asserted is that every case computes the right thing.
 from __future__ import annotations
 
 import json
+import time
 
 import numpy as np
 import pytest
@@ -28,6 +29,21 @@ def test_naive_fkine_is_the_same_chain(rng):
 def test_time_call_returns_ordered_figures():
     med, lo, hi = bench.time_call(lambda: sum(range(100)), repeat=3)
     assert 0 < lo <= med <= hi
+
+
+def test_time_interleaved_takes_the_repeats_in_turns():
+    log: list[str] = []
+
+    def slow() -> None:
+        log.append("slow")
+        time.sleep(bench.MIN_REPEAT_SECONDS)  # one call fills a repeat
+
+    timings = bench.time_interleaved([slow, lambda: log.append("fast")], repeat=3)
+    assert len(timings) == 2 and all(0 < lo <= m <= hi for m, lo, hi in timings)
+    timed = log[log.index("fast") + 2 :]  # after both warm-ups
+    rounds = [i for i, name in enumerate(timed) if name == "slow"]
+    assert len(rounds) == 3  # one slow call per repeat, with fast calls between
+    assert all(timed[i + 1] == "fast" for i in rounds)
 
 
 def test_machine_info_names_the_versions():
