@@ -12,25 +12,25 @@ loops here:
   revolute joint and ``[z; 0]`` per prismatic one (Spong, *Robot Modeling and
   Control*, eq. 4.61), from the same chain.
 
-Both equal the numpy path to 1e-13 (tests/unit/test_numba_kernel.py; in
-practice within about 1e-15: the two paths compute sines and cosines
-differently, so they agree to an ulp or so, not to the last bit).  Set the
+Both equal the numpy path **bit for bit**, so a batch equals the loop over
+its configurations whatever path it takes (tests/unit/test_numba_kernel.py;
+the issue asks for 1e-13).  Two things make that hold: the cosines and sines
+of the joint angles are not computed in the kernels but by numpy, with the
+same :func:`sandbox._chain.cos_sin` as the numpy path (one SIMD tangent of
+the half angle, ~25 ns per 6-joint configuration; libm's ``sin`` and ``cos``
+would cost ~120 ns on the UR5's +-2 pi range, because they branch on the
+argument's range and a loop calling them cannot be vectorised); and the
+kernels do the chain's arithmetic in the order of ``sandbox._chain``, with
+no ``fastmath`` (which would let LLVM reorder and contract it).  Set the
 environment variable ``SANDBOX_NUMBA=0`` to switch them off.
 
-**Where the time goes** (UR5, measured with ``sandbox bench``).  The chain's
-arithmetic is about 40 ns per configuration; the sines and cosines were most
-of the rest.  libm's ``sincos`` costs ~8 ns per angle for |x| < 0.7 but ~20 ns
-on the UR5's +-2 pi (it branches on the argument's range), ~120 ns for six
-joints, and a loop calling it cannot be vectorised.  :func:`_sincos_py` is the
-same method written without branches -- Cody-Waite reduction by pi/2 and the
-fdlibm minimax polynomials (``k_sin.c``, ``k_cos.c``) -- which LLVM compiles to
-SIMD code at ~2 ns per angle.  It agrees with the C library's sin and cos to
-1.1e-16 for ``|x| <= TRIG_LIMIT``; larger angles go to libm (tests check both).
-No ``fastmath``: the operations run in the order written, which is what makes
-the error analysis (and the agreement with the numpy path) hold.  The
-compiled Jacobian never builds the (N, n+1, 4, 4) frames that the numpy
+**Where the time goes** (UR5, ``sandbox bench``): the chain's arithmetic is
+about 40 ns per configuration and the trig about 25; the rest is memory.
+The compiled Jacobian never builds the (N, n+1, 4, 4) frames that the numpy
 Jacobian starts from: it keeps each joint's axis and origin while walking the
-chain.  Everything runs on one thread (no ``prange``).
+chain.  Everything runs on one thread (no ``prange``).  Batches are cut into
+chunks of ``sandbox._chain.CHUNK`` rows, so that the angle arrays stay small
+whatever N is.
 
 Numba is imported on the first large batch, not with ``import sandbox``; the
 compiled code is cached on disk (``cache=True``), so the compile time (a few
@@ -44,6 +44,7 @@ import importlib.util
 import os
 import time
 import weakref
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -59,73 +60,9 @@ if TYPE_CHECKING:
 #: per-call overhead); 64 keeps small batches on the reference path that the
 #: lessons read, and one threshold for all kernels.
 MIN_BATCH = 64
-#: Configurations whose angles go through the trig loop at once: (BLOCK, n)
-#: angles, cosines and sines (3 x 12 KiB for 6 joints) stay in L1.
-BLOCK = 256
-
 #: Seconds spent compiling or loading kernels from cache (for the benchmark).
 load_seconds: float | None = None
 _kernels: dict[str, Any] = {}
-
-# -- sin and cos without branches (fdlibm, Sun Microsystems 1993) -------------------
-#: Above this |angle| (rad) the two-part pi/2 below is not exact enough; libm.
-TRIG_LIMIT = 1e5
-_TWO_OVER_PI = 6.36619772367581382433e-01
-_PIO2_HI = 1.57079632673412561417e00  # first 33 bits of pi/2: n * _PIO2_HI is exact
-_PIO2_LO = 6.07710050650619224932e-11  # pi/2 - _PIO2_HI
-# fdlibm k_sin.c and k_cos.c: minimax on |r| <= pi/4, error below 2^-58.
-_S1 = -1.66666666666666324348e-01
-_S2 = 8.33333333332248946124e-03
-_S3 = -1.98412698298579493134e-04
-_S4 = 2.75573137070700676789e-06
-_S5 = -2.50507602534068634195e-08
-_S6 = 1.58969099521155010221e-10
-_C1 = 4.16666666666666019037e-02
-_C2 = -1.38888888888741095749e-03
-_C3 = 2.48015872894767294178e-05
-_C4 = -2.75573143513906633035e-07
-_C5 = 2.08757232129817482790e-09
-_C6 = -1.13596475577881948265e-11
-
-
-def _sincos_py(
-    x: npt.NDArray[np.float64], c: npt.NDArray[np.float64], s: npt.NDArray[np.float64]
-) -> None:
-    """``c[i], s[i] = cos(x[i]), sin(x[i])``; see the module docstring.
-
-    x = n pi/2 + r with |r| <= pi/4; sin and cos of r by polynomials, then
-    the quarter turn n picks which one is sin(x) and the signs.  Every step
-    is a select, not a branch, so the loop vectorises.
-    """
-    for i in range(x.shape[0]):
-        n = np.rint(x[i] * _TWO_OVER_PI)
-        r = (x[i] - n * _PIO2_HI) - n * _PIO2_LO  # first difference is exact
-        z = r * r
-        poly_s = _S1 + z * (_S2 + z * (_S3 + z * (_S4 + z * (_S5 + z * _S6))))
-        sin_r = r + (z * r) * poly_s
-        poly_c = _C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * (_C5 + z * _C6))))
-        half = 0.5 * z
-        w = 1.0 - half  # (1 - w) - half recovers the rounding error of w
-        cos_r = w + (((1.0 - w) - half) + (z * z) * poly_c)
-        quarter = np.int64(n) & 3
-        odd = (quarter & 1) == 1
-        sin_x = cos_r if odd else sin_r
-        cos_x = sin_r if odd else cos_r
-        s[i] = -sin_x if quarter & 2 else sin_x
-        c[i] = -cos_x if (quarter + 1) & 2 else cos_x
-    for i in range(x.shape[0]):  # rare: a separate loop keeps the first one SIMD
-        if not abs(x[i]) <= TRIG_LIMIT:
-            c[i], s[i] = np.cos(x[i]), np.sin(x[i])
-
-
-def _block_trig_py(q, start, m, theta0, prismatic, th, c, s):
-    """cos and sin of the joint angles of rows start..start+m of q, flat (m*n)."""
-    n = q.shape[1]
-    for k in range(m):
-        for i in range(n):
-            th[k * n + i] = theta0[i] if prismatic[i] else q[start + k, i] + theta0[i]
-    _sincos(th[: m * n], c, s)
-
 
 # -- the chain, one link at a time (same steps as sandbox._chain) --------------------
 def _link_py(T, c, s, d, a, ca, sa, twist, z_offset, standard):
@@ -176,87 +113,80 @@ def _store_py(f, T):
 
 
 # -- the kernels ---------------------------------------------------------------------
-def _frames_py(q, links, base, standard, out):
+def _frames_py(q, c, s, links, base, standard, out):
     """Frames of every row of q into out; see the module docstring.
 
-    ``links`` is the table of :func:`_link_table`; ``out`` is (N, n+1, 4, 4)
-    for all frames 0..n, or (N, 1, 4, 4) for the last frame only.
+    ``c`` and ``s`` (N, n) are the cosines and sines of the joint angles
+    (:func:`sandbox._chain.cos_sin`); ``links`` is the table of
+    :func:`_link_table`; ``out`` is (N, n+1, 4, 4) for all frames 0..n, or
+    (N, 1, 4, 4) for the last frame only.
     """
     N, n = q.shape
-    theta0, d0, prismatic = links[_THETA], links[_D], links[_PRISMATIC]
+    d0, prismatic = links[_D], links[_PRISMATIC]
     a, ca, sa = links[_A], links[_CA], links[_SA]
     twist, z_offset = links[_TWIST], links[_Z_OFFSET]
     every = out.shape[1] > 1
-    th, c, s = np.empty(BLOCK * n), np.empty(BLOCK * n), np.empty(BLOCK * n)
     B = _base_pose(base)
-    for start in range(0, N, BLOCK):
-        m = min(BLOCK, N - start)
-        _block_trig(q, start, m, theta0, prismatic, th, c, s)
-        for k in range(m):
-            row, T = start + k, B
+    for row in range(N):
+        T = B
+        if every:
+            _store(out[row, 0], T)
+        for i in range(n):
+            d = q[row, i] + d0[i] if prismatic[i] else d0[i]
+            T = _link(T, c[row, i], s[row, i], d, a[i], ca[i], sa[i],
+                      twist[i], z_offset[i], standard)  # fmt: skip
             if every:
-                _store(out[row, 0], T)
-            for i in range(n):
-                d = q[row, i] + d0[i] if prismatic[i] else d0[i]
-                T = _link(T, c[k * n + i], s[k * n + i], d, a[i], ca[i], sa[i],
-                          twist[i], z_offset[i], standard)  # fmt: skip
-                if every:
-                    _store(out[row, i + 1], T)
-            if not every:
-                _store(out[row, 0], T)
+                _store(out[row, i + 1], T)
+        if not every:
+            _store(out[row, 0], T)
 
 
-def _jacobian_py(q, links, base, tool, standard, out):
+def _jacobian_py(q, c, s, links, base, tool, standard, out):
     """Geometric Jacobian (N, 6, n) of every row of q into out (Spong eq. 4.61).
 
     Joint i turns about (or slides along) z of frame i-1 in SDH, of frame i
-    in MDH: the axis z and origin o are taken before or after link i.
+    in MDH: the axis z and origin o are taken before or after link i.  ``c``
+    and ``s`` as in :func:`_frames_py`.
     """
     N, n = q.shape
-    theta0, d0, prismatic = links[_THETA], links[_D], links[_PRISMATIC]
+    d0, prismatic = links[_D], links[_PRISMATIC]
     a, ca, sa = links[_A], links[_CA], links[_SA]
     twist, z_offset = links[_TWIST], links[_Z_OFFSET]
-    th, c, s = np.empty(BLOCK * n), np.empty(BLOCK * n), np.empty(BLOCK * n)
     zo = np.empty((n, 6))  # axis z and origin o of every joint
     B = _base_pose(base)
-    for start in range(0, N, BLOCK):
-        m = min(BLOCK, N - start)
-        _block_trig(q, start, m, theta0, prismatic, th, c, s)
-        for k in range(m):
-            row, T = start + k, B
-            for i in range(n):
-                if standard:
-                    zo[i, 0], zo[i, 1], zo[i, 2] = T[6], T[7], T[8]
-                    zo[i, 3], zo[i, 4], zo[i, 5] = T[9], T[10], T[11]
-                d = q[row, i] + d0[i] if prismatic[i] else d0[i]
-                T = _link(T, c[k * n + i], s[k * n + i], d, a[i], ca[i], sa[i],
-                          twist[i], z_offset[i], standard)  # fmt: skip
-                if not standard:
-                    zo[i, 0], zo[i, 1], zo[i, 2] = T[6], T[7], T[8]
-                    zo[i, 3], zo[i, 4], zo[i, 5] = T[9], T[10], T[11]
-            # tool point p = [x y z] t_tool + p_n (the order of _chain.tool_batch)
-            px = T[0] * tool[0, 3] + T[3] * tool[1, 3] + T[6] * tool[2, 3] + T[9]
-            py = T[1] * tool[0, 3] + T[4] * tool[1, 3] + T[7] * tool[2, 3] + T[10]
-            pz = T[2] * tool[0, 3] + T[5] * tool[1, 3] + T[8] * tool[2, 3] + T[11]
-            J = out[row]
-            for i in range(n):
-                zx, zy, zz = zo[i, 0], zo[i, 1], zo[i, 2]
-                if prismatic[i]:  # [z; 0]
-                    J[0, i], J[1, i], J[2, i] = zx, zy, zz
-                    J[3, i], J[4, i], J[5, i] = 0.0, 0.0, 0.0
-                else:  # [z x (p - o); z]
-                    rx, ry, rz = px - zo[i, 3], py - zo[i, 4], pz - zo[i, 5]
-                    J[0, i] = zy * rz - zz * ry
-                    J[1, i] = zz * rx - zx * rz
-                    J[2, i] = zx * ry - zy * rx
-                    J[3, i], J[4, i], J[5, i] = zx, zy, zz
+    for row in range(N):
+        T = B
+        for i in range(n):
+            if standard:
+                zo[i, 0], zo[i, 1], zo[i, 2] = T[6], T[7], T[8]
+                zo[i, 3], zo[i, 4], zo[i, 5] = T[9], T[10], T[11]
+            d = q[row, i] + d0[i] if prismatic[i] else d0[i]
+            T = _link(T, c[row, i], s[row, i], d, a[i], ca[i], sa[i],
+                      twist[i], z_offset[i], standard)  # fmt: skip
+            if not standard:
+                zo[i, 0], zo[i, 1], zo[i, 2] = T[6], T[7], T[8]
+                zo[i, 3], zo[i, 4], zo[i, 5] = T[9], T[10], T[11]
+        # tool point p = [x y z] t_tool + p_n (the order of _chain.tool_batch)
+        px = T[0] * tool[0, 3] + T[3] * tool[1, 3] + T[6] * tool[2, 3] + T[9]
+        py = T[1] * tool[0, 3] + T[4] * tool[1, 3] + T[7] * tool[2, 3] + T[10]
+        pz = T[2] * tool[0, 3] + T[5] * tool[1, 3] + T[8] * tool[2, 3] + T[11]
+        J = out[row]
+        for i in range(n):
+            zx, zy, zz = zo[i, 0], zo[i, 1], zo[i, 2]
+            if prismatic[i]:  # [z; 0]
+                J[0, i], J[1, i], J[2, i] = zx, zy, zz
+                J[3, i], J[4, i], J[5, i] = 0.0, 0.0, 0.0
+            else:  # [z x (p - o); z]
+                rx, ry, rz = px - zo[i, 3], py - zo[i, 4], pz - zo[i, 5]
+                J[0, i] = zy * rz - zz * ry
+                J[1, i] = zz * rx - zx * rz
+                J[2, i] = zx * ry - zy * rx
+                J[3, i], J[4, i], J[5, i] = zx, zy, zz
 
 
 # Compiled versions of the helpers (``_link`` is ``_link_py`` compiled, ...),
 # set by _load(): the kernels call these names, so they must exist first.
-_HELPERS = ("_sincos", "_block_trig", "_link", "_base_pose", "_store")
-_sincos: Any = None
-_block_trig: Any = None
+_HELPERS = ("_link", "_base_pose", "_store")
 _link: Any = None
 _base_pose: Any = None
 _store: Any = None
@@ -290,23 +220,24 @@ def _load(name: str) -> Any:
                 globals()[helper] = inline(globals()[helper + "_py"])
         kernel = jit(_frames_py if name == "frames" else _jacobian_py)
         # Compile (or load from cache) now, so the first timing is honest.
-        q, links, pose = np.zeros((1, 1)), np.zeros((8, 1)), np.eye(4)
+        q, links, pose = np.zeros((1, 1)), np.zeros((7, 1)), np.eye(4)
+        c, s = np.ones((1, 1)), np.zeros((1, 1))
         if name == "frames":
-            kernel(q, links, pose, True, np.empty((1, 2, 4, 4)))
+            kernel(q, c, s, links, pose, True, np.empty((1, 2, 4, 4)))
         else:
-            kernel(q, links, pose, pose, True, np.empty((1, 6, 1)))
+            kernel(q, c, s, links, pose, pose, True, np.empty((1, 6, 1)))
         _kernels[name] = kernel
         load_seconds = (load_seconds or 0.0) + time.perf_counter() - start
     return _kernels[name]
 
 
 # Rows of the link table handed to the kernels (flags as 0.0 / 1.0).
-_THETA, _D, _PRISMATIC, _A, _CA, _SA, _TWIST, _Z_OFFSET = range(8)
+_D, _PRISMATIC, _A, _CA, _SA, _TWIST, _Z_OFFSET = range(7)
 _tables: dict[int, tuple[Any, tuple]] = {}
 
 
 def _link_table(robot: DHRobot) -> tuple:
-    """(links (8, n), base, tool) of robot as writable float64 arrays, cached.
+    """(links (7, n), base, tool) of robot as writable float64 arrays, cached.
 
     Building them costs ~4 us, as much as the kernel on 70 configurations, and
     a DHRobot never changes, so they are kept until the robot is collected.
@@ -319,12 +250,29 @@ def _link_table(robot: DHRobot) -> tuple:
         return hit[1]
     columns = zip(*robot._link_constants, strict=True)  # a, ca, sa, twist, z_offset
     links = np.array(
-        [robot._theta, robot._d, robot.is_prismatic, *columns], dtype=np.float64
+        [robot._d, robot.is_prismatic, *columns], dtype=np.float64
     )
     base, tool = np.array(robot.base, dtype=float), np.array(robot.tool, dtype=float)
     arrays = (links, base, tool)
     _tables[key] = (weakref.ref(robot, lambda _: _tables.pop(key, None)), arrays)
     return arrays
+
+
+def _chunks(robot: DHRobot, flat: npt.NDArray[np.float64]) -> Iterator[tuple]:
+    """(rows, q, cos, sin) per chunk of ``sandbox._chain.CHUNK`` rows of flat.
+
+    The cosines and sines are numpy's, from the same
+    :func:`sandbox._chain.cos_sin` as the numpy path: that is what makes the
+    two paths agree to the last bit.
+    """
+    from sandbox import _chain  # (it imports this module)
+
+    for start in range(0, flat.shape[0], _chain.CHUNK):
+        rows = slice(start, start + _chain.CHUNK)
+        q = flat[rows]
+        theta, _ = _chain.joint_values(robot, q)
+        c, s = _chain.cos_sin(np.ascontiguousarray(theta))
+        yield rows, q, c, s
 
 
 def frames_batch(
@@ -337,7 +285,9 @@ def frames_batch(
     # np.empty, not np.zeros: the kernel writes every element, and zeroing
     # 128 MB first (N = 1e6) would cost as much as a third of the FK.
     out = np.empty((flat.shape[0], robot.n + 1 if all_frames else 1, 4, 4))
-    kernel(flat, links, base, robot.convention == "standard", out)
+    standard = robot.convention == "standard"
+    for rows, q_rows, c, s in _chunks(robot, flat):
+        kernel(q_rows, c, s, links, base, standard, out[rows])
     shape = (robot.n + 1, 4, 4) if all_frames else (4, 4)
     return out.reshape(q.shape[:-1] + shape)
 
@@ -350,5 +300,7 @@ def jacobian_batch(
     links, base, tool = _link_table(robot)
     flat = np.ascontiguousarray(q.reshape(-1, robot.n), dtype=np.float64)
     out = np.empty((flat.shape[0], 6, robot.n))
-    kernel(flat, links, base, tool, robot.convention == "standard", out)
+    standard = robot.convention == "standard"
+    for rows, q_rows, c, s in _chunks(robot, flat):
+        kernel(q_rows, c, s, links, base, tool, standard, out[rows])
     return out.reshape(q.shape[:-1] + (6, robot.n))

@@ -326,11 +326,10 @@ def test_fast_chain_equals_the_product_of_link_matrices(robot, seed):
         np.testing.assert_array_equal(robot.fkine_all(q[i]), robot.fkine_all(q)[i])
 
 
-def test_large_batches_are_chunked_consistently(monkeypatch):
-    """The numpy path's chunks agree with the loop to the last bit.  (The
-    compiled path has its own sin and cos and agrees to 1e-13 instead; its
-    blocks are tested in tests/unit/test_numba_kernel.py.)"""
-    monkeypatch.setenv("SANDBOX_NUMBA", "0")
+@pytest.mark.parametrize("numba", ["0", "1"])
+def test_large_batches_are_chunked_consistently(monkeypatch, numba):
+    """Chunks agree with the loop to the last bit, on either path."""
+    monkeypatch.setenv("SANDBOX_NUMBA", numba)
     robot = sandbox.load_robot("ur5")
     q = dh.random_q(robot, 3, sandbox._chain.CHUNK + 5)
     T = robot.fkine(q)

@@ -1,15 +1,13 @@
 """The compiled FK and Jacobian kernels (sandbox._numba) equal the numpy path.
 
 Oracles: the numpy path itself (``SANDBOX_NUMBA=0``: sandbox._chain and the
-numpy code of sandbox.dh.jacobian), to 1e-13 as the issue asks; for the
-Jacobian also central finite differences of the numpy-path FK, which shares
-no code with the kernel's cross products; for the kernels' own sin and cos,
-the C library (``math``).
+numpy code of sandbox.dh.jacobian), to the last bit, which is stronger than
+the issue's 1e-13 and what lets a batch equal the loop over its elements on
+either path; for the Jacobian also central finite differences of the
+numpy-path FK, which shares no code with the kernel's cross products.
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 import pytest
@@ -22,14 +20,6 @@ from tests.strategies import dh_robot
 from tests.tolerances import FD_STEP, JACOBIAN_FD_ATOL
 
 pytest.importorskip("numba")
-
-#: [m, unitless] the issue asks for 1e-13; measured a few 1e-16 (the kernels'
-#: sin/cos and numpy's differ by an ulp, which the chain carries along).
-NUMBA_ATOL = 1e-13
-#: [unitless] the kernels' sin and cos against libm: values at most 1, so
-#: one ulp of 1 (2.2e-16); measured 1.1e-16 over 2e6 angles in each of
-#: |x| <= pi, 2 pi, 100, 1e5.
-TRIG_ATOL = 2.3e-16
 
 
 @pytest.fixture
@@ -60,14 +50,13 @@ def assert_agree(reference, compiled, what=""):
     for name, ref, got in zip(("fkine_all", "fkine", "jacobian"), reference, compiled,
                               strict=True):  # fmt: skip
         assert got.shape == ref.shape
-        np.testing.assert_allclose(
-            got, ref, rtol=0, atol=NUMBA_ATOL, err_msg=f"{name} {what}"
-        )
+        np.testing.assert_array_equal(got, ref, err_msg=f"{name} {what}")
 
 
 def test_builtin_arms_agree(builtin_robot, monkeypatch, compiled_calls):
-    # more than one BLOCK, not a multiple of it, and two leading axes
-    q = dh.random_q(builtin_robot, 5, (2, _numba.BLOCK // 2 + 37))
+    # more than one chunk, not a multiple of it, and two leading axes
+    monkeypatch.setattr(sandbox._chain, "CHUNK", 100)
+    q = dh.random_q(builtin_robot, 5, (2, 137))
     reference, compiled = both_paths(builtin_robot, q, monkeypatch)
     assert compiled_calls == {"frames_batch": 2, "jacobian_batch": 1}
     assert _numba.load_seconds is not None
@@ -82,13 +71,30 @@ def test_random_arms_agree(robot, seed):
     assert_agree(reference, compiled, str(robot))
 
 
-def test_angles_beyond_the_trig_limit_agree(monkeypatch):
-    """Angles past TRIG_LIMIT take libm inside the kernels; still 1e-13."""
+def test_far_angles_agree(monkeypatch):
+    """Angles of many turns: the trig is numpy's in both paths."""
     robot = sandbox.load_robot("ur5")
     q = dh.random_q(robot, 6, _numba.MIN_BATCH)
-    q[::2] += 10 * _numba.TRIG_LIMIT
+    q[::2] += 1e6
     reference, compiled = both_paths(robot, q, monkeypatch)
     assert_agree(reference, compiled, "far angles")
+
+
+def test_a_compiled_batch_equals_the_loop(builtin_robot, monkeypatch, compiled_calls):
+    """The issue-2 promise (batch == per configuration, exactly) on the
+    compiled path: the loop takes the Python-float single path."""
+    monkeypatch.setenv("SANDBOX_NUMBA", "1")
+    q = dh.random_q(builtin_robot, 11, _numba.MIN_BATCH)
+    T, F, J = (
+        builtin_robot.fkine(q),
+        builtin_robot.fkine_all(q),
+        builtin_robot.jacobian(q),
+    )
+    assert compiled_calls == {"frames_batch": 2, "jacobian_batch": 1}
+    for i in range(len(q)):
+        np.testing.assert_array_equal(T[i], builtin_robot.fkine(q[i]))
+        np.testing.assert_array_equal(F[i], builtin_robot.fkine_all(q[i]))
+        np.testing.assert_array_equal(J[i], builtin_robot.jacobian(q[i]))
 
 
 def numeric_jacobian(robot, q, h=FD_STEP):
@@ -147,38 +153,3 @@ def test_small_batches_single_and_switch_off_use_numpy(monkeypatch):
 def test_switch_off_with_environment(monkeypatch):
     monkeypatch.setenv("SANDBOX_NUMBA", "0")
     assert not _numba.available()
-
-
-# -- the kernels' sin and cos ---------------------------------------------------------
-def sincos(x):
-    _numba._load("frames")  # compiles the helpers
-    c, s = np.empty_like(x), np.empty_like(x)
-    _numba._sincos(x, c, s)
-    return c, s
-
-
-def libm(x):
-    return (
-        np.array([math.cos(v) for v in x.tolist()]),
-        np.array([math.sin(v) for v in x.tolist()]),
-    )
-
-
-@pytest.mark.parametrize("limit", [1.0, math.pi, 2 * math.pi, 100.0, 1e5])
-def test_sincos_matches_the_c_library(limit):
-    x = np.random.default_rng(9).uniform(-limit, limit, 200_000)
-    for got, want in zip(sincos(x), libm(x), strict=True):
-        np.testing.assert_allclose(got, want, rtol=0, atol=TRIG_ATOL)
-
-
-def test_sincos_at_quarter_turns_and_beyond_the_limit():
-    """Multiples of pi/2 (where the reduction cancels), signed zeros, and
-    angles past TRIG_LIMIT (libm): the two-part pi/2 would be off by ~1e-6
-    at 1e10, so these fail if the fallback loop is lost."""
-    k = np.arange(-64, 65)
-    x = np.concatenate([
-        k * (math.pi / 2), k * (math.pi / 2) + 1e-9, [0.0, -0.0, 1e-300],
-        [_numba.TRIG_LIMIT, -_numba.TRIG_LIMIT, 1e6, -3e7, 1e10, 1e300],
-    ])  # fmt: skip
-    for got, want in zip(sincos(x), libm(x), strict=True):
-        np.testing.assert_allclose(got, want, rtol=0, atol=TRIG_ATOL)
