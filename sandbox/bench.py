@@ -365,6 +365,14 @@ def _targets(robot: dh.DHRobot, count: int, seed: int) -> npt.NDArray[np.float64
     return robot.fkine(dh.random_q(robot, seed, count))
 
 
+def _in_turn(solve: Callable[[Any], Any], targets: Any) -> Callable[[], Any]:
+    """``solve`` on the next of ``targets`` at every call, cycling.  Each case
+    has its own cycle, so the targets it is timed on do not depend on the
+    cases whose repeats are taken in between (:func:`time_interleaved`)."""
+    next_target = itertools.cycle(targets).__next__
+    return lambda: solve(next_target())
+
+
 def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
     """IK per target: closed form, numeric, PyBullet (defaults and tuned), RTB LM."""
     from sandbox import ik
@@ -375,7 +383,6 @@ def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
     robot = load_robot(robot_name)
     T = _targets(robot, targets, 3)
     cases: list[BenchCase] = []
-    next_T = itertools.cycle(T).__next__  # a different target on every call
     try:
         ik.analytic(robot, T[0])
         has_closed_form = True
@@ -386,7 +393,7 @@ def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
             BenchCase(
                 "ik",
                 "closed form, all solutions (single)",
-                lambda: ik.analytic(robot, next_T()),
+                _in_turn(lambda t: ik.analytic(robot, t), T),
                 unit="target",
                 reference=True,
             )
@@ -400,8 +407,7 @@ def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
     # that the single solve is timed on the same path as the batch.
     path = "Numba" if numerical.load_compiled() else "numpy"
 
-    def numeric_single() -> Any:
-        return ik.numeric(robot, next_T(), rng=0)
+    numeric_single = _in_turn(lambda t: ik.numeric(robot, t, rng=0), T)
 
     cases.append(
         BenchCase(
@@ -427,9 +433,9 @@ def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
             extra={"success": lambda: success_rate(ik.numeric_batch(robot, T, rng=0))},
         )
     )
-    cases += _bullet_ik_cases(robot, T, next_T, pose_error)
+    cases += _bullet_ik_cases(robot, T, pose_error)
     if importlib.util.find_spec("roboticstoolbox") is not None:
-        cases += _rtb_ik_cases(robot, T, next_T)
+        cases += _rtb_ik_cases(robot, T)
     return cases
 
 
@@ -478,9 +484,7 @@ def _closed_form_batch_cases(
     return cases
 
 
-def _bullet_ik_cases(
-    robot: Any, T: Any, next_T: Any, pose_error: Any
-) -> list[BenchCase]:
+def _bullet_ik_cases(robot: Any, T: Any, pose_error: Any) -> list[BenchCase]:
     """PyBullet IK per target: our wrapper and the bare call, same settings.
 
     ``PyBullet <settings>`` times :func:`sandbox.ik.pybullet_ik.bullet_ik`
@@ -509,7 +513,6 @@ def _bullet_ik_cases(
     targets = [
         (t[:3, 3].tolist(), quat_xyzw_from_matrix(t[:3, :3]).tolist()) for t in T
     ]
-    next_target = itertools.cycle(targets).__next__
 
     def judged(q: npt.NDArray[np.float64]) -> float:
         """Share of answers (rows of q) within tolerance by our FK, in limits."""
@@ -520,10 +523,10 @@ def _bullet_ik_cases(
     cases: list[BenchCase] = []
     for name, kw in _BULLET_IK_SETTINGS.items():
 
-        def solve(kw: dict[str, Any] = kw, t: Any = None) -> Any:
+        def solve(t: Any, kw: dict[str, Any] = kw) -> Any:
             return bullet_ik(
                 arm,
-                next_T() if t is None else t,
+                t,
                 q0,
                 robot=robot,
                 tol_pos=tol,
@@ -532,7 +535,7 @@ def _bullet_ik_cases(
             )
 
         def rate(solve: Any = solve) -> float:
-            return float(np.mean([solve(t=t).success for t in T]))
+            return float(np.mean([solve(t).success for t in T]))
 
         raw_kw: dict[str, Any] = {
             "maxNumIterations": kw.get("max_iter", DEFAULT_MAX_ITER),
@@ -541,8 +544,8 @@ def _bullet_ik_cases(
         if "joint_damping" in kw:
             raw_kw["jointDamping"] = [kw["joint_damping"]] * dof
 
-        def raw(raw_kw: dict[str, Any] = raw_kw, target: Any = None) -> Any:
-            pos, orn = next_target() if target is None else target
+        def raw(target: Any, raw_kw: dict[str, Any] = raw_kw) -> Any:
+            pos, orn = target
             return pb.calculateInverseKinematics(
                 body,
                 ee,
@@ -554,14 +557,14 @@ def _bullet_ik_cases(
             )
 
         def raw_rate(raw: Any = raw) -> float:
-            out = np.array([raw(target=tg) for tg in targets], dtype=np.float64)
+            out = np.array([raw(tg) for tg in targets], dtype=np.float64)
             return judged(out[:, where])
 
         cases.append(
             BenchCase(
                 "ik",
                 f"PyBullet {name}",
-                solve,
+                _in_turn(solve, T),
                 unit="target",
                 extra={
                     "success": rate,
@@ -575,7 +578,7 @@ def _bullet_ik_cases(
             BenchCase(
                 "ik",
                 f"PyBullet {name}, raw call",
-                raw,
+                _in_turn(raw, targets),
                 unit="target",
                 extra={
                     "success": raw_rate,
@@ -588,7 +591,7 @@ def _bullet_ik_cases(
     return cases
 
 
-def _rtb_ik_cases(robot: Any, T: Any, next_T: Any) -> list[BenchCase]:
+def _rtb_ik_cases(robot: Any, T: Any) -> list[BenchCase]:
     import roboticstoolbox as rtb
 
     if robot.convention != "standard" or robot.is_prismatic.any():
@@ -603,9 +606,9 @@ def _rtb_ik_cases(robot: Any, T: Any, next_T: Any) -> list[BenchCase]:
     )
     ets = model.ets()
 
-    def solve(t: Any = None) -> Any:
+    def solve(t: Any) -> Any:
         # Its tol bounds the *squared* residual: 1e-24 is a 1e-12 error.
-        return ets.ik_LM(next_T() if t is None else t, tol=1e-24, slimit=100)
+        return ets.ik_LM(t, tol=1e-24, slimit=100)
 
     def rate() -> float:
         from sandbox.spatial import pose_error
@@ -621,7 +624,7 @@ def _rtb_ik_cases(robot: Any, T: Any, next_T: Any) -> list[BenchCase]:
         BenchCase(
             "ik",
             "roboticstoolbox ets.ik_LM (C++, tol 1e-24 squared)",
-            solve,
+            _in_turn(solve, T),
             unit="target",
             extra={"success": rate},
         )

@@ -96,16 +96,24 @@ def test_full_quick_run(capsys):
         assert f"\n{group}\n" in out
 
 
+def test_each_case_cycles_through_the_targets_on_its_own():
+    seen: list[tuple[str, int]] = []
+    a = bench._in_turn(lambda t: seen.append(("a", t)), [1, 2, 3])
+    b = bench._in_turn(lambda t: seen.append(("b", t)), [1, 2, 3])
+    for f in (a, b, a, a, b, a):
+        f()
+    assert [t for who, t in seen if who == "a"] == [1, 2, 3, 1]
+    assert [t for who, t in seen if who == "b"] == [1, 2]
+
+
 def test_bullet_ik_cases_pair_the_wrapper_with_the_raw_call():
     # Like for like: the raw calculateInverseKinematics case gets the same
     # target, seed and settings as the bullet_ik case, so the same answer.
-    import itertools
-
     from sandbox.spatial import pose_error
 
     robot = sandbox.load_robot("ur5")
     T = robot.fkine(dh.random_q(robot, 3, 6))
-    cases = bench._bullet_ik_cases(robot, T, itertools.cycle(T).__next__, pose_error)
+    cases = bench._bullet_ik_cases(robot, T, pose_error)
     try:
         names = [c.name for c in cases]
         assert len(names) == 6 and names[1::2] == [n + ", raw call" for n in names[::2]]
