@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import importlib.metadata
 import importlib.util
-import itertools
 import math
 import os
 import platform
@@ -365,12 +364,30 @@ def _targets(robot: dh.DHRobot, count: int, seed: int) -> npt.NDArray[np.float64
     return robot.fkine(dh.random_q(robot, seed, count))
 
 
-def _in_turn(solve: Callable[[Any], Any], targets: Any) -> Callable[[], Any]:
-    """``solve`` on the next of ``targets`` at every call, cycling.  Each case
-    has its own cycle, so the targets it is timed on do not depend on the
-    cases whose repeats are taken in between (:func:`time_interleaved`)."""
-    next_target = itertools.cycle(targets).__next__
-    return lambda: solve(next_target())
+def _each_target(solve: Callable[[Any], Any], targets: Any) -> Callable[[], Any]:
+    """One pass of ``solve`` over all ``targets`` (a case of ``len(targets)``
+    units).  Solve times vary a lot from target to target (numeric IK
+    restarts, PyBullet's iteration count), so every repeat of every case
+    covers the same set: a repeat over a few targets in turn would average
+    over whichever ones it happened to get."""
+    return lambda: [solve(t) for t in targets]
+
+
+def _median_per_target(
+    solve: Callable[[Any], Any], targets: Any
+) -> Callable[[], float]:
+    """The median over targets of one timed solve each [s] (the issue's
+    "median"; the case's own figure is the mean per target of a pass)."""
+
+    def measure() -> float:
+        times = []
+        for t in targets:
+            start = time.perf_counter()
+            solve(t)
+            times.append(time.perf_counter() - start)
+        return statistics.median(times)
+
+    return measure
 
 
 def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
@@ -393,9 +410,15 @@ def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
             BenchCase(
                 "ik",
                 "closed form, all solutions (single)",
-                _in_turn(lambda t: ik.analytic(robot, t), T),
+                _each_target(lambda t: ik.analytic(robot, t), T),
+                units=len(T),
                 unit="target",
                 reference=True,
+                extra={
+                    "median_per_target_s": _median_per_target(
+                        lambda t: ik.analytic(robot, t), T
+                    )
+                },
             )
         )
         cases += _closed_form_batch_cases(robot, T, analytic_batch)
@@ -407,19 +430,22 @@ def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
     # that the single solve is timed on the same path as the batch.
     path = "Numba" if numerical.load_compiled() else "numpy"
 
-    numeric_single = _in_turn(lambda t: ik.numeric(robot, t, rng=0), T)
+    def numeric_single(t: Any) -> Any:
+        return ik.numeric(robot, t, rng=0)
 
     cases.append(
         BenchCase(
             "ik",
             f"numeric LM (single, {path})",
-            numeric_single,
+            _each_target(numeric_single, T),
+            units=len(T),
             unit="target",
             reference=not has_closed_form,
             extra={
+                "median_per_target_s": _median_per_target(numeric_single, T),
                 "success": lambda: success_rate(
                     [ik.numeric(robot, t, rng=0) for t in T]
-                )
+                ),
             },
         )
     )
@@ -478,7 +504,8 @@ def _closed_form_batch_cases(
                     run,
                     units=m,
                     unit="target",
-                    extra={"N": m, "path": label} | ({"threads": 1} if on else {}),
+                    extra={"N": m, "path": "Numba" if on else "numpy"}
+                    | ({"threads": 1} if on else {}),
                 )
             )
     return cases
@@ -564,7 +591,8 @@ def _bullet_ik_cases(robot: Any, T: Any, pose_error: Any) -> list[BenchCase]:
             BenchCase(
                 "ik",
                 f"PyBullet {name}",
-                _in_turn(solve, T),
+                _each_target(solve, T),
+                units=len(T),
                 unit="target",
                 extra={
                     "success": rate,
@@ -578,7 +606,8 @@ def _bullet_ik_cases(robot: Any, T: Any, pose_error: Any) -> list[BenchCase]:
             BenchCase(
                 "ik",
                 f"PyBullet {name}, raw call",
-                _in_turn(raw, targets),
+                _each_target(raw, targets),
+                units=len(targets),
                 unit="target",
                 extra={
                     "success": raw_rate,
@@ -624,7 +653,8 @@ def _rtb_ik_cases(robot: Any, T: Any) -> list[BenchCase]:
         BenchCase(
             "ik",
             "roboticstoolbox ets.ik_LM (C++, tol 1e-24 squared)",
-            _in_turn(solve, T),
+            _each_target(solve, T),
+            units=len(T),
             unit="target",
             extra={"success": rate},
         )

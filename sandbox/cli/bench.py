@@ -39,6 +39,14 @@ def _fmt_time(seconds: float) -> str:
     return f"{seconds / 1e-9:.3g} ns"
 
 
+def _fmt_note(key: str, value: object) -> str:
+    if key == "success" and isinstance(value, float):
+        return f"{key} {value:.1%}"
+    if key.endswith("_s") and isinstance(value, float):  # a time in seconds
+        return f"{key[:-2]} {_fmt_time(value)}"
+    return f"{key} {value}"
+
+
 def run(args: argparse.Namespace) -> int:
     from sandbox import bench
 
@@ -62,9 +70,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"\n{group}")
             print(f"  {'case':<48} {'median':>10} {'spread':>21} {'ratio':>7}  notes")
         spread = f"{_fmt_time(r.spread[0])}..{_fmt_time(r.spread[1])}"
-        notes = ", ".join(
-            f"{k} {v:.1%}" if k == "success" else f"{k} {v}" for k, v in r.extra.items()
-        )
+        notes = ", ".join(_fmt_note(k, v) for k, v in r.extra.items())
         print(
             f"  {r.name:<48} {_fmt_time(r.seconds) + '/' + r.unit[:6]:>10} "
             f"{spread:>21} {r.ratio:>7.2f}  {notes}"

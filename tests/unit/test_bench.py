@@ -96,14 +96,12 @@ def test_full_quick_run(capsys):
         assert f"\n{group}\n" in out
 
 
-def test_each_case_cycles_through_the_targets_on_its_own():
-    seen: list[tuple[str, int]] = []
-    a = bench._in_turn(lambda t: seen.append(("a", t)), [1, 2, 3])
-    b = bench._in_turn(lambda t: seen.append(("b", t)), [1, 2, 3])
-    for f in (a, b, a, a, b, a):
-        f()
-    assert [t for who, t in seen if who == "a"] == [1, 2, 3, 1]
-    assert [t for who, t in seen if who == "b"] == [1, 2]
+def test_single_target_cases_solve_every_target_once_per_call():
+    seen: list[int] = []
+    each = bench._each_target(seen.append, [1, 2, 3])
+    each(), each()
+    assert seen == [1, 2, 3, 1, 2, 3]
+    assert bench._median_per_target(seen.append, [4, 5])() > 0 and seen[-2:] == [4, 5]
 
 
 def test_bullet_ik_cases_pair_the_wrapper_with_the_raw_call():
@@ -121,8 +119,8 @@ def test_bullet_ik_cases_pair_the_wrapper_with_the_raw_call():
         for wrapped, raw in zip(cases[::2], cases[1::2], strict=True):
             assert "bullet_ik" in wrapped.extra["timed"]
             assert "calculateInverseKinematics alone" in raw.extra["timed"]
-            for _ in range(len(T)):  # both cycle through the same targets
-                res, out = wrapped.fn(), raw.fn()
+            assert wrapped.units == raw.units == len(T)
+            for res, out in zip(wrapped.fn(), raw.fn(), strict=True):  # same targets
                 np.testing.assert_array_equal(
                     res.q, np.asarray(out)[list(arm.arm_in_dofs)]
                 )
