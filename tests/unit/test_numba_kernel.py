@@ -153,3 +153,14 @@ def test_small_batches_single_and_switch_off_use_numpy(monkeypatch):
 def test_switch_off_with_environment(monkeypatch):
     monkeypatch.setenv("SANDBOX_NUMBA", "0")
     assert not _numba.available()
+
+
+def test_the_bench_reports_how_each_kernel_family_was_loaded(monkeypatch):
+    from sandbox import bench
+
+    monkeypatch.setenv("SANDBOX_NUMBA", "1")
+    robot = sandbox.load_robot("ur5")
+    robot.fkine(dh.random_q(robot, 2, _numba.MIN_BATCH))
+    report = bench.numba_kernels()
+    assert report.startswith("FK+Jacobian ")
+    assert report.split(";")[0].endswith(("from cache", "compiled now"))
