@@ -25,7 +25,13 @@ from typing import cast
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._chain import as_matrix, frames_single, link_constants, tool_single
+from sandbox._chain import (
+    as_matrix,
+    cos_sin,
+    frames_single,
+    link_constants,
+    tool_single,
+)
 from sandbox.dh import DHRobot
 
 #: From this many rows on, :func:`_spd_solve` uses its vectorized Cholesky.
@@ -63,6 +69,15 @@ class _Kin:
     hi_list: tuple[float, ...]
     mid_list: tuple[float, ...]
     bounded_list: tuple[bool, ...]
+    # column shapes (n, 1), (4, 3, 1), (n, 2, 1, 1) for the (., m) batch path
+    theta_col: npt.NDArray[np.float64]
+    lo_col: npt.NDArray[np.float64]
+    hi_col: npt.NDArray[np.float64]
+    mid_col: npt.NDArray[np.float64]
+    revolute_col: npt.NDArray[np.bool_]
+    bounded_col: npt.NDArray[np.bool_]
+    base_cols: npt.NDArray[np.float64]  # columns x, y, z, p of the base
+    twist_pm: npt.NDArray[np.float64]  # [sin alpha, -sin alpha] per link
 
 
 def _kin(robot: DHRobot) -> _Kin:
@@ -93,6 +108,16 @@ def _kin(robot: DHRobot) -> _Kin:
         hi_list=tuple(qlim[:, 1].tolist()),
         mid_list=tuple(qlim.mean(axis=1).tolist()),
         bounded_list=tuple(bool(v) for v in bounded),
+        theta_col=np.array(theta, dtype=float)[:, None],
+        lo_col=qlim[:, :1].copy(),
+        hi_col=qlim[:, 1:].copy(),
+        mid_col=qlim.mean(axis=1)[:, None],
+        revolute_col=revolute[:, None],
+        bounded_col=bounded[:, None],
+        base_cols=np.array(robot.base)[:3, :4].T[:, :, None].copy(),
+        twist_pm=np.array(
+            [[lc[2], -lc[2]] for lc in link_constants(tuple(robot.links))]
+        ).reshape(robot.n, 2, 1, 1),
     )
 
 
@@ -187,16 +212,28 @@ def _log_error(
     w = v * np.divide(angle, s, out=np.ones_like(s), where=s > 0.0)[:, None]
     far = c < 0.0
     if far.any():
-        # beyond pi/2, sin is a poor guide: (R + R^T)/2 - c I = (1 - c) a a^T
-        Rf, cf, vf = R[far], c[far], v[far]
-        S = 0.5 * (Rf + np.swapaxes(Rf, 1, 2)) - cf[:, None, None] * np.eye(3)
-        k = np.argmax(np.diagonal(S, axis1=1, axis2=2), axis=1)
-        col = S[np.arange(len(k)), :, k]
-        axis = col / np.linalg.norm(col, axis=1, keepdims=True)
-        sign = np.where(np.einsum("ij,ij->i", axis, vf) < 0.0, -1.0, 1.0)
-        w[far] = axis * (sign * angle[far])[:, None]
+        w[far] = _far_rotation(R[far], c[far], v[far], angle[far])
     e[:, 3:] = w
     return e
+
+
+def _far_rotation(
+    R: npt.NDArray[np.float64],
+    c: npt.NDArray[np.float64],
+    v: npt.NDArray[np.float64],
+    angle: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
+    """log(R) (k, 3) for rotations R (k, 3, 3) beyond pi/2 (cos angle = c < 0).
+
+    There sin is a poor guide to the axis: take it from the largest column of
+    (R + R^T)/2 - c I = (1 - c) a a^T, and its sign from v = sin(angle) a.
+    """
+    S = 0.5 * (R + np.swapaxes(R, 1, 2)) - c[:, None, None] * np.eye(3)
+    k = np.argmax(np.diagonal(S, axis1=1, axis2=2), axis=1)
+    col = S[np.arange(len(k)), :, k]
+    axis = col / np.linalg.norm(col, axis=1, keepdims=True)
+    sign = np.where(np.einsum("ij,ij->i", axis, v) < 0.0, -1.0, 1.0)
+    return cast("npt.NDArray[np.float64]", axis * (sign * angle)[:, None])
 
 
 def _spd_solve(
@@ -292,6 +329,142 @@ def _project(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     wrapped = kin.mid + np.remainder(q - kin.mid + math.pi, 2 * math.pi) - math.pi
     q = np.where(outside & kin.revolute, wrapped, q)
     return np.clip(q, kin.lo, kin.hi)
+
+
+# -- the same kernels on columns: (., m) arrays, rows m last -------------------
+# The batch iteration (sandbox.ik._lm_numpy._solve) keeps every quantity with
+# the row axis last: q (n, m), e (6, m), frames as columns x, y, z, p of shape
+# (4, 3, m), J (n, 6, m).  Then each numpy call works on contiguous rows and
+# no layout copies are needed between FK, the error and the step; a few
+# rows cost about as much as many (numpy's cost per call dominates), so the
+# kernels below are written for few calls.
+
+
+def _fk_jac_cols(
+    kin: _Kin, q: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Tool frame columns F (4, 3, m) and Jacobian J (n, 6, m) at q (n, m).
+
+    :func:`_fk_jac` on columns.  A rotation about z updates the pair (x, y)
+    at once: ``[x; y] <- c [x; y] + [s; -s] [y; x]`` (and likewise (y, z)
+    for the twist about x), three numpy calls instead of six.
+    """
+    n, m = q.shape
+    if kin.any_prismatic:  # a prismatic joint keeps its fixed theta
+        ang = np.where(kin.revolute_col, q, 0.0) + kin.theta_col
+    else:
+        ang = q + kin.theta_col
+    c_all, s_all = cos_sin(ang)
+    s_pm = np.stack((s_all, -s_all), axis=1)[:, :, None]  # (n, 2, 1, m)
+    P = np.empty((4, 3, m))  # the moving frame's columns x, y, z, p
+    P[:] = kin.base_cols
+    ZO = np.empty((n, 2, 3, m))  # axis z and origin p of each joint
+    standard = kin.axis_first
+    for i, (a, ca, _, twist, z_offset) in enumerate(kin.link_constants):
+        if standard:
+            ZO[i] = P[2:]
+        else:
+            if twist:
+                np.add(P[1:3] * ca, P[2:0:-1] * kin.twist_pm[i], out=P[1:3])
+            if a != 0.0:
+                P[3] += a * P[0]
+        np.add(P[:2] * c_all[i], P[1::-1] * s_pm[i], out=P[:2])
+        if z_offset:
+            d = q[i] + kin.d0[i] if not kin.revolute_list[i] else kin.d_const[i]
+            P[3] += d * P[2]
+        if not standard:
+            ZO[i] = P[2:]
+        else:
+            if a != 0.0:
+                P[3] += a * P[0]
+            if twist:
+                np.add(P[1:3] * ca, P[2:0:-1] * kin.twist_pm[i], out=P[1:3])
+    # the tool: column j of [x y z p] @ tool is sum_k tool[k, j] P[k]
+    F = P
+    if not kin.robot._tool_is_identity:
+        F = (kin.tool.T @ P.reshape(4, 3 * m)).reshape(4, 3, m)
+    # columns [z_j x (p - o_j); z_j] of every joint at once
+    Z = ZO[:, 0]
+    r = F[3] - ZO[:, 1]
+    J = np.empty((n, 6, m))
+    np.multiply(Z.take(_CYC1, axis=1), r.take(_CYC2, axis=1), out=J[:, :3])
+    J[:, :3] -= Z.take(_CYC2, axis=1) * r.take(_CYC1, axis=1)
+    J[:, 3:] = Z
+    for j in range(n):
+        if not kin.revolute_list[j]:  # prismatic: [z_j; 0]
+            J[j, :3] = Z[j]
+            J[j, 3:] = 0.0
+    return F, J
+
+
+#: Cyclic index shifts (1, 2, 0) and (2, 0, 1): a x b = a1 b2 - a2 b1.
+_CYC1 = np.array([1, 2, 0])
+_CYC2 = np.array([2, 0, 1])
+
+
+def _log_error_cols(
+    F: npt.NDArray[np.float64], Ft: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """:func:`_log_error` on columns: F, Ft (4, 3, m) (x, y, z, p); e (6, m)."""
+    m = F.shape[2]
+    e = np.empty((6, m))
+    np.subtract(Ft[3], F[3], out=e[:3])
+    # R_t R^T: entry (a, b) is sum_k R_t[a, k] R[b, k], and R[:, k] is F[k]
+    Rf = np.einsum("kar,kbr->abr", Ft[:3], F[:3]).reshape(9, m)
+    v = 0.5 * (Rf.take(_VEE_PLUS, axis=0) - Rf.take(_VEE_MINUS, axis=0))
+    s = np.sqrt(np.einsum("ij,ij->j", v, v))
+    c = 0.5 * (Rf[::4].sum(axis=0) - 1.0)
+    angle = np.arctan2(s, c)
+    np.multiply(v, np.divide(angle, s, out=np.ones(m), where=s > 0.0), out=e[3:])
+    far = np.flatnonzero(c < 0.0)
+    if len(far):
+        R = np.ascontiguousarray(Rf[:, far].T).reshape(-1, 3, 3)
+        e[3:, far] = _far_rotation(R, c[far], v[:, far].T, angle[far]).T
+    return e
+
+
+def _spd_solve_cols(
+    H: npt.NDArray[np.float64], g: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """:func:`_spd_solve` on columns: H (n, n, m), g (n, m); h (n, m)."""
+    return _spd_solve(H.transpose(2, 0, 1), g.T).T
+
+
+def _limit_step_cols(
+    kin: _Kin,
+    q: npt.NDArray[np.float64],
+    h: npt.NDArray[np.float64],
+    J: npt.NDArray[np.float64],
+    e: npt.NDArray[np.float64],
+    lam: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
+    """:func:`_limit_step` on columns: q, h (n, m), J (n, 6, m), e (6, m)."""
+    target = q + h
+    viol = kin.bounded_col & ((target < kin.lo_col) | (target > kin.hi_col))
+    cols = np.flatnonzero(viol.any(axis=0))
+    if not len(cols):
+        return h
+    v = viol[:, cols]
+    d = np.where(v, np.clip(target[:, cols], kin.lo_col, kin.hi_col) - q[:, cols], 0.0)
+    Jf = J[..., cols]
+    e_left = e[:, cols] - np.einsum("jkr,jr->kr", Jf, d)
+    Jf *= ~v[:, None, :]  # Jf is a copy (fancy index): hold the blocked joints
+    g = np.einsum("ikr,kr->ir", Jf, e_left)
+    H = np.einsum("ikr,jkr->ijr", Jf, Jf)
+    H.reshape(kin.n * kin.n, -1)[:: kin.n + 1] += lam[cols]
+    h = h.copy()
+    h[:, cols] = _spd_solve_cols(H, g) + d
+    return h
+
+
+def _project_cols(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """:func:`_project` on columns, q (n, m)."""
+    outside = (q < kin.lo_col) | (q > kin.hi_col)
+    if not outside.any():
+        return q
+    wrapped = kin.mid_col + np.remainder(q - kin.mid_col + math.pi, 2 * math.pi)
+    q = np.where(outside & kin.revolute_col, wrapped - math.pi, q)
+    return np.clip(q, kin.lo_col, kin.hi_col)
 
 
 # -- one configuration: the same kernels in Python floats ----------------------

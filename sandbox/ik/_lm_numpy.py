@@ -20,7 +20,6 @@ results (``sandbox.ik.numerical``).
 from __future__ import annotations
 
 import math
-from typing import cast
 
 import numpy as np
 import numpy.typing as npt
@@ -28,15 +27,16 @@ import numpy.typing as npt
 from sandbox._checks import check_rng
 from sandbox.ik._lm_kernels import (
     _error_one,
-    _fk_jac,
+    _fk_jac_cols,
     _jac_cols,
-    _limit_step,
+    _limit_step_cols,
     _limit_step_one,
-    _log_error,
+    _log_error_cols,
     _pose_one,
     _project,
+    _project_cols,
     _project_one,
-    _spd_solve,
+    _spd_solve_cols,
 )
 from sandbox.ik._lm_seeds import (
     NEAREST_SEEDS,
@@ -148,51 +148,52 @@ def _solve(
     keep = k < n_starts
     tgt, k = tgt[keep], k[keep]
     np.maximum.at(used, tgt, k + 1)
-    q = seed_of(tgt, k)
+    # Every row quantity keeps the row axis last (q (n, rows), e (6, rows),
+    # J (n, 6, rows)): see the column kernels in sandbox.ik._lm_kernels.
+    q = seed_of(tgt, k).T
     rows = len(tgt)
     lam = np.full(rows, LAMBDA0)
     nu = np.full(rows, 2.0)
     E = np.full(rows, np.inf)  # inf marks a fresh start, not yet evaluated
     E_check = np.full(rows, np.inf)  # E at the last progress check
-    e = np.zeros((rows, 6))
-    J = np.zeros((rows, 6, n))
-    g = np.zeros((rows, n))
+    e = np.zeros((6, rows))
+    J = np.zeros((n, 6, rows))
+    g = np.zeros((n, rows))
     it = np.zeros(rows, dtype=np.int64)
     fresh = np.ones(rows, dtype=bool)
     cand = q.copy()
-    Tt_rows = Tt[tgt]  # each row's target, kept in step with the rows
+    # each row's target as columns x, y, z, p, kept in step with the rows
+    Ft_all = np.ascontiguousarray(Tt[:, :3, :].transpose(2, 1, 0))
+    Ft = Ft_all[..., tgt]
     tol_p2, tol_r2 = (0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2
 
     while len(tgt):
         # evaluate the candidates (fresh starts have E = inf: always accepted)
-        Tc, Jc_ = _fk_jac(kin, cand)
-        Jc = cast("npt.NDArray[np.float64]", Jc_)
-        ec = _log_error(Tc, Tt_rows)
-        Ec = 0.5 * np.einsum("ij,ij->i", ec, ec)
+        Fc, Jc = _fk_jac_cols(kin, cand)
+        ec = _log_error_cols(Fc, Ft)
+        p2 = np.einsum("ij,ij->j", ec[:3], ec[:3])
+        r2 = np.einsum("ij,ij->j", ec[3:], ec[3:])
+        Ec = 0.5 * (p2 + r2)
         accept = Ec < E
         # gain ratio: actual / predicted decrease (Madsen et al. eq. 2.21)
         h = cand - q
-        pred = 0.5 * np.einsum("ij,ij->i", h, lam[:, None] * h + g)
+        pred = 0.5 * np.einsum("ij,ij->j", h, lam * h + g)
         ok = (pred > 0) & ~fresh
-        rho = np.where(ok, (np.where(ok, E, 0.0) - Ec) / np.where(ok, pred, 1.0), 0.0)
+        rho = np.divide(E - Ec, pred, out=np.zeros(len(E)), where=ok)
         shrink = np.maximum(SHRINK_MIN, 1.0 - (2.0 * rho - 1.0) ** 3)
         lam = np.where(accept, lam * shrink, lam * nu)
         lam = np.where(fresh, LAMBDA0, np.maximum(lam, LAMBDA_MIN))
         nu = np.where(accept, 2.0, 2.0 * nu)
-        np.copyto(cand, q, where=~accept[:, None])  # cand is ours: reuse it
-        q = cand
-        np.copyto(ec, e, where=~accept[:, None])
-        e = ec
-        np.copyto(Jc, J, where=~accept[:, None, None])
-        J = Jc
+        q = np.where(accept, cand, q)
+        e = np.where(accept, ec, e)
+        J = np.where(accept, Jc, J)
         E = np.where(accept, Ec, E)
         it += ~fresh
-        conv = (np.einsum("ij,ij->i", e[:, :3], e[:, :3]) <= tol_p2) & (
-            np.einsum("ij,ij->i", e[:, 3:], e[:, 3:]) <= tol_r2
-        )
+        # a rejected row kept its old, unconverged error
+        conv = accept & (p2 <= tol_p2) & (r2 <= tol_r2)
         if conv.any():
             done[tgt[conv]] = True
-            best_q[tgt[conv]] = q[conv]
+            best_q[tgt[conv]] = q[:, conv].T
             best_E[tgt[conv]] = E[conv]
         # a start is spent when out of iterations, stuck (damping huge), or
         # not halving E every PROGRESS_EVERY iterations (a local minimum)
@@ -210,14 +211,15 @@ def _solve(
             s = s[np.argsort(-E[s])]  # the lowest E is written last
             better = E[s] < best_E[tgt[s]]
             best_E[tgt[s[better]]] = E[s[better]]
-            best_q[tgt[s[better]]] = q[s[better]]
+            best_q[tgt[s[better]]] = q[:, s[better]].T
             k = np.where(spent, k + p, k)
             stay = ~finished & (k < n_starts)
             sel = np.flatnonzero(stay)
-            tgt, k, q, lam, nu, E, E_check, e, J, it, spent, Tt_rows = (
-                tgt[sel], k[sel], q[sel], lam[sel], nu[sel], E[sel],
-                E_check[sel], e[sel], J[sel], it[sel], spent[sel], Tt_rows[sel],
+            tgt, k, lam, nu, E, E_check, it, spent = (
+                tgt[sel], k[sel], lam[sel], nu[sel], E[sel], E_check[sel],
+                it[sel], spent[sel],
             )  # fmt: skip
+            q, e, J, Ft = q[:, sel], e[:, sel], J[..., sel], Ft[..., sel]
             if not len(tgt):
                 break
             if len(tgt) < stop_below:
@@ -226,24 +228,25 @@ def _solve(
                 better = E[order] < best_E[tgt[order]]
                 sel = order[better]
                 best_E[tgt[sel]] = E[sel]
-                best_q[tgt[sel]] = q[sel]
+                best_q[tgt[sel]] = q[:, sel].T
                 break
             if spent.any():
                 np.maximum.at(used, tgt[spent], k[spent] + 1)
-                q[spent] = seed_of(tgt[spent], k[spent])
+                q[:, spent] = seed_of(tgt[spent], k[spent]).T
                 E[spent], it[spent] = np.inf, 0
         fresh = np.isinf(E)
         # the LM step of every running row; fresh starts are evaluated as is
-        g = np.einsum("ikj,ik->ij", J, e)
-        H = np.ascontiguousarray(np.swapaxes(J, 1, 2)) @ J
-        H.reshape(len(H), n * n)[:, :: n + 1] += lam[:, None]  # the diagonal, as a view
-        h = _spd_solve(H, g)
-        h = _limit_step(kin, q, h, J, e, lam)
-        big = np.abs(h).max(axis=1)
-        h *= np.minimum(1.0, MAX_STEP / np.where(big > 0, big, 1.0))[:, None]
-        cand = _project(kin, q + h)
+        g = np.einsum("ikj,kj->ij", J, e)
+        H = np.einsum("ikj,lkj->ilj", J, J)
+        H.reshape(n * n, -1)[:: n + 1] += lam  # the diagonal, as a view
+        h = _spd_solve_cols(H, g)
+        if kin.any_bounded:
+            h = _limit_step_cols(kin, q, h, J, e, lam)
+        big = np.abs(h).max(axis=0)
+        h = h * (MAX_STEP / np.maximum(big, MAX_STEP))  # at most MAX_STEP
+        cand = _project_cols(kin, q + h)
         if fresh.any():
-            cand[fresh] = q[fresh]
+            np.copyto(cand, q, where=fresh)
 
     return best_q, best_E, done, iters, used
 

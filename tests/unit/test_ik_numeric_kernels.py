@@ -124,3 +124,66 @@ def test_spd_solve_matches_lapack():
             kern._spd_solve(H, g), np.linalg.solve(H, g[..., None])[..., 0],
             rtol=0, atol=1e-8,
         )  # fmt: skip
+
+
+def _as_cols(T):
+    """Poses (m, 4, 4) as the column kernels' frame columns x, y, z, p (4, 3, m)."""
+    return np.ascontiguousarray(T[:, :3, :].transpose(2, 1, 0))
+
+
+@pytest.mark.parametrize("robot", _arms(), ids=lambda r: r.name or "random")
+def test_column_kernels_match_public_fk_and_jacobian(robot):
+    kin = kern._kin(robot)
+    Q = random_q(robot, rng=4, size=12)
+    F, J = kern._fk_jac_cols(kin, np.ascontiguousarray(Q.T))
+    np.testing.assert_allclose(F, _as_cols(robot.fkine(Q)), rtol=0, atol=KERNEL_ATOL)
+    np.testing.assert_allclose(
+        J, robot.jacobian(Q).transpose(2, 1, 0), rtol=0, atol=KERNEL_ATOL
+    )
+
+
+def test_column_log_error_matches_scipy_including_large_angles():
+    rng = np.random.default_rng(7)
+    T = np.tile(np.eye(4), (400, 1, 1))
+    Tt = np.tile(np.eye(4), (400, 1, 1))
+    T[:, :3, :3] = random_rotation(rng, 400)
+    Tt[:, :3, :3] = random_rotation(rng, 400)
+    T[:, :3, 3] = rng.uniform(-1, 1, (400, 3))
+    got = kern._log_error_cols(_as_cols(T), _as_cols(Tt))
+    np.testing.assert_allclose(got.T, pose_error_vector(T, Tt), rtol=0, atol=1e-9)
+    e = kern._log_error_cols(
+        _as_cols(np.eye(4)[None]), _as_cols(np.diag([1.0, -1, -1, 1])[None])
+    )
+    np.testing.assert_allclose(np.abs(e[3:, 0]), [np.pi, 0, 0], atol=LOG_NEAR_PI_ATOL)
+
+
+@pytest.mark.parametrize("name", ["panda", "stanford", "puma560"])
+def test_column_limit_step_and_projection_match_row_kernels(name):
+    robot = sandbox.load_robot(name)
+    kin = kern._kin(robot)
+    rng = np.random.default_rng(9)
+    q = random_q(robot, rng=10, size=50)
+    h = rng.uniform(-1.5, 1.5, q.shape)  # many steps leave the limits
+    J = robot.jacobian(q)
+    e = rng.standard_normal((50, 6))
+    lam = rng.uniform(1e-6, 1e-1, 50)
+    want = kern._limit_step(kin, q, h, J, e, lam)
+    assert not np.allclose(want, h)  # some steps were redone
+    got = kern._limit_step_cols(kin, q.T, h.T, J.transpose(2, 1, 0), e.T, lam)
+    np.testing.assert_allclose(got.T, want, rtol=0, atol=1e-9)
+    far = q + 3.0 * h
+    np.testing.assert_array_equal(
+        kern._project_cols(kin, far.T).T, kern._project(kin, far)
+    )
+
+
+def test_column_spd_solve_matches_lapack():
+    rng = np.random.default_rng(8)
+    for m in (5, kern.SPD_VECTOR_ROWS + 10):
+        J = rng.standard_normal((7, 6, m))
+        H = np.einsum("ikr,jkr->ijr", J, J) + 1e-3 * np.eye(7)[:, :, None]
+        g = rng.standard_normal((7, m))
+        want = np.linalg.solve(H.transpose(2, 0, 1), g.T[..., None])[..., 0]
+        np.testing.assert_allclose(
+            kern._spd_solve_cols(H, g).T, want, rtol=0, atol=1e-8
+        )
