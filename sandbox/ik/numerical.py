@@ -37,7 +37,9 @@ numbers vary by about 2x; reproduce with ``sandbox.compare.ik_methods(robot,
 with the optional compiled kernel (Numba, see :func:`load_compiled`) a single
 solve takes a median of 0.2-0.4 ms and batches of 1000-10000 targets 22-55 us
 per target; the numpy path alone 0.45-0.65 ms single (Python floats, one
-small numpy solve per iteration) and 85-115 us per target in batches of 200.
+small numpy solve per iteration) and 70-110 us per target in batches of 200
+(about 60 iterations, each some 150 numpy calls on (., rows) columns: the
+cost per call, not per row, dominates once few rows are left).
 Success on random reachable targets at 1e-10 m / 1e-10 rad: >= 99.9% for
 every built-in arm (the slow tests run 5000 targets per arm on both paths).
 
