@@ -64,6 +64,7 @@ MIN_BATCH = 64
 load_seconds: float | None = None
 _kernels: dict[str, Any] = {}
 
+
 # -- the chain, one link at a time (same steps as sandbox._chain) --------------------
 def _link_py(T, c, s, d, a, ca, sa, twist, z_offset, standard):
     """Pose T (x0 x1 x2 y0 y1 y2 z0 z1 z2 p0 p1 p2) times the link transform.
@@ -249,9 +250,7 @@ def _link_table(robot: DHRobot) -> tuple:
     if hit is not None and hit[0]() is robot:
         return hit[1]
     columns = zip(*robot._link_constants, strict=True)  # a, ca, sa, twist, z_offset
-    links = np.array(
-        [robot._d, robot.is_prismatic, *columns], dtype=np.float64
-    )
+    links = np.array([robot._d, robot.is_prismatic, *columns], dtype=np.float64)
     base, tool = np.array(robot.base, dtype=float), np.array(robot.tool, dtype=float)
     arrays = (links, base, tool)
     _tables[key] = (weakref.ref(robot, lambda _: _tables.pop(key, None)), arrays)

@@ -114,8 +114,6 @@ def _compare():
 # ``xfail="reason"`` on its case until its owner fixes it.
 
 
-
-
 def _with_arm(use: Callable[[Any], Any]) -> Any:
     with _bullet().BulletArm(ur5(), visuals=False) as arm:
         return use(arm)
