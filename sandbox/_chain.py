@@ -17,7 +17,7 @@ with an exactly zero ``a``, ``d`` or ``alpha`` are skipped.
 
 Two code paths share the same operations in the same order, so a batch and
 the loop over its elements agree to the last bit: Python floats for one
-configuration (numpy's per-call overhead would dominate), and ``(N, 3)``
+configuration (numpy's per-call overhead would dominate), and ``(3, N)``
 arrays for batches, processed in chunks of :data:`CHUNK` rows so that the
 temporaries stay in cache (REFERENCE.md: one-shot N = 1e6 is 3x slower per
 configuration than 8192-row chunks).  With Numba installed, large batches go
@@ -29,7 +29,7 @@ path, one tangent of the half angle per joint.  numpy evaluates ``tan`` with
 SIMD instructions (SVML, on AVX-512 machines) but ``sin`` and ``cos`` with one
 C library call per element: here that is about 24 ns per 6-joint
 configuration instead of about 180 ns, most of the cost of a numpy FK batch
-(``sandbox bench``).  The identity is exact; the rounding stays within a few
+(lesson 11 measures it).  The identity is exact; the rounding stays within a few
 1e-16 of ``np.cos`` and ``np.sin`` (tested).
 """
 
@@ -175,7 +175,7 @@ def frames_single(
     return out
 
 
-# -- batches, (N, 3) columns ------------------------------------------------------
+# -- batches, (3, N) columns ------------------------------------------------------
 def _rotate(u, v, c, s, t1, t2) -> None:
     """In place: ``u, v <- c u + s v,  c v - s u`` (t1, t2 are scratch)."""
     np.multiply(s, v, out=t1)
