@@ -249,7 +249,7 @@ def frames_batch(
     lead = q.shape[:-1]
     flat = q.reshape(-1, robot.n)
     N = flat.shape[0]
-    if N >= _numba.MIN_BATCH and _numba.available():
+    if _numba.wanted(flat):
         return _numba.frames_batch(robot, q, all_frames)
     shape = (N, robot.n + 1, 4, 4) if all_frames else (N, 4, 4)
     if 0 < N <= SMALL_BATCH:  # numpy's per-call overhead would dominate

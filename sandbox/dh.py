@@ -508,7 +508,7 @@ def jacobian(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     i-1 in SDH and of frame i in MDH.  With Numba installed, batches of at
     least ``sandbox._numba.MIN_BATCH`` configurations run the same formula
     compiled (:func:`sandbox._numba.jacobian_batch`, equal to this code to
-    1e-13).
+    the last bit).
     """
     q = check_q(robot, q)
     if _numba.wanted(q):
