@@ -55,10 +55,11 @@ if TYPE_CHECKING:
 
 #: Batches of at least this many configurations use the compiled kernels (FK,
 #: Jacobian, and closed-form IK in sandbox.ik._closed_form_numba).  For FK and
-#: the Jacobian the compiled call is already faster at N = 9 (UR5: ~8 us
-#: against ~55 us for the numpy batch, whose cost below 100 is mostly fixed
-#: per-call overhead); 64 keeps small batches on the reference path that the
-#: lessons read, and one threshold for all kernels.
+#: the Jacobian the compiled call is already about 5x faster at N = 9 (UR5
+#: FK: 17 against 94 us, timeit minimum on a busy machine; the numpy batch's
+#: cost below 100 is mostly fixed per-call overhead); 64 keeps small batches
+#: on the reference path that the lessons read, and one threshold for all
+#: kernels.
 MIN_BATCH = 64
 #: Seconds spent compiling or loading kernels from cache (for the benchmark).
 load_seconds: float | None = None
