@@ -428,10 +428,7 @@ def ik_cases(robot_name: str = "ur5", targets: int = 200) -> list[BenchCase]:
 
     # With Numba installed the solver has a compiled kernel; load it first so
     # that the single solve is timed on the same path as the batch.
-    start = time.perf_counter()
     path = "Numba" if numerical.load_compiled() else "numpy"
-    if path == "Numba" and not _lm_load_seconds:
-        _lm_load_seconds.append(time.perf_counter() - start)
 
     def numeric_single(t: Any) -> Any:
         return ik.numeric(robot, t, rng=0)
@@ -745,16 +742,12 @@ def run(
     return info, results
 
 
-#: Seconds numerical.load_compiled() took in ik_cases (its module keeps none).
-_lm_load_seconds: list[float] = []
-
-
 def numba_kernels() -> str:
     """The compiled kernels loaded so far: seconds to load each family, and
     whether it came from Numba's on-disk cache or was compiled now (the first
     run on a machine, or after the source changed).  The first family's time
     includes importing Numba itself.  "" without Numba."""
-    from sandbox.ik import _closed_form_numba, _lm_numba
+    from sandbox.ik import _closed_form_numba, _lm_numba, numerical
 
     families = (
         ("FK+Jacobian", list(_numba._kernels.values()), _numba.load_seconds),
@@ -766,7 +759,7 @@ def numba_kernels() -> str:
         (
             "numeric IK",
             [_lm_numba._NB_KERNEL, _lm_numba._nb_eval],
-            sum(_lm_load_seconds) if _lm_load_seconds else None,
+            numerical.load_seconds,
         ),
     )
     parts = []

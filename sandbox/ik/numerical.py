@@ -60,6 +60,7 @@ the naive methods in ``sandbox.ik._naive``.
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import numpy.typing as npt
@@ -86,6 +87,9 @@ __all__ = [
 
 #: numeric_batch loads the optional compiled kernel for this many targets.
 COMPILED_MIN_BATCH = 64
+#: Seconds the first :func:`load_compiled` took (compiling, or loading from
+#: Numba's cache, and one warm-up batch); None until then.
+load_seconds: float | None = None
 
 
 def _reason(
@@ -394,9 +398,13 @@ def load_compiled() -> bool:
     :func:`numeric` uses it from then on.  Call this first to make single
     solves fast from the start.  ``SANDBOX_NUMBA=0`` keeps the numpy path.
     """
+    global load_seconds
+    start = time.perf_counter()
     kernel = _nb_kernel(load=True)
     if kernel is None:
         return False
     robot = DHRobot([DHLink(a=1.0)], name="warm-up")
     numeric_batch(robot, robot.fkine(np.zeros((COMPILED_MIN_BATCH, 1))), rng=0)
+    if load_seconds is None:
+        load_seconds = time.perf_counter() - start
     return True
