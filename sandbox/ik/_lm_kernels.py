@@ -6,7 +6,7 @@ FK and the geometric Jacobian on frame columns for (m, n) batches
 pose error ``[p_t - p; log(R_t R^T)]`` (:func:`_log_error`,
 :func:`_log_error_one`), the symmetric positive definite solve of the
 Levenberg-Marquardt normal equations (:func:`_spd_solve`), and the joint-limit
-handling of a step (:func:`_limit_step`, :func:`_project`).
+handling of a step (:func:`_limit_step_cols`, :func:`_project`).
 
 Does not own the iteration (``sandbox.ik._lm_numpy``), the per-arm seed
 table (``sandbox.ik._lm_seeds``), the compiled kernel
@@ -286,41 +286,6 @@ def _spd_solve(
     return np.ascontiguousarray(x.T)
 
 
-def _limit_step(
-    kin: _Kin,
-    q: npt.NDArray[np.float64],
-    h: npt.NDArray[np.float64],
-    J: npt.NDArray[np.float64],
-    e: npt.NDArray[np.float64],
-    lam: npt.NDArray[np.float64],
-) -> npt.NDArray[np.float64]:
-    """Redo LM steps that leave the limits: blocked joints stop at their limit.
-
-    An active-set step (as in bound-constrained least squares): a joint whose
-    step would cross a limit it cannot wrap around moves to the limit and is
-    then held, and the other joints are re-solved for the remaining error
-    ``e - J_blocked dq_blocked``.  Clipping the plain step instead would
-    leave the free joints doing the wrong share of the work, and a start would
-    stall against the limit.  Shapes: q, h (m, n), J (m, 6, n), e (m, 6),
-    lam (m,).
-    """
-    target = q + h
-    viol = kin.bounded & ((target < kin.lo) | (target > kin.hi))
-    rows = np.flatnonzero(viol.any(axis=1))
-    if not len(rows):
-        return h
-    v = viol[rows]
-    d = np.where(v, np.clip(target[rows], kin.lo, kin.hi) - q[rows], 0.0)
-    Jr = J[rows]
-    e_left = e[rows] - np.einsum("ikj,ij->ik", Jr, d)
-    Jf = Jr * ~v[:, None, :]
-    g = np.einsum("ikj,ik->ij", Jf, e_left)
-    H = np.swapaxes(Jf, 1, 2) @ Jf + lam[rows, None, None] * np.eye(kin.n)
-    h = h.copy()
-    h[rows] = np.linalg.solve(H, g[..., None])[..., 0] + d
-    return h
-
-
 def _project(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Into the limits: a 2*pi-equivalent for revolute joints, else clipped."""
     outside = (q < kin.lo) | (q > kin.hi)
@@ -438,7 +403,16 @@ def _limit_step_cols(
     e: npt.NDArray[np.float64],
     lam: npt.NDArray[np.float64],
 ) -> npt.NDArray[np.float64]:
-    """:func:`_limit_step` on columns: q, h (n, m), J (n, 6, m), e (6, m)."""
+    """Redo LM steps that leave the limits: blocked joints stop at their limit.
+
+    An active-set step (as in bound-constrained least squares): a joint whose
+    step would cross a limit it cannot wrap around moves to the limit and is
+    then held, and the other joints are re-solved for the remaining error
+    ``e - J_blocked dq_blocked``.  Clipping the plain step instead would
+    leave the free joints doing the wrong share of the work, and a start would
+    stall against the limit.  On columns: q, h (n, m), J (n, 6, m), e (6, m),
+    lam (m,).
+    """
     target = q + h
     viol = kin.bounded_col & ((target < kin.lo_col) | (target > kin.hi_col))
     cols = np.flatnonzero(viol.any(axis=0))
@@ -553,7 +527,7 @@ def _limit_step_one(
     g: npt.NDArray[np.float64],
     lam: float,
 ) -> list[float]:
-    """:func:`_limit_step` for one configuration, from ``J^T J`` and ``g = J^T e``.
+    """:func:`_limit_step_cols` for one configuration, from ``J^T J`` and ``g = J^T e``.
 
     The free joints' right-hand side ``J_f^T (e - J d)`` is ``(g - J^T J d)_f``
     (d: the blocked joints' steps to their limits), so J itself is not needed.

@@ -158,7 +158,11 @@ def test_column_log_error_matches_scipy_including_large_angles():
 
 
 @pytest.mark.parametrize("name", ["panda", "stanford", "puma560"])
-def test_column_limit_step_and_projection_match_row_kernels(name):
+def test_limit_step_holds_blocked_joints_and_solves_for_the_free_ones(name):
+    """The active-set step by its definition: a joint whose step leaves its
+    limits ends on the limit; the others solve the damped normal equations
+    (J_f^T J_f + lam I) h_f = J_f^T (e - J_b d_b) for the error left; rows
+    that stay inside keep their step.  The one-configuration kernel agrees."""
     robot = sandbox.load_robot(name)
     kin = kern._kin(robot)
     rng = np.random.default_rng(9)
@@ -167,14 +171,31 @@ def test_column_limit_step_and_projection_match_row_kernels(name):
     J = robot.jacobian(q)
     e = rng.standard_normal((50, 6))
     lam = rng.uniform(1e-6, 1e-1, 50)
-    want = kern._limit_step(kin, q, h, J, e, lam)
-    assert not np.allclose(want, h)  # some steps were redone
-    got = kern._limit_step_cols(kin, q.T, h.T, J.transpose(2, 1, 0), e.T, lam)
-    np.testing.assert_allclose(got.T, want, rtol=0, atol=1e-9)
+    got = kern._limit_step_cols(kin, q.T, h.T, J.transpose(2, 1, 0), e.T, lam).T
+    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
+    # a joint that cannot wrap around its limits: prismatic, or under a turn
+    bounded = robot.is_prismatic | (hi - lo < 2 * np.pi)
+    blocked = bounded & ((q + h < lo) | (q + h > hi))
+    assert 0 < blocked.any(axis=1).sum() < len(q)  # both kinds of rows occur
+    for r in range(len(q)):
+        b, f = blocked[r], ~blocked[r]
+        if not b.any():
+            np.testing.assert_array_equal(got[r], h[r])
+            continue
+        np.testing.assert_allclose(
+            (q[r] + got[r])[b], np.clip(q[r] + h[r], lo, hi)[b], rtol=0, atol=1e-12
+        )
+        Jf = J[r][:, f]
+        rhs = Jf.T @ (e[r] - J[r][:, b] @ got[r][b])
+        lhs = (Jf.T @ Jf + lam[r] * np.eye(f.sum())) @ got[r][f]
+        np.testing.assert_allclose(lhs, rhs, rtol=0, atol=1e-9)
+        one = kern._limit_step_one(
+            kin, q[r].tolist(), h[r].tolist(), J[r].T @ J[r], J[r].T @ e[r], lam[r]
+        )
+        np.testing.assert_allclose(one, got[r], rtol=0, atol=1e-9)
     far = q + 3.0 * h
-    np.testing.assert_array_equal(
-        kern._project_cols(kin, far.T).T, kern._project(kin, far)
-    )
+    projected = kern._project_cols(kin, far.T).T
+    np.testing.assert_array_equal(projected, kern._project(kin, far))
 
 
 def test_column_spd_solve_matches_lapack():
