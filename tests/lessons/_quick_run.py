@@ -47,3 +47,35 @@ def run_quick(module: str, out: Path, timeout: float) -> dict[str, Any]:
             ln for ln in proc.stderr.splitlines() if "pybullet build time" not in ln
         ],
     }
+
+
+def claims(run: dict[str, Any]) -> dict[str, bool]:
+    """Each check of the run's summary: claim text -> passed."""
+    return {c["claim"]: c["passed"] for c in run["summary"]["checks"]}
+
+
+def assert_every_claim_holds(run: dict[str, Any], at_least: int) -> None:
+    failed = [c for c, ok in claims(run).items() if not ok]
+    assert run["code"] == 0 and not failed, (
+        f"failed claims: {failed}\n{run['proc'].stdout}"
+    )
+    assert run["summary"]["checks_total"] >= at_least
+
+
+def assert_no_pyplot_and_no_noise(run: dict[str, Any]) -> None:
+    assert not run["pyplot"], "the lesson imported matplotlib.pyplot"
+    # pybullet prints its build time on import; nothing else may appear
+    assert not run["noise"], run["proc"].stderr
+
+
+def assert_real_pngs(run: dict[str, Any], expected: set[str] | None = None) -> None:
+    """The summary lists exactly ``expected`` (or at least one image), each a
+    PNG of over 5 kB."""
+    files = {image["file"] for image in run["summary"]["images"]}
+    if expected is None:
+        assert files, "no image"
+    else:
+        assert files == expected
+    for name in files:
+        data = (run["out"] / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name

@@ -12,7 +12,13 @@ from __future__ import annotations
 
 import pytest
 
-from tests.lessons._quick_run import run_quick
+from tests.lessons._quick_run import (
+    assert_every_claim_holds,
+    assert_no_pyplot_and_no_noise,
+    assert_real_pngs,
+    claims,
+    run_quick,
+)
 
 pytestmark = pytest.mark.slow
 
@@ -32,31 +38,20 @@ def run(tmp_path_factory) -> dict:
     )
 
 
-def _claims(summary: dict) -> dict[str, bool]:
-    return {c["claim"]: c["passed"] for c in summary["checks"]}
-
-
 def test_every_claim_holds(run) -> None:
-    failed = [c for c, ok in _claims(run["summary"]).items() if not ok]
-    assert run["code"] == 0 and not failed, failed
-    assert run["summary"]["checks_total"] >= 15
+    assert_every_claim_holds(run, at_least=15)
 
 
 def test_no_pyplot_and_no_noise(run) -> None:
-    assert not run["pyplot"]
-    assert not run["noise"], run["proc"].stderr
+    assert_no_pyplot_and_no_noise(run)
 
 
 def test_images_are_real_pngs(run) -> None:
-    files = {image["file"] for image in run["summary"]["images"]}
-    assert files == IMAGES
-    for name in files:
-        data = (run["out"] / name).read_bytes()
-        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name
+    assert_real_pngs(run, IMAGES)
 
 
 def test_the_traps_are_demonstrated(run) -> None:
-    claims = list(_claims(run["summary"]))
+    claimed = list(claims(run))
     expected = (
         "PyBullet's defaults almost never solve the pose",
         "three histories, three different answers",
@@ -68,6 +63,6 @@ def test_the_traps_are_demonstrated(run) -> None:
         "our closed form (every branch) and numeric LM solve every target",
     )
     for text in expected:
-        assert any(text in claim for claim in claims), (text, claims)
+        assert any(text in claim for claim in claimed), (text, claimed)
     transcript = (run["out"] / "transcript.txt").read_text()
     assert transcript.count("Step ") >= 5

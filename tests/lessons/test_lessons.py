@@ -12,7 +12,12 @@ from pathlib import Path
 import pytest
 
 from sandbox.lesson import discover
-from tests.lessons._quick_run import run_quick
+from tests.lessons._quick_run import (
+    assert_every_claim_holds,
+    assert_no_pyplot_and_no_noise,
+    assert_real_pngs,
+    run_quick,
+)
 
 LESSONS = discover()
 #: Wall-clock budget of one quick lesson in a fresh interpreter [s]; the whole
@@ -42,17 +47,7 @@ def test_lesson_docstring_follows_the_skeleton(info) -> None:
 @pytest.mark.parametrize("info", LESSONS, ids=[i.slug for i in LESSONS])
 def test_lesson_runs_and_every_claim_holds(info, tmp_path: Path) -> None:
     run = run_quick(info.module, tmp_path / info.slug, QUICK_BUDGET_S)
-    out, summary = run["out"], run["summary"]
-    failed = [c["claim"] for c in summary["checks"] if not c["passed"]]
-    assert run["code"] == 0 and not failed, (
-        f"failed claims: {failed}\n{run['proc'].stdout}"
-    )
-    assert not run["pyplot"], "the lesson imported matplotlib.pyplot"
-    assert summary["checks_total"] >= 3
-    assert summary["images"], "every lesson draws at least one real image"
-    for image in summary["images"]:
-        data = (out / image["file"]).read_bytes()
-        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, image
-    assert (out / "transcript.txt").read_text().count("Step ") >= 3
-    # pybullet prints its build time on import; nothing else may appear
-    assert not run["noise"], run["proc"].stderr
+    assert_every_claim_holds(run, at_least=3)
+    assert_no_pyplot_and_no_noise(run)
+    assert_real_pngs(run)  # every lesson draws at least one real image
+    assert (run["out"] / "transcript.txt").read_text().count("Step ") >= 3
