@@ -587,36 +587,32 @@ def _bullet_ik_cases(robot: Any, T: Any, pose_error: Any) -> list[BenchCase]:
             out = np.array([raw(tg) for tg in targets], dtype=np.float64)
             return judged(out[:, where])
 
-        cases.append(
-            BenchCase(
-                "ik",
-                f"PyBullet {name}",
-                _each_target(solve, T),
-                units=len(T),
-                unit="target",
-                extra={
-                    "success": rate,
-                    "session": arm,
-                    "success_tol": "1e-6 m / 1e-6 rad",
-                    "timed": "bullet_ik: reset + IK + our FK check",
-                },
+        # the raw call takes the same targets as (position, quaternion) pairs
+        for label, fn, inputs, success, timed in (
+            ("", solve, T, rate, "bullet_ik: reset + IK + our FK check"),
+            (
+                ", raw call",
+                raw,
+                targets,
+                raw_rate,
+                "calculateInverseKinematics alone, same seed",
+            ),
+        ):
+            cases.append(
+                BenchCase(
+                    "ik",
+                    f"PyBullet {name}{label}",
+                    _each_target(fn, inputs),
+                    units=len(inputs),
+                    unit="target",
+                    extra={
+                        "success": success,
+                        "session": arm,
+                        "success_tol": "1e-6 m / 1e-6 rad",
+                        "timed": timed,
+                    },
+                )
             )
-        )
-        cases.append(
-            BenchCase(
-                "ik",
-                f"PyBullet {name}, raw call",
-                _each_target(raw, targets),
-                units=len(targets),
-                unit="target",
-                extra={
-                    "success": raw_rate,
-                    "session": arm,
-                    "success_tol": "1e-6 m / 1e-6 rad",
-                    "timed": "calculateInverseKinematics alone, same seed",
-                },
-            )
-        )
     return cases
 
 

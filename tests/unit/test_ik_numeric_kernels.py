@@ -90,16 +90,18 @@ def test_compiled_kernel_source_matches(robot):
 
 
 def test_log_error_matches_scipy_including_large_angles():
+    """Row, column and one-configuration kernels on the same poses."""
     rng = np.random.default_rng(7)
     T = np.tile(np.eye(4), (400, 1, 1))
     Tt = np.tile(np.eye(4), (400, 1, 1))
     T[:, :3, :3] = random_rotation(rng, 400)
     Tt[:, :3, :3] = random_rotation(rng, 400)
     T[:, :3, 3] = rng.uniform(-1, 1, (400, 3))
-    got = kern._log_error(T, Tt)
     want = pose_error_vector(T, Tt)
     # angles up to pi are drawn; away from pi within a few 1e-9 of scipy
-    np.testing.assert_allclose(got, want, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(kern._log_error(T, Tt), want, rtol=0, atol=1e-9)
+    got = kern._log_error_cols(_as_cols(T), _as_cols(Tt))
+    np.testing.assert_allclose(got.T, want, rtol=0, atol=1e-9)
     for k in range(20):
         np.testing.assert_allclose(
             kern._log_error_one(T[k], Tt[k]), want[k], rtol=0, atol=1e-9
@@ -142,15 +144,7 @@ def test_column_kernels_match_public_fk_and_jacobian(robot):
     )
 
 
-def test_column_log_error_matches_scipy_including_large_angles():
-    rng = np.random.default_rng(7)
-    T = np.tile(np.eye(4), (400, 1, 1))
-    Tt = np.tile(np.eye(4), (400, 1, 1))
-    T[:, :3, :3] = random_rotation(rng, 400)
-    Tt[:, :3, :3] = random_rotation(rng, 400)
-    T[:, :3, 3] = rng.uniform(-1, 1, (400, 3))
-    got = kern._log_error_cols(_as_cols(T), _as_cols(Tt))
-    np.testing.assert_allclose(got.T, pose_error_vector(T, Tt), rtol=0, atol=1e-9)
+def test_column_log_error_at_pi():
     e = kern._log_error_cols(
         _as_cols(np.eye(4)[None]), _as_cols(np.diag([1.0, -1, -1, 1])[None])
     )
