@@ -78,7 +78,12 @@ TAIL_PARALLEL = 8
 #: slowly (linearly, near a singular target) without being cut off.
 E_CLOSE = 1e-8
 #: A close start may run this many times ``max_iter`` before it is given up.
-CLOSE_ITER_FACTOR = 4
+#: Near a singular target the last digits come linearly (E x 0.8 per
+#: iteration for the iiwa14 elbow at 2e-3 rad from stretched, which needed
+#: about 130 iterations): on 3000 targets with joints at or near 0, 4 left
+#: 72 unsolved at 1e-10 and 16 leaves 34 (all within 5e-8 m), with uniform
+#: targets unchanged (all solved, same time per target).
+CLOSE_ITER_FACTOR = 16
 
 
 def _solve(

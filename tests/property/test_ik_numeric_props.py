@@ -8,11 +8,12 @@ exactly when not successful.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import sandbox
-from sandbox.ik.numerical import numeric, numeric_batch
+from sandbox.ik.numerical import load_compiled, numeric, numeric_batch
 from sandbox.spatial import pose_error
 from tests.strategies import dh_robot, q_within
 from tests.tolerances import IK_ATOL_M, IK_ATOL_RAD
@@ -32,15 +33,30 @@ def _holds(robot, T, res):
         assert res.pos_err <= IK_ATOL_M and res.rot_err <= IK_ATOL_RAD
 
 
-@settings(max_examples=30)
-@given(data=st.data(), name=st.sampled_from(sorted(BUILTINS)))
-def test_builtin_reachable_targets_are_solved(data, name):
+def _solved(name, q):
     robot = BUILTINS[name]
-    q = data.draw(q_within(robot))
     T = robot.fkine(q)
     res = numeric(robot, T, rng=0)
     _holds(robot, T, res)
     assert res.success, f"{name} q={q.tolist()}: {res.reason}"
+
+
+@settings(max_examples=30)
+@given(data=st.data(), name=st.sampled_from(sorted(BUILTINS)))
+def test_builtin_reachable_targets_are_solved(data, name):
+    _solved(name, data.draw(q_within(BUILTINS[name])))
+
+
+@pytest.mark.parametrize("numba", ["0", "1"])
+def test_a_nearly_stretched_elbow_is_solved(numba, monkeypatch):
+    """Found by the property above: 2e-3 rad from the stretched iiwa elbow the
+    last digits come linearly, and the start that gets close needs about 130
+    iterations (it was given up at 120, 2.7e-10 m from the target)."""
+    monkeypatch.setenv("SANDBOX_NUMBA", numba)
+    if numba == "1":
+        pytest.importorskip("numba")
+        assert load_compiled()  # single solves take the compiled kernel from now
+    _solved("iiwa14", np.array([0.0, 0.0, 0.0, 2.0**-9, 0.0, 1.0, 0.0]))
 
 
 @settings(max_examples=25)
