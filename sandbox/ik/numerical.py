@@ -176,7 +176,9 @@ def numeric_batch(
         Success tolerances [m] and [rad] on the position distance and the
         rotation angle.
     max_iter : int
-        Iterations per start.
+        Iterations per start; a start already within about 1e-4 of the target
+        may run 16 times as many (the last digits near a singular target come
+        slowly).
     restarts : int
         Further starts after the first, per target.
     parallel : int
@@ -326,7 +328,9 @@ def numeric(
     tol_pos, tol_rot : float
         Success tolerances: position distance [m] and rotation angle [rad].
     max_iter : int
-        Iterations per start.
+        Iterations per start; a start already within about 1e-4 of the target
+        may run 16 times as many (the last digits near a singular target come
+        slowly).
     restarts : int
         Further starts after the first (nearest seed-table entries, then
         uniformly random within the limits), run one after another.
