@@ -34,7 +34,8 @@ import numpy as np
 from matplotlib.figure import Figure
 
 import sandbox
-from sandbox import _numba, bench, dh, ik
+from sandbox import bench, dh, ik
+from sandbox.dh import _numba
 from sandbox.lesson import Narrator
 from sandbox.spatial import pose_error
 
@@ -131,7 +132,7 @@ def step_2_cost_against_batch_size(nr: Narrator) -> dict[str, list[float]]:
 
 def step_3_trig_inside(nr: Narrator) -> None:
     nr.step("Inside the batch: sines and cosines, and which numpy calls are SIMD")
-    from sandbox._chain import cos_sin
+    from sandbox.dh._chain import cos_sin
 
     n = 2_000 if nr.quick else 10_000
     theta = np.ascontiguousarray(dh.random_q(sandbox.load_robot(ROBOT), nr.rng, n).T)

@@ -1,8 +1,8 @@
 """Compiled closed-form IK for large batches (optional, needs Numba).
 
 The numpy path of :func:`sandbox.ik.closed_form.analytic_batch` is the
-reference and the default.  When :func:`sandbox._numba.available` says so,
-batches of at least :data:`sandbox._numba.MIN_BATCH` targets go through
+reference and the default.  When :func:`sandbox.dh._numba.available` says so,
+batches of at least :data:`sandbox.dh._numba.MIN_BATCH` targets go through
 :func:`solve_batch`, a loop over targets that repeats the steps of
 :mod:`sandbox.ik.closed_form` (same names, same elementary operations in the
 same order) and its ``_finish`` (duplicates, offsets, joint limits), filling

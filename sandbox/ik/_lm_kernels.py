@@ -25,14 +25,14 @@ from typing import cast
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._chain import (
+from sandbox.dh import DHRobot
+from sandbox.dh._chain import (
     as_matrix,
     cos_sin,
     frames_single,
     link_constants,
     tool_single,
 )
-from sandbox.dh import DHRobot
 
 #: From this many rows on, :func:`_spd_solve` uses its vectorized Cholesky.
 SPD_VECTOR_ROWS = 500
@@ -47,7 +47,7 @@ class _Kin:
     """The arm's constants in the forms the kernels below read them."""
 
     n: int
-    robot: DHRobot  # for the one-configuration chain of sandbox._chain
+    robot: DHRobot  # for the one-configuration chain of sandbox.dh._chain
     link_constants: tuple  # (a, cos alpha, sin alpha, has twist, has z offset)
     theta: npt.NDArray[np.float64]  # theta column of the table (n,)
     d0: npt.NDArray[np.float64]  # d of prismatic links, 0 for revolute ones
@@ -126,7 +126,7 @@ def _fk_jac(
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None]:
     """Tool poses (m, 4, 4) and geometric Jacobians (m, 6, n) at q (m, n).
 
-    Evaluated on frame columns (as :mod:`sandbox._chain` does): a frame is
+    Evaluated on frame columns (as :mod:`sandbox.dh._chain` does): a frame is
     kept as its axes ``x, y, z`` and origin ``p``, each a (3, m) array, and
     each elementary transform of the link updates only what it changes, so
     every operation runs along the long axis m.
@@ -449,9 +449,9 @@ def _project_cols(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float
 def _pose_one(kin: _Kin, q: list[float]) -> tuple[list[list[float]], list[float]]:
     """Frames 0..n of q and the tool pose, as 12-float rows.
 
-    The frames come from :func:`sandbox._chain.frames_single` (the same chain
+    The frames come from :func:`sandbox.dh._chain.frames_single` (the same chain
     as :func:`_fk_jac`, on floats), the tool row from
-    :func:`sandbox._chain.tool_single`.
+    :func:`sandbox.dh._chain.tool_single`.
     """
     frames = frames_single(kin.robot, np.array(q))
     return frames, tool_single(kin.robot, frames[-1])

@@ -2,7 +2,7 @@
 
 The numpy code (``sandbox.ik._lm_numpy``) is the reference and is what a
 reader should study.  With Numba installed (``pip install dh-sandbox[fast]``;
-``SANDBOX_NUMBA=0`` switches it off, see ``sandbox._numba``), the iteration
+``SANDBOX_NUMBA=0`` switches it off, see ``sandbox.dh._numba``), the iteration
 here runs compiled: the same Levenberg-Marquardt steps, gain ratio,
 active-set limit handling, progress check and start order, written as loops
 over floats.  Seeds are computed by the numpy code (nearest table entries,
@@ -303,7 +303,7 @@ def _nb_kernel(load: bool = True):
         return None
     if _NB_KERNEL is not None or not load:
         return _NB_KERNEL
-    from sandbox import _numba
+    from sandbox.dh import _numba
 
     if not _numba.available():
         return None

@@ -46,9 +46,8 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from sandbox import _numba
 from sandbox._checks import ORTHONORMAL_ATOL, check_pose, check_q
-from sandbox.dh import DHRobot
+from sandbox.dh import DHRobot, _numba
 from sandbox.errors import ShapeError
 from sandbox.ik._geometry import Geometry, closed_form_family, geometry
 
@@ -737,7 +736,7 @@ def analytic_batch(robot: DHRobot, T: npt.ArrayLike) -> AnalyticBatch:
     Notes
     -----
     With Numba installed (and ``SANDBOX_NUMBA`` not ``0``), batches of at
-    least ``sandbox._numba.MIN_BATCH`` targets run a compiled loop over the
+    least ``sandbox.dh._numba.MIN_BATCH`` targets run a compiled loop over the
     same steps (:mod:`sandbox.ik._closed_form_numba`); it calls libm like
     :func:`analytic` does, so off the exact singularities it matches this
     numpy path to 1e-13 (more loosely within about 1e-3 of one).

@@ -44,7 +44,7 @@ Success on random reachable targets at 1e-10 m / 1e-10 rad: >= 99.9% for
 every built-in arm (the slow tests run 5000 targets per arm on both paths).
 
 Internally, FK and the Jacobian are evaluated on frame columns, the way
-:mod:`sandbox._chain` does (Python floats for one configuration, (3, m) arrays
+:mod:`sandbox.dh._chain` does (Python floats for one configuration, (3, m) arrays
 for batches), and are tested against :func:`sandbox.dh.fkine` and
 :func:`sandbox.dh.jacobian`; the errors reported in
 :class:`~sandbox.ik.result.IKResult` always come from the public

@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sandbox._matlab_eval import Interpreter
-from sandbox._matlab_parse import parse
 from sandbox.errors import MatlabError
 from sandbox.matlab import FUNCTIONS, MatlabImportWarning, load, read
+from sandbox.matlab._eval import Interpreter
+from sandbox.matlab._parse import parse
 
 sm = pytest.importorskip("spatialmath")
 smb = sm.base
@@ -782,10 +782,12 @@ def test_the_reader_never_calls_python_eval_or_exec():
     import ast
     import importlib
 
-    names = ["matlab", "_matlab_lex", "_matlab_parse", "_matlab_eval"]
-    names += ["_matlab_builtins", "_matlab_tools", "_matlab_corke", "_matlab_rst"]
+    package = Path(importlib.import_module("sandbox.matlab").__file__).parent
+    names = ["sandbox.matlab"]
+    names += [f"sandbox.matlab.{path.stem}" for path in package.glob("_*.py")]
+    assert len(names) > 5, names
     for name in names:
-        module = importlib.import_module(f"sandbox.{name}")
+        module = importlib.import_module(name)
         tree = ast.parse(Path(module.__file__).read_text(encoding="utf-8"))
         called = {
             node.func.id

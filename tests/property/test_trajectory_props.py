@@ -19,8 +19,8 @@ from hypothesis import strategies as st
 
 import sandbox
 from sandbox import trajectory as tr
-from sandbox._traj_common import ACC_TOL, VEL_TOL
 from sandbox.errors import TrajectoryError
+from sandbox.trajectory._common import ACC_TOL, VEL_TOL
 from tests.tolerances import (
     TRAJ_FD_ATOL,
     TRAJ_FD_STEP,

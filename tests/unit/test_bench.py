@@ -132,7 +132,7 @@ def test_bullet_ik_cases_pair_the_wrapper_with_the_raw_call():
 def test_closed_form_batch_cases_time_the_path_they_name(monkeypatch):
     # Both sizes, numpy and (when installed) the compiled loop, which the
     # name and extra["threads"] report; each case returns the batch result.
-    from sandbox import _numba
+    from sandbox.dh import _numba
     from sandbox.ik import closed_form as cf
 
     robot = sandbox.load_robot("ur5")

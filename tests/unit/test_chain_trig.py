@@ -1,6 +1,6 @@
 """The cosines and sines of the fast FK chain: one half-angle tangent per joint.
 
-sandbox._chain.cos_sin replaces ``np.cos`` and ``np.sin`` by the Weierstrass
+sandbox.dh._chain.cos_sin replaces ``np.cos`` and ``np.sin`` by the Weierstrass
 substitution because numpy vectorises ``tan`` and not ``sin``/``cos``.  The
 oracle is the C library's cos and sin (``math``), correctly rounded to within
 an ulp; the batch-equals-loop guarantee of sandbox.dh rests on the second
@@ -16,7 +16,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from sandbox._chain import cos_sin
+from sandbox.dh._chain import cos_sin
 
 #: [unitless] cos/sin values are at most 1, so a few ulps of 1 (2.2e-16 each):
 #: measured 2.2e-16 over 2e6 angles in each of |theta| <= 1, pi, 10, 1e3, 1e6.

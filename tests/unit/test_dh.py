@@ -314,7 +314,7 @@ def test_q_errors_name_the_robot_and_the_shape():
 
 @given(robot=dh_robot(), seed=st.integers(0, 2**32 - 1))
 def test_fast_chain_equals_the_product_of_link_matrices(robot, seed):
-    """sandbox._chain reorganises the product; it must not change it."""
+    """sandbox.dh._chain reorganises the product; it must not change it."""
     q = dh.random_q(robot, seed, 7)
     want = dh.chain_by_matrices(robot, q)
     np.testing.assert_allclose(robot.fkine_all(q), want, rtol=0, atol=1e-14)
@@ -331,7 +331,7 @@ def test_large_batches_are_chunked_consistently(monkeypatch, numba):
     """Chunks agree with the loop to the last bit, on either path."""
     monkeypatch.setenv("SANDBOX_NUMBA", numba)
     robot = sandbox.load_robot("ur5")
-    q = dh.random_q(robot, 3, sandbox._chain.CHUNK + 5)
+    q = dh.random_q(robot, 3, sandbox.dh._chain.CHUNK + 5)
     T = robot.fkine(q)
     np.testing.assert_array_equal(T[-5:], robot.fkine(q[-5:]))
     np.testing.assert_array_equal(T[:3], robot.fkine(q[:3]))

@@ -22,8 +22,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import sandbox
-from sandbox import _numba, dh
-from sandbox.dh import DHLink, DHRobot
+from sandbox import dh
+from sandbox.dh import DHLink, DHRobot, _numba
 from sandbox.ik import closed_form as cf
 from sandbox.spatial import pose_error
 from tests.property.test_ik_closed_form_props import closed_form_arm

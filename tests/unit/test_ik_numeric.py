@@ -55,7 +55,7 @@ def solver_path(request, monkeypatch):
     if request.param == "numpy":
         monkeypatch.setenv("SANDBOX_NUMBA", "0")
     else:
-        from sandbox import _numba
+        from sandbox.dh import _numba
 
         monkeypatch.delenv("SANDBOX_NUMBA", raising=False)
         if not _numba.available():
@@ -267,7 +267,7 @@ def test_pinv_newton_bad_steps():
 
 
 def test_compiled_and_numpy_paths_agree_on_success(monkeypatch):
-    from sandbox import _numba
+    from sandbox.dh import _numba
 
     if not _numba.available():
         pytest.skip("numba not installed")

@@ -1,6 +1,6 @@
-"""The compiled FK and Jacobian kernels (sandbox._numba) equal the numpy path.
+"""The compiled FK and Jacobian kernels (sandbox.dh._numba) equal the numpy path.
 
-Oracles: the numpy path itself (``SANDBOX_NUMBA=0``: sandbox._chain and the
+Oracles: the numpy path itself (``SANDBOX_NUMBA=0``: sandbox.dh._chain and the
 numpy code of sandbox.dh.jacobian), to the last bit, which is stronger than
 the issue's 1e-13 and what lets a batch equal the loop over its elements on
 either path; for the Jacobian also central finite differences of the
@@ -15,7 +15,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import sandbox
-from sandbox import _numba, dh
+from sandbox import dh
+from sandbox.dh import _numba
 from tests.strategies import dh_robot
 from tests.tolerances import FD_STEP, JACOBIAN_FD_ATOL
 
@@ -55,7 +56,7 @@ def assert_agree(reference, compiled, what=""):
 
 def test_builtin_arms_agree(builtin_robot, monkeypatch, compiled_calls):
     # more than one chunk, not a multiple of it, and two leading axes
-    monkeypatch.setattr(sandbox._chain, "CHUNK", 100)
+    monkeypatch.setattr(sandbox.dh._chain, "CHUNK", 100)
     q = dh.random_q(builtin_robot, 5, (2, 137))
     reference, compiled = both_paths(builtin_robot, q, monkeypatch)
     assert compiled_calls == {"frames_batch": 2, "jacobian_batch": 1}

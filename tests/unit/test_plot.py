@@ -22,9 +22,9 @@ from PIL import Image
 
 import sandbox
 import sandbox.plot as plot
-from sandbox._plot_data import ERROR_FLOOR
 from sandbox.dh import condition_number, convert, manipulability, random_q
 from sandbox.errors import SandboxError, ShapeError
+from sandbox.plot._data import ERROR_FLOOR
 
 #: Coordinates handed to matplotlib are the float64 arrays we computed;
 #: matplotlib keeps them unchanged, so they agree to rounding [m].

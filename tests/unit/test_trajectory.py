@@ -10,8 +10,8 @@ import pytest
 
 import sandbox
 from sandbox import trajectory as tr
-from sandbox._traj_plan import _failure
 from sandbox.errors import TrajectoryError
+from sandbox.trajectory._plan import _failure
 from sandbox.units import EncoderConverter
 from tests.tolerances import TRAJ_WAYPOINT_ATOL
 
@@ -103,7 +103,7 @@ def test_spline_leaving_joint_limits_is_named() -> None:
 
 def test_toppra_failure_becomes_trajectory_error(monkeypatch, caplog) -> None:
     """toppra's failure (None plus a log warning) is a TrajectoryError, quietly."""
-    from sandbox._toppra import import_toppra
+    from sandbox.trajectory._toppra import import_toppra
 
     algo = import_toppra().algorithm  # without pulling in matplotlib.pyplot
 

@@ -7,9 +7,9 @@ import pytest
 
 import sandbox
 from sandbox import trajectory as tr
-from sandbox._traj_cartesian import line_poses
 from sandbox.errors import NoClosedForm, ShapeError, TrajectoryError
 from sandbox.spatial import pose_error
+from sandbox.trajectory._cartesian import line_poses
 from tests.tolerances import IK_ATOL_M
 
 UR5 = sandbox.load_robot("ur5")

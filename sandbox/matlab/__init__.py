@@ -6,8 +6,8 @@ Owns reading the ``.m`` files people write for Peter Corke's Robotics Toolbox
 MathWorks' Robotics System Toolbox (a ``dhparams`` matrix with
 ``setFixedTransform(jnt, dhparams(i,:), "dh" | "mdh")`` in the documented
 loop over ``rigidBody``/``rigidBodyJoint``/``addBody``).  Does not own the
-MATLAB syntax (``sandbox._matlab_parse``) or its evaluation
-(``sandbox._matlab_eval``), and never runs MATLAB code: a whitelist of
+MATLAB syntax (``sandbox.matlab._parse``) or its evaluation
+(``sandbox.matlab._eval``), and never runs MATLAB code: a whitelist of
 constructs is interpreted, anything else is refused with the file, the line
 and the construct named.
 
@@ -48,16 +48,18 @@ from typing import Any
 
 import numpy as np
 
-from sandbox._matlab_builtins import BUILTINS
-from sandbox._matlab_corke import (
+from sandbox.dh import DHRobot
+from sandbox.errors import MatlabError
+from sandbox.matlab._builtins import BUILTINS
+from sandbox.matlab._corke import (
     CorkeRobot,
     _build_corke,
     _link_fn,
     _serial_link,
 )
-from sandbox._matlab_eval import Interpreter, MObject, num
-from sandbox._matlab_parse import parse
-from sandbox._matlab_rst import (
+from sandbox.matlab._eval import Interpreter, MObject, num
+from sandbox.matlab._parse import parse
+from sandbox.matlab._rst import (
     RBTree,
     _add_body,
     _build_tree,
@@ -66,7 +68,7 @@ from sandbox._matlab_rst import (
     _rigid_body_tree,
     _set_fixed_transform,
 )
-from sandbox._matlab_tools import (
+from sandbox.matlab._tools import (
     SE3_FUNCTIONS,
     _eul,
     _eul2tform,
@@ -77,8 +79,6 @@ from sandbox._matlab_tools import (
     _trot,
     _trvec2tform,
 )
-from sandbox.dh import DHRobot
-from sandbox.errors import MatlabError
 
 __all__ = ["MatlabImport", "MatlabImportWarning", "load", "read"]
 

@@ -17,7 +17,9 @@ from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.axes3d import Axes3D
 
 from sandbox._checks import check_q
-from sandbox._plot_common import (
+from sandbox.dh import DHRobot, convert
+from sandbox.errors import SandboxError, ShapeError
+from sandbox.plot._common import (
     FONT,
     SERIES_COLOURS,
     axes3d,
@@ -35,8 +37,6 @@ from sandbox._plot_common import (
     path_q,
     reach,
 )
-from sandbox.dh import DHRobot, convert
-from sandbox.errors import SandboxError, ShapeError
 
 #: Most configurations one figure shows (overlaid, side by side, IK branches).
 MAX_CONFIGURATIONS = 8

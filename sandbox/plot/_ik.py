@@ -14,8 +14,10 @@ import numpy.typing as npt
 from matplotlib.figure import Figure
 
 from sandbox._checks import check_pose
-from sandbox._plot_arm import _configurations, _panels
-from sandbox._plot_common import (
+from sandbox.dh import DHRobot, convert
+from sandbox.errors import ShapeError
+from sandbox.plot._arm import _configurations, _panels
+from sandbox.plot._common import (
     FONT,
     SERIES_COLOURS,
     axes3d,
@@ -27,8 +29,6 @@ from sandbox._plot_common import (
     new_figure,
     reach,
 )
-from sandbox.dh import DHRobot, convert
-from sandbox.errors import ShapeError
 
 
 def _solutions(robot: DHRobot, solutions: npt.ArrayLike) -> npt.NDArray[np.float64]:

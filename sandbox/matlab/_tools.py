@@ -15,9 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from sandbox._matlab_eval import Interpreter, describe, scalar
 from sandbox.dh import DHLink, DHRobot
 from sandbox.errors import SandboxError
+from sandbox.matlab._eval import Interpreter, describe, scalar
 
 # -- small helpers ---------------------------------------------------------------
 _DYNAMICS = ("m", "I", "r", "Jm", "G", "B", "Tc")

@@ -1,7 +1,7 @@
 """Whitelist evaluator for the MATLAB subset: values, operators, builtins.
 
 Package-private helper of :mod:`sandbox.matlab`.  Owns walking the syntax
-tree of :mod:`sandbox._matlab_parse`: numeric matrices (always 2-D float64,
+tree of :mod:`sandbox.matlab._parse`: numeric matrices (always 2-D float64,
 as in MATLAB), text, indexing (1-based, ``end``, ``:``), assignment, ``for``
 and ``if``, and a table of allowed functions.  Robot objects (links, arms,
 rigid bodies) are defined in :mod:`sandbox.matlab` and plugged in through
@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from sandbox._matlab_parse import Node
 from sandbox.errors import MatlabError
+from sandbox.matlab._parse import Node
 
 __all__ = [
     "COLON",

@@ -30,9 +30,9 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 
-from sandbox import _chain as _fast
-from sandbox import _numba
 from sandbox._checks import check_pose, check_q, check_rng
+from sandbox.dh import _chain as _fast
+from sandbox.dh import _numba
 from sandbox.errors import TableError
 
 __all__ = [
@@ -429,7 +429,7 @@ def chain_by_matrices(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float6
 
     The chain as the textbook writes it: every 4x4 link matrix, then the
     products.  :func:`fkine_all` computes the same frames faster in
-    ``sandbox._chain`` (a test keeps the two equal to 1e-14); this version is
+    ``sandbox.dh._chain`` (a test keeps the two equal to 1e-14); this version is
     the readable definition, and lesson 11 measures what it costs.
     """
     A = link_transforms(robot, q)
@@ -440,7 +440,7 @@ def chain_by_matrices(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float6
     return frames
 
 
-def _chain(robot: DHRobot, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+def _frames(robot: DHRobot, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Frames 0..n, (..., n+1, 4, 4), through the fast evaluation."""
     if q.ndim == 1:
         return np.array([_fast.as_matrix(row) for row in _fast.frames_single(robot, q)])
@@ -462,7 +462,7 @@ def fkine_all(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
         ``frames[..., 0]`` is ``robot.base``; ``frames[..., i]`` is
         ``T_world_i = base @ A_1 ... A_i``.
     """
-    return _chain(robot, check_q(robot, q))
+    return _frames(robot, check_q(robot, q))
 
 
 def fkine(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -506,14 +506,14 @@ def jacobian(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     prismatic one, with ``z`` and ``o`` the axis and origin of joint i (Spong,
     *Robot Modeling and Control*, eq. 4.61).  Joint i moves along z of frame
     i-1 in SDH and of frame i in MDH.  With Numba installed, batches of at
-    least ``sandbox._numba.MIN_BATCH`` configurations run the same formula
-    compiled (:func:`sandbox._numba.jacobian_batch`, equal to this code to
+    least ``sandbox.dh._numba.MIN_BATCH`` configurations run the same formula
+    compiled (:func:`sandbox.dh._numba.jacobian_batch`, equal to this code to
     the last bit).
     """
     q = check_q(robot, q)
     if _numba.wanted(q):
         return _numba.jacobian_batch(robot, q)
-    frames = _chain(robot, q)
+    frames = _frames(robot, q)
     p_tool = _fast.tool_batch(robot, frames[..., -1, :, :])[..., :3, 3]
     axis_frames = (
         frames[..., :-1, :, :]

@@ -12,7 +12,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.interpolate import CubicSpline
 
-from sandbox._traj_common import LimitReport, finite_times, sample_times
+from sandbox.trajectory._common import LimitReport, finite_times, sample_times
 
 __all__ = ["Trajectory"]
 

@@ -1,7 +1,7 @@
 """Tokenizer for the MATLAB subset of robot files.
 
 Package-private helper of :mod:`sandbox.matlab` (through
-``sandbox._matlab_parse``): comments (``%``, ``%{ ... %}``) and ``...``
+``sandbox.matlab._parse``): comments (``%``, ``%{ ... %}``) and ``...``
 continuations removed, numbers, text literals and operators split, and the
 transpose quote told apart from a text quote.  Newlines inside ``[]`` become
 row separators; inside brackets the whitespace before each token is kept,

@@ -1,12 +1,12 @@
 """Compiled FK and Jacobian kernels for large batches (optional: the ``fast`` extra).
 
-The numpy path (:mod:`sandbox._chain` for frames, :func:`sandbox.dh.jacobian`
+The numpy path (:mod:`sandbox.dh._chain` for frames, :func:`sandbox.dh.jacobian`
 for the Jacobian) is the reference and the default.  When Numba is installed,
 batches of at least :data:`MIN_BATCH` configurations go through the compiled
 loops here:
 
 * :func:`frames_batch` -- frames 0..n or frame n, the chain of
-  ``sandbox._chain`` (pose kept as columns x, y, z, p; elementary transforms
+  ``sandbox.dh._chain`` (pose kept as columns x, y, z, p; elementary transforms
   applied in place, the same operations in the same order);
 * :func:`jacobian_batch` -- the geometric Jacobian, ``[z x (p - o); z]`` per
   revolute joint and ``[z; 0]`` per prismatic one (Spong, *Robot Modeling and
@@ -16,11 +16,11 @@ Both equal the numpy path **bit for bit**, so a batch equals the loop over
 its configurations whatever path it takes (tests/unit/test_numba_kernel.py;
 the issue asks for 1e-13).  Two things make that hold: the cosines and sines
 of the joint angles are not computed in the kernels but by numpy, with the
-same :func:`sandbox._chain.cos_sin` as the numpy path (one SIMD tangent of
+same :func:`sandbox.dh._chain.cos_sin` as the numpy path (one SIMD tangent of
 the half angle, ~25 ns per 6-joint configuration; libm's ``sin`` and ``cos``
 would cost ~120 ns on the UR5's +-2 pi range, because they branch on the
 argument's range and a loop calling them cannot be vectorised); and the
-kernels do the chain's arithmetic in the order of ``sandbox._chain``, with
+kernels do the chain's arithmetic in the order of ``sandbox.dh._chain``, with
 no ``fastmath`` (which would let LLVM reorder and contract it).  Set the
 environment variable ``SANDBOX_NUMBA=0`` to switch them off.
 
@@ -29,7 +29,7 @@ about 40 ns per configuration and the trig about 25; the rest is memory.
 The compiled Jacobian never builds the (N, n+1, 4, 4) frames that the numpy
 Jacobian starts from: it keeps each joint's axis and origin while walking the
 chain.  Everything runs on one thread (no ``prange``).  Batches are cut into
-chunks of ``sandbox._chain.CHUNK`` rows, so that the angle arrays stay small
+chunks of ``sandbox.dh._chain.CHUNK`` rows, so that the angle arrays stay small
 whatever N is.
 
 Numba is imported on the first large batch, not with ``import sandbox``; the
@@ -66,13 +66,13 @@ load_seconds: float | None = None
 _kernels: dict[str, Any] = {}
 
 
-# -- the chain, one link at a time (same steps as sandbox._chain) --------------------
+# -- the chain, one link at a time (same steps as sandbox.dh._chain) ----------------
 def _link_py(T, c, s, d, a, ca, sa, twist, z_offset, standard):
     """Pose T (x0 x1 x2 y0 y1 y2 z0 z1 z2 p0 p1 p2) times the link transform.
 
     SDH: Rz(theta) Tz(d) Tx(a) Rx(alpha); MDH: Rx(alpha) Tx(a) Rz(theta)
     Tz(d).  Steps with an exactly zero a, d or alpha are skipped, as in
-    ``sandbox._chain``, so both paths do the same arithmetic.
+    ``sandbox.dh._chain``, so both paths do the same arithmetic.
     """
     x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2 = T
     if not standard and twist:  # MDH: Rx(alpha) Tx(a) first
@@ -119,7 +119,7 @@ def _frames_py(q, c, s, links, base, standard, out):
     """Frames of every row of q into out; see the module docstring.
 
     ``c`` and ``s`` (N, n) are the cosines and sines of the joint angles
-    (:func:`sandbox._chain.cos_sin`); ``links`` is the table of
+    (:func:`sandbox.dh._chain.cos_sin`); ``links`` is the table of
     :func:`_link_table`; ``out`` is (N, n+1, 4, 4) for all frames 0..n, or
     (N, 1, 4, 4) for the last frame only.
     """
@@ -259,13 +259,13 @@ def _link_table(robot: DHRobot) -> tuple:
 
 
 def _chunks(robot: DHRobot, flat: npt.NDArray[np.float64]) -> Iterator[tuple]:
-    """(rows, q, cos, sin) per chunk of ``sandbox._chain.CHUNK`` rows of flat.
+    """(rows, q, cos, sin) per chunk of ``sandbox.dh._chain.CHUNK`` rows of flat.
 
     The cosines and sines are numpy's, from the same
-    :func:`sandbox._chain.cos_sin` as the numpy path: that is what makes the
+    :func:`sandbox.dh._chain.cos_sin` as the numpy path: that is what makes the
     two paths agree to the last bit.
     """
-    from sandbox import _chain  # (it imports this module)
+    from sandbox.dh import _chain  # (it imports this module)
 
     for start in range(0, flat.shape[0], _chain.CHUNK):
         rows = slice(start, start + _chain.CHUNK)

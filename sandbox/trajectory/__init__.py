@@ -7,8 +7,8 @@ parameterization with toppra under per-joint velocity and acceleration limits
 the verification of the limits at dense samples after planning, and replay
 in PyBullet.  Baselines (quintic and trapezoidal, stopping at every
 waypoint), CSV input/output and Cartesian lines live in
-``sandbox._baselines``, ``sandbox._traj_io`` and ``sandbox._traj_cartesian``
-and are re-exported here.
+the private modules ``_baselines``, ``_io`` and ``_cartesian`` of this
+package and are re-exported here.
 
 The path
 --------
@@ -55,7 +55,7 @@ longer than at 640 (10 random 5-waypoint sets), and on a straight joint line
 the result is within 0.05% of the exact optimum (the trapezoid).
 
 toppra is imported inside the planning function through
-``sandbox._toppra``: a plain ``import toppra`` imports ``matplotlib.pyplot``
+``sandbox.trajectory._toppra``: a plain ``import toppra`` imports ``matplotlib.pyplot``
 (toppra 0.6.10), which the sandbox keeps out of the library.
 """
 
@@ -69,10 +69,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._baselines import Baseline, quintic, trapezoid
-from sandbox._toppra import import_toppra
-from sandbox._traj_cartesian import CartesianPath, cartesian_line
-from sandbox._traj_common import (
+from sandbox.trajectory._baselines import Baseline, quintic, trapezoid
+from sandbox.trajectory._cartesian import CartesianPath, cartesian_line
+from sandbox.trajectory._common import (
     ACC_TOL,
     VEL_TOL,
     LimitReport,
@@ -81,8 +80,8 @@ from sandbox._traj_common import (
     limit_usage,
     sample_times,
 )
-from sandbox._traj_io import read_waypoints, write_csv
-from sandbox._traj_plan import (
+from sandbox.trajectory._io import read_waypoints, write_csv
+from sandbox.trajectory._plan import (
     AUX_FRACTION,
     GRID_PER_SEGMENT,
     MARGIN_A,
@@ -92,7 +91,8 @@ from sandbox._traj_plan import (
     _solve,
     plan,
 )
-from sandbox._traj_value import Trajectory
+from sandbox.trajectory._toppra import import_toppra
+from sandbox.trajectory._value import Trajectory
 
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot

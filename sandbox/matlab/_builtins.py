@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from sandbox._matlab_eval import (
+from sandbox.matlab._eval import (
     Interpreter,
     MObject,
     _check_size,

@@ -51,11 +51,11 @@ Examples
 
 from __future__ import annotations
 
-from sandbox._plot_anim import animation, simulator_view
-from sandbox._plot_arm import configurations, conventions, robot, tool_path
-from sandbox._plot_common import DPI, png_bytes, save
-from sandbox._plot_data import along_path, error_histograms, path_metrics, trajectory
-from sandbox._plot_ik import branch_labels, ik_solutions
+from sandbox.plot._anim import animation, simulator_view
+from sandbox.plot._arm import configurations, conventions, robot, tool_path
+from sandbox.plot._common import DPI, png_bytes, save
+from sandbox.plot._data import along_path, error_histograms, path_metrics, trajectory
+from sandbox.plot._ik import branch_labels, ik_solutions
 
 __all__ = [
     "DPI",

@@ -14,8 +14,9 @@ from typing import Any
 
 import numpy as np
 
-from sandbox._matlab_eval import COLON, Interpreter, MObject, describe, num, scalar
-from sandbox._matlab_tools import (
+from sandbox.dh import DHRobot
+from sandbox.matlab._eval import COLON, Interpreter, MObject, describe, num, scalar
+from sandbox.matlab._tools import (
     _DYNAMICS,
     _dhlink,
     _dhrobot,
@@ -24,7 +25,6 @@ from sandbox._matlab_tools import (
     _qlim,
     _text,
 )
-from sandbox.dh import DHRobot
 
 
 # -- Corke's toolbox -------------------------------------------------------------

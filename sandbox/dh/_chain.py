@@ -21,7 +21,7 @@ configuration (numpy's per-call overhead would dominate), and ``(3, N)``
 arrays for batches, processed in chunks of :data:`CHUNK` rows so that the
 temporaries stay in cache (REFERENCE.md: one-shot N = 1e6 is 3x slower per
 configuration than 8192-row chunks).  With Numba installed, large batches go
-through the compiled loop in :mod:`sandbox._numba`, which repeats the same
+through the compiled loop in :mod:`sandbox.dh._numba`, which repeats the same
 operations.
 
 Cosines and sines of the joint angles come from :func:`cos_sin` in every
@@ -40,7 +40,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
-from sandbox import _numba
+from sandbox.dh import _numba
 
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot

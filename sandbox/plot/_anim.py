@@ -19,9 +19,11 @@ from mpl_toolkits.mplot3d.art3d import Line3D
 from PIL import Image
 
 from sandbox._io import atomic_write_bytes
-from sandbox._plot_arm import check_png_size
-from sandbox._plot_arm import robot as draw_robot
-from sandbox._plot_common import (
+from sandbox.dh import DHRobot
+from sandbox.errors import SandboxError, ShapeError
+from sandbox.plot._arm import check_png_size
+from sandbox.plot._arm import robot as draw_robot
+from sandbox.plot._common import (
     DPI,
     FONT,
     SERIES_COLOURS,
@@ -36,8 +38,6 @@ from sandbox._plot_common import (
     path_q,
     reach,
 )
-from sandbox.dh import DHRobot
-from sandbox.errors import SandboxError, ShapeError
 
 #: Most frames a GIF holds; longer trajectories are subsampled evenly.
 MAX_FRAMES = 120

@@ -18,8 +18,8 @@ import numpy.typing as npt
 from scipy.interpolate import CubicSpline
 
 from sandbox._checks import check_robot
-from sandbox._toppra import import_toppra
-from sandbox._traj_common import (
+from sandbox.errors import TrajectoryError
+from sandbox.trajectory._common import (
     ACC_TOL,
     QLIM_TOL,
     VEL_TOL,
@@ -27,8 +27,8 @@ from sandbox._traj_common import (
     check_waypoints,
     limit_usage,
 )
-from sandbox._traj_value import Trajectory, _Piece
-from sandbox.errors import TrajectoryError
+from sandbox.trajectory._toppra import import_toppra
+from sandbox.trajectory._value import Trajectory, _Piece
 
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot

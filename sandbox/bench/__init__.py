@@ -31,7 +31,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from sandbox import _numba, dh
+from sandbox import dh
+from sandbox.dh import _numba
 from sandbox.errors import NoClosedForm
 from sandbox.tables import load_robot
 

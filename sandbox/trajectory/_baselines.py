@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._traj_common import (
+from sandbox.trajectory._common import (
     LimitReport,
     check_limits,
     check_waypoints,

@@ -13,8 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from sandbox._matlab_eval import Interpreter, MObject, describe, num, scalar
-from sandbox._matlab_tools import (
+from sandbox.dh import DHLink, DHRobot
+from sandbox.matlab._eval import Interpreter, MObject, describe, num, scalar
+from sandbox.matlab._tools import (
     _dhlink,
     _dhrobot,
     _mdh,
@@ -24,7 +25,6 @@ from sandbox._matlab_tools import (
     _sdh,
     _text,
 )
-from sandbox.dh import DHLink, DHRobot
 
 # -- MathWorks' Robotics System Toolbox ------------------------------------------
 _JOINT_TYPES = ("revolute", "prismatic", "fixed")

@@ -17,7 +17,9 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 
-from sandbox._plot_common import (
+from sandbox.dh import DHRobot, condition_number, manipulability
+from sandbox.errors import SandboxError, ShapeError
+from sandbox.plot._common import (
     FONT,
     SERIES_COLOURS,
     figure_of,
@@ -25,8 +27,6 @@ from sandbox._plot_common import (
     new_figure,
     path_q,
 )
-from sandbox.dh import DHRobot, condition_number, manipulability
-from sandbox.errors import SandboxError, ShapeError
 
 LIMIT_COLOUR = "#d62728"
 #: Errors at or below this are drawn in the first bin of a log histogram

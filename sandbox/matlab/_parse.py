@@ -1,8 +1,8 @@
 """Recursive-descent parser for the MATLAB subset of robot files.
 
 Package-private helper of :mod:`sandbox.matlab`.  Owns turning the tokens of
-``sandbox._matlab_lex`` into a small syntax tree of :class:`Node`; does not
-own what the tree means (``sandbox._matlab_eval`` and ``sandbox.matlab``).
+``sandbox.matlab._lex`` into a small syntax tree of :class:`Node`; does not
+own what the tree means (``sandbox.matlab._eval`` and ``sandbox.matlab``).
 Nothing here runs code: there is no ``eval`` or ``exec``, only a whitelist of
 syntax.
 
@@ -20,7 +20,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from sandbox._matlab_lex import (
+from sandbox.errors import MatlabError
+from sandbox.matlab._lex import (
     _KEYWORDS,
     _REFUSED_KEYWORDS,
     COMMAND_WORDS,
@@ -28,7 +29,6 @@ from sandbox._matlab_lex import (
     _fail,
     tokenize,
 )
-from sandbox.errors import MatlabError
 
 __all__ = ["MAX_DEPTH", "Node", "parse"]
 
