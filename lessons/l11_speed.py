@@ -51,9 +51,13 @@ N_TARGETS = 30
 IK_TOL = 1e-6
 
 
-def _per_config(fn, n: int, repeat: int = 3) -> float:
-    """Median seconds per configuration of ``fn`` doing ``n`` of them."""
-    return bench.time_call(fn, repeat=repeat)[0] / n
+def _per_config(fn, n: int, repeat: int = 5) -> float:
+    """Fastest seconds per configuration of ``fn`` doing ``n`` of them.
+
+    The fastest repeat is the one least disturbed by other processes, so the
+    ratios this lesson checks hold on a busy machine too.
+    """
+    return bench.time_call(fn, repeat=repeat)[1] / n
 
 
 def step_1_loop_versus_batch(nr: Narrator) -> None:

@@ -117,7 +117,7 @@ def test_cli_bad_input_exits_2_with_one_line(argv, match):
         [sys.executable, "-m", "sandbox", *argv],
         capture_output=True,
         text=True,
-        timeout=60,
+        timeout=180,
     )
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
@@ -130,7 +130,7 @@ def test_cli_debug_shows_the_traceback():
         [sys.executable, "-m", "sandbox", "--debug", "fk", "ur9", "1"],
         capture_output=True,
         text=True,
-        timeout=60,
+        timeout=180,
     )
     assert proc.returncode != 0 and "Traceback" in proc.stderr
 

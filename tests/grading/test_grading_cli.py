@@ -131,8 +131,19 @@ def test_time_limit_also_stops_what_the_file_started(tmp_path):
         "    while True:\n"
         "        pass\n"
     )
-    with pytest.raises(GradingError, match=r"spawner\.py: stopped after 1\.5 s"):
-        grade("link-sdh", student, timeout=1.5)
+    # The limit must cover the interpreter, the worker, the student import and
+    # Popen before the pid file is written; on a loaded machine 1.5 s may not,
+    # so the limit doubles until the file started its grandchild (the claim
+    # under test is that whatever it started is stopped, at any limit).
+    for limit in (1.5, 3.0, 6.0, 12.0):
+        with pytest.raises(
+            GradingError, match=rf"spawner\.py: stopped after {limit:g} s"
+        ):
+            grade("link-sdh", student, timeout=limit)
+        if pid_file.is_file() and pid_file.read_text():
+            break
+    else:
+        pytest.fail("the student file never started its grandchild")
     pid = int(pid_file.read_text())
     deadline = time.monotonic() + 5
     while time.monotonic() < deadline:

@@ -22,7 +22,6 @@ from tests.lessons._quick_run import (
 
 pytestmark = pytest.mark.slow
 
-pytest.importorskip("pybullet")
 
 MODULE = "lessons.l07_pybullet_ik"
 #: Wall-clock budget of the quick run in a fresh interpreter [s] (shared,

@@ -19,8 +19,6 @@ from tests.lessons._quick_run import (
 
 pytestmark = pytest.mark.slow
 
-pytest.importorskip("toppra")
-pytest.importorskip("pybullet")
 
 MODULE = "lessons.l09_time_optimal"
 #: Wall-clock budget of the quick run in a fresh interpreter [s] (shared,

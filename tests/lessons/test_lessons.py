@@ -20,9 +20,11 @@ from tests.lessons._quick_run import (
 )
 
 LESSONS = discover()
-#: Wall-clock budget of one quick lesson in a fresh interpreter [s]; the whole
-#: set must stay under two minutes at full size on a shared 2-core machine.
-QUICK_BUDGET_S = 60
+#: Wall-clock limit of one quick lesson in a fresh interpreter [s].  It only
+#: catches a hang: a lesson takes 2-9 s here, and Numba's first compile of the
+#: kernels (about 10 s idle) can triple on a loaded 2-core machine, so the limit
+#: sits far above both.  Lesson speed is measured by ``sandbox bench``, not here.
+QUICK_BUDGET_S = 240
 
 
 def test_lessons_are_found_in_order() -> None:

@@ -26,14 +26,19 @@ from sandbox.matlab import MatlabImportWarning, load
 
 FIXTURES = Path(__file__).parent / "fixtures"
 TEXTS = {p.name: p.read_text(encoding="utf-8") for p in sorted(FIXTURES.glob("*.m"))}
-#: [s] no input may take longer than this (the step and work budgets bound it).
+#: [s of CPU time] no input may take longer than this (the step and work
+#: budgets bound it).
+#: CPU time of this process, not wall time: a loaded machine (CPU steal, other
+#: processes) stretches the wall clock of one case, never its CPU time, so the
+#: bound keeps a wide margin over a typical case and still catches a
+#: runaway loop.
 TIME_BOUND_S = 2.0
 CLEAN = re.compile(r"^<text>, line \d+: \S")
 
 
 def check(text: str) -> str:
     """Load ``text``; return "ok" or the error message, failing on anything else."""
-    start = time.perf_counter()
+    start = time.process_time()
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", MatlabImportWarning)
@@ -46,7 +51,7 @@ def check(text: str) -> str:
     else:
         assert isinstance(robot, DHRobot)
         outcome = "ok"
-    elapsed = time.perf_counter() - start
+    elapsed = time.process_time() - start
     assert elapsed < TIME_BOUND_S, f"{elapsed:.2f} s for {text[:200]!r}"
     return outcome
 

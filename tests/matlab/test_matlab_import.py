@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import roboticstoolbox as rtb
+import spatialmath as sm
 
 import sandbox
 from sandbox import dh
@@ -23,8 +25,6 @@ from sandbox.matlab import MatlabImportWarning, load, read
 from sandbox.tables import dumps, loads
 from tests.tolerances import FK_ATOL_M
 
-rtb = pytest.importorskip("roboticstoolbox")
-sm = pytest.importorskip("spatialmath")
 SE3 = sm.SE3
 
 FIXTURES = Path(__file__).parent / "fixtures"

@@ -7,13 +7,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import spatialmath as sm
 
 from sandbox.errors import MatlabError
 from sandbox.matlab import FUNCTIONS, MatlabImportWarning, load, read
 from sandbox.matlab._eval import Interpreter
 from sandbox.matlab._parse import parse
 
-sm = pytest.importorskip("spatialmath")
 smb = sm.base
 
 PI = math.pi

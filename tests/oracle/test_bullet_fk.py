@@ -15,6 +15,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import sandbox
+from sandbox.bullet import BulletArm  # noqa: E402
 from sandbox.dh import DHRobot, random_q
 from sandbox.spatial import pose_error
 from tests.strategies import dh_robot, q_within
@@ -26,9 +27,6 @@ from tests.tolerances import (
     ROT_ATOL_RAD,
     VENDOR_EXACT_ATOL,
 )
-
-pytest.importorskip("pybullet")
-from sandbox.bullet import BulletArm  # noqa: E402
 
 pytestmark = pytest.mark.oracle
 

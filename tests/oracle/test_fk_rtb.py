@@ -11,17 +11,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import roboticstoolbox as rtb
 from hypothesis import given
 from hypothesis import strategies as st
+from spatialmath import SE3
 
 import sandbox
 from sandbox import dh
 from sandbox.dh import DHRobot
 from tests.strategies import dh_robot
 from tests.tolerances import FK_ATOL_M
-
-rtb = pytest.importorskip("roboticstoolbox")
-SE3 = pytest.importorskip("spatialmath").SE3
 
 pytestmark = pytest.mark.oracle
 

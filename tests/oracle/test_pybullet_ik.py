@@ -10,9 +10,8 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+import pybullet as pb
 import pytest
-
-pb = pytest.importorskip("pybullet")
 
 import sandbox  # noqa: E402
 from sandbox.bullet import BulletArm  # noqa: E402

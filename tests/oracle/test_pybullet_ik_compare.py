@@ -8,8 +8,6 @@ from __future__ import annotations
 
 import pytest
 
-pytest.importorskip("pybullet")
-
 import sandbox  # noqa: E402
 from sandbox.compare import format_ik_methods, ik_methods  # noqa: E402
 

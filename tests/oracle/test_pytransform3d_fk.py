@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import pytransform3d.urdf as urdf_mod
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -16,8 +17,6 @@ from sandbox.dh import DHRobot, random_q
 from sandbox.urdf import to_urdf
 from tests.strategies import dh_robot, q_within
 from tests.tolerances import FK_ATOL_M
-
-urdf_mod = pytest.importorskip("pytransform3d.urdf")
 
 pytestmark = pytest.mark.oracle
 

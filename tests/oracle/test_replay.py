@@ -14,7 +14,6 @@ import pytest
 import sandbox
 from sandbox import trajectory as tr
 
-pytest.importorskip("pybullet")
 pytestmark = pytest.mark.oracle
 
 #: [m], [rad] kinematic replay through BulletArm's exact (COM) fields:

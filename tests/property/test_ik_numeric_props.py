@@ -54,7 +54,6 @@ def test_a_nearly_stretched_elbow_is_solved(numba, monkeypatch):
     iterations (it was given up at 120, 2.7e-10 m from the target)."""
     monkeypatch.setenv("SANDBOX_NUMBA", numba)
     if numba == "1":
-        pytest.importorskip("numba")
         assert load_compiled()  # single solves take the compiled kernel from now
     _solved("iiwa14", np.array([0.0, 0.0, 0.0, 2.0**-9, 0.0, 1.0, 0.0]))
 

@@ -31,7 +31,12 @@ from tests.strategies import dh_robot
 TEXTS = {name: p.read_text(encoding="utf-8") for name, p in _robot_files().items()}
 NAMES = sorted(TEXTS)
 WHERE = "<fuzz>"
-#: [s] no table may take longer than this to load or refuse (a typical one: 0.3 ms).
+#: [s of CPU time] no table may take longer than this to load or refuse (a
+#: typical one: 0.3 ms).
+#: CPU time of this process, not wall time: a loaded machine (CPU steal, other
+#: processes) stretches the wall clock of one case, never its CPU time, so the
+#: bound keeps a wide margin over a typical case and still catches a
+#: runaway loop.
 TIME_BOUND_S = 1.0
 KEY_LINE = re.compile(r"^(\s*)([A-Za-z_][A-Za-z0-9_]*)(\s*=\s*)(.*)$")
 
@@ -39,7 +44,7 @@ KEY_LINE = re.compile(r"^(\s*)([A-Za-z_][A-Za-z0-9_]*)(\s*=\s*)(.*)$")
 def check(text: str) -> str:
     """Load ``text``; return "ok" or the message, failing on anything else."""
     tally("fuzz")
-    start = time.perf_counter()
+    start = time.process_time()
     try:
         robot = loads(text, WHERE)
     except SandboxError as exc:
@@ -56,7 +61,7 @@ def check(text: str) -> str:
                 math.isfinite(v) for v in (link.a, link.alpha, link.d, link.theta)
             )
         outcome = "ok"
-    elapsed = time.perf_counter() - start
+    elapsed = time.process_time() - start
     assert elapsed < TIME_BOUND_S, f"{elapsed:.2f} s for {text[:200]!r}"
     return outcome
 

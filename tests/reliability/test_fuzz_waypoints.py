@@ -32,7 +32,11 @@ GOOD = (
     "0.5,0.3,0,-1.2,0,1.8,0.3\n"
     "-0.4,0.6,0.2,-2.0,0.1,2.2,-0.5\n"
 )
-#: [s] bound on reading one file (a typical one: 0.1 ms).
+#: [s of CPU time] bound on reading one file (a typical one: 0.1 ms).
+#: CPU time of this process, not wall time: a loaded machine (CPU steal, other
+#: processes) stretches the wall clock of one case, never its CPU time, so the
+#: bound keeps a wide margin over a typical case and still catches a
+#: runaway loop.
 TIME_BOUND_S = 1.0
 
 
@@ -44,7 +48,7 @@ def target(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def check(path: Path, data: bytes) -> str:
     tally("fuzz")
     path.write_bytes(data)
-    start = time.perf_counter()
+    start = time.process_time()
     try:
         wp = read_waypoints(path, ROBOT, deg=False)
     except SandboxError as exc:
@@ -59,7 +63,7 @@ def check(path: Path, data: bytes) -> str:
             outcome = "refused by the limits check"
         else:
             outcome = "ok"
-    elapsed = time.perf_counter() - start
+    elapsed = time.process_time() - start
     assert elapsed < TIME_BOUND_S, f"{elapsed:.2f} s for {data[:200]!r}"
     return outcome
 

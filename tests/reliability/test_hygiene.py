@@ -30,10 +30,10 @@ def _tool(name: str) -> list[str]:
         [sys.executable, "-m", name, "--version"],
         capture_output=True,
         check=False,
-        timeout=60,
+        timeout=180,
     )
     if probe.returncode != 0:
-        pytest.skip(f"{name} is not installed (pip install -e '.[test]')")
+        pytest.fail(f"{name} is in the test extra: pip install -e '.[test]'")
     return [sys.executable, "-m", name]
 
 

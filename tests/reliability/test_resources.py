@@ -16,13 +16,12 @@ import os
 from pathlib import Path
 
 import numpy as np
+import pybullet as pb
 import pytest
 
 import sandbox
 from sandbox import _io
 from sandbox.errors import SandboxError
-
-pb = pytest.importorskip("pybullet")
 
 UR5 = sandbox.load_robot("ur5")
 PANDA = sandbox.load_robot("panda")

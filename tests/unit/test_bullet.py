@@ -5,15 +5,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pybullet as pb
 import pytest
 
 import sandbox
+from sandbox.bullet import BulletArm, resolve_urdf_path  # noqa: E402
 from sandbox.errors import BulletError, ShapeError
 from sandbox.spatial import pose_error
 from tests.tolerances import FK_ATOL_M
-
-pb = pytest.importorskip("pybullet")
-from sandbox.bullet import BulletArm, resolve_urdf_path  # noqa: E402
 
 UR5 = sandbox.load_robot("ur5")
 

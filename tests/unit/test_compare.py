@@ -13,14 +13,12 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import sandbox
+from sandbox import compare  # noqa: E402
 from sandbox.cli import main
 from sandbox.dh import DHRobot
 from sandbox.errors import SandboxError
 from sandbox.spatial import random_rotation
 from sandbox.tables import pose_from_xyz_rpy, save
-
-pytest.importorskip("pybullet")
-from sandbox import compare  # noqa: E402
 from sandbox.urdf import to_urdf  # noqa: E402
 
 PANDA_URDF = "pybullet_data:franka_panda/panda.urdf"

@@ -24,14 +24,11 @@ from hypothesis import strategies as st
 import sandbox
 from sandbox import dh
 from sandbox.dh import DHLink, DHRobot, _numba
+from sandbox.ik import _closed_form_numba  # noqa: E402
 from sandbox.ik import closed_form as cf
 from sandbox.spatial import pose_error
 from tests.property.test_ik_closed_form_props import closed_form_arm
 from tests.tolerances import IK_ATOL_M, IK_ATOL_RAD
-
-pytest.importorskip("numba")
-
-from sandbox.ik import _closed_form_numba  # noqa: E402
 
 #: [rad] the issue asks for 1e-13.
 NUMBA_ATOL = 1e-13

@@ -11,14 +11,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import roboticstoolbox as rtb
 
 from sandbox import dh
 from sandbox.dh import DHLink, DHRobot
 from sandbox.ik import closed_form as cf
 from sandbox.spatial import pose_error
 from tests.tolerances import IK_ATOL_M, IK_ATOL_RAD, IK_MATCH_ATOL_RAD
-
-rtb = pytest.importorskip("roboticstoolbox")
 
 pytestmark = pytest.mark.oracle
 
@@ -64,7 +63,8 @@ def test_every_rtb_configuration_is_among_ours(pumas, rng):
 def test_no_numeric_solution_is_missing(name):
     """Completeness: Levenberg-Marquardt from random starts (scipy) finds no
     solution outside ours.  Limits are widened so that none are dropped."""
-    least_squares = pytest.importorskip("scipy.optimize").least_squares
+    from scipy.optimize import least_squares
+
     import sandbox
     from sandbox.spatial import pose_error_vector
 

@@ -58,8 +58,9 @@ def solver_path(request, monkeypatch):
         from sandbox.dh import _numba
 
         monkeypatch.delenv("SANDBOX_NUMBA", raising=False)
-        if not _numba.available():
-            pytest.skip("numba not installed")
+        assert _numba.available(), (
+            "numba is in the test extra: pip install -e '.[test]'"
+        )
     return request.param
 
 
@@ -269,8 +270,7 @@ def test_pinv_newton_bad_steps():
 def test_compiled_and_numpy_paths_agree_on_success(monkeypatch):
     from sandbox.dh import _numba
 
-    if not _numba.available():
-        pytest.skip("numba not installed")
+    assert _numba.available(), "numba is in the test extra: pip install -e '.[test]'"
     robot = sandbox.load_robot("panda")
     T = robot.fkine(random_q(robot, rng=51, size=100))
     compiled = numeric_batch(robot, T, rng=1)

@@ -20,8 +20,6 @@ from sandbox.dh import _numba
 from tests.strategies import dh_robot
 from tests.tolerances import FD_STEP, JACOBIAN_FD_ATOL
 
-pytest.importorskip("numba")
-
 
 @pytest.fixture
 def compiled_calls(monkeypatch):

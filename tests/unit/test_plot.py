@@ -491,8 +491,6 @@ def test_animation_short_trajectory_uses_every_sample(ur5, tmp_path):
 
 # -- the simulator's view --
 def test_simulator_view_shows_the_tinyrenderer_picture(ur5):
-    pytest.importorskip("pybullet")
-    pytest.importorskip("sandbox.bullet")
     fig = plot.simulator_view(ur5, Q_UR5, width=200, height=150)
     ax3, ax2 = fig.axes
     (image,) = ax2.images
@@ -626,7 +624,6 @@ def test_public_names():
 
 
 def test_ik_gallery_of_the_real_closed_form(ur5):
-    pytest.importorskip("sandbox.ik.closed_form")
     T = ur5.fkine(Q_UR5)
     solutions = sandbox.ik.analytic(ur5, T)
     assert 1 <= len(solutions) <= 8

@@ -225,7 +225,6 @@ def test_missing_output_is_an_argparse_error(capsys):
 
 
 def test_solutions_with_the_real_closed_form(capsys, tmp_path):
-    pytest.importorskip("sandbox.ik.closed_form")
     ur5 = sandbox.load_robot("ur5")
     q = np.array([0.3, -1.2, 1.4, -0.5, 1.2, 0.4])
     xyz, rpy = sandbox.tables.xyz_rpy_from_pose(ur5.fkine(q))
