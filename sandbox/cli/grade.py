@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import importlib.resources
 import sys
 from pathlib import Path
 
+from sandbox._io import atomic_write_text
 from sandbox.cli._common import print_json
 from sandbox.errors import GradingError
 from sandbox.grading import (
@@ -13,6 +15,7 @@ from sandbox.grading import (
     DEFAULT_TIMEOUT_S,
     all_exercises,
     exercise_names,
+    get_exercise,
     grade,
     grade_folder,
 )
@@ -28,8 +31,10 @@ def register(sub: argparse._SubParsersAction) -> None:
             "process, with a time limit) against the sandbox's own on fixed and "
             "seeded random cases; on a mismatch, name the classic mistake it "
             "matches and the lesson to read. With a folder, grade every .py "
-            "file in it (or SUBFOLDER/<template name>) into a table and a CSV. "
-            "Templates: lessons/exercises/."
+            "file in it (or SUBFOLDER/<template name>) into a table and a CSV: "
+            "every entry is a student, and one without the expected file is a "
+            "failed row saying what was found. Get a template with "
+            "'sandbox grade --template EXERCISE'."
         ),
         epilog=(
             "Exit codes: 0 passed, 1 failed (or, for a folder, any submission "
@@ -47,6 +52,19 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="the student's .py file, or a folder of submissions",
     )
     p.add_argument("--list", action="store_true", help="list the exercises")
+    p.add_argument(
+        "--template",
+        metavar="EXERCISE",
+        help="write the exercise's template (to -o FILE, default its own name "
+        "in the current folder; an existing file is never overwritten)",
+    )
+    p.add_argument(
+        "-o",
+        "--output",
+        metavar="FILE",
+        type=Path,
+        help="with --template: where to write it",
+    )
     p.add_argument(
         "--json",
         action="store_true",
@@ -78,6 +96,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=1,
         help="folder mode: files graded at once (default 1)",
     )
+    p.add_argument(
+        "--feedback",
+        metavar="DIR",
+        type=Path,
+        help="folder mode: write one report per student to DIR/<student>.txt "
+        "(the text the single-file mode prints)",
+    )
     p.set_defaults(func=run)
 
 
@@ -92,6 +117,7 @@ def _list(as_json: bool) -> int:
                     "title": s.title,
                     "signature": s.signature,
                     "template": f"lessons/exercises/{s.template}",
+                    "get_template": f"sandbox grade --template {s.name}",
                     "diagnosis_codes": list(s.codes),
                 }
                 for s in specs
@@ -101,7 +127,8 @@ def _list(as_json: bool) -> int:
     for s in specs:
         print(f"{s.name:<10} ex{s.number:02d}  {s.title}")
         print(f"{'':<16}{s.signature}")
-        print(f"{'':<16}template: lessons/exercises/{s.template}")
+        print(f"{'':<16}template: {s.template}, get it with")
+        print(f"{'':<16}  sandbox grade --template {s.name}")
         print(f"{'':<16}diagnoses: {', '.join(s.codes)}")
     return 0
 
@@ -114,6 +141,7 @@ def _folder(args: argparse.Namespace) -> int:
         timeout=args.timeout,
         seed=args.seed,
         jobs=args.jobs,
+        feedback_dir=args.feedback,
     )
     if args.json:
         print_json(
@@ -121,8 +149,12 @@ def _folder(args: argparse.Namespace) -> int:
                 "exercise": result.exercise,
                 "passed": result.all_passed,
                 "csv": str(result.csv_path),
+                "feedback": None
+                if result.feedback_dir is None
+                else str(result.feedback_dir),
                 "submissions": [
                     {
+                        "student": r.student,
                         "file": r.file,
                         "score": r.score,
                         "passed": r.passed,
@@ -136,28 +168,61 @@ def _folder(args: argparse.Namespace) -> int:
             }
         )
     else:
-        width = max(len("file"), *(len(r.file) for r in result.rows))
-        print(f"{'file':<{width}}  score  diagnosis")
-        for r in result.rows:
-            if r.status == "graded":
-                what = ", ".join(r.diagnosis) or (
-                    "-" if r.passed else "(no known mistake)"
-                )
-            else:
-                what = f"ungradable: {r.message}"
-            if r.notes:
-                what += "  [imports sandbox]"
-            print(f"{r.file:<{width}}  {r.score:5.2f}  {what}")
-        n_pass = sum(r.passed for r in result.rows)
-        print(
-            f"{n_pass} of {len(result.rows)} passed; CSV written to {result.csv_path}"
-        )
+        _print_folder(result)
     return 0 if result.all_passed else 1
+
+
+def _print_folder(result: FolderGrade) -> None:
+    """The class table: one line per student, then the count of students."""
+    width = max(len("file"), *(len(r.file) for r in result.rows))
+    print(f"{'file':<{width}}  score  diagnosis")
+    for r in result.rows:
+        if r.status == "graded":
+            what = ", ".join(r.diagnosis) or ("-" if r.passed else "(no known mistake)")
+        elif r.status == "missing":
+            what = f"not graded: {r.message}"
+        else:
+            what = f"ungradable: {r.message}"
+        if r.notes:
+            what += "  [imports sandbox]"
+        print(f"{r.file:<{width}}  {r.score:5.2f}  {what}")
+    n = len(result.rows)
+    n_pass = sum(r.passed for r in result.rows)
+    n_missing = sum(r.status == "missing" for r in result.rows)
+    missing = f", {n_missing} without a gradable file" if n_missing else ""
+    print(
+        f"{n_pass} of {n} student{'s' if n != 1 else ''} passed{missing}; "
+        f"CSV written to {result.csv_path}"
+    )
+    if result.feedback_dir is not None:
+        print(f"{n} feedback files written to {result.feedback_dir}")
+
+
+def _template(args: argparse.Namespace) -> int:
+    spec = get_exercise(args.template)
+    text = (
+        importlib.resources.files("lessons.exercises")
+        .joinpath(spec.template)
+        .read_text(encoding="utf-8")
+    )
+    out = args.output if args.output is not None else Path(spec.template)
+    if out.is_dir():
+        out = out / spec.template
+    if out.exists():
+        raise GradingError(
+            f"{out}: exists; not overwritten (choose another name with -o FILE)"
+        )
+    atomic_write_text(out, text)
+    print(f"wrote {out}: fill in {spec.signature.split('(')[0]}, then run")
+    print(f"  sandbox grade {spec.name} {out}")
+    return 0
 
 
 def run(args: argparse.Namespace) -> int:
     if args.list:
         return _list(args.json)
+    if args.template is not None:
+        return _template(args)
     if args.exercise is None or args.path is None:
         raise GradingError(
             "expected EXERCISE and STUDENT_FILE (or a folder); exercises: "

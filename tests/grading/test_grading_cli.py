@@ -188,7 +188,8 @@ def test_exit_2_with_json_still_prints_json(capsys, syntax_error):
 
 
 def test_unknown_exercise_and_missing_arguments(capsys):
-    with pytest.raises(GradingError, match=r"unknown exercise 'link-dh'; expected"):
+    unknown = r"unknown exercise 'link-dh' \(did you mean 'link-sdh'\?\); expected"
+    with pytest.raises(GradingError, match=unknown):
         get_exercise("link-dh")
     code, _, err = _run(capsys, "link-dh", RIGHT / "link-sdh.py")
     assert code == 2 and "unknown exercise 'link-dh'" in err
@@ -324,7 +325,7 @@ def test_folder_table_and_csv(tmp_path, capsys):
     assert lines[3].startswith("carol.py") and "ungradable" in lines[3]
     assert lines[4].split() == ["dave/ex02_link_mdh.py", "0.21", "alpha-sign"]
     csv_path = tmp_path / "grades_link-mdh.csv"
-    assert lines[5] == f"1 of 4 passed; CSV written to {csv_path}"
+    assert lines[5] == f"1 of 4 students passed; CSV written to {csv_path}"
     with csv_path.open() as fh:
         rows = list(csv.DictReader(fh))
     assert [r["file"] for r in rows] == [

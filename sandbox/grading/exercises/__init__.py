@@ -6,6 +6,7 @@ the template a student fills in is ``lessons/exercises/<same file name>``.
 
 from __future__ import annotations
 
+import difflib
 import importlib
 
 from sandbox.errors import GradingError
@@ -47,7 +48,9 @@ def get_exercise(name: str) -> ExerciseSpec:
     for spec in all_exercises():
         if spec.name == name:
             return spec
+    close = difflib.get_close_matches(str(name), exercise_names(), n=1, cutoff=0.6)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
     raise GradingError(
-        f"unknown exercise {name!r}; expected one of "
+        f"unknown exercise {name!r}{hint}; expected one of "
         f"{', '.join(exercise_names())} (see 'sandbox grade --list')"
     )
