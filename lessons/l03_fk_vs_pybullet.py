@@ -28,10 +28,10 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-import pybullet as pb
 
 import sandbox
 from sandbox import bullet, compare, dh, plot, spatial, units, urdf
+from sandbox.bullet import pb
 from sandbox.lesson import Narrator
 
 ROBOT = "ur5"

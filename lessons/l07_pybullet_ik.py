@@ -32,11 +32,10 @@ import functools
 import time
 
 import numpy as np
-import pybullet as pb
 
 import sandbox
 from sandbox import dh, ik, plot, spatial
-from sandbox.bullet import BulletArm
+from sandbox.bullet import BulletArm, pb
 from sandbox.errors import BulletError
 from sandbox.ik import pybullet_ik
 from sandbox.lesson import Narrator

@@ -90,6 +90,8 @@ def _import_pybullet() -> ModuleType:
         os.close(saved)
 
 
+#: The pybullet module, imported without its banner: every module of the
+#: sandbox (and the lessons) takes it from here, never ``import pybullet``.
 pb = _import_pybullet()
 
 

@@ -21,6 +21,7 @@ __all__ = [
     "GradingError",
     "OutputError",
     "UnitError",
+    "UnitWarning",
 ]
 
 
@@ -62,3 +63,14 @@ class OutputError(SandboxError, OSError):
 
 class UnitError(SandboxError, ValueError):
     """A unit name, a pi expression or an encoder setting is not valid."""
+
+
+class UnitWarning(SandboxError, UserWarning):
+    """A value that looks like it is in the wrong unit (degrees in a radian
+    field, millimetres in a metre field).
+
+    A warning by default; ``strict=True`` (``--strict`` on the command line)
+    turns it into an error.  Being a :class:`SandboxError` too, it then stops
+    the CLI with one line and exit code 2.  The policy is
+    :mod:`sandbox.units` (``ANGLE_PLAUSIBLE_RAD`` and its siblings).
+    """

@@ -29,11 +29,16 @@ from sandbox.dh import CONVENTIONS, JOINT_KINDS, DHLink, DHRobot
 from sandbox.errors import TableError
 from sandbox.spatial import rpy_from_matrix
 from sandbox.units import (
+    ANGLE_PLAUSIBLE_RAD,
     ANGLE_UNITS,
     LENGTH_UNITS,
+    QLIM_PLAUSIBLE_RAD,
+    check_plausible_angle,
+    check_plausible_length,
     m_from_length,
     parse_pi,
     rad_from_angle,
+    strict_units,
 )
 
 if sys.version_info >= (3, 11):
@@ -55,6 +60,8 @@ _TOP_KEYS = ("name", "convention", "source", "units", "links", "tool", "base")
 _LINK_KEYS = ("a", "alpha", "d", "theta", "type", "qlim", "vmax", "amax")
 _UNIT_KEYS = ("length", "angle")
 _POSE_KEYS = ("xyz", "rpy")
+#: Per-link rates: not held to the units policy (a rate may exceed a turn).
+_RATE_KEYS = ("vmax", "amax", "jmax")
 
 
 # -- built-ins -------------------------------------------------------------------
@@ -78,24 +85,40 @@ def list_robots() -> list[str]:
     return sorted(_robot_files())
 
 
-def load_robot(robot: str | os.PathLike[str]) -> DHRobot:
+def load_robot(robot: str | os.PathLike[str], *, strict: bool = False) -> DHRobot:
     """Load a built-in arm by name, or a table file by path.
 
     Parameters
     ----------
     robot : str or path
-        A name from :func:`list_robots` (``"ur5"``) or a ``.toml`` file.
+        A name from :func:`list_robots` (``"ur5"``, in any case: ``"UR5"``)
+        or a ``.toml`` file.
+    strict : bool
+        Values that look like the wrong unit (the policy of
+        :mod:`sandbox.units`) raise :class:`~sandbox.errors.UnitWarning`
+        instead of warning.
 
     Raises
     ------
     TableError
         Unknown name, missing file, or a malformed table.
 
+    Warns
+    -----
+    UnitWarning
+        A value that looks like degrees in a radian field, or millimetres in
+        a metre field (an error with ``strict=True``).
+
     Examples
     --------
     >>> load_robot("ur5").n
     6
     """
+    with strict_units(strict):
+        return _load_robot(robot)
+
+
+def _load_robot(robot: str | os.PathLike[str]) -> DHRobot:
     if not isinstance(robot, (str, os.PathLike)):
         raise TableError(
             f"robot: expected a built-in name or a path to a .toml table, got "
@@ -108,9 +131,11 @@ def load_robot(robot: str | os.PathLike[str]) -> DHRobot:
             f"robot: expected a built-in name ({', '.join(sorted(builtins))}) or "
             f"a path to a .toml table, got {text!r}"
         )
+    path = Path(text)
+    if text not in builtins and text.lower() in builtins and not path.exists():
+        text = text.lower()  # messages call the arm 'UR5'; the name is 'ur5'
     if text in builtins:
         return loads(builtins[text].read_text(encoding="utf-8"), f"robots/{text}.toml")
-    path = Path(text)
     if path.is_file():
         try:
             content = path.read_text(encoding="utf-8")
@@ -165,19 +190,36 @@ class _Reader:
                     field, f"expected a number in the length unit, got {value!r}"
                 )
             try:
-                return parse_pi(value)
+                si = parse_pi(value)
             except ValueError as exc:
                 raise self.fail(field, str(exc)) from None
+            self.plausible(si, field, "rad", angle)
+            return si
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             kind = "a number or a pi expression such as 'pi/2'" if angle else "a number"
             raise self.fail(field, f"expected {kind}, got {value!r}")
         if not math.isfinite(value):
             raise self.fail(field, f"expected a finite number, got {value!r}")
-        return (
+        si = (
             rad_from_angle(float(value), unit)
             if angle
             else m_from_length(float(value), unit)
         )
+        self.plausible(si, field, unit, angle)
+        return si
+
+    def plausible(self, si: float, field: str, unit: str, angle: bool) -> None:
+        """The units policy (:mod:`sandbox.units`) on a value read in SI."""
+        if field.endswith(_RATE_KEYS):
+            return  # a rate may exceed a turn or a few metres per second
+        where = f"{self.where}, {field}"
+        if angle and unit == "rad":
+            bound = QLIM_PLAUSIBLE_RAD if ".qlim" in field else ANGLE_PLAUSIBLE_RAD
+            check_plausible_angle(
+                si, where, 'set angle = "deg" under [units]', bound=bound
+            )
+        elif not angle and unit == "m":
+            check_plausible_length(si, where, 'set length = "mm" under [units]')
 
     def pose(
         self, table: Any, field: str, lunit: str, aunit: str
@@ -199,7 +241,7 @@ class _Reader:
         return pose_from_xyz_rpy(parts[0], parts[1])
 
 
-def loads(text: str, where: str = "<table>") -> DHRobot:
+def loads(text: str, where: str = "<table>", *, strict: bool = False) -> DHRobot:
     """Build a robot from the text of a TOML DH table.
 
     Parameters
@@ -208,11 +250,23 @@ def loads(text: str, where: str = "<table>") -> DHRobot:
         The file content.
     where : str
         The file name to put in error messages.
+    strict : bool
+        Values that look like the wrong unit raise instead of warning.
 
     Raises
     ------
     TableError
+
+    Warns
+    -----
+    UnitWarning
+        A value that looks like the wrong unit (see :mod:`sandbox.units`).
     """
+    with strict_units(strict):
+        return _loads(text, where)
+
+
+def _loads(text: str, where: str) -> DHRobot:
     if not isinstance(text, str):
         raise TableError(
             f"{where}: expected the TOML text as a str, got {type(text).__name__}"

@@ -5,23 +5,48 @@ entering or leaving (table files, CLI flags such as ``--deg``, encoder counts)
 is converted here and nowhere else.
 
 Owns: the declared-unit tables, a safe parser for expressions in ``pi``
-(``"pi/2"``, ``"-3*pi/4"``) built on :mod:`ast` with a whitelist, and the
-encoder-count converter.  Does not own: reading files (``sandbox.tables``).
+(``"pi/2"``, ``"-3*pi/4"``) built on :mod:`ast` with a whitelist, the
+encoder-count converter, and the one plausibility policy for units applied
+at every door (below).  Does not own: reading files (``sandbox.tables``).
+
+Plausibility policy
+-------------------
+The classic porting mistake is a value in degrees (or millimetres) where
+radians (or metres) are expected, which no formula rejects.  Every door
+(table files, CLI flags, waypoint CSVs, the MATLAB reader, IK targets) checks
+the values it reads in radians or metres against these bounds and warns with
+:class:`~sandbox.errors.UnitWarning`, naming the field, the value, the likely
+unit and the fix:
+
+* an angle in a radian field beyond :data:`ANGLE_PLAUSIBLE_RAD` (one turn;
+  a DH twist or offset, an rpy angle, a joint value) looks like degrees; a
+  joint limit may span more than one turn (multi-turn wrists: ABB's IRB 140
+  axis 6 is +-400 deg), so limits are held to :data:`QLIM_PLAUSIBLE_RAD`;
+* a length in a metre field beyond :data:`LENGTH_PLAUSIBLE_M` looks like
+  millimetres (the largest serial arms reach under 5 m);
+* an IK target beyond the arm's reach by more than
+  :data:`REACH_MM_FACTOR` looks like millimetres.
+
+``strict=True`` (``--strict`` on the command line) turns the warnings into
+errors: ``UnitWarning`` is also a ``SandboxError``, so the CLI stops with one
+line and exit code 2.
 """
 
 from __future__ import annotations
 
 import ast
+import contextlib
 import math
 import operator
-from collections.abc import Callable
+import warnings
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from decimal import Decimal
 
 import numpy as np
 import numpy.typing as npt
 
-from sandbox.errors import UnitError
+from sandbox.errors import UnitError, UnitWarning
 
 __all__ = [
     "LENGTH_UNITS",
@@ -32,8 +57,27 @@ __all__ = [
     "rad_from_deg",
     "deg_from_rad",
     "looks_like_degrees",
+    "ANGLE_PLAUSIBLE_RAD",
+    "QLIM_PLAUSIBLE_RAD",
+    "LENGTH_PLAUSIBLE_M",
+    "REACH_MM_FACTOR",
+    "check_plausible_angle",
+    "check_plausible_length",
+    "strict_units",
     "EncoderConverter",
 ]
+
+#: [rad] An angle in a radian field beyond one turn looks like degrees.
+ANGLE_PLAUSIBLE_RAD = 2 * math.pi
+#: [rad] Joint limits may span more than a turn (multi-turn wrists), not two.
+QLIM_PLAUSIBLE_RAD = 4 * math.pi
+#: [m] A length in a metre field beyond this looks like millimetres.
+LENGTH_PLAUSIBLE_M = 5.0
+#: A target this many times beyond the reach looks like millimetres (a metre
+#: target given in mm is 1000 times too far; a near miss is just unreachable).
+REACH_MM_FACTOR = 20.0
+#: Rounding slack of the bounds above (a limit of exactly 2*pi is fine).
+_SLACK = 1e-9
 
 #: Declared length units: the power of ten that takes them to metres.
 LENGTH_UNITS: dict[str, int] = {"m": 0, "mm": -3}
@@ -174,6 +218,84 @@ def looks_like_degrees(q: npt.ArrayLike, revolute: npt.ArrayLike) -> bool:
     q = np.asarray(q, dtype=np.float64)
     mask = np.broadcast_to(np.asarray(revolute, dtype=bool), q.shape)
     return bool(np.any(np.abs(q[mask]) > 2 * math.pi + 1e-9))
+
+
+def check_plausible_angle(
+    value: float, where: str, fix: str, bound: float = ANGLE_PLAUSIBLE_RAD
+) -> None:
+    """Warn when ``value`` [rad] looks like degrees (beyond ``bound``).
+
+    Parameters
+    ----------
+    value : float
+        The angle as read, in radians.
+    where : str
+        The field, named as the user wrote it (``"ur5.toml, links[1].alpha"``).
+    fix : str
+        What to do if it is in degrees (``'set angle = "deg" under [units]'``).
+
+    Warns
+    -----
+    UnitWarning
+        An error instead under :func:`strict_units` (or ``-W error``).
+
+    Examples
+    --------
+    >>> check_plausible_angle(1.5708, "alpha", "use radians")  # no warning
+    """
+    if math.isfinite(value) and abs(value) > bound + _SLACK:
+        warnings.warn(
+            UnitWarning(
+                f"{where} = {value:g} rad is beyond {bound / math.pi:g}*pi: it "
+                f"looks like degrees ({value:g} deg = "
+                f"{value * ANGLE_UNITS['deg']:.4g} rad); if it is, {fix}"
+            ),
+            stacklevel=2,
+        )
+
+
+def check_plausible_length(
+    value: float, where: str, fix: str, bound: float = LENGTH_PLAUSIBLE_M
+) -> None:
+    """Warn when ``value`` [m] looks like millimetres (beyond ``bound``).
+
+    Parameters are those of :func:`check_plausible_angle`, in metres.
+
+    Examples
+    --------
+    >>> check_plausible_length(0.089159, "d", "use metres")  # no warning
+    """
+    if math.isfinite(value) and abs(value) > bound + _SLACK:
+        warnings.warn(
+            UnitWarning(
+                f"{where} = {value:g} m is beyond {bound:g} m: it looks like "
+                f"millimetres ({value:g} mm = {value / 1000:g} m); if it is, {fix}"
+            ),
+            stacklevel=2,
+        )
+
+
+@contextlib.contextmanager
+def strict_units(enabled: bool = True) -> Iterator[None]:
+    """Context in which a :class:`~sandbox.errors.UnitWarning` is an error.
+
+    ``strict=True`` of the readers and ``--strict`` of the command line use
+    it; with ``enabled=False`` it leaves the warning filters as they are.
+
+    Examples
+    --------
+    >>> with strict_units():
+    ...     check_plausible_angle(90.0, "alpha", "declare degrees")
+    Traceback (most recent call last):
+    ...
+    sandbox.errors.UnitWarning: alpha = 90 rad is beyond 2*pi: ...
+    """
+    if not enabled:
+        yield
+        return
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UnitWarning)
+        yield
 
 
 @dataclass(frozen=True)

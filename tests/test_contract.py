@@ -98,7 +98,7 @@ def test_cli_fk_json(capsys):
 
 def test_cli_fk_warns_about_degrees(capsys):
     code, _, err = run_cli(capsys, "fk", "ur5", "0", "90", "0", "0", "0", "0")
-    assert code == 0 and "look like degrees" in err
+    assert code == 0 and "looks like degrees" in err
 
 
 @pytest.mark.parametrize(

@@ -273,9 +273,7 @@ def fk_single_cases(robot_name: str = "ur5") -> list[BenchCase]:
 
 
 def _bullet_fk_cases(robot: dh.DHRobot, q: npt.NDArray[np.float64]) -> list[BenchCase]:
-    import pybullet as pb
-
-    from sandbox.bullet import BulletArm
+    from sandbox.bullet import BulletArm, pb
 
     arm = BulletArm(robot, visuals=False).__enter__()
     cid, body, joints, ee = arm.client, arm.body, list(arm.joint_indices), arm.ee_index
@@ -525,9 +523,7 @@ def _bullet_ik_cases(robot: Any, T: Any, pose_error: Any) -> list[BenchCase]:
     rates are judged the same way: our FK within 1e-6 m and 1e-6 rad, inside
     the joint limits.
     """
-    import pybullet as pb
-
-    from sandbox.bullet import BulletArm
+    from sandbox.bullet import BulletArm, pb
     from sandbox.ik.pybullet_ik import DEFAULT_MAX_ITER, DEFAULT_THRESHOLD, bullet_ik
     from sandbox.spatial import quat_xyzw_from_matrix
 

@@ -12,11 +12,14 @@ function; this module only assembles them and maps errors to exit codes:
 from __future__ import annotations
 
 import argparse
+import difflib
 import importlib
+import os
 import sys
+import warnings
 from collections.abc import Sequence
 
-from sandbox.errors import SandboxError
+from sandbox.errors import SandboxError, UnitWarning
 
 __all__ = ["main"]
 
@@ -40,7 +43,24 @@ class _Parser(argparse.ArgumentParser):
     """argparse with a one-line error (exit 2) instead of usage + error."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+        self.exit(
+            2,
+            f"{self.prog}: error: {_did_you_mean(message)} "
+            f"(see '{self.prog} --help')\n",
+        )
+
+
+def _did_you_mean(message: str) -> str:
+    """argparse's "invalid choice: 'iks' (choose from ...)" with a suggestion."""
+    if "invalid choice: '" not in message or "(choose from " not in message:
+        return message
+    given = message.split("invalid choice: '", 1)[1].split("'", 1)[0]
+    choices = [
+        c.strip().strip("'")
+        for c in message.split("(choose from ", 1)[1].rstrip(")").split(",")
+    ]
+    close = difflib.get_close_matches(given, choices, n=1, cutoff=0.6)
+    return message + (f"; did you mean {close[0]!r}?" if close else "")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -55,7 +75,13 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="Exit codes: 0 success, 1 verdict failed, 2 bad input.",
     )
     parser.add_argument(
-        "--debug", action="store_true", help="show tracebacks on errors"
+        "--debug", action="store_true", help="show tracebacks on errors (anywhere)"
+    )
+    parser.add_argument(
+        "--strict",
+        action="store_true",
+        help="values that look like the wrong unit (degrees for radians, mm "
+        "for metres) are errors, not warnings (anywhere on the line)",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMANDS:
@@ -86,22 +112,62 @@ def _parse(parser: argparse.ArgumentParser, argv: list[str]) -> argparse.Namespa
     return args
 
 
+#: Options of the whole command line, accepted anywhere on it.
+GLOBAL_FLAGS = ("--debug", "--strict")
+
+
+def _global_flags(argv: list[str]) -> tuple[list[str], dict[str, bool]]:
+    """Take ``--debug`` and ``--strict`` from anywhere before a ``--``."""
+    end = argv.index("--") if "--" in argv else len(argv)
+    flags = {f[2:]: f in argv[:end] for f in GLOBAL_FLAGS}
+    rest = [a for a in argv[:end] if a not in GLOBAL_FLAGS] + argv[end:]
+    return rest, flags
+
+
+def _show_warning(command: str):
+    def show(message, category, filename, lineno, file=None, line=None) -> None:
+        print(f"sandbox {command}: warning: {message}", file=sys.stderr)
+
+    return show
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null after a broken pipe, so that the interpreter's
+    final flush does not fail again (Python's documented recipe)."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):  # stdout without a file descriptor
+        pass
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
+    args_list, flags = _global_flags(list(sys.argv[1:] if argv is None else argv))
     parser = build_parser()
-    args = _parse(parser, list(sys.argv[1:] if argv is None else argv))
+    args = _parse(parser, args_list)
+    args.debug, args.strict = flags["debug"], flags["strict"]
     if args.command is None:
         parser.print_help()
         return 2
-    try:
-        return int(args.func(args))
-    except SandboxError as exc:
-        if args.debug:
-            raise
-        print(f"sandbox {args.command}: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print(f"sandbox {args.command}: interrupted", file=sys.stderr)
-        return 130
-    except BrokenPipeError:
-        return 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error" if args.strict else "default", UnitWarning)
+        warnings.showwarning = _show_warning(args.command)
+        try:
+            code = int(args.func(args))
+            sys.stdout.flush()  # a closed pipe shows here, not at exit
+            return code
+        except SandboxError as exc:
+            if args.debug:
+                raise
+            print(f"sandbox {args.command}: error: {exc}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt:
+            print(f"sandbox {args.command}: interrupted", file=sys.stderr)
+            return 130
+        except BrokenPipeError:
+            # The reader went away (``sandbox ... | head``): not a success, as
+            # a shell reports a process killed by SIGPIPE (128 + 13).
+            _silence_stdout()
+            return 141

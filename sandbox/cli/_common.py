@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 from typing import Any
 
 import numpy as np
@@ -14,7 +13,14 @@ import numpy.typing as npt
 from sandbox.dh import DHRobot
 from sandbox.errors import SandboxError
 from sandbox.tables import load_robot
-from sandbox.units import deg_from_rad, looks_like_degrees, rad_from_deg
+from sandbox.units import (
+    ANGLE_PLAUSIBLE_RAD,
+    check_plausible_angle,
+    check_plausible_length,
+    deg_from_rad,
+    looks_like_degrees,
+    rad_from_deg,
+)
 
 ROBOT_HELP = "built-in name (see 'sandbox robots') or path to a .toml DH table"
 
@@ -42,11 +48,10 @@ def joint_values(
     if deg:
         q = np.where(revolute, rad_from_deg(q), q)
     elif looks_like_degrees(q, revolute):
-        print(
-            "sandbox: warning: revolute values beyond 2*pi look like degrees; "
-            "add --deg if they are",
-            file=sys.stderr,
-        )
+        first = int(np.flatnonzero(revolute & (np.abs(q) > ANGLE_PLAUSIBLE_RAD))[0])
+        check_plausible_angle(q[first], f"q{first + 1}", "add --deg")
+    for i in np.flatnonzero(~revolute):
+        check_plausible_length(q[i], f"q{i + 1} (prismatic)", "give metres")
     return q
 
 

@@ -18,7 +18,7 @@ from sandbox.cli._common import add_robot, format_q, print_json, robot_from
 from sandbox.errors import NoClosedForm, SandboxError
 from sandbox.spatial import pose_error
 from sandbox.tables import pose_from_xyz_rpy
-from sandbox.units import rad_from_deg
+from sandbox.units import check_plausible_angle, check_plausible_length, rad_from_deg
 
 METHODS = ("analytic", "numeric", "pybullet")
 
@@ -75,10 +75,19 @@ def _solve(method, robot, T, q0, tol, seed):
     """(solutions (k, n), reason, seconds) of one method."""
     t0 = time.perf_counter()
     if method == "analytic":
-        from sandbox.ik.closed_form import analytic
+        from sandbox.ik.closed_form import analytic_info
 
-        Q = analytic(robot, T)
-        reason = "" if len(Q) else "no closed-form solution within the joint limits"
+        info = analytic_info(robot, T)
+        Q = info.q
+        if len(Q):
+            reason = ""
+        elif info.dropped:
+            reason = (
+                f"{info.dropped} closed-form solution(s), all outside the joint "
+                "limits (dropped)"
+            )
+        else:
+            reason = "no closed-form solution: the target is outside the workspace"
     elif method == "numeric":
         from sandbox.ik.numerical import numeric
 
@@ -109,6 +118,11 @@ def _has_closed_form(robot) -> bool:
 
 def run(args: argparse.Namespace) -> int:
     robot = robot_from(args)
+    distance = float(np.linalg.norm(args.xyz))
+    check_plausible_length(distance, "--xyz distance from the base", "give metres")
+    if not args.deg:
+        for name, value in zip(("roll", "pitch", "yaw"), args.rpy, strict=True):
+            check_plausible_angle(value, f"--rpy {name}", "add --deg")
     rpy = rad_from_deg(args.rpy) if args.deg else np.array(args.rpy)
     T = pose_from_xyz_rpy(args.xyz, rpy)
     if not (np.isfinite(args.tol) and args.tol > 0):

@@ -37,10 +37,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-import pybullet as pb
 
 from sandbox._checks import check_pose
-from sandbox.bullet import BulletArm
+from sandbox.bullet import BulletArm, pb
 from sandbox.dh import DHRobot
 from sandbox.errors import BulletError
 from sandbox.ik.result import IKResult

@@ -25,7 +25,15 @@ import numpy.typing as npt
 
 from sandbox._io import atomic_write_text
 from sandbox.errors import TrajectoryError
-from sandbox.units import EncoderConverter, deg_from_rad, rad_from_deg
+from sandbox.units import (
+    ANGLE_PLAUSIBLE_RAD,
+    LENGTH_PLAUSIBLE_M,
+    EncoderConverter,
+    check_plausible_angle,
+    check_plausible_length,
+    deg_from_rad,
+    rad_from_deg,
+)
 
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot
@@ -114,7 +122,29 @@ def read_waypoints(
             values[k, j] = v
     if deg:
         values = np.where(~robot.is_prismatic, rad_from_deg(values), values)
+    else:
+        _check_units(name, rows, values, robot)
     return values
+
+
+def _check_units(name: str, rows: list, values: np.ndarray, robot: DHRobot) -> None:
+    """The units policy (:mod:`sandbox.units`): the first value that looks like
+    degrees (or millimetres) is named with its line and column.  A value
+    outside the joint limits is left to the limits check, whose one error
+    line carries the same hint."""
+    revolute = ~robot.is_prismatic
+    qlim = robot.qlim
+    for k, (lineno, _) in enumerate(rows[1:]):
+        for j in range(robot.n):
+            if not qlim[j, 0] <= values[k, j] <= qlim[j, 1]:
+                continue
+            where = f"{name}, line {lineno}, column q{j + 1}"
+            if revolute[j] and abs(values[k, j]) > ANGLE_PLAUSIBLE_RAD:
+                check_plausible_angle(values[k, j], where, "add --deg")
+                return
+            if not revolute[j] and abs(values[k, j]) > LENGTH_PLAUSIBLE_M:
+                check_plausible_length(values[k, j], where, "give metres")
+                return
 
 
 def write_csv(

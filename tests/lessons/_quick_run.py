@@ -25,8 +25,8 @@ def run_quick(module: str, out: Path, timeout: float) -> dict[str, Any]:
 
     Returns a dict with ``proc`` (the CompletedProcess), ``code`` (what
     ``main`` returned), ``pyplot`` (whether pyplot got imported),
-    ``summary`` (its summary.json), ``out`` and ``noise`` (stderr lines other
-    than PyBullet's build-time banner).
+    ``summary`` (its summary.json), ``out`` and ``noise`` (stderr lines;
+    PyBullet's build-time banner counts: the sandbox imports it silenced).
     """
     proc = subprocess.run(
         [sys.executable, "-W", "error", "-c", _RUNNER, module, str(out)],
@@ -43,9 +43,7 @@ def run_quick(module: str, out: Path, timeout: float) -> dict[str, Any]:
         "pyplot": result["pyplot"],
         "summary": json.loads((out / "summary.json").read_text()),
         "out": out,
-        "noise": [
-            ln for ln in proc.stderr.splitlines() if "pybullet build time" not in ln
-        ],
+        "noise": proc.stderr.splitlines(),
     }
 
 
@@ -64,7 +62,7 @@ def assert_every_claim_holds(run: dict[str, Any], at_least: int) -> None:
 
 def assert_no_pyplot_and_no_noise(run: dict[str, Any]) -> None:
     assert not run["pyplot"], "the lesson imported matplotlib.pyplot"
-    # pybullet prints its build time on import; nothing else may appear
+    # nothing may appear, PyBullet's "build time" banner included
     assert not run["noise"], run["proc"].stderr
 
 

@@ -68,6 +68,22 @@ def make_files(folder: Path) -> dict[str, Path]:
             UR5_TEXT.replace('convention = "standard"', 'convention = "sdh"', 1),
         ),
         "nolinks_toml": ("nolinks.toml", 'name = "x"\nconvention = "standard"\n'),
+        "rad90_toml": (
+            "rad90.toml",
+            UR5_TEXT.replace('alpha = "pi/2"', "alpha = 90", 1),
+        ),
+        "wp_degrees_wide": (  # within +-4 pi limits, but degrees all the same
+            "wp_degrees_wide.csv",
+            f"{UR5_HEADER}\n0,0,0,0,0,0\n0,0,0,0,0,9\n",
+        ),
+        "wide_toml": (
+            "wide.toml",
+            UR5_TEXT.replace('qlim = ["-2*pi", "2*pi"]', 'qlim = ["-4*pi", "4*pi"]'),
+        ),
+        "mm_in_m_toml": (
+            "mm_in_m.toml",
+            UR5_TEXT.replace("d = 0.089159", "d = 89.159", 1),
+        ),
         "wp_good": ("good.csv", f"{UR5_HEADER}\n0,0,0,0,0,0\n0.5,-0.5,0.5,0,0,0\n"),
         "wp_panda": (
             "panda.csv",
@@ -143,6 +159,7 @@ def make_files(folder: Path) -> dict[str, Path]:
     files["missing_m"] = folder / "missing.m"
     files["out"] = folder / "out"
     files["a_file"] = folder / "a_file.txt"
+    files["out_csv"] = folder / "out" / "traj.csv"
     files["a_file"].write_text("not a folder\n", encoding="utf-8")
     return files
 
@@ -204,7 +221,7 @@ CLI_CASES: list[CliCase] = [
     _c("fk-string", "fk ur5 0 0 zero 0 0 0", 2, r"invalid float value: 'zero'"),
     _c("fk-nan", "fk ur5 0 nan 0 0 0 0", 2, r"finite"),
     _c("fk-inf", "fk ur5 0 0 0 inf 0 0", 2, r"finite"),
-    _c("fk-degrees", "fk ur5 90 -45 30 0 0 0", 0, r"look like degrees.*--deg"),
+    _c("fk-degrees", "fk ur5 90 -45 30 0 0 0", 0, r"looks like degrees.*--deg"),
     _c("fk-unknown-robot", ("fk", "uR-5", *ZERO6), 2, r"unknown robot 'uR-5'"),
     _c("fk-png-robot", ("fk", "{png}", *ZERO6), 2, r"robot\.png"),
     _c("fk-dir-robot", ("fk", "{dir}", *ZERO6), 2, r"is a folder"),
@@ -486,6 +503,70 @@ CLI_CASES: list[CliCase] = [
         r"invalid choice: 'everything'",
     ),
     _c("bench-extra", "bench ur5", 2, r"unrecognized arguments: ur5"),
+    # -- the units policy at every door (warn; --strict anywhere makes it exit 2)
+    _c(
+        "show-alpha-90-rad",
+        "show {rad90_toml}",
+        0,
+        r"alpha = 90 rad .*looks like degrees.*angle = \"deg\" under \[units\]",
+    ),
+    _c(
+        "show-alpha-90-strict",
+        "show {rad90_toml} --strict",
+        2,
+        r"rad90\.toml, links\[0\] \(joint 1\)\.alpha = 90 rad",
+    ),
+    _c(
+        "show-d-mm-in-m",
+        "show {mm_in_m_toml}",
+        0,
+        r"d = 89\.159 m .*millimetres.*length = \"mm\" under \[units\]",
+    ),
+    _c(
+        "ik-rpy-degrees",
+        "ik ur5 --xyz 0.3 0.2 0.4 --rpy 180 0 0",
+        0,
+        r"--rpy roll = 180 rad .*looks like degrees.*--deg",
+    ),
+    _c(
+        "ik-xyz-mm",
+        "ik ur5 --xyz 300 200 400 --rpy 0 0 0",
+        1,
+        r"--xyz distance from the base = 538\.516 m .*millimetres.*give metres",
+    ),
+    _c(
+        "ik-xyz-mm-strict",
+        "--strict ik ur5 --xyz 300 200 400 --rpy 0 0 0",
+        2,
+        r"538\.516 m .*millimetres",
+    ),
+    _c(
+        "fk-degrees-strict",
+        "fk ur5 90 -45 30 0 0 0 --strict",
+        2,
+        r"q1 = 90 rad .*--deg",
+    ),
+    _c(
+        "ik-unreachable-reason",
+        "ik ur5 --xyz 3 0 0 --rpy 0 0 0",
+        1,
+        r"outside the workspace",
+    ),
+    _c(
+        "traj-degrees-within-limits",
+        "traj {wide_toml} {wp_degrees_wide} --vmax 1 --amax 2 -o {out_csv}",
+        0,
+        r"wp_degrees_wide\.csv, line 3, column q6 = 9 rad .*--deg",
+    ),
+    # -- CLI habits: names in any case, suggestions for typos
+    _c("show-upper-case-name", "show UR5", 0, r"UR5 +\(6 joints"),
+    _c("command-typo", "iks ur5", 2, r"invalid choice: 'iks'.*did you mean 'ik'\?"),
+    _c(
+        "grade-exercise-typo",
+        "grade fkin {wp_good}",
+        2,
+        r"unknown exercise 'fkin' \(did you mean 'fkine'\?\)",
+    ),
 ]
 
 IDS = [case.id for case in CLI_CASES]
