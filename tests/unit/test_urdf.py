@@ -23,7 +23,8 @@ import sandbox
 from sandbox.cli import main
 from sandbox.dh import DHLink, DHRobot
 from sandbox.spatial import random_rotation
-from sandbox.urdf import _num, rpy_from_matrix, to_urdf
+from sandbox.urdf import rpy_from_matrix, to_urdf
+from sandbox.urdf._export import _num
 from tests.strategies import dh_robot
 from tests.tolerances import ROT_ATOL_RAD
 

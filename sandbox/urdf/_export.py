@@ -2,7 +2,7 @@
 
 Owns :func:`to_urdf` (the public contract) and the small pieces it needs
 (plain-float formatting, visual segments; roll-pitch-yaw comes from
-:func:`sandbox.spatial.rpy_from_matrix`, re-exported here).  Does
+:func:`sandbox.spatial.rpy_from_matrix`, re-exported by the package).  Does
 not own loading the URDF into PyBullet (:mod:`sandbox.bullet`) or comparing
 the two (:mod:`sandbox.compare`).
 
@@ -63,9 +63,9 @@ import numpy.typing as npt
 
 from sandbox._checks import check_robot
 from sandbox.dh import DHRobot, mdh_transform, sdh_transform
-from sandbox.spatial import rpy_from_matrix  # re-exported: sandbox.urdf.rpy_from_matrix
+from sandbox.spatial import rpy_from_matrix
 
-__all__ = ["to_urdf", "rpy_from_matrix", "DEFAULT_EFFORT", "DEFAULT_VELOCITY"]
+__all__ = ["to_urdf", "DEFAULT_EFFORT", "DEFAULT_VELOCITY"]
 
 #: Placeholder joint effort limits written when the table has none [N m, N].
 DEFAULT_EFFORT = {"revolute": 100.0, "prismatic": 1000.0}
