@@ -21,6 +21,7 @@ __all__ = [
     "GradingError",
     "OutputError",
     "UnitError",
+    "UrdfError",
 ]
 
 
@@ -62,3 +63,7 @@ class OutputError(SandboxError, OSError):
 
 class UnitError(SandboxError, ValueError):
     """A unit name, a pi expression or an encoder setting is not valid."""
+
+
+class UrdfError(SandboxError, ValueError):
+    """A URDF cannot be read as a serial chain: names file, joint or link."""

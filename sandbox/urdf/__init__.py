@@ -18,5 +18,22 @@ from __future__ import annotations
 
 from sandbox.spatial import rpy_from_matrix  # re-exported: sandbox.urdf.rpy_from_matrix
 from sandbox.urdf._export import DEFAULT_EFFORT, DEFAULT_VELOCITY, to_urdf
+from sandbox.urdf._extract import (
+    CONTINUOUS_LIMIT,
+    FkCheck,
+    UrdfImport,
+    from_urdf,
+    import_urdf,
+)
 
-__all__ = ["to_urdf", "rpy_from_matrix", "DEFAULT_EFFORT", "DEFAULT_VELOCITY"]
+__all__ = [
+    "to_urdf",
+    "rpy_from_matrix",
+    "DEFAULT_EFFORT",
+    "DEFAULT_VELOCITY",
+    "from_urdf",
+    "import_urdf",
+    "UrdfImport",
+    "FkCheck",
+    "CONTINUOUS_LIMIT",
+]
