@@ -32,6 +32,7 @@ COMMANDS = (
     "lesson",
     "grade",
     "import_matlab",
+    "import_urdf",
     "bench",
 )
 

@@ -7,7 +7,7 @@ import argparse
 import numpy as np
 
 from sandbox.cli._common import add_robot, print_json, robot_from
-from sandbox.dh import convert
+from sandbox.dh import DHRobot, convert
 from sandbox.tables import dumps, list_robots, load_robot, xyz_rpy_from_pose
 from sandbox.units import deg_from_rad
 
@@ -104,6 +104,12 @@ def run_show(args: argparse.Namespace) -> int:
             }
         )
         return 0
+    print_table(robot)
+    return 0
+
+
+def print_table(robot: DHRobot) -> None:
+    """Print a table as ``sandbox show`` does: rows, limits, base and tool."""
     print(f"{robot.name}  ({robot.n} joints, {robot.convention} DH)")
     if robot.source:
         print(f"source: {robot.source}")
@@ -144,4 +150,3 @@ def run_show(args: argparse.Namespace) -> int:
                 f"{key}: xyz = {np.round(xyz, 6).tolist()} m, "
                 f"rpy = {np.round(deg_from_rad(rpy), 3).tolist()} deg"
             )
-    return 0

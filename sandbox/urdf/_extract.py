@@ -119,6 +119,10 @@ def _snap(value: float, angle: bool) -> float:
         value = k * step if angle else 0.0
     if angle and value <= -math.pi + _SNAP:
         value = math.pi
+    # 0.10699999999999998 -> 0.107: a few ulps of the product of transforms.
+    short = round(value, 12)
+    if abs(short - value) <= 4 * math.ulp(max(1.0, abs(value))):
+        value = short
     return float(value) + 0.0
 
 
