@@ -85,9 +85,12 @@ def common_normal(a_pt: Vec, a_dir: Vec, b_pt: Vec, b_dir: Vec) -> Pair:
     v = foot_b - foot_a
     dist = float(np.linalg.norm(v))
     far = max(abs(t_a), abs(t_b))
+    # The cross product is normal to both axes to rounding; v / dist is not
+    # when the axes nearly meet (its direction then is rounding noise).
+    x = n / s
     if dist <= MEET_M:
-        return Pair("intersecting", foot_a, foot_b, n / s, angle, far)
-    return Pair("skew", foot_a, foot_b, v / dist, angle, far)
+        return Pair("intersecting", foot_a, foot_b, x, angle, far)
+    return Pair("skew", foot_a, foot_b, x if float(v @ x) >= 0 else -x, angle, far)
 
 
 def frame(origin: Vec, x: Vec, z: Vec) -> Vec:

@@ -168,7 +168,10 @@ def read_urdf(source: str | Path) -> UrdfModel:
     try:
         name, links, joints = parse_urdf(text, strict_check=True)
     except (UrdfException, ValueError) as exc:
-        raise UrdfError(f"URDF {where!r}: {exc}") from None
+        raise UrdfError(
+            f"URDF {where!r}: {exc} (pytransform3d's URDF parser). Fix the file "
+            "where the message points."
+        ) from None
     out = []
     for j in joints:
         axis = np.asarray(j.joint_axis, dtype=np.float64)

@@ -32,6 +32,48 @@ ur5 = SerialLink(L, 'name', 'UR5');
 """
 
 
+def _urdf(joints: str, links: str = "a b c") -> str:
+    """A small URDF: the links named, the joints given as XML."""
+    body = "".join(f'<link name="{name}"/>' for name in links.split())
+    return f'<?xml version="1.0"?>\n<robot name="bad">{body}{joints}</robot>\n'
+
+
+def _joint(name: str, parent: str, child: str, kind: str = "revolute") -> str:
+    return (
+        f'<joint name="{name}" type="{kind}"><parent link="{parent}"/>'
+        f'<child link="{child}"/><axis xyz="0 0 1"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+    )
+
+
+URDF_CHAIN = _joint("j1", "a", "b") + _joint("j2", "b", "c")
+URDF_BAD = {
+    "urdf_notxml": ("notxml.urdf", "robot: ur5\njoints: 6\n"),
+    "urdf_nojoints": ("nojoints.urdf", _urdf("")),
+    "urdf_cycle": (
+        "cycle.urdf",
+        _urdf(_joint("j1", "a", "b") + _joint("j2", "b", "a"), "a b"),
+    ),
+    "urdf_loop": (
+        "loop.urdf",
+        _urdf(URDF_CHAIN + _joint("j3", "a", "c")),
+    ),
+    "urdf_missing_link": ("missing_link.urdf", _urdf(_joint("j1", "a", "zz"), "a")),
+    "urdf_branching": (
+        "branching.urdf",
+        _urdf(URDF_CHAIN + _joint("j3", "b", "d"), "a b c d"),
+    ),
+    "urdf_floating": (
+        "floating.urdf",
+        _urdf(_joint("free", "a", "b", "floating") + _joint("j2", "b", "c")),
+    ),
+    "urdf_only_fixed": (
+        "only_fixed.urdf",
+        _urdf(_joint("f1", "a", "b", "fixed") + _joint("f2", "b", "c", "fixed")),
+    ),
+}
+
+
 @dataclass(frozen=True)
 class CliCase:
     id: str
@@ -115,6 +157,7 @@ def make_files(folder: Path) -> dict[str, Path]:
         "m_empty": ("empty.m", ""),
         "m_garbage": ("garbage.m", "L(1) = Link([0 0 0 pi/2]\nrobot = SerialLink(\n"),
         "m_noarm": ("noarm.m", "x = 1;\ny = 2;\n"),
+        **URDF_BAD,
     }
     files = {key: folder / name for key, (name, _) in texts.items()}
     for key, (_, text) in texts.items():
@@ -478,6 +521,46 @@ CLI_CASES: list[CliCase] = [
     ),
     _c("matlab-robot-unknown", "import-matlab {m_ur5} --robot puma", 2, r"puma"),
     _c("show-convention-flag", "show ur5 --convention sdh", 2, r"sdh"),
+    # -- import-urdf -------------------------------------------------------------
+    _c("import-urdf-missing", "import-urdf {out}/none.urdf", 2, r"none\.urdf"),
+    _c("import-urdf-not-xml", "import-urdf {urdf_notxml}", 2, r"expected XML"),
+    _c("import-urdf-png", "import-urdf {png}", 2, r"robot\.png.*(XML|UTF-8)"),
+    _c("import-urdf-no-joints", "import-urdf {urdf_nojoints}", 2, r"no <joint>"),
+    _c("import-urdf-cycle", "import-urdf {urdf_cycle}", 2, r"cycle"),
+    _c("import-urdf-loop", "import-urdf {urdf_loop}", 2, r"link 'c'.*two.*loop"),
+    _c(
+        "import-urdf-missing-link",
+        "import-urdf {urdf_missing_link}",
+        2,
+        r"'zz'.*not defined",
+    ),
+    _c(
+        "import-urdf-branching",
+        "import-urdf {urdf_branching}",
+        2,
+        r"--tip LINK, one of: c, d",
+    ),
+    _c("import-urdf-floating", "import-urdf {urdf_floating}", 2, r"joint 'free'.*floating"),
+    _c("import-urdf-only-fixed", "import-urdf {urdf_only_fixed}", 2, r"only fixed"),
+    _c("import-urdf-tip", "import-urdf {urdf_branching} --tip e", 2, r"--tip 'e'"),
+    _c(
+        "import-urdf-root-below",
+        "import-urdf {urdf_branching} --root c --tip d",
+        2,
+        r"--root 'c' above --tip 'd'",
+    ),
+    _c(
+        "import-urdf-convention",
+        "import-urdf {urdf_branching} --tip c --convention craig",
+        2,
+        r"invalid choice: 'craig'",
+    ),
+    _c(
+        "import-urdf-out-under-file",
+        "import-urdf {urdf_branching} --tip c -o {a_file}/arm.toml",
+        2,
+        r"a_file\.txt",
+    ),
     # -- bench ---------------------------------------------------------------------
     _c(
         "bench-only",

@@ -61,6 +61,7 @@ def test_matrix_covers_every_command():
         "lesson",
         "grade",
         "import-matlab",
+        "import-urdf",
         "bench",
     ):
         assert commands.count(name) >= 2, name
@@ -87,6 +88,7 @@ SUBPROCESS_IDS = (
     "urdf-out-under-file",
     "grade-syntax-error",
     "ik-unreachable",
+    "import-urdf-floating",
 )
 
 
