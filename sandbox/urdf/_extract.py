@@ -284,12 +284,16 @@ def import_urdf(
     )
     check = _check(robot, chain, samples, rng)
     if not check.passed:
-        why = f" ({near[0]})" if near else ""
+        why = (
+            f" ({near[0]}, beyond double precision). Make those axes parallel in "
+            "the URDF, or clearly not."
+            if near
+            else ". Please report this file."
+        )
         raise UrdfError(
             f"URDF {model.where!r}: the extracted table misses the URDF chain by "
             f"{check.pos_max:.3g} m / {check.rot_max:.3g} rad over {samples} "
-            f"configurations, expected <= {FK_CHECK_ATOL:g}{why}. Please report "
-            "this file."
+            f"configurations, expected <= {FK_CHECK_ATOL:g}{why}"
         )
     choices = _choices(convention, at_root, root, pairs, names)
     if any(j.kind == "continuous" for j in movable):
