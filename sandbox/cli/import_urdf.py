@@ -80,9 +80,12 @@ def run(args: argparse.Namespace) -> int:
     try:
         out = save(robot, args.output)
     except OSError as exc:
-        raise SandboxError(f"cannot write {args.output} ({exc.strerror or exc})") from None
+        raise SandboxError(
+            f"cannot write {args.output} ({exc.strerror or exc})"
+        ) from None
     back = load_robot(out)
-    q = np.random.default_rng(0).uniform(*robot.qlim.T, size=(c.samples, robot.n))
+    low, high = robot.qlim[:, 0], robot.qlim[:, 1]
+    q = np.random.default_rng(0).uniform(low, high, size=(c.samples, robot.n))
     gap = float(np.abs(back.fkine(q) - robot.fkine(q)).max())
     if back.links != robot.links or gap > c.atol:  # pragma: no cover - exact I/O
         raise UrdfError(f"{out}: the written table does not load back ({gap:.2g} m)")

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from sandbox.dh import CONVENTIONS, DHLink, DHRobot
+from sandbox.dh import CONVENTIONS, Convention, DHLink, DHRobot, JointKind
 from sandbox.errors import UrdfError
 from sandbox.spatial import invert_pose, pose_error
 from sandbox.urdf._geometry import (
@@ -97,9 +97,7 @@ def _motion(j: UrdfJoint, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]
     return T
 
 
-def urdf_chain_fk(
-    chain: list[UrdfJoint], q: npt.ArrayLike
-) -> npt.NDArray[np.float64]:
+def urdf_chain_fk(chain: list[UrdfJoint], q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """``T_root_tip`` of a URDF chain, shape (N, 4, 4), for q of shape (N, n)."""
     q = np.atleast_2d(np.asarray(q, dtype=np.float64))
     T = np.broadcast_to(np.eye(4), (len(q), 4, 4)).copy()
@@ -197,9 +195,7 @@ def _near_parallel(
     return tuple(notes)
 
 
-def _check(
-    robot: DHRobot, chain: list[UrdfJoint], samples: int, rng: int
-) -> FkCheck:
+def _check(robot: DHRobot, chain: list[UrdfJoint], samples: int, rng: int) -> FkCheck:
     gen = np.random.default_rng(rng)
     low = np.array(
         [lk.qlim[0] if lk.qlim else -_PRISMATIC_SAMPLE for lk in robot.links]
@@ -221,7 +217,8 @@ def _choices(
     else:
         out.append(
             "frame 0 = frame 1 at q = 0 (joint 1 is not on the root's z axis): "
-            "theta1 = d1 = 0" + (", a0 = alpha0 = 0" if convention == "modified" else "")
+            "theta1 = d1 = 0"
+            + (", a0 = alpha0 = 0" if convention == "modified" else "")
         )
     out += [_pair_text(p, names[k], names[k + 1]) for k, p in enumerate(pairs)]
     out.append("x-axis signs chosen for theta in (-pi/2, pi/2] (a may be < 0)")
@@ -233,7 +230,7 @@ def import_urdf(
     path: str | Path,
     tip: str | None = None,
     root: str | None = None,
-    convention: str = "standard",
+    convention: Convention = "standard",
     *,
     strict: bool = True,
     samples: int = FK_CHECK_SAMPLES,
@@ -242,13 +239,13 @@ def import_urdf(
     """Like :func:`from_urdf`, with the choices made and the FK check."""
     if convention not in CONVENTIONS:
         raise UrdfError(
-            f"convention: expected one of {', '.join(CONVENTIONS)}, got "
-            f"{convention!r}."
+            f"convention: expected one of {', '.join(CONVENTIONS)}, got {convention!r}."
         )
     model = read_urdf(path)
     root, tip, chain = serial_chain(model, root=root, tip=tip)
     movable = [j for j in chain if j.movable]
-    lines, T = [], np.eye(4)
+    lines: list[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]] = []
+    T = np.eye(4)
     for j in chain:
         T = T @ j.origin
         if j.movable:
@@ -268,7 +265,7 @@ def import_urdf(
     links = []
     for k, j in enumerate(movable):
         row = _row(frames[k], frames[k + 1], modified)
-        kind = "prismatic" if j.kind == "prismatic" else "revolute"
+        kind: JointKind = "prismatic" if j.kind == "prismatic" else "revolute"
         links.append(DHLink(**row, kind=kind, qlim=_limits(j), vmax=j.velocity))
     base = _clean_pose(frames[0])
     arm = DHRobot(links, convention=convention, name=model.name, base=base)
@@ -309,7 +306,7 @@ def from_urdf(
     path: str | Path,
     tip: str | None = None,
     root: str | None = None,
-    convention: str = "standard",
+    convention: Convention = "standard",
     *,
     strict: bool = True,
 ) -> DHRobot:
@@ -362,7 +359,7 @@ def from_urdf(
     --------
     >>> arm = from_urdf("pybullet_data:kuka_iiwa/model.urdf",
     ...                 convention="modified")
-    >>> arm.n, [round(lk.d, 4) for lk in arm.links]
+    >>> arm.n, [round(lk.d, 4) + 0.0 for lk in arm.links]
     (7, [0.36, 0.0, 0.42, 0.0, 0.4, 0.0, 0.081])
     """
     return import_urdf(path, tip, root, convention, strict=strict).robot

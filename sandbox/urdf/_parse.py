@@ -106,7 +106,9 @@ def _text_of(source: str | Path) -> tuple[str, str]:
     try:
         return path.read_text(encoding="utf-8"), str(source)
     except (OSError, UnicodeDecodeError) as exc:
-        raise UrdfError(f"URDF {text!r}: cannot be read as UTF-8 text ({exc})") from None
+        raise UrdfError(
+            f"URDF {text!r}: cannot be read as UTF-8 text ({exc})"
+        ) from None
 
 
 def _prechecks(text: str, where: str) -> tuple[dict[str, float | None], set[str]]:
@@ -191,18 +193,19 @@ def read_urdf(source: str | Path) -> UrdfModel:
         limits = (low, high) if math.isfinite(low) and math.isfinite(high) else None
         out.append(
             UrdfJoint(
-                name=j.joint_name,
-                kind=j.joint_type,
-                parent=j.parent,
-                child=j.child,
+                name=str(j.joint_name),
+                kind=str(j.joint_type),
+                parent=str(j.parent),
+                child=str(j.child),
                 origin=origin,
                 axis=axis / norm if norm > 0 else axis,
                 limits=limits,
-                velocity=velocity.get(j.joint_name),
+                velocity=velocity.get(str(j.joint_name)),
                 mimic=j.joint_name in mimic,
             )
         )
-    return UrdfModel(name, where, tuple(lk.name for lk in links), tuple(out))
+    link_names = tuple(str(lk.name) for lk in links)
+    return UrdfModel(str(name), where, link_names, tuple(out))
 
 
 def _leaves(children: dict[str, list[UrdfJoint]], start: str) -> list[str]:

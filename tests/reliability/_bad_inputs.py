@@ -540,7 +540,12 @@ CLI_CASES: list[CliCase] = [
         2,
         r"--tip LINK, one of: c, d",
     ),
-    _c("import-urdf-floating", "import-urdf {urdf_floating}", 2, r"joint 'free'.*floating"),
+    _c(
+        "import-urdf-floating",
+        "import-urdf {urdf_floating}",
+        2,
+        r"joint 'free'.*floating",
+    ),
     _c("import-urdf-only-fixed", "import-urdf {urdf_only_fixed}", 2, r"only fixed"),
     _c("import-urdf-tip", "import-urdf {urdf_branching} --tip e", 2, r"--tip 'e'"),
     _c(

@@ -88,5 +88,8 @@ def urdf_chain(draw: st.DrawFn, max_joints: int = 6) -> Chain:
     for _ in range(draw(st.integers(0, 2))):
         add("fixed")
     body = "".join(f'  <link name="{lk}"/>\n' for lk in links)
-    text = f'<?xml version="1.0"?>\n<robot name="random">\n{body}{"".join(joints)}</robot>\n'
+    text = (
+        '<?xml version="1.0"?>\n<robot name="random">\n'
+        f"{body}{''.join(joints)}</robot>\n"
+    )
     return Chain(text, tuple(names), tuple(limits), links[-1])

@@ -191,7 +191,10 @@ def _write(tmp_path: Path, key: str) -> Path:
         ("urdf_notxml", r"notxml\.urdf': expected XML, got a syntax error at line 1"),
         ("urdf_nojoints", r"no <joint> at all"),
         ("urdf_cycle", r"got a cycle"),
-        ("urdf_loop", r"link 'c': expected one parent joint, got two \('j2' and 'j3'\)"),
+        (
+            "urdf_loop",
+            r"link 'c': expected one parent joint, got two \('j2' and 'j3'\)",
+        ),
         ("urdf_missing_link", r"Child link 'zz' of joint 'j1' is not defined"),
         ("urdf_branching", r"branches below 'a', expected --tip LINK, one of: c, d\."),
         ("urdf_floating", r"joint 'free': .*got type 'floating'"),

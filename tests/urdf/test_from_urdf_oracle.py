@@ -56,9 +56,7 @@ def test_vendor_against_pybullet(path: str, tip: str, convention: str) -> None:
     with BulletArm.from_urdf(path, ee_link=tip) as arm:
         assert arm.n == robot.n
         root = arm.link_names[0]  # the URDF root (PyBullet's base, index -1)
-        want = [
-            invert_pose(arm.fk(qk, link=root)) @ arm.fk(qk, link=tip) for qk in q
-        ]
+        want = [invert_pose(arm.fk(qk, link=root)) @ arm.fk(qk, link=tip) for qk in q]
     _assert_fk(robot.fkine(q), np.array(want), f"{path} {convention}")
 
 
