@@ -687,7 +687,44 @@ RAISES: list[Raises] = [
         E.ShapeError,
         "4, 4",
     ),
+    # -- URDF import -----------------------------------------------------------------
+    *[
+        Raises(
+            f"from-urdf-{key[5:]}",
+            lambda f, key=key: _urdf().from_urdf(f[key]),
+            E.UrdfError,
+            match,
+        )
+        for key, match in (
+            ("urdf_notxml", r"notxml\.urdf.*expected XML"),
+            ("urdf_nojoints", "no <joint>"),
+            ("urdf_cycle", "cycle"),
+            ("urdf_loop", "closed loop"),
+            ("urdf_missing_link", "'zz'"),
+            ("urdf_branching", "one of: c, d"),
+            ("urdf_floating", "joint 'free'"),
+            ("urdf_only_fixed", "only fixed"),
+        )
+    ],
+    Raises(
+        "from-urdf-missing",
+        lambda f: _urdf().from_urdf(f["missing_m"]),
+        E.UrdfError,
+        r"missing\.m",
+    ),
+    Raises(
+        "from-urdf-convention",
+        lambda f: _urdf().from_urdf(f["urdf_branching"], tip="c", convention="x"),
+        E.UrdfError,
+        "convention",
+    ),
 ]
+
+
+def _urdf():
+    import sandbox.urdf as urdf
+
+    return urdf
 
 
 def _no_solution(Q: Any) -> bool:
