@@ -9,7 +9,9 @@ Learning goals
    on a vendor URDF the centre of mass is centimetres away from the link frame.
 3. Check a vendor URDF (Franka's, from pybullet_data) against its published DH
    table, and turn the debugging checklist (twist sign, product order, units,
-   offsets) into measurements: each mistake injected and its error shown.
+   offsets) into measurements: each mistake injected and its error shown;
+   then go the other way, URDF -> DH, and see the base and tool frames that
+   make "the same robot" give the same FK.
 
 MATLAB habit being unlearned
 ----------------------------
@@ -31,7 +33,7 @@ import numpy as np
 import pybullet as pb
 
 import sandbox
-from sandbox import bullet, compare, dh, plot, spatial, units, urdf
+from sandbox import bullet, compare, dh, plot, spatial, tables, units, urdf
 from sandbox.lesson import Narrator
 
 ROBOT = "ur5"
@@ -48,6 +50,9 @@ PANDA_QR = (0.0, -0.3, 0.0, -2.2, 0.0, 2.0, np.pi / 4)
 FLIP_LINK = 3
 #: The joint-2 zero offset of the IRB 140 variant in the checklist [rad].
 THETA2_OFFSET = -np.pi / 2
+#: The cell of step 6: a pedestal under the arm [m] and a gripper on it [m].
+PEDESTAL_XYZ = (0.3, -0.2, 0.5)
+GRIPPER_M = 0.15
 #: Double-precision agreement we expect from PyBullet's exact fields [m, rad].
 DOUBLE_ATOL = 1e-12
 #: Single precision: float32 eps times a metre-sized arm, with margin [m, rad].
@@ -297,6 +302,73 @@ def step_5_debugging_checklist(nr: Narrator) -> None:
     nr.save(fig, "checklist_errors.png", caption="Each checklist mistake, measured")
 
 
+def step_6_urdf_back_to_dh(nr: Narrator) -> None:
+    nr.step("From a URDF back to DH: the base and tool frames")
+    robot = sandbox.load_robot(ROBOT)
+    mounted = dataclasses.replace(
+        robot,
+        base=tables.pose_from_xyz_rpy(PEDESTAL_XYZ, (0.0, 0.0, np.pi)),
+        tool=tables.pose_from_xyz_rpy((0.0, 0.0, GRIPPER_M), (0.0, 0.0, 0.0)),
+    )
+    text = urdf.to_urdf(mounted)
+    Q = dh.random_q(robot, nr.rng, size=_n(nr, 100))
+    nr.say(
+        f"""The complaint "the DH and the URDF version of the same robot give
+        different FK": here the URDF of the cell puts the {robot.name} on a
+        {PEDESTAL_XYZ[2]} m pedestal, turned by 180 deg about z (as ROS's
+        base_link is against UR's base), with a {GRIPPER_M} m gripper. The
+        joints, and the DH table of the arm, are the same:"""
+    )
+    with bullet.BulletArm(mounted) as arm:
+        truth = np.stack([arm.fk(q) for q in Q])
+    pos, _ = spatial.pose_error(robot.fkine(Q), truth)
+    nr.show_value("table alone vs the URDF in PyBullet, max", pos.max(), "m")
+    nr.check(pos.min() > 0.1, "without base and tool every pose misses by > 0.1 m")
+    result = urdf.import_urdf(text, tip="tool0")
+    nr.say(
+        """sandbox.urdf.from_urdf (and 'sandbox import-urdf FILE.urdf') reads
+        the joint axes of the URDF as lines in space, puts DH frames on their
+        common normals and returns the table together with the base and tool
+        transforms that make its FK equal the URDF's:"""
+    )
+    nr.block("\n".join(f"- {c}" for c in result.choices))
+    for key in ("base", "tool"):
+        xyz, rpy = tables.xyz_rpy_from_pose(getattr(result.robot, key))
+        nr.show_value(f"extracted {key} xyz", xyz, "m")
+        nr.show_value(f"extracted {key} rpy", units.deg_from_rad(rpy), "deg")
+    got = result.robot
+    nr.say(
+        """Joint 1 is not on the root's z axis (the pedestal is off-centre), so
+        frame 0 is frame 1 at q = 0: d1 moved into the base. The gripper lies
+        on the last axis, so it went into d6 and the tool is the identity."""
+    )
+    nr.check(
+        abs(got.base[2, 3] - PEDESTAL_XYZ[2] - robot.links[0].d) < DOUBLE_ATOL
+        and abs(got.links[5].d - robot.links[5].d - GRIPPER_M) < DOUBLE_ATOL,
+        "base height = pedestal + d1, and d6 = flange + gripper",
+    )
+    pos, rot = spatial.pose_error(got.fkine(Q), truth)
+    nr.show_value("extracted table + base + tool vs PyBullet, max", pos.max(), "m")
+    nr.check(
+        pos.max() < DOUBLE_ATOL and rot.max() < DOUBLE_ATOL,
+        "with the extracted base and tool the mismatch is gone (double precision)",
+    )
+    arm_only = urdf.from_urdf(text, root="link0", tip="link6")
+    rows = [(lk.a, lk.alpha, lk.d, lk.theta) for lk in arm_only.links]
+    want = [(lk.a, lk.alpha, lk.d, lk.theta) for lk in robot.links]
+    nr.say(
+        """Cut at the links that are DH frames 0 and 6 of the arm, the same
+        URDF gives back the UR5 table itself, with no base and no tool. A DH
+        table is not unique (signs, where frame 0 sits): what must agree is
+        FK, which from_urdf checks before it returns."""
+    )
+    nr.check(
+        np.allclose(rows, want, rtol=0, atol=DOUBLE_ATOL)
+        and np.array_equal(arm_only.base, np.eye(4)),
+        "link0 -> link6 of the URDF is UR's table, row for row",
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     nr = Narrator.from_argv(argv, __file__, __doc__)
     step_1_table_urdf_pybullet(nr)
@@ -304,6 +376,7 @@ def main(argv: list[str] | None = None) -> int:
     step_3_link_frame_vs_centre_of_mass(nr)
     step_4_vendor_urdf_vs_published_table(nr)
     step_5_debugging_checklist(nr)
+    step_6_urdf_back_to_dh(nr)
     return nr.finish()
 
 
