@@ -293,6 +293,12 @@ def import_urdf(
             f"configurations, expected <= {FK_CHECK_ATOL:g}{why}"
         )
     choices = _choices(convention, at_root, root, pairs, names)
+    if any(j.kind == "prismatic" for j in movable):
+        slides = ", ".join(repr(j.name) for j in movable if j.kind == "prismatic")
+        choices.append(
+            f"prismatic joints {slides}: axis line through the URDF joint origin "
+            "(joint 1 on the root's z axis when parallel to it)"
+        )
     if any(j.kind == "continuous" for j in movable):
         cont = ", ".join(repr(j.name) for j in movable if j.kind == "continuous")
         choices.append(f"continuous joints {cont}: limits +-2*pi")

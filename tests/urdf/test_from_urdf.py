@@ -131,6 +131,7 @@ def test_joint_off_the_root_axis_puts_frame_0_on_it() -> None:
         assert "frame 0 = frame 1 at q = 0" in result.choices[1]
         assert result.robot.links[0].theta == 0.0 and result.robot.links[0].d == 0.0
         assert result.robot.links[1].kind == "prismatic"
+        assert "prismatic joints 'j2': axis line through" in result.choices[-1]
         assert result.check.pos_max <= FK_ATOL_M
 
 

@@ -21,6 +21,7 @@ from hypothesis import strategies as st
 
 from sandbox.bullet import BulletArm
 from sandbox.dh import DHRobot, random_q
+from sandbox.errors import UrdfError
 from sandbox.spatial import invert_pose, pose_error
 from sandbox.urdf import from_urdf, to_urdf
 from tests.tolerances import FK_ATOL_M, ROT_ATOL_RAD
@@ -88,7 +89,13 @@ def _pytransform3d_fk(chain: Chain, q: np.ndarray) -> np.ndarray:
 def test_random_chains_against_pytransform3d(chain: Chain, convention: str) -> None:
     with warnings.catch_warnings():  # near-parallel pairs warn; FK stays exact
         warnings.simplefilter("ignore", UserWarning)
-        robot = from_urdf(chain.text, convention=convention, strict=False)
+        try:
+            robot = from_urdf(chain.text, convention=convention, strict=False)
+        except UrdfError as exc:
+            # The one refusal allowed: axes so nearly parallel (hypothesis
+            # likes tilts of 1e-9 rad) that no double-precision table exists.
+            assert "from parallel" in str(exc) and "double precision" in str(exc)
+            return
     low, high = np.array(chain.limits).T
     q = np.random.default_rng(0).uniform(low, high, size=(8, len(chain.names)))
     _assert_fk(robot.fkine(q), _pytransform3d_fk(chain, q), chain.text)
