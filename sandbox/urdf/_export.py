@@ -63,7 +63,7 @@ import numpy.typing as npt
 
 from sandbox._checks import check_robot
 from sandbox.dh import DHRobot, mdh_transform, sdh_transform
-from sandbox.spatial import rpy_from_matrix
+from sandbox.spatial import rpy_from_matrix  # re-exported: sandbox.urdf.rpy_from_matrix
 
 __all__ = ["to_urdf", "DEFAULT_EFFORT", "DEFAULT_VELOCITY"]
 
