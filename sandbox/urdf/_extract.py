@@ -226,6 +226,28 @@ def _choices(
     return out
 
 
+Line = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]
+
+
+def _axis_lines(chain: list[UrdfJoint]) -> tuple[list[Line], np.ndarray]:
+    """The movable joints' axes at q = 0 as (point, unit direction) in the
+    root frame, and ``T_root_tip`` at q = 0."""
+    lines: list[Line] = []
+    T = np.eye(4)
+    for j in chain:
+        T = T @ j.origin
+        if j.movable:
+            point, direction = T[:3, 3].copy(), T[:3, :3] @ j.axis
+            direction /= np.linalg.norm(direction)
+            if j.kind == "prismatic" and not lines:
+                # A sliding axis has no fixed line: put joint 1 on the root's z
+                # axis when it is parallel to it.
+                if np.linalg.norm(np.cross(direction, [0, 0, 1.0])) <= PARALLEL_SIN:
+                    point = np.zeros(3)
+            lines.append((point, direction))
+    return lines, T
+
+
 def import_urdf(
     path: str | Path,
     tip: str | None = None,
@@ -244,19 +266,7 @@ def import_urdf(
     model = read_urdf(path)
     root, tip, chain = serial_chain(model, root=root, tip=tip)
     movable = [j for j in chain if j.movable]
-    lines: list[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]] = []
-    T = np.eye(4)
-    for j in chain:
-        T = T @ j.origin
-        if j.movable:
-            point, direction = T[:3, 3].copy(), T[:3, :3] @ j.axis
-            direction /= np.linalg.norm(direction)
-            if j.kind == "prismatic" and not lines:
-                # A sliding axis has no fixed line: put joint 1 on the root's z
-                # axis when it is parallel to it.
-                if np.linalg.norm(np.cross(direction, [0, 0, 1.0])) <= PARALLEL_SIN:
-                    point = np.zeros(3)
-            lines.append((point, direction))
+    lines, T = _axis_lines(chain)
     size = max(1.0, sum(float(np.linalg.norm(j.origin[:3, 3])) for j in chain))
     frames, pairs, at_root = dh_frames(lines, T, convention)
     names = [j.name for j in movable]
