@@ -22,6 +22,7 @@ __all__ = [
     "OutputError",
     "UnitError",
     "UnitWarning",
+    "UrdfError",
 ]
 
 
@@ -74,3 +75,7 @@ class UnitWarning(SandboxError, UserWarning):
     the CLI with one line and exit code 2.  The policy is
     :mod:`sandbox.units` (``ANGLE_PLAUSIBLE_RAD`` and its siblings).
     """
+
+
+class UrdfError(SandboxError, ValueError):
+    """A URDF cannot be read as a serial chain: names file, joint or link."""

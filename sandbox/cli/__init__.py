@@ -35,6 +35,7 @@ COMMANDS = (
     "lesson",
     "grade",
     "import_matlab",
+    "import_urdf",
     "bench",
 )
 
