@@ -40,6 +40,7 @@ _LAZY = {
     "dh",
     "grading",
     "ik",
+    "limits",
     "matlab",
     "plot",
     "spatial",
