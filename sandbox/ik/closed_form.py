@@ -50,6 +50,12 @@ from sandbox._checks import ORTHONORMAL_ATOL, check_pose, check_q
 from sandbox.dh import DHRobot, _numba
 from sandbox.errors import ShapeError
 from sandbox.ik._geometry import Geometry, closed_form_family, geometry
+from sandbox.limits import (
+    LIMIT_ATOL,
+    shift_into_range,
+    shift_row_into_range,
+    wrap_to_pi,
+)
 
 __all__ = [
     "analytic",
@@ -85,8 +91,9 @@ _REACH_FLOOR_M2 = 1e-30
 SNAP_RTOL = 1e-13
 #: [rad] two solutions whose joints all agree to this (modulo 2 pi) are one.
 DUPLICATE_ATOL = 1e-9
-#: [rad] a solution this far outside a joint limit is clipped onto it.
-LIMIT_SLACK = 1e-12
+#: [rad] a solution this far outside a joint limit is clipped onto it (the
+#: project's one policy, :data:`sandbox.limits.LIMIT_ATOL`).
+LIMIT_SLACK = LIMIT_ATOL
 
 _MATH = SimpleNamespace(
     sin=math.sin,
@@ -391,15 +398,17 @@ def _theta_batch(g: Geometry, M: npt.NDArray[np.float64]):
 # Which joint tells the two branches of a level apart (shoulder: theta1,
 # elbow: theta3, wrist: theta5), per slot axis of the (m, 2, 2, 2) layout.
 _LEVEL_JOINT = {"ur": (0, 4, 2), "spherical-wrist": (0, 2, 4)}
+# Per level, the bit of the branch index it sets (index = 4 i_shoulder + 2 i_1
+# + i_2) with that joint: siblings differ in that bit only.
+_LEVEL_BITS = {
+    family: tuple(zip((4, 2, 1), joints, strict=True))
+    for family, joints in _LEVEL_JOINT.items()
+}
 
 
-def _wrap(x, out=None):
-    """Angles into [-pi, pi]: ``x - 2 pi rint(x / 2 pi)`` (3x faster than
-    ``np.remainder``); in place when ``out is x``."""
-    k = np.multiply(x, 1.0 / TAU)
-    np.rint(k, out=k)
-    k *= -TAU
-    return np.add(x, k, out=out)
+# Angles into [-pi, pi] (in place when ``out is x``), and the 2 pi-equivalent
+# inside the joint limits: the rules of sandbox.limits, used here unchanged.
+_wrap = wrap_to_pi
 
 
 def _fit_limits(g: Geometry, q):
@@ -407,19 +416,15 @@ def _fit_limits(g: Geometry, q):
 
     Returns the moved angles and whether every joint fits, shape (...,).
     Joints whose limits hold all of [-pi, pi] (``g.limited`` excludes them)
-    keep their wrapped value.
+    keep their wrapped value; the others follow
+    :func:`sandbox.limits.shift_into_range`.
     """
     if not g.limited:
         return q, np.ones(q.shape[:-1], dtype=bool)
     j = list(g.limited)
-    lo, hi = g.qlim[j, 0], g.qlim[j, 1]
-    qj = q[..., j]
-    # below the limit: the smallest equivalent above lo; above: the largest below hi
-    qj = np.where(qj < lo - LIMIT_SLACK, qj + TAU * np.ceil((lo - qj) / TAU), qj)
-    qj = np.where(qj > hi + LIMIT_SLACK, qj - TAU * np.ceil((qj - hi) / TAU), qj)
-    inside = np.all((qj >= lo - LIMIT_SLACK) & (qj <= hi + LIMIT_SLACK), axis=-1)
-    q[..., j] = np.clip(qj, lo, hi)
-    return q, inside
+    shifted, fits = shift_into_range(q[..., j], g.qlim[j, 0], g.qlim[j, 1])
+    q[..., j] = shifted
+    return q, np.all(fits, axis=-1)
 
 
 def _finish(g: Geometry, theta, ok):
@@ -475,14 +480,14 @@ def _finish_rows(g: Geometry, rows, suspect: bool = True):
     (``np.fromiter`` builds the array in half the time of ``np.array``).
     """
     rem = math.remainder
-    j4, j2, j1 = _LEVEL_JOINT[g.family]  # the joint that tells siblings apart
+    levels = _LEVEL_BITS[g.family]
     keep = []
     if not suspect:  # no singularity near: siblings are all distinct
         keep = [row for row in rows if row is not None]
     for idx, row in enumerate(rows if suspect else ()):
         if row is None:
             continue
-        for bit, j in ((4, j4), (2, j2), (1, j1)):  # siblings of lower index
+        for bit, j in levels:  # siblings of lower index
             other = rows[idx ^ bit] if idx & bit else None
             if (
                 other is not None
@@ -500,26 +505,10 @@ def _finish_rows(g: Geometry, rows, suspect: bool = True):
     _wrap(q, out=q)
     if not g.limited:
         return q, 0
-    fitted = [row for row in q.tolist() if _fit_limits_row(g, row)]
+    fitted = [
+        row for row in q.tolist() if shift_row_into_range(row, g.limited, g.qlim_list)
+    ]
     return (np.array(fitted) if fitted else np.empty((0, 6))), len(keep) - len(fitted)
-
-
-def _fit_limits_row(g: Geometry, q: list[float]) -> bool:
-    """:func:`_fit_limits` for one joint vector (a list, changed in place).
-
-    Returns False when some joint has no 2 pi-equivalent within its limits.
-    """
-    for j in g.limited:
-        lo, hi = g.qlim_list[j]
-        x = q[j]
-        if x < lo - LIMIT_SLACK:
-            x += TAU * math.ceil((lo - x) / TAU)
-        elif x > hi + LIMIT_SLACK:
-            x -= TAU * math.ceil((x - hi) / TAU)
-        if not lo - LIMIT_SLACK <= x <= hi + LIMIT_SLACK:
-            return False
-        q[j] = min(max(x, lo), hi)
-    return True
 
 
 # -- input -----------------------------------------------------------------

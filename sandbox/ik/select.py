@@ -2,7 +2,9 @@
 
 Owns what happens *after* a solver returned candidates (``(k, n)`` arrays from
 :func:`sandbox.ik.analytic`, or the ``q`` of several numeric solves): which of
-them a robot can use, and which one it should use.  Does not solve IK.
+them a robot can use, and which one it should use.  Does not solve IK, and
+does not own the rules it applies: the joint-limit test and the
+2*pi-equivalents are those of :mod:`sandbox.limits`.
 
 * A revolute joint at ``q`` is at the same place at ``q + 2*pi*j``; when the
   limits span more than a turn (UR: +-2*pi) a solution has several
@@ -18,15 +20,16 @@ them a robot can use, and which one it should use.  Does not solve IK.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
 import numpy.typing as npt
 
+from sandbox import limits
 from sandbox._checks import check_q
 from sandbox.dh import DHRobot
 from sandbox.errors import SandboxError, ShapeError
+from sandbox.limits import nearest_equivalent, shift_into_limits
 
 __all__ = [
     "wrap_into_limits",
@@ -38,11 +41,11 @@ __all__ = [
     "choose_path",
 ]
 
-TWO_PI = 2.0 * math.pi
+TWO_PI = limits.TWO_PI
 
 #: [rad or m] slack on the limits for values that sit on a limit up to
-#: rounding (a closed form computing exactly +-pi, say).
-LIMIT_SLACK = 1e-12
+#: rounding: the project's one policy, :data:`sandbox.limits.LIMIT_ATOL`.
+LIMIT_SLACK = limits.LIMIT_ATOL
 
 
 def _weights(robot: DHRobot, weights: npt.ArrayLike | None) -> npt.NDArray[np.float64]:
@@ -62,33 +65,6 @@ def _candidates(robot: DHRobot, Q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     return Q
 
 
-def _shift_into(
-    robot: DHRobot, Q: npt.NDArray[np.float64], ref: npt.NDArray[np.float64]
-) -> npt.NDArray[np.float64]:
-    """Per revolute joint, the 2*pi-equivalent of Q nearest ``ref`` within limits.
-
-    Values with no equivalent inside the limits are left unchanged.
-    """
-    lo, hi = robot.qlim[:, 0] - LIMIT_SLACK, robot.qlim[:, 1] + LIMIT_SLACK
-    revolute = ~robot.is_prismatic
-    j = np.round((ref - Q) / TWO_PI)
-    best = Q.copy()
-    best_dist = np.full(Q.shape, np.inf)
-    for dj in (-1.0, 0.0, 1.0):
-        c = Q + TWO_PI * (j + dj)
-        ok = (c >= lo) & (c <= hi) & revolute
-        dist = np.abs(c - ref)
-        take = ok & (dist < best_dist)
-        best = np.where(take, c, best)
-        best_dist = np.where(take, dist, best_dist)
-    # values whose nearest equivalents all fall outside: any equivalent inside
-    missing = revolute & ~np.isfinite(best_dist) & ((Q < lo) | (Q > hi))
-    if np.any(missing):
-        inside = lo + np.remainder(Q - lo, TWO_PI)
-        best = np.where(missing & (inside <= hi), inside, best)
-    return best
-
-
 def wrap_into_limits(robot: DHRobot, Q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """Move revolute values outside the limits to a 2*pi-equivalent inside.
 
@@ -101,9 +77,11 @@ def wrap_into_limits(robot: DHRobot, Q: npt.ArrayLike) -> npt.NDArray[np.float64
     Returns
     -------
     ndarray, shape (..., n)
-        Values already inside are unchanged; values with no equivalent inside
-        (the limits span less than a turn) are unchanged too, so check with
-        :func:`within_limits`.
+        :func:`sandbox.limits.shift_into_limits`: values inside the limits
+        are unchanged (within :data:`LIMIT_SLACK` of one, clipped onto it);
+        a value outside moves to the equivalent nearest the limit it broke;
+        values with no equivalent inside (the limits span less than a turn)
+        are unchanged, so check with :func:`within_limits`.
 
     Examples
     --------
@@ -112,27 +90,20 @@ def wrap_into_limits(robot: DHRobot, Q: npt.ArrayLike) -> npt.NDArray[np.float64
     >>> float(wrap_into_limits(robot, [0, 0, 0, 0, 0, 5.0])[5].round(4))
     -1.2832
     """
-    Q = check_q(robot, Q, "Q")
-    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
-    outside = (Q < lo - LIMIT_SLACK) | (Q > hi + LIMIT_SLACK)
-    if not np.any(outside):
-        return Q.copy()
-    shifted = _shift_into(robot, Q, np.clip(Q, lo, hi))
-    return np.where(outside, shifted, Q)
+    return shift_into_limits(robot, check_q(robot, Q, "Q"))[0]
 
 
 def within_limits(robot: DHRobot, Q: npt.ArrayLike) -> npt.NDArray[np.bool_]:
     """True where every joint of a configuration is within ``robot.qlim``.
 
+    :func:`sandbox.limits.within_limits` (to :data:`LIMIT_SLACK`), after
+    the input gate of this module.
+
     Returns
     -------
     ndarray of bool, shape (...,)
     """
-    Q = check_q(robot, Q, "Q")
-    qlim = robot.qlim
-    return np.all(
-        (Q >= qlim[:, 0] - LIMIT_SLACK) & (Q <= qlim[:, 1] + LIMIT_SLACK), axis=-1
-    )
+    return limits.within_limits(robot, check_q(robot, Q, "Q"))
 
 
 def keep_within_limits(
@@ -181,7 +152,7 @@ def align_to(
     """
     Q = check_q(robot, Q, "Q")
     ref = check_q(robot, q_ref, "q_ref")
-    return _shift_into(robot, Q, ref)
+    return nearest_equivalent(robot, Q, ref)
 
 
 def joint_distance(
@@ -294,7 +265,7 @@ def choose_path(
 
     def dist(A: npt.NDArray, B: npt.NDArray) -> npt.NDArray:
         # (a, b): B aligned to each A, then weighted distance
-        Bal = _shift_into(robot, B[None, :, :], A[:, None, :])
+        Bal = nearest_equivalent(robot, B[None, :, :], A[:, None, :])
         return np.sqrt(np.sum(w * (Bal - A[:, None, :]) ** 2, axis=-1))
 
     cost = np.zeros(len(sets[0]))
@@ -309,6 +280,6 @@ def choose_path(
     idx.reverse()
     path = [sets[0][idx[0]]]
     for Q, k in zip(sets[1:], idx[1:], strict=True):
-        path.append(_shift_into(robot, Q[k], path[-1]))
+        path.append(nearest_equivalent(robot, Q[k], path[-1]))
     out = np.array(path)
     return out[1:] if q_start is not None else out
