@@ -5,6 +5,9 @@
 * :func:`numeric` -- damped least squares / Levenberg-Marquardt on the full
   pose error, with joint limits and seeded restarts; returns an
   :class:`IKResult`.
+* :func:`judge` -- whether answers are good: our FK within tolerances of the
+  target and the joints within limits (an :class:`IKVerdict`); the one rule
+  every comparison of IK methods applies.
 * ``select`` -- choosing among solutions (limits, nearest, branch-consistent).
 * ``pybullet_ik`` -- PyBullet's ``calculateInverseKinematics``, called the way
   it needs to be, and verified with our own FK.
@@ -21,6 +24,7 @@ from sandbox.ik.result import IKResult
 
 __all__ = [
     "IKResult",
+    "IKVerdict",
     "analytic",
     "analytic_batch",
     "analytic_info",
@@ -28,6 +32,7 @@ __all__ = [
     "classify_singularity",
     "numeric",
     "numeric_batch",
+    "judge",
 ]
 
 # public name -> module that defines it
@@ -39,6 +44,8 @@ _WHERE = {
     "classify_singularity": "closed_form",
     "numeric": "numerical",
     "numeric_batch": "numerical",
+    "judge": "_judge",
+    "IKVerdict": "_judge",
 }
 _SUBMODULES = {"closed_form", "numerical", "select", "pybullet_ik", "result"}
 

@@ -28,12 +28,19 @@ What the wrapper does, and why (REFERENCE.md, "What PyBullet's IK does"):
   (``python -c`` with ``solver=pybullet.IK_SDLS`` exits with code 139).
 * **Limits.** PyBullet does not clamp: its answer can be outside the joint
   limits (issue 4640).  The result says so and is then not a success.
+
+Also owns :data:`SETTINGS`, the one table of PyBullet IK settings that
+``sandbox compare``, ``sandbox bench`` and lesson 7 compare, and
+:func:`pybullet_keywords`, the bare call's keywords for the same settings.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -43,10 +50,20 @@ from sandbox._checks import check_pose
 from sandbox.bullet import BulletArm
 from sandbox.dh import DHRobot
 from sandbox.errors import BulletError
+from sandbox.ik._judge import IK_TOL_POS, IK_TOL_ROT, judge
 from sandbox.ik.result import IKResult
-from sandbox.spatial import pose_error, quat_xyzw_from_matrix
+from sandbox.limits import joints_outside
+from sandbox.spatial import quat_xyzw_from_matrix
 
-__all__ = ["NullSpace", "null_space_from_limits", "movable_joints", "bullet_ik"]
+__all__ = [
+    "NullSpace",
+    "null_space_from_limits",
+    "movable_joints",
+    "bullet_ik",
+    "SETTINGS",
+    "settings",
+    "pybullet_keywords",
+]
 
 SOLVERS = {"dls": pb.IK_DLS}
 
@@ -191,6 +208,183 @@ def _per_dof(
     return arr.tolist()
 
 
+# -- the settings compared across the project ------------------------------------
+def _frozen(settings: dict[str, Any]) -> Mapping[str, Any]:
+    return MappingProxyType(dict(settings))
+
+
+#: PyBullet IK settings the project compares (``sandbox compare --ik``,
+#: ``sandbox bench``, lesson 7): name -> :func:`bullet_ik` keywords, read-only.
+#: PyBullet's defaults are 20 iterations, a 1e-4 m residual and joint damping
+#: 0.5; "damping 1e-6" makes IK_DLS a near Gauss-Newton step (lesson 7
+#: measures what each setting solves).  ``null_space: "limits"`` stands for
+#: :func:`null_space_from_limits` of the session: use :func:`settings`.
+SETTINGS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
+    {
+        "defaults": _frozen({}),
+        "200 it": _frozen({"max_iter": 200, "threshold": 1e-12}),
+        "200 it, damping 1e-6": _frozen(
+            {"max_iter": 200, "threshold": 1e-12, "joint_damping": 1e-6}
+        ),
+        "200 it, null space": _frozen(
+            {"max_iter": 200, "threshold": 1e-12, "null_space": "limits"}
+        ),
+        "200 it, damping 1e-6, null space": _frozen(
+            {
+                "max_iter": 200,
+                "threshold": 1e-12,
+                "joint_damping": 1e-6,
+                "null_space": "limits",
+            }
+        ),
+    }
+)
+
+
+def settings(arm: BulletArm, name: str) -> dict[str, Any]:
+    """The :func:`bullet_ik` keywords of one row of :data:`SETTINGS`.
+
+    Parameters
+    ----------
+    arm : BulletArm
+        The open session (a ``"limits"`` null space is read from it).
+    name : str
+        A key of :data:`SETTINGS`.
+
+    Returns
+    -------
+    dict
+        A fresh dict, ready for ``bullet_ik(arm, T, **kw)``.
+
+    Raises
+    ------
+    BulletError
+        For an unknown name (the message lists the known ones).
+    """
+    if name not in SETTINGS:
+        raise BulletError(
+            f"PyBullet IK settings: expected one of {sorted(SETTINGS)!r}, got {name!r}"
+        )
+    kw = dict(SETTINGS[name])
+    if kw.get("null_space") == "limits":
+        kw["null_space"] = null_space_from_limits(arm)
+    return kw
+
+
+def pybullet_keywords(
+    arm: BulletArm,
+    *,
+    max_iter: int = DEFAULT_MAX_ITER,
+    threshold: float = DEFAULT_THRESHOLD,
+    solver: str = "dls",
+    joint_damping: npt.ArrayLike | float | None = None,
+    null_space: NullSpace | None = None,
+) -> dict[str, Any]:
+    """The keyword arguments of ``calculateInverseKinematics`` for settings.
+
+    Parameters
+    ----------
+    arm : BulletArm
+        An open session (its movable joints fix the list lengths).
+    max_iter, threshold, solver, joint_damping, null_space
+        As :func:`bullet_ik`.
+
+    Returns
+    -------
+    dict
+        ``maxNumIterations``, ``residualThreshold``, ``solver`` and, when
+        given, ``jointDamping`` and the four null-space lists, each list one
+        value per movable joint; pass ``currentPositions`` and
+        ``physicsClientId`` besides.
+
+    Raises
+    ------
+    BulletError
+        For a wrong-length null space or damping, or an unknown solver.
+    """
+    if solver == "sdls":
+        raise BulletError(
+            "bullet_ik solver: 'sdls' (IK_SDLS) crashes pybullet 3.2.7 with a "
+            "segmentation fault on every call; use solver='dls'"
+        )
+    if solver not in SOLVERS:
+        raise BulletError(f"bullet_ik solver: expected 'dls', got {solver!r}")
+    dof = len(movable_joints(arm))
+    kwargs: dict[str, Any] = {
+        "maxNumIterations": int(max_iter),
+        "residualThreshold": float(threshold),
+        "solver": SOLVERS[solver],
+    }
+    if null_space is not None:
+        null_space.check(dof)
+        kwargs.update(
+            lowerLimits=np.asarray(null_space.lower, dtype=float).tolist(),
+            upperLimits=np.asarray(null_space.upper, dtype=float).tolist(),
+            jointRanges=np.asarray(null_space.ranges, dtype=float).tolist(),
+            restPoses=np.asarray(null_space.rest, dtype=float).tolist(),
+        )
+    damping = _per_dof("joint_damping", joint_damping, dof)
+    if damping is not None:
+        kwargs["jointDamping"] = damping
+    return kwargs
+
+
+# -- the wrapper ---------------------------------------------------------------
+def _judging_robot(arm: BulletArm, robot: DHRobot | None) -> DHRobot:
+    robot = robot if robot is not None else arm.robot
+    if robot is None:
+        raise BulletError(
+            "bullet_ik: this session was opened from a URDF file; pass robot= "
+            "(the DHRobot whose FK judges the answer)"
+        )
+    return robot
+
+
+def _start(
+    arm: BulletArm, robot: DHRobot, q_start: npt.ArrayLike | None
+) -> npt.NDArray[np.float64]:
+    if q_start is None:
+        qlim = robot.qlim
+        return np.clip(np.zeros(robot.n), qlim[:, 0], qlim[:, 1])
+    q = arm.check_q(q_start, "q_start").copy()
+    if q.shape != (arm.n,):
+        raise BulletError(
+            f"bullet_ik q_start: expected shape ({arm.n},), got {q.shape}"
+        )
+    return q
+
+
+def _iterate(
+    arm: BulletArm,
+    T: npt.NDArray[np.float64],
+    q: npt.NDArray[np.float64],
+    call: dict[str, Any],
+    resolves: int,
+    position_only: bool,
+) -> tuple[npt.NDArray[np.float64], str]:
+    """``resolves`` calls, each from the last answer: (q, "" or why it stopped)."""
+    cid = arm.client_id()
+    dofs = arm.dof_indices  # read once per session (movable_joints)
+    where = arm.arm_in_dofs
+    pos = T[:3, 3].tolist()
+    args: tuple[Any, ...] = (arm.body, arm.ee_index, pos)
+    if not position_only:
+        args += (_quat_xyzw(T[:3, :3]),)
+    for _ in range(resolves):
+        arm.set_q(q)
+        current = [
+            state[0] for state in pb.getJointStates(arm.body, dofs, physicsClientId=cid)
+        ]
+        out = pb.calculateInverseKinematics(
+            *args, currentPositions=current, physicsClientId=cid, **call
+        )
+        answer = np.array([out[i] for i in where], dtype=np.float64)
+        if not np.all(np.isfinite(answer)):
+            return q, "PyBullet returned NaN; keeping the last finite configuration"
+        q = answer
+    return q, ""
+
+
 def bullet_ik(
     arm: BulletArm,
     T: npt.ArrayLike,
@@ -204,10 +398,10 @@ def bullet_ik(
     null_space: NullSpace | None = None,
     position_only: bool = False,
     resolves: int = 1,
-    tol_pos: float = 1e-10,
-    tol_rot: float = 1e-10,
+    tol_pos: float = IK_TOL_POS,
+    tol_rot: float = IK_TOL_ROT,
 ) -> IKResult:
-    """Solve IK with PyBullet, then measure the answer with our FK.
+    """Solve IK with PyBullet, then judge the answer with our FK.
 
     Parameters
     ----------
@@ -235,7 +429,8 @@ def bullet_ik(
     resolves : int
         Calls in an outer loop, each starting from the previous answer.
     tol_pos, tol_rot : float
-        Success tolerances [m], [rad] of *our* FK of the answer.
+        Success tolerances [m], [rad] of *our* FK of the answer
+        (:func:`sandbox.ik.judge`).
 
     Returns
     -------
@@ -261,19 +456,15 @@ def bullet_ik(
     >>> res.success, bool(res.pos_err > 1e-6)   # defaults: 20 iterations
     (False, True)
     """
-    robot = robot if robot is not None else arm.robot
-    if robot is None:
-        raise BulletError(
-            "bullet_ik: this session was opened from a URDF file; pass robot= "
-            "(the DHRobot whose FK judges the answer)"
-        )
-    if solver == "sdls":
-        raise BulletError(
-            "bullet_ik solver: 'sdls' (IK_SDLS) crashes pybullet 3.2.7 with a "
-            "segmentation fault on every call; use solver='dls'"
-        )
-    if solver not in SOLVERS:
-        raise BulletError(f"bullet_ik solver: expected 'dls', got {solver!r}")
+    robot = _judging_robot(arm, robot)
+    call = pybullet_keywords(
+        arm,
+        max_iter=max_iter,
+        threshold=threshold,
+        solver=solver,
+        joint_damping=joint_damping,
+        null_space=null_space,
+    )
     T = check_pose(T)
     if T.shape != (4, 4):
         raise BulletError(f"bullet_ik T: expected shape (4, 4), got {T.shape}")
@@ -281,63 +472,18 @@ def bullet_ik(
         raise BulletError(
             f"bullet_ik resolves: expected an integer >= 1, got {resolves!r}"
         )
-    cid = arm.client_id()
-    dofs = arm.dof_indices  # read once per session (movable_joints)
-    dof = len(dofs)
-    where = arm.arm_in_dofs
-    kwargs: dict = {}
-    if null_space is not None:
-        null_space.check(dof)
-        kwargs.update(
-            lowerLimits=np.asarray(null_space.lower, dtype=float).tolist(),
-            upperLimits=np.asarray(null_space.upper, dtype=float).tolist(),
-            jointRanges=np.asarray(null_space.ranges, dtype=float).tolist(),
-            restPoses=np.asarray(null_space.rest, dtype=float).tolist(),
-        )
-    damping = _per_dof("joint_damping", joint_damping, dof)
-    if damping is not None:
-        kwargs["jointDamping"] = damping
-    qlim = robot.qlim
-    if q_start is None:
-        q = np.clip(np.zeros(robot.n), qlim[:, 0], qlim[:, 1])
-    else:
-        q = arm.check_q(q_start, "q_start").copy()
-        if q.shape != (arm.n,):
-            raise BulletError(
-                f"bullet_ik q_start: expected shape ({arm.n},), got {q.shape}"
-            )
-    pos = T[:3, 3].tolist()
-    orn = None if position_only else _quat_xyzw(T[:3, :3])
-    reason = ""
-    for _ in range(resolves):
-        arm.set_q(q)
-        current = [
-            state[0] for state in pb.getJointStates(arm.body, dofs, physicsClientId=cid)
-        ]
-        args = (arm.body, arm.ee_index, pos) + (() if orn is None else (orn,))
-        out = pb.calculateInverseKinematics(
-            *args,
-            currentPositions=current,
-            maxNumIterations=int(max_iter),
-            residualThreshold=float(threshold),
-            solver=SOLVERS[solver],
-            physicsClientId=cid,
-            **kwargs,
-        )
-        answer = np.array([out[i] for i in where], dtype=np.float64)
-        if not np.all(np.isfinite(answer)):
-            reason = "PyBullet returned NaN; keeping the last finite configuration"
-            break
-        q = answer
-    pos_err, rot_err = (float(v) for v in pose_error(robot.fkine(q), T))
-    outside = np.flatnonzero((q < qlim[:, 0]) | (q > qlim[:, 1]))
-    if not reason and len(outside):
+    q, reason = _iterate(
+        arm, T, _start(arm, robot, q_start), call, resolves, position_only
+    )
+    verdict = judge(robot, T, q, tol_pos=tol_pos, tol_rot=tol_rot)
+    pos_err, rot_err = float(verdict.pos_err), float(verdict.rot_err)
+    if not reason and not verdict.in_limits:
         reason = (
             "PyBullet's answer is outside the joint limits at joints "
-            + ", ".join(str(int(i) + 1) for i in outside)
+            + ", ".join(str(j) for j in joints_outside(robot, q))
             + " (PyBullet never clamps)"
         )
-    if not reason and (pos_err > tol_pos or rot_err > tol_rot):
+    if not reason and not verdict.ok:
         reason = (
             f"PyBullet stopped {pos_err:.3g} m, {rot_err:.3g} rad from the target "
             f"(tolerance {tol_pos:.0e} m, {tol_rot:.0e} rad) after "

@@ -209,3 +209,27 @@ def test_vendor_urdf_with_fixed_joints_and_fingers():
     assert res.pos_err == float(pos) and res.rot_err == float(rot)
     with pytest.raises(BulletError, match="session is closed"):
         movable_joints(arm)
+
+
+def test_the_settings_table_resolves_and_matches_the_bare_call(ur5_arm, targets):
+    # Every row of the one settings table: bullet_ik with its keywords and the
+    # bare call with pybullet_keywords of the same row give the same answer.
+    from sandbox.ik.pybullet_ik import SETTINGS, pybullet_keywords, settings
+
+    robot, arm = ur5_arm
+    T = targets[1]
+    orn = quat_xyzw_from_matrix(T[:3, :3]).tolist()
+    for name in SETTINGS:
+        kw = settings(arm, name)
+        assert not isinstance(kw.get("null_space"), str)  # "limits" resolved
+        got = bullet_ik(arm, T, np.zeros(robot.n), **kw).q
+        raw = pb.calculateInverseKinematics(
+            arm.body, arm.ee_index, T[:3, 3].tolist(), orn,
+            currentPositions=[0.0] * robot.n, physicsClientId=arm.client,
+            **pybullet_keywords(arm, **kw),
+        )  # fmt: skip
+        np.testing.assert_array_equal(got, np.asarray(raw), err_msg=name)
+    with pytest.raises(TypeError):
+        SETTINGS["defaults"]["max_iter"] = 1  # read-only
+    with pytest.raises(BulletError, match=r"expected one of \[.*'defaults'.*got 'x'"):
+        settings(arm, "x")
