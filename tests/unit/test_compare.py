@@ -21,6 +21,7 @@ from sandbox.tables import pose_from_xyz_rpy, save
 
 pytest.importorskip("pybullet")
 from sandbox import compare  # noqa: E402
+from sandbox.compare import _fk  # noqa: E402
 from sandbox.urdf import to_urdf  # noqa: E402
 
 PANDA_URDF = "pybullet_data:franka_panda/panda.urdf"
@@ -116,9 +117,9 @@ def test_agreement_rows_and_readings() -> None:
 def test_agreement_verdict_can_fail() -> None:
     robot = sandbox.load_robot("ur5")
     Q = sandbox.dh.random_q(robot, 0, size=4)
-    theirs = compare._ours(robot, Q).copy()
+    theirs = _fk._ours(robot, Q).copy()
     theirs[2, 3, 0, 3] += 1e-9  # one frame off by a nanometre
-    res = compare._agreement(robot, "bullet-exact", Q, theirs)
+    res = _fk._agreement(robot, "bullet-exact", Q, theirs)
     assert not res.passed and res.worst_frame == "link4"
     assert res.worst_q == tuple(Q[2])
     assert "FAIL" in compare.format_agreement([res])
