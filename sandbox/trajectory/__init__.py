@@ -61,7 +61,6 @@ toppra is imported inside the planning function through
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -86,10 +85,9 @@ from sandbox.trajectory._plan import (
     GRID_PER_SEGMENT,
     MARGIN_A,
     MARGIN_V,
-    _grid,
-    _path,
-    _solve,
+    ToppraSolve,
     plan,
+    toppra_solves,
 )
 from sandbox.trajectory._toppra import import_toppra
 from sandbox.trajectory._value import Trajectory
@@ -115,6 +113,8 @@ __all__ = [
     "Tracking",
     "replay",
     "bench_cases",
+    "toppra_solves",
+    "ToppraSolve",
     "import_toppra",
     "VEL_TOL",
     "ACC_TOL",
@@ -188,128 +188,16 @@ def replay(
     return Tracking(mode=mode, t=t, pos_err=pos, rot_err=rot)
 
 
-# -- what the benchmark times ------------------------------------------------------
+# -- the benchmark's cases (they live in sandbox.bench) ---------------------------
 def bench_cases(
     quick: bool = False,
 ) -> list[tuple[str, Callable[[], Any], dict[str, Any]]]:
     """Named zero-argument callables for ``sandbox bench`` to time, with notes.
 
-    Each case times a rest-to-rest trajectory for a 6-joint arm (UR5 table,
-    |qd| <= pi rad/s, |qdd| <= 2 pi rad/s^2) through seeded random
-    waypoints in [-2, 2] rad, on one spline (``rest_at_reversals=False``):
-
-    * ``plan/m=<waypoints>/grid=<intervals per segment asked>`` is the whole
-      of :func:`plan`: checks, path, toppra, the dense post-check, and the
-      re-plans the post-check asks for (a coarse grid lets samples exceed
-      vmax between grid points, so plan re-plans on a grid twice as fine
-      with a wider margin: the notes say how many plans and which grids).
-    * ``toppra/...`` is its like-for-like reference: the bare toppra calls
-      (interpolator, constraints, ``TOPPRA``, ``compute_parameterization``)
-      on the same spline, the same grid(s) and the same shrunk limits as
-      every plan :func:`plan` made, found by planning once beforehand.  The
-      difference is this module's overhead.
-    * ``toppra first solve/...`` (only where plan re-planned) is toppra on the
-      grid asked for alone: what the re-plan costs.
-
-    The grid asked for is raised to at least ``GRID_MIN`` intervals and a
-    multiple of 20 per segment (``_grid``); the notes give the grid points.
-    A plan case returns the :class:`Trajectory`, a toppra case the last
-    solve's ``(sd, problem_data)``.  The note ``outside toppra`` is a
-    callable: the median over 3 plans of ``plan_seconds - toppra_seconds``,
-    both measured inside the same call.
-
-    Parameters
-    ----------
-    quick : bool
-        Fewer, smaller cases.
-
-    Returns
-    -------
-    list of (str, callable, dict)
-        Name, the callable timed, notes (values or callables returning them).
+    The cases are :func:`sandbox.bench.trajectory_cases` (``plan`` against
+    the bare toppra solves it made, :func:`toppra_solves`), as ``(name,
+    callable, notes)``; kept here for callers of this name.
     """
-    import statistics
+    from sandbox.bench import trajectory_cases
 
-    from sandbox.tables import load_robot
-
-    robot = load_robot("ur5")
-    vlim, alim = np.full(6, math.pi), np.full(6, 2 * math.pi)
-    if quick:
-        sizes = [(5, 40), (5, GRID_PER_SEGMENT)]
-    else:
-        sizes = [(5, 40), (5, 80), (5, GRID_PER_SEGMENT), (5, 320)]
-        sizes += [(20, GRID_PER_SEGMENT), (50, GRID_PER_SEGMENT)]
-    cases: list[tuple[str, Callable[[], Any], dict[str, Any]]] = []
-    for m, per_seg in sizes:
-        wp = np.random.default_rng(m).uniform(-2.0, 2.0, (m, 6))
-        s_wp, spline = _path(wp)
-
-        def full(wp: Any = wp, per_seg: int = per_seg) -> Trajectory:
-            return plan(
-                robot, wp, vlim, alim, grid_per_segment=per_seg, rest_at_reversals=False
-            )
-
-        def outside(full: Callable[[], Trajectory] = full) -> str:
-            runs = [full() for _ in range(3)]
-            gap = statistics.median(r.plan_seconds - r.toppra_seconds for r in runs)
-            return f"{1e3 * gap:.2f} ms"
-
-        made = full()._attempt_log
-        solves = [
-            (_grid(s_wp, k), vlim * (1 - mv), alim * (1 - ma))
-            for k, mv, ma, _, _ in made
-        ]
-
-        def raw(solves: Any = solves, spline: Any = spline) -> Any:
-            for grid, v, a in solves:
-                out = _solve(spline, grid, v, a)
-            return out
-
-        def per_segment(grid: npt.NDArray[np.float64], m: int = m) -> int:
-            return (grid.size - 1) // (m - 1)
-
-        points = " + ".join(
-            f"{g.size} ({per_segment(g)}/segment)" for g, _, _ in solves
-        )
-        plan_notes: dict[str, Any] = {
-            "timed": "plan() whole",
-            "plans": len(made),
-            "grid points": points,
-            "outside toppra": outside,
-        }
-        if len(made) > 1:
-            plan_notes["re-planned"] = (
-                f"first plan reached {made[0][3]:.4f} x vmax, {made[0][4]:.4f} x "
-                f"amax (allowed 1 + {VEL_TOL:g}, 1 + {ACC_TOL:g})"
-            )
-        same = "the same spline, grid(s) and limits as plan"
-        cases.append((f"plan/m={m}/grid={per_seg}", full, plan_notes))
-        cases.append(
-            (
-                f"toppra/m={m}/grid={per_seg}",
-                raw,
-                {
-                    "timed": "bare toppra: the "
-                    + ("solve" if len(solves) == 1 else f"{len(solves)} solves")
-                    + " plan made",
-                    "grid points": points,
-                    "like for like": same,
-                },
-            )
-        )
-        if len(solves) > 1:
-
-            def first(solves: Any = solves[:1], spline: Any = spline) -> Any:
-                return raw(solves, spline)
-
-            cases.append(
-                (
-                    f"toppra first solve/m={m}/grid={per_seg}",
-                    first,
-                    {
-                        "timed": "bare toppra, the first plan's solve only",
-                        "grid points": points.split(" + ")[0],
-                    },
-                )
-            )
-    return cases
+    return [(c.name, c.fn, c.extra) for c in trajectory_cases(quick=quick)]

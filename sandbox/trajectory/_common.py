@@ -13,6 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from sandbox.errors import TrajectoryError
+from sandbox.limits import outside_limits
 
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot
@@ -23,8 +24,6 @@ VEL_TOL = 1e-3
 ACC_TOL = 1e-2
 #: [rad or m] consecutive waypoints closer than this are duplicates.
 DUPLICATE_TOL = 1e-9
-#: [rad or m] slack on the joint-limit check of the waypoints and the spline.
-QLIM_TOL = 1e-9
 
 
 # -- input gates ---------------------------------------------------------------
@@ -72,7 +71,7 @@ def check_waypoints(
             f"waypoint {i}, joint {j + 1} (q{j + 1}) must be finite, got {wp[i, j]!r}"
         )
     qlim = robot.qlim
-    outside = (wp < qlim[:, 0] - QLIM_TOL) | (wp > qlim[:, 1] + QLIM_TOL)
+    outside = outside_limits(robot, wp)  # to sandbox.limits.LIMIT_ATOL
     if outside.any():
         i, j = (int(v) for v in np.argwhere(outside)[0])
         raise TrajectoryError(

@@ -11,6 +11,7 @@ import logging
 import math
 import time
 from collections.abc import Iterator
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -19,9 +20,9 @@ from scipy.interpolate import CubicSpline
 
 from sandbox._checks import check_robot
 from sandbox.errors import TrajectoryError
+from sandbox.limits import outside_limits
 from sandbox.trajectory._common import (
     ACC_TOL,
-    QLIM_TOL,
     VEL_TOL,
     check_limits,
     check_waypoints,
@@ -33,7 +34,7 @@ from sandbox.trajectory._value import Trajectory, _Piece
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot
 
-__all__ = ["plan"]
+__all__ = ["plan", "toppra_solves", "ToppraSolve"]
 
 logger = logging.getLogger("sandbox.trajectory")
 
@@ -431,10 +432,10 @@ def _check_spline_qlim(
     s_wp: npt.NDArray[np.float64],
     first: int,
 ) -> None:
-    qlim = robot.qlim
-    over = (q < qlim[:, 0] - QLIM_TOL) | (q > qlim[:, 1] + QLIM_TOL)
+    over = outside_limits(robot, q)  # to sandbox.limits.LIMIT_ATOL
     if not over.any():
         return
+    qlim = robot.qlim
     k, j = (int(v) for v in np.argwhere(over)[0])
     seg = first + _segment(float(np.interp(t[k], piece.ts, piece.grid)), s_wp)
     raise TrajectoryError(
@@ -443,3 +444,81 @@ def _check_spline_qlim(
         f"[{qlim[j, 0]:.6g}, {qlim[j, 1]:.6g}]); add a waypoint there or move "
         "the waypoints away from the limit"
     )
+
+
+@dataclass(frozen=True)
+class ToppraSolve:
+    """One toppra solve a plan made, ready to run again (:func:`toppra_solves`).
+
+    Attributes
+    ----------
+    grid : ndarray, shape (k,)
+        The path positions of toppra's grid.
+    per_segment : int
+        Grid intervals per segment the plan asked for (before ``_grid``
+        raised it to its minimum and a multiple of 20).
+    margin_v, margin_a : float
+        The safety margins of that plan (fractions of the limits).
+    vel_ratio, acc_ratio : float
+        What the post-check found: max |qd|/vmax and max |qdd|/amax.
+    """
+
+    grid: npt.NDArray[np.float64]
+    per_segment: int
+    margin_v: float
+    margin_a: float
+    vel_ratio: float
+    acc_ratio: float
+    _spline: CubicSpline = field(repr=False)
+    _vlim: npt.NDArray[np.float64] = field(repr=False)
+    _alim: npt.NDArray[np.float64] = field(repr=False)
+
+    def __call__(self) -> tuple[npt.NDArray[np.float64] | None, Any]:
+        """The bare toppra calls again: ``(sd at the grid points or None,
+        toppra's problem data)``."""
+        return _solve(self._spline, self.grid, self._vlim, self._alim)
+
+
+def toppra_solves(traj: Trajectory) -> list[ToppraSolve]:
+    """The toppra solves :func:`plan` made for ``traj``, one per plan, in order.
+
+    Each runs only toppra (interpolator, constraints, ``TOPPRA``,
+    ``compute_parameterization``) on the same spline, grid and shrunk limits
+    as that plan: the like-for-like reference for what :func:`plan` costs
+    beyond toppra (``sandbox bench``).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        Planned as one piece (``rest_at_reversals=False``, or no rest
+        between its ends).
+
+    Returns
+    -------
+    list of ToppraSolve
+
+    Raises
+    ------
+    TrajectoryError
+        For a trajectory that rests between its ends (several pieces).
+    """
+    if len(traj.rests) != 2:
+        raise TrajectoryError(
+            f"toppra_solves: expected a trajectory planned as one piece, got "
+            f"rests at waypoints {traj.rests}; plan with rest_at_reversals=False"
+        )
+    s_wp, spline = _path(np.asarray(traj.waypoints))
+    return [
+        ToppraSolve(
+            grid=_grid(s_wp, k),
+            per_segment=k,
+            margin_v=mv,
+            margin_a=ma,
+            vel_ratio=rv,
+            acc_ratio=ra,
+            _spline=spline,
+            _vlim=traj.vmax * (1 - mv),
+            _alim=traj.amax * (1 - ma),
+        )
+        for k, mv, ma, rv, ra in traj._attempt_log
+    ]

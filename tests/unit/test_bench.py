@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import json
 import time
+from contextlib import ExitStack
 
 import numpy as np
 import pytest
 
 import sandbox
 from sandbox import bench, dh
+from sandbox.bench import _ik as bench_ik
 from sandbox.cli import main
 from tests.tolerances import FK_ATOL_M
 
@@ -52,15 +54,18 @@ def test_machine_info_names_the_versions():
 
 
 def test_fk_cases_compute_fk():
-    cases = bench.fk_single_cases()
-    try:
+    robot = sandbox.load_robot("ur5")
+    with ExitStack() as sessions:
+        cases = bench.fk_single_cases(sessions=sessions)
         assert cases[0].reference and all(c.group == "fk single" for c in cases)
         T = cases[0].fn()
-        assert T.shape == (4, 4)
-    finally:
-        for c in cases:
-            if "session" in c.extra:
-                c.extra["session"].close()
+        np.testing.assert_allclose(T, robot.fkine(dh.random_q(robot, 1)), atol=0)
+        names = [c.name for c in cases]
+        assert sum(n.startswith("PyBullet") for n in names) == 2
+        for case in cases:
+            assert case.fn() is not None, case.name  # the session is open
+    # without a place for the session, the PyBullet cases are left out
+    assert not any(c.name.startswith("PyBullet") for c in bench.fk_single_cases())
 
 
 def test_fk_batch_cases_compute_fk_and_jacobian():
@@ -98,35 +103,51 @@ def test_full_quick_run(capsys):
 
 def test_single_target_cases_solve_every_target_once_per_call():
     seen: list[int] = []
-    each = bench._each_target(seen.append, [1, 2, 3])
+    each = bench_ik._each_target(seen.append, [1, 2, 3])
     each(), each()
     assert seen == [1, 2, 3, 1, 2, 3]
-    assert bench._median_per_target(seen.append, [4, 5])() > 0 and seen[-2:] == [4, 5]
+    median = bench_ik._median_per_target(seen.append, [4, 5])()
+    assert median > 0 and seen[-2:] == [4, 5]
 
 
 def test_bullet_ik_cases_pair_the_wrapper_with_the_raw_call():
     # Like for like: the raw calculateInverseKinematics case gets the same
     # target, seed and settings as the bullet_ik case, so the same answer.
-    from sandbox.spatial import pose_error
-
     robot = sandbox.load_robot("ur5")
     T = robot.fkine(dh.random_q(robot, 3, 6))
-    cases = bench._bullet_ik_cases(robot, T, pose_error)
-    try:
+    with ExitStack() as sessions:
+        cases = bench_ik._bullet_ik_cases(robot, T, sessions)
         names = [c.name for c in cases]
-        assert len(names) == 6 and names[1::2] == [n + ", raw call" for n in names[::2]]
-        arm = cases[0].extra["session"]
+        assert names[::2] == [f"PyBullet {k}" for k in bench_ik.BENCHED_SETTINGS]
+        assert names[1::2] == [n + ", raw call" for n in names[::2]]
         for wrapped, raw in zip(cases[::2], cases[1::2], strict=True):
             assert "bullet_ik" in wrapped.extra["timed"]
             assert "calculateInverseKinematics alone" in raw.extra["timed"]
             assert wrapped.units == raw.units == len(T)
             for res, out in zip(wrapped.fn(), raw.fn(), strict=True):  # same targets
-                np.testing.assert_array_equal(
-                    res.q, np.asarray(out)[list(arm.arm_in_dofs)]
-                )
+                np.testing.assert_array_equal(res.q, np.asarray(out))  # 6 dofs
             assert wrapped.extra["success"]() == raw.extra["success"]()
-    finally:
-        cases[0].extra["session"].close()
+        rates = {c.name: c.extra["success"]() for c in cases}
+    # PyBullet's defaults never reach 1e-6 (tests/oracle/test_pybullet_ik.py)
+    assert rates["PyBullet defaults"] == 0.0
+
+
+def test_ik_cases_success_is_the_judge(monkeypatch):
+    # The numeric cases report what sandbox.ik.judge says of their answers,
+    # not the solver's own claim: a judge that rejects everything shows 0.
+    import sandbox.bench._ik as mod
+    from sandbox.ik import IKVerdict
+
+    cases = {c.name: c for c in bench.ik_cases(targets=4)}
+    numeric = [c for n, c in cases.items() if n.startswith("numeric LM")]
+    assert len(numeric) == 2 and all(c.extra["success"]() == 1.0 for c in numeric)
+
+    def reject(robot, T, q, **kw):
+        no = np.zeros(len(q), dtype=bool)
+        return IKVerdict(np.zeros(len(q)), np.zeros(len(q)), no, no, 1, 1)
+
+    monkeypatch.setattr(mod, "judge", reject)
+    assert all(c.extra["success"]() == 0.0 for c in numeric)
 
 
 def test_closed_form_batch_cases_time_the_path_they_name(monkeypatch):
@@ -148,7 +169,7 @@ def test_closed_form_batch_cases_time_the_path_they_name(monkeypatch):
 
         solve_batch = _closed_form_numba.solve_batch
         monkeypatch.setattr(_closed_form_numba, "solve_batch", spy)
-    cases = bench._closed_form_batch_cases(robot, T, cf.analytic_batch, large=100)
+    cases = bench_ik._closed_form_batch_cases(robot, T, cf.analytic_batch, large=100)
     paths = ["numpy"] + (["Numba, 1 thread"] if _numba.available() else [])
     assert [c.name for c in cases] == [
         f"closed form, batch of {m} ({p})" for m in (70, 100) for p in paths

@@ -415,3 +415,19 @@ def test_values_are_frozen() -> None:
     base = tr.trapezoid(UR5, wp_ur5(3), **LIM)
     with pytest.raises(ValueError, match="read-only"):
         base.segment_durations[0] = 0.0
+
+
+def test_toppra_solves_rerun_the_plans_solves() -> None:
+    traj = tr.plan(UR5, wp_ur5(3), **LIM, rest_at_reversals=False)
+    solves = tr.toppra_solves(traj)
+    assert len(solves) == traj.attempts
+    sd, _ = solves[-1]()
+    np.testing.assert_allclose(sd, traj._pieces[0].sd, rtol=0, atol=1e-12)
+    assert solves[-1].grid.size == traj.grid_size
+    # several rest-to-rest pieces: no single spline to re-run
+    rests = tr.plan(
+        UR5, [[0.0] * 6, [2.0, 0.5, 0, 0, 0, 0], [0.5, 1.0, 0, 0, 0, 0]], **LIM
+    )
+    assert len(rests.rests) == 3
+    with pytest.raises(TrajectoryError, match="planned as one piece"):
+        tr.toppra_solves(rests)
