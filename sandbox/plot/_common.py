@@ -31,6 +31,7 @@ from sandbox._io import atomic_write_bytes
 from sandbox._nopyplot import import_without_pyplot
 from sandbox.dh import DHRobot
 from sandbox.errors import SandboxError, ShapeError
+from sandbox.limits import reach_bound
 from sandbox.units import deg_from_rad
 
 #: Dots per inch of every figure (size in pixels = size in inches * DPI).
@@ -149,11 +150,11 @@ def convention_name(robot: DHRobot) -> str:
 
 
 def reach(robot: DHRobot) -> float:
-    """A length scale of the arm [m]: sum of |a|, |d|, prismatic travel, tool."""
-    total = float(np.sum(np.abs(robot._a)) + np.sum(np.abs(robot._d)))
-    total += float(np.sum(np.abs(robot.qlim[robot.is_prismatic]).max(axis=-1)))
-    total += float(np.linalg.norm(robot.tool[:3, 3]))
-    return max(total, 1e-3)
+    """A length scale of the arm [m]: :func:`sandbox.limits.reach_bound`.
+
+    At least 1 mm, so that an arm of zero size still gets visible axes.
+    """
+    return max(reach_bound(robot), 1e-3)
 
 
 def axes3d(fig: Figure, *args: int) -> Axes3D:
