@@ -35,7 +35,7 @@ import numpy as np
 import pybullet as pb
 
 import sandbox
-from sandbox import dh, ik, plot, spatial
+from sandbox import dh, ik, limits, plot, spatial
 from sandbox.bullet import BulletArm
 from sandbox.errors import BulletError
 from sandbox.ik import pybullet_ik
@@ -45,10 +45,17 @@ from sandbox.lesson import Narrator
 N_TARGETS = 100
 #: Success: our FK of the answer within this of the target [m and rad].
 SUCCESS_TOL = 1e-6
+#: The PyBullet settings compared, rows of the sandbox's one table
+#: (sandbox.ik.pybullet_ik.SETTINGS), as the lesson's table names them.
+VARIANTS = {
+    f"PyBullet {name}": name
+    for name in ("defaults", "200 it", "200 it, damping 1e-6", "200 it, null space")
+}
 #: Iterations and residual threshold of the "tuned" calls.
-TUNED_ITER, TUNED_THRESHOLD = 200, 1e-12
+TUNED = pybullet_ik.SETTINGS["200 it"]
+TUNED_ITER, TUNED_THRESHOLD = TUNED["max_iter"], TUNED["threshold"]
 #: The small joint damping of the tuned IK_DLS call (PyBullet's default: 0.5).
-SMALL_DAMPING = 1e-6
+SMALL_DAMPING = pybullet_ik.SETTINGS["200 it, damping 1e-6"]["joint_damping"]
 #: Panda targets for the joint-limit count (quick mode: a fifth).
 N_LIMIT_TARGETS = 100
 #: A target no arm here can reach [m].
@@ -71,8 +78,13 @@ def _raw(arm, T, **kwargs):
 
 
 def _outside(robot, q) -> np.ndarray:
-    q = np.atleast_2d(q)
-    return np.any((q < robot.qlim[:, 0]) | (q > robot.qlim[:, 1]), axis=-1)
+    return ~limits.within_limits(robot, np.atleast_2d(q))
+
+
+def _judged(robot, T, q) -> tuple[float, float, bool]:
+    """Our judge of answers q for target T: worst errors, all good?"""
+    v = ik.judge(robot, T, q, tol_pos=SUCCESS_TOL, tol_rot=SUCCESS_TOL)
+    return float(np.max(v.pos_err)), float(np.max(v.rot_err)), bool(np.all(v.ok))
 
 
 @functools.lru_cache(maxsize=2)
@@ -82,53 +94,31 @@ def _statistics(seed: int, quick: bool) -> dict:
     n = N_TARGETS // (5 if quick else 1)
     _, Ts = _targets(robot, np.random.default_rng(seed), n)
     tol = {"tol_pos": SUCCESS_TOL, "tol_rot": SUCCESS_TOL}
-    tuned = {"max_iter": TUNED_ITER, "threshold": TUNED_THRESHOLD}
     rows: dict[str, dict] = {}
 
     def measure(name, solve):
-        pos, rot, sec = np.empty(n), np.empty(n), np.empty(n)
+        pos, rot, ok, sec = np.empty(n), np.empty(n), np.empty(n, bool), np.empty(n)
         for k, T in enumerate(Ts):
             t0 = time.perf_counter()
-            pos[k], rot[k] = solve(T)
+            pos[k], rot[k], ok[k] = _judged(robot, T, solve(T))
             sec[k] = time.perf_counter() - t0
-        rows[name] = {"pos": pos, "rot": rot, "sec": sec}
+        rows[name] = {"pos": pos, "rot": rot, "sec": sec, "success": ok.mean()}
 
     with BulletArm(robot, visuals=False) as arm:
-        null_space = pybullet_ik.null_space_from_limits(arm)
-        variants = {
-            "PyBullet defaults": {},
-            f"PyBullet {TUNED_ITER} iter, {TUNED_THRESHOLD:g}": tuned,
-            f"PyBullet DLS damping {SMALL_DAMPING:g}": {
-                **tuned,
-                "joint_damping": SMALL_DAMPING,
-            },
-            "PyBullet null-space limits": {**tuned, "null_space": null_space},
-        }
-        for name, kwargs in variants.items():
+        for name, key in VARIANTS.items():
+            kwargs = pybullet_ik.settings(arm, key)
 
             def solve(T, kwargs=kwargs):
-                res = pybullet_ik.bullet_ik(arm, T, **tol, **kwargs)
-                return res.pos_err, res.rot_err
+                return pybullet_ik.bullet_ik(arm, T, **tol, **kwargs).q
 
             measure(name, solve)
 
     def analytic(T):
-        sols = ik.analytic(robot, T)
-        if not len(sols):
-            return np.inf, np.inf
-        pos, rot = spatial.pose_error(robot.fkine(sols), T)
-        return pos.max(), rot.max()  # the worst of all (up to 8) solutions
-
-    def numeric(T):
-        res = ik.numeric(robot, T, rng=seed)
-        return res.pos_err, res.rot_err
+        sols = ik.analytic(robot, T)  # judged all: the worst of up to 8
+        return sols if len(sols) else np.full((1, robot.n), np.nan)
 
     measure("ours: closed form (all branches)", analytic)
-    measure("ours: numeric LM", numeric)
-    for row in rows.values():
-        row["success"] = float(
-            np.mean((row["pos"] < SUCCESS_TOL) & (row["rot"] < SUCCESS_TOL))
-        )
+    measure("ours: numeric LM", lambda T: ik.numeric(robot, T, rng=seed).q)
     return {"n": n, "rows": rows}
 
 
@@ -139,11 +129,12 @@ def step_1_accuracy_and_time(nr) -> None:
     nr.say(
         f"""{n} random reachable UR5 targets (the FK of random configurations
         within the limits). Every answer is judged by our FK, because
-        PyBullet reports no error: a success is within {SUCCESS_TOL:g} m and
-        {SUCCESS_TOL:g} rad. PyBullet's defaults are 20 iterations, a
-        residual threshold of 1e-4 m and joint damping 0.5 (IK_DLS); the
-        start state is reset to zeros before every call. Times are per target
-        on this machine, judging the answer with our FK included."""
+        PyBullet reports no error (sandbox.ik.judge): a success is within
+        {SUCCESS_TOL:g} m and {SUCCESS_TOL:g} rad, and within the limits.
+        PyBullet's defaults are 20 iterations, a residual threshold of 1e-4 m
+        and joint damping 0.5 (IK_DLS); the start state is reset to zeros
+        before every call. Times are per target on this machine, judging the
+        answer with our FK included."""
     )
     lines = [
         f"{'method':<36}{'success':>8}{'median |dp| m':>15}{'median |dR| rad':>17}"
@@ -156,9 +147,9 @@ def step_1_accuracy_and_time(nr) -> None:
         )
     nr.block("\n".join(lines))
     d = rows["PyBullet defaults"]
-    t = rows[f"PyBullet {TUNED_ITER} iter, {TUNED_THRESHOLD:g}"]
-    dls = rows[f"PyBullet DLS damping {SMALL_DAMPING:g}"]
-    ns = rows["PyBullet null-space limits"]
+    t = rows["PyBullet 200 it"]
+    dls = rows["PyBullet 200 it, damping 1e-6"]
+    ns = rows["PyBullet 200 it, null space"]
     ours = rows["ours: closed form (all branches)"], rows["ours: numeric LM"]
     nr.check(
         d["success"] < 0.1 and np.median(d["pos"]) > 1e-3,
@@ -379,19 +370,16 @@ def step_4_limits_and_no_solution(nr) -> None:
 def step_5_position_only_residual(nr) -> None:
     nr.step("Trap 4: the stopping test looks at position only")
     stats = _statistics(nr.seed, nr.quick)
-    dls = stats["rows"][f"PyBullet DLS damping {SMALL_DAMPING:g}"]
+    dls = stats["rows"]["PyBullet 200 it, damping 1e-6"]
     robot = sandbox.load_robot("ur5")
     n = stats["n"]
     _, Ts = _targets(robot, np.random.default_rng(nr.seed), n)
     with BulletArm(robot, visuals=False) as arm:
         pos_only = [pybullet_ik.bullet_ik(arm, T, position_only=True) for T in Ts]
+        damped = pybullet_ik.settings(arm, "200 it, damping 1e-6")
         pos_only_tuned = [
-            pybullet_ik.bullet_ik(
-                arm, T, position_only=True, max_iter=TUNED_ITER,
-                threshold=TUNED_THRESHOLD, joint_damping=SMALL_DAMPING,
-            )
-            for T in Ts
-        ]  # fmt: skip
+            pybullet_ik.bullet_ik(arm, T, position_only=True, **damped) for T in Ts
+        ]
     ok = (dls["pos"] < SUCCESS_TOL) & np.isfinite(dls["rot"])
     pos_med, rot_med = np.median(dls["pos"][ok]), np.median(dls["rot"][ok])
     nr.say(

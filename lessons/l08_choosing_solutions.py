@@ -78,8 +78,8 @@ def step_1_joint_limits(nr: Narrator) -> None:
         len(kept) == len(ik.analytic(puma, T)),
         "ik.analytic on the limited arm returns the same usable solutions",
     )
-    pos, rot = spatial.pose_error(puma.fkine(kept), T)
-    nr.check(max(pos.max(), rot.max()) < 1e-9, "and each one still reaches the target")
+    verdict = ik.judge(puma, T, kept, tol_pos=1e-9, tol_rot=1e-9)
+    nr.check(bool(verdict.ok.all()), "and each one still reaches the target")
 
 
 def step_2_two_pi_equivalents(nr: Narrator) -> None:
@@ -102,8 +102,8 @@ def step_2_two_pi_equivalents(nr: Narrator) -> None:
     )
     nr.show_value("values per joint", [len(c) for c in choices])
     nr.show_value("joint vectors with the same tool pose", len(every))
-    pos, rot = spatial.pose_error(ur5.fkine(every), T)
-    nr.check(max(pos.max(), rot.max()) < 1e-9, f"all {len(every)} reach the same pose")
+    verdict = ik.judge(ur5, T, every, tol_pos=1e-9, tol_rot=1e-9)
+    nr.check(bool(verdict.ok.all()), f"all {len(every)} reach the same pose")
     far = every[np.argmax(np.abs(every - q).sum(axis=1))]
     aligned = select.align_to(ur5, far, q)
     nr.show_value("q_now", units.deg_from_rad(q), "deg")

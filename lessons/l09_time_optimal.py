@@ -35,7 +35,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 import sandbox
-from sandbox import plot, trajectory
+from sandbox import limits, plot, trajectory
 from sandbox.bullet import BulletArm
 from sandbox.lesson import Narrator
 
@@ -117,8 +117,10 @@ def step_1_the_arm_and_its_limits(nr) -> None:
         planner or a teach pendant would hand them over. In degrees:"""
     )
     nr.show_value("waypoints", np.rad2deg(wp), "deg", digits=3)
-    inside = (wp >= robot.qlim[:, 0]) & (wp <= robot.qlim[:, 1])
-    nr.check(inside, "every waypoint is within the joint limits")
+    nr.check(
+        limits.within_limits(robot, wp).all(),
+        "every waypoint is within the joint limits",
+    )
     nr.check(
         np.all(np.isfinite(robot.vmax)) and np.all(np.isfinite(robot.amax)),
         "the table gives a velocity and an acceleration limit for every joint",
