@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -105,6 +105,191 @@ def _finding(m: Mistake) -> Finding:
     return Finding(m.code, m.sentence, m.fix, LESSONS[m.lesson], m.lesson)
 
 
+@dataclass(frozen=True)
+class _Compared:
+    """The student's outputs next to the reference's, case by case."""
+
+    want: list[np.ndarray]
+    got: list[np.ndarray | None]
+    ok: list[bool]
+    checks: tuple[Check, ...]
+
+    @property
+    def failing(self) -> list[int]:
+        return [i for i, passed in enumerate(self.ok) if not passed]
+
+
+def _compare(
+    spec: ExerciseSpec, cases: Sequence[Case], outputs: Sequence[Output]
+) -> _Compared:
+    want = [np.asarray(spec.reference(*c.args), dtype=np.float64) for c in cases]
+    got = [_array(o.value) for o in outputs]
+    ok = [_close(g, w, spec.atol) for g, w in zip(got, want, strict=True)]
+    checks = tuple(
+        Check(
+            c.label,
+            passed,
+            ""
+            if passed
+            else (f"raised {o.error}" if o.error else _worst(g, w, spec.element_names)),
+        )
+        for c, o, g, w, passed in zip(cases, outputs, got, want, ok, strict=True)
+    )
+    return _Compared(want, got, ok, checks)
+
+
+def _first_failure(
+    spec: ExerciseSpec, cases: Sequence[Case], outputs: Sequence[Output], c: _Compared
+) -> Failure:
+    fmt = spec.fmt_args or (lambda args: ", ".join(repr(a) for a in args))
+    first = c.ok.index(False)
+    got_first = c.got[first]
+    return Failure(
+        first,
+        cases[first].label,
+        fmt(cases[first].args),
+        c.want[first].tolist(),
+        None if got_first is None else got_first.tolist(),
+        outputs[first].error,
+        _worst(got_first, c.want[first], spec.element_names),
+    )
+
+
+def _all_raised_message(spec: ExerciseSpec, first_error: str) -> str:
+    kind = first_error.split(":")[0]
+    return f"{spec.function} raised an error on every case ({first_error})." + (
+        " The template is not filled in yet: replace the "
+        "'raise NotImplementedError' with your code."
+        if kind == "NotImplementedError"
+        else " Run it by hand on the case below and read the traceback."
+    )
+
+
+_NOT_HOMOGENEOUS = Finding(
+    "not-homogeneous",
+    "except for the last row, which is not [0, 0, 0, 1]",
+    "a homogeneous transform is [[R, p], [0, 0, 0, 1]]: "
+    "return the full 4x4 matrix with that last row.",
+    LESSONS[3],
+    3,
+)
+
+
+def _low_precision(spec: ExerciseSpec) -> Finding:
+    return Finding(
+        "low-precision",
+        f"only to about {spec.loose_atol:g} (the right formula, computed "
+        "in float32 or with rounded constants such as pi = 3.1416)",
+        "compute in float64 (numpy's default; drop dtype=np.float32) "
+        "and use math.pi / np.pi, not a rounded value.",
+        LESSONS[10],
+        10,
+    )
+
+
+def _all_close(
+    got: Sequence[np.ndarray | None], want: Sequence[np.ndarray | None], atol: float
+) -> bool:
+    return all(_close(g, w, atol) for g, w in zip(got, want, strict=True))
+
+
+def _known_mistakes(
+    spec: ExerciseSpec,
+    cases: Sequence[Case],
+    compare: list[np.ndarray | None],
+    projected: bool,
+    failing: list[int],
+) -> tuple[list[Finding], str]:
+    """The mistakes that reproduce every output; else a hint at the closest.
+
+    ``compare`` holds the student's outputs (top three rows when
+    ``projected``); the closest mistake is the one reproducing the most
+    failing cases.
+    """
+    found: list[Finding] = []
+    seen: set[str] = set()
+    best: tuple[int, Mistake] | None = None
+    for mistake in spec.mistakes:
+        variant: list[np.ndarray | None] = list(_variant_outputs(mistake, cases))
+        if projected:
+            variant = [_top(v) for v in variant]
+        hits = [_close(g, v, spec.atol) for g, v in zip(compare, variant, strict=True)]
+        if all(hits):
+            if mistake.code not in seen:
+                found.append(_finding(mistake))
+                seen.add(mistake.code)
+        else:
+            explained = sum(hits[i] for i in failing)
+            if explained and (best is None or explained > best[0]):
+                best = (explained, mistake)
+    if found or best is None:
+        return found, ""
+    k, m = best
+    if k == len(failing):
+        how = (
+            f"reproduces all {k} of your failing cases but also "
+            "changes cases you got right: you may have made it only in "
+            "some branch of your code."
+        )
+    else:
+        how = (
+            f"reproduces {k} of your {len(failing)} failing cases: you "
+            "may have made it together with another mistake."
+        )
+    return found, f"Closest known mistake ({m.code}): the reference {m.sentence} " + how
+
+
+def _diagnose(
+    spec: ExerciseSpec, cases: Sequence[Case], c: _Compared
+) -> tuple[list[Finding], str, str]:
+    """(findings, hint, the message's last sentence) for failing outputs."""
+    findings: list[Finding] = []
+    compare: list[np.ndarray | None] = list(c.got)
+    reference: list[np.ndarray | None] = list(c.want)
+    projected = spec.homogeneous and any(_bad_last_row(g, spec.atol) for g in c.got)
+    if projected:
+        findings.append(_NOT_HOMOGENEOUS)
+        compare = [_top(g) for g in c.got]
+        reference = [_top(w) for w in c.want]
+    if _all_close(compare, reference, spec.atol):
+        return findings, "", ""
+    if spec.loose_atol is not None and _all_close(compare, reference, spec.loose_atol):
+        return [*findings, _low_precision(spec)], "", ""
+    known, hint = _known_mistakes(spec, cases, compare, projected, c.failing)
+    if known:
+        return findings + known, hint, ""
+    missing = "No other known mistake" if findings else "No known mistake"
+    tail = (
+        f"{missing} explains your outputs. Check your function against "
+        f"the formula in the docstring of lessons/exercises/"
+        f"{spec.template}, starting with the worst element of the first "
+        f"failing case below; {LESSONS[spec.lesson]} explains it "
+        f"('sandbox lesson {spec.lesson}')."
+    )
+    return findings, hint, tail
+
+
+def _message(
+    spec: ExerciseSpec, c: _Compared, diagnosis: tuple[str, ...], errors: list[str]
+) -> str:
+    parts = [
+        f"{len(c.ok) - sum(c.ok)} of {len(c.ok)} cases do not match the reference."
+    ]
+    if diagnosis:
+        parts.append(
+            "Recognised mistake"
+            + ("s: " if len(diagnosis) > 1 else ": ")
+            + ", ".join(diagnosis)
+            + "."
+        )
+    if errors:
+        parts.append(
+            f"{spec.function} raised an error on {len(errors)} of them "
+            f"(first: {errors[0]})."
+        )
+    return " ".join(parts)
+
+
 def grade_outputs(
     spec: ExerciseSpec,
     cases: Sequence[Case],
@@ -127,174 +312,45 @@ def grade_outputs(
     -------
     GradeReport
     """
-    fmt = spec.fmt_args or (lambda args: ", ".join(repr(a) for a in args))
-    want = [np.asarray(spec.reference(*c.args), dtype=np.float64) for c in cases]
-    got = [_array(o.value) for o in outputs]
-    ok = [_close(g, w, spec.atol) for g, w in zip(got, want, strict=True)]
-    checks = tuple(
-        Check(
-            c.label,
-            passed,
-            ""
-            if passed
-            else (f"raised {o.error}" if o.error else _worst(g, w, spec.element_names)),
-        )
-        for c, o, g, w, passed in zip(cases, outputs, got, want, ok, strict=True)
-    )
-    score = sum(ok) / len(cases)
-    if all(ok):
+    c = _compare(spec, cases, outputs)
+    if all(c.ok):
         return GradeReport(
-            spec.name,
-            file,
-            True,
-            1.0,
-            checks,
-            (),
-            f"All {len(cases)} cases match the reference within {spec.atol:g}. "
-            "Well done.",
+            exercise=spec.name,
+            file=file,
+            passed=True,
+            score=1.0,
+            checks=c.checks,
+            diagnosis=(),
+            message=f"All {len(cases)} cases match the reference within "
+            f"{spec.atol:g}. Well done.",
         )
-    first = ok.index(False)
-    got_first = got[first]
-    failure = Failure(
-        first,
-        cases[first].label,
-        fmt(cases[first].args),
-        want[first].tolist(),
-        None if got_first is None else got_first.tolist(),
-        outputs[first].error,
-        _worst(got_first, want[first], spec.element_names),
-    )
+    failure = _first_failure(spec, cases, outputs, c)
     errors = [o.error for o in outputs if o.error]
     if len(errors) == len(outputs):
-        kind = errors[0].split(":")[0]
-        message = f"{spec.function} raised an error on every case ({errors[0]})." + (
-            " The template is not filled in yet: replace the "
-            "'raise NotImplementedError' with your code."
-            if kind == "NotImplementedError"
-            else " Run it by hand on the case below and read the traceback."
-        )
         return GradeReport(
-            spec.name, file, False, 0.0, checks, (), message, (), failure
+            exercise=spec.name,
+            file=file,
+            passed=False,
+            score=0.0,
+            checks=c.checks,
+            diagnosis=(),
+            message=_all_raised_message(spec, errors[0]),
+            failure=failure,
         )
-
-    findings: list[Finding] = []
-    compare: list[np.ndarray | None] = list(got)
-    reference: list[np.ndarray | None] = list(want)
-    projected = spec.homogeneous and any(_bad_last_row(g, spec.atol) for g in got)
-    if projected:
-        findings.append(
-            Finding(
-                "not-homogeneous",
-                "except for the last row, which is not [0, 0, 0, 1]",
-                "a homogeneous transform is [[R, p], [0, 0, 0, 1]]: "
-                "return the full 4x4 matrix with that last row.",
-                LESSONS[3],
-                3,
-            )
-        )
-        compare = [_top(g) for g in got]
-        reference = [_top(w) for w in want]
-    rest_ok = all(
-        _close(g, w, spec.atol) for g, w in zip(compare, reference, strict=True)
-    )
-    hint = ""
-    if (
-        not rest_ok
-        and spec.loose_atol is not None
-        and all(
-            _close(g, w, spec.loose_atol)
-            for g, w in zip(compare, reference, strict=True)
-        )
-    ):
-        findings.append(
-            Finding(
-                "low-precision",
-                f"only to about {spec.loose_atol:g} (the right formula, computed "
-                "in float32 or with rounded constants such as pi = 3.1416)",
-                "compute in float64 (numpy's default; drop dtype=np.float32) "
-                "and use math.pi / np.pi, not a rounded value.",
-                LESSONS[10],
-                10,
-            )
-        )
-        rest_ok = True
-    if not rest_ok:
-        seen: set[str] = set()
-        best: tuple[int, Mistake] | None = None
-        failing = [i for i, passed in enumerate(ok) if not passed]
-        for mistake in spec.mistakes:
-            variant: list[np.ndarray | None] = list(_variant_outputs(mistake, cases))
-            if projected:
-                variant = [_top(v) for v in variant]
-            hits = [
-                _close(g, v, spec.atol) for g, v in zip(compare, variant, strict=True)
-            ]
-            if all(hits):
-                if mistake.code not in seen:
-                    findings.append(_finding(mistake))
-                    seen.add(mistake.code)
-            else:
-                explained = sum(hits[i] for i in failing)
-                if explained and (best is None or explained > best[0]):
-                    best = (explained, mistake)
-        if not seen and best is not None:
-            k, m = best
-            if k == len(failing):
-                how = (
-                    f"reproduces all {k} of your failing cases but also "
-                    "changes cases you got right: you may have made it only in "
-                    "some branch of your code."
-                )
-            else:
-                how = (
-                    f"reproduces {k} of your {len(failing)} failing cases: you "
-                    "may have made it together with another mistake."
-                )
-            hint = (
-                f"Closest known mistake ({m.code}): the reference {m.sentence} " + how
-            )
-        if not seen:
-            missing = "No other known mistake" if findings else "No known mistake"
-            message_tail = (
-                f"{missing} explains your outputs. Check your function against "
-                f"the formula in the docstring of lessons/exercises/"
-                f"{spec.template}, starting with the worst element of the first "
-                f"failing case below; {LESSONS[spec.lesson]} explains it "
-                f"('sandbox lesson {spec.lesson}')."
-            )
-        else:
-            message_tail = ""
-    else:
-        message_tail = ""
+    findings, hint, tail = _diagnose(spec, cases, c)
     diagnosis = tuple(f.code for f in findings)
-    parts = [
-        f"{len(cases) - sum(ok)} of {len(cases)} cases do not match the reference."
-    ]
-    if diagnosis:
-        parts.append(
-            "Recognised mistake"
-            + ("s: " if len(diagnosis) > 1 else ": ")
-            + ", ".join(diagnosis)
-            + "."
-        )
-    if errors:
-        parts.append(
-            f"{spec.function} raised an error on {len(errors)} of them "
-            f"(first: {errors[0]})."
-        )
-    if message_tail:
-        parts.append(message_tail)
+    message = _message(spec, c, diagnosis, errors)
     return GradeReport(
-        spec.name,
-        file,
-        False,
-        score,
-        checks,
-        diagnosis,
-        " ".join(parts),
-        tuple(findings),
-        failure,
-        hint,
+        exercise=spec.name,
+        file=file,
+        passed=False,
+        score=sum(c.ok) / len(cases),
+        checks=c.checks,
+        diagnosis=diagnosis,
+        message=f"{message} {tail}" if tail else message,
+        findings=tuple(findings),
+        failure=failure,
+        hint=hint,
     )
 
 
