@@ -37,6 +37,7 @@ import numpy as np
 import numpy.typing as npt
 
 from sandbox._checks import ORTHONORMAL_ATOL
+from sandbox.limits import LIMIT_ATOL
 
 if TYPE_CHECKING:
     from sandbox.ik._geometry import Geometry
@@ -48,7 +49,7 @@ REACH_RTOL = 1e-12
 _REACH_FLOOR_M2 = 1e-30
 SNAP_RTOL = 1e-13
 DUPLICATE_ATOL = 1e-9
-LIMIT_SLACK = 1e-12
+LIMIT_SLACK = LIMIT_ATOL  # the joint-limit slack of sandbox.limits
 
 _kernel: Any = None
 #: Seconds spent compiling or loading the kernel from cache.
