@@ -26,8 +26,8 @@ import numpy as np
 
 from sandbox.bench._fk import fk_batch_cases, fk_single_cases, naive_fkine
 from sandbox.bench._ik import ik_cases
+from sandbox.bench._timing import MIN_REPEAT_SECONDS as MIN_REPEAT_SECONDS
 from sandbox.bench._timing import (
-    MIN_REPEAT_SECONDS,
     BenchCase,
     BenchResult,
     peak_bytes,
@@ -51,8 +51,6 @@ __all__ = [
     "naive_fkine",
     "peak_bytes",
 ]
-
-_ALSO = (MIN_REPEAT_SECONDS,)  # public beyond __all__, as before
 
 
 def _version(dist: str) -> str:

@@ -30,26 +30,26 @@ from typing import Any
 
 from sandbox.compare._fk import (
     READINGS,
-    TOLERANCES,
     FKAgreement,
     fk_agreement,
     fk_vs_bullet,
     fk_vs_pytransform3d,
     format_agreement,
 )
+from sandbox.compare._fk import TOLERANCES as TOLERANCES
+from sandbox.compare._ik import COMPARED_SETTINGS as COMPARED_SETTINGS
 from sandbox.compare._ik import (
-    COMPARED_SETTINGS,
     IKMethodStats,
     format_ik_methods,
     ik_methods,
 )
+from sandbox.compare._vendor import VENDOR_TOL as VENDOR_TOL
 from sandbox.compare._vendor import (
-    VENDOR_TOL,
     VendorComparison,
     compare_vendor,
     format_vendor,
-    hand_eye,
 )
+from sandbox.compare._vendor import hand_eye as hand_eye
 
 __all__ = [
     "FKAgreement",
@@ -65,10 +65,6 @@ __all__ = [
     "ik_methods",
     "format_ik_methods",
 ]
-
-# Public beyond __all__ as before: the tolerances, the hand-eye solver, and
-# the compared PyBullet settings.
-_ALSO = (TOLERANCES, VENDOR_TOL, hand_eye, COMPARED_SETTINGS)
 
 
 def __getattr__(name: str) -> Any:

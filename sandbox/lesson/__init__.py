@@ -16,22 +16,22 @@ from __future__ import annotations
 from sandbox.lesson._docstring import parse_docstring
 from sandbox.lesson._narrator import (
     DEFAULT_SEED,
-    SUMMARY_FILE,
-    TRANSCRIPT_FILE,
-    WIDTH,
     Narrator,
-    format_value,
 )
+from sandbox.lesson._narrator import SUMMARY_FILE as SUMMARY_FILE
+from sandbox.lesson._narrator import TRANSCRIPT_FILE as TRANSCRIPT_FILE
+from sandbox.lesson._narrator import WIDTH as WIDTH
+from sandbox.lesson._narrator import format_value as format_value
+from sandbox.lesson._runner import LESSONS_PACKAGE as LESSONS_PACKAGE
 from sandbox.lesson._runner import (
-    LESSONS_PACKAGE,
     LessonInfo,
     LessonRun,
     discover,
-    format_table,
     run_lessons,
     select,
     write_index,
 )
+from sandbox.lesson._runner import format_table as format_table
 
 __all__ = [
     "DEFAULT_SEED",
@@ -44,13 +44,3 @@ __all__ = [
     "write_index",
     "parse_docstring",
 ]
-
-# Public beyond __all__, as before.
-_ALSO = (
-    SUMMARY_FILE,
-    TRANSCRIPT_FILE,
-    WIDTH,
-    LESSONS_PACKAGE,
-    format_value,
-    format_table,
-)
