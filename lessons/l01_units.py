@@ -29,7 +29,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 import sandbox
-from sandbox import plot, spatial, tables, units
+from sandbox import limits, plot, spatial, tables, units
 from sandbox.lesson import Narrator
 
 ROBOT = "ur5"
@@ -86,13 +86,13 @@ def step_2_degrees_fed_as_radians(nr: Narrator) -> None:
         f"""Forget the conversion and fkine happily reads {q_deg[1]:g} as
         {q_deg[1]:g} radians: about {abs(q_deg[1]) / (2 * np.pi):.1f} turns.
         Nothing fails, nothing warns inside the library; the angle is simply a
-        different one. Wrapped to (-180, 180] the joint
+        different one. Wrapped to [-180, 180] the joint
         angles the arm actually used were:"""
     )
     nr.show_value(
         f"{q_deg[1]:g} read as radians, in degrees", units.deg_from_rad(q_deg[1]), "deg"
     )
-    wrapped = units.deg_from_rad(np.angle(np.exp(1j * q_deg)))
+    wrapped = units.deg_from_rad(limits.wrap_to_pi(q_deg))
     nr.show_value("joint angles used", wrapped, "deg")
     nr.show_value("tool position error", 1000 * pos_err, "mm")
     nr.show_value("tool rotation error", units.deg_from_rad(rot_err), "deg")

@@ -30,7 +30,7 @@ import dataclasses
 import numpy as np
 
 import sandbox
-from sandbox import dh, ik, plot, spatial, units
+from sandbox import dh, ik, limits, plot, spatial, units
 from sandbox.errors import NoClosedForm
 from sandbox.ik import closed_form
 from sandbox.lesson import Narrator
@@ -162,7 +162,7 @@ def step_2_why_the_ur_has_one(nr: Narrator) -> None:
         if len(sols):
             pos, rot = _fk_errors(ur5, sols, T)
             worst_pos, worst_rot = max(worst_pos, pos.max()), max(worst_rot, rot.max())
-            wrapped = np.angle(np.exp(1j * (sols - q)))
+            wrapped = limits.wrap_to_pi(sols - q)
             found_original += bool(np.any(np.abs(wrapped).max(axis=1) < 1e-6))
     nr.say(
         f"""sandbox.ik.analytic on {n} targets made by FK from random
