@@ -19,8 +19,7 @@ import numpy.typing as npt
 from sandbox._checks import check_rng
 from sandbox.compare._fk import _samples
 from sandbox.dh import DHRobot
-from sandbox.ik import IKVerdict, judge
-from sandbox.ik._judge import IK_TOL_POS, IK_TOL_ROT
+from sandbox.ik import IK_TOL_POS, IK_TOL_ROT, IKVerdict, judge
 
 #: The rows of :data:`sandbox.ik.pybullet_ik.SETTINGS` that :func:`ik_methods`
 #: compares, as the rows are named in its table.

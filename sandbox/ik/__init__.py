@@ -33,6 +33,8 @@ __all__ = [
     "numeric",
     "numeric_batch",
     "judge",
+    "IK_TOL_POS",
+    "IK_TOL_ROT",
 ]
 
 # public name -> module that defines it
@@ -46,6 +48,8 @@ _WHERE = {
     "numeric_batch": "numerical",
     "judge": "_judge",
     "IKVerdict": "_judge",
+    "IK_TOL_POS": "_judge",
+    "IK_TOL_ROT": "_judge",
 }
 _SUBMODULES = {"closed_form", "numerical", "select", "pybullet_ik", "result"}
 
