@@ -22,8 +22,9 @@ from sandbox.units import rad_from_deg
 
 METHODS = ("analytic", "numeric", "pybullet")
 
-#: The PyBullet settings of ``--method pybullet``: the best REFERENCE.md found.
-BULLET_SETTINGS = {"max_iter": 200, "threshold": 1e-12, "joint_damping": 1e-6}
+#: The PyBullet settings of ``--method pybullet``, a row of
+#: ``sandbox.ik.pybullet_ik.SETTINGS``: the best of them (lesson 7).
+BULLET_SETTING = "200 it, damping 1e-6"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -87,11 +88,12 @@ def _solve(method, robot, T, q0, tol, seed):
         reason = res.reason
     else:
         from sandbox.bullet import BulletArm
-        from sandbox.ik.pybullet_ik import bullet_ik
+        from sandbox.ik.pybullet_ik import bullet_ik, settings
 
         with BulletArm(robot, visuals=False) as arm:
+            kw = settings(arm, BULLET_SETTING)
             t0 = time.perf_counter()  # the session is not part of the solve
-            res = bullet_ik(arm, T, q0, tol_pos=tol, tol_rot=tol, **BULLET_SETTINGS)
+            res = bullet_ik(arm, T, q0, tol_pos=tol, tol_rot=tol, **kw)
         Q = res.q[None] if res.success else np.zeros((0, robot.n))
         reason = res.reason
     return Q, reason, time.perf_counter() - t0
