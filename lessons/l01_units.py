@@ -23,13 +23,15 @@ Run
 from __future__ import annotations
 
 import re
+import warnings
 from importlib import resources
 
 import numpy as np
 from matplotlib.figure import Figure
 
 import sandbox
-from sandbox import plot, spatial, tables, units
+from sandbox import limits, plot, spatial, tables, units
+from sandbox.errors import UnitWarning
 from sandbox.lesson import Narrator
 
 ROBOT = "ur5"
@@ -86,13 +88,13 @@ def step_2_degrees_fed_as_radians(nr: Narrator) -> None:
         f"""Forget the conversion and fkine happily reads {q_deg[1]:g} as
         {q_deg[1]:g} radians: about {abs(q_deg[1]) / (2 * np.pi):.1f} turns.
         Nothing fails, nothing warns inside the library; the angle is simply a
-        different one. Wrapped to (-180, 180] the joint
+        different one. Wrapped to [-180, 180] the joint
         angles the arm actually used were:"""
     )
     nr.show_value(
         f"{q_deg[1]:g} read as radians, in degrees", units.deg_from_rad(q_deg[1]), "deg"
     )
-    wrapped = units.deg_from_rad(np.angle(np.exp(1j * q_deg)))
+    wrapped = units.deg_from_rad(limits.wrap_to_pi(q_deg))
     nr.show_value("joint angles used", wrapped, "deg")
     nr.show_value("tool position error", 1000 * pos_err, "mm")
     nr.show_value("tool rotation error", units.deg_from_rad(rot_err), "deg")
@@ -154,7 +156,23 @@ def step_3_tables_in_mm_and_deg(nr: Narrator) -> None:
         would: millimetres are read as metres and degrees as radians."""
     )
     bare = UNITS_BLOCK.sub("", text)
-    robot_bare = tables.loads(bare, where="puma560 without [units]")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", UnitWarning)
+        robot_bare = tables.loads(bare, where="puma560 without [units]")
+    nr.say(
+        """No formula rejects such a table, so the loader applies the units
+        policy of sandbox.units: an angle beyond one turn in a radian field,
+        or a length beyond 5 m in a metre field, gets a warning naming the
+        field and the fix (strict=True, or --strict on the command line,
+        makes it an error). The first of them:"""
+    )
+    nr.block(str(caught[0].message) if caught else "(no warning)")
+    nr.show_value("fields flagged", len(caught))
+    nr.check(
+        len(caught) > 0 and all(w.category is UnitWarning for w in caught),
+        "the table without [units] loads with a warning for each field that "
+        "looks like degrees or millimetres",
+    )
     p_right = robot_mm.fkine(np.zeros(6))[:3, 3]
     p_bare = robot_bare.fkine(np.zeros(6))[:3, 3]
     nr.show_value("tool at q = 0, with [units]", p_right, "m")
