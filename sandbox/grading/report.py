@@ -8,6 +8,7 @@ and never prints; ``sandbox.cli.grade`` renders them.
 from __future__ import annotations
 
 import math
+import os
 import textwrap
 from dataclasses import dataclass, field
 from typing import Any
@@ -128,13 +129,18 @@ class GradeReport:
         }
 
     def render(self) -> str:
-        """The report as a student reads it (plain text, 79 columns)."""
+        """The report as a student reads it (plain text, 79 columns).
+
+        Every line fits in :data:`WIDTH` columns except the graded file's
+        path when even relative to the working folder it is too long: it then
+        stands alone on the line after ``file:``, unbroken.
+        """
         total = len(self.checks)
         verdict = "PASSED" if self.passed else "FAILED"
         lines = [
             f"{self.exercise}: {verdict}  score {self.score:.2f} "
             f"({self.n_passed} of {total} cases right)",
-            *([f"file: {self.file}"] if self.file else []),
+            *_file_lines(self.file),
             "",
             *_wrap(self.message),
         ]
@@ -175,10 +181,46 @@ class GradeReport:
         return "\n".join(lines)
 
 
+#: Width of every report line, except a path that cannot fit (see
+#: :func:`_file_lines`).
+WIDTH = 79
+
+
+def _shown_path(file: str) -> str:
+    """``file`` relative to the working folder when it lies inside it.
+
+    A student who typed ``sandbox grade link-sdh my_ex01.py`` reads
+    ``my_ex01.py`` back, wherever the folder lives; a path outside the working
+    folder is shown as given.
+    """
+    if not file:
+        return file
+    try:
+        rel = os.path.relpath(os.path.abspath(file))
+    except (OSError, ValueError):  # no working folder; another drive (Windows)
+        return file
+    inside = rel != os.pardir and not rel.startswith(os.pardir + os.sep)
+    return rel if inside and len(rel) < len(file) else file
+
+
+def _file_lines(file: str) -> list[str]:
+    """The ``file:`` line, or a ``file:`` head and the path on its own line.
+
+    A path is never broken (it must stay copyable), so a path too long for
+    ``file: PATH`` in :data:`WIDTH` columns goes alone on the next line,
+    indented by two spaces: the one line the width rule exempts.
+    """
+    if not file:
+        return []
+    path = _shown_path(file)
+    line = f"file: {path}"
+    return [line] if len(line) <= WIDTH else ["file:", f"  {path}"]
+
+
 def _wrap(text: str, first: str = "", rest: str = "") -> list[str]:
     return textwrap.wrap(
         text,
-        width=79,
+        width=WIDTH,
         initial_indent=first,
         subsequent_indent=rest,
         break_on_hyphens=False,

@@ -81,7 +81,51 @@ def test_text_report_reads_well(capsys):
     assert "Read: lesson 1 (radians and units), 'sandbox lesson 1'" in flat
     assert "inputs: a = 0.3, alpha = pi/2, d = 0.1, theta = 0.5" in flat
     assert "worst element [2, 2]: expected 0.000000, got 0.999624" in flat
-    assert max(len(line) for line in out.splitlines()) <= 79
+    assert_width_rule(out)
+
+
+#: Report width [columns]: the grader's text report promises 79.
+REPORT_WIDTH = 79
+
+
+def assert_width_rule(out: str) -> None:
+    """The report's width rule, as ``GradeReport.render`` states it.
+
+    Every line is at most 79 columns, except one: a path too long for
+    ``file: PATH`` stands alone, unbroken and indented by two spaces, on the
+    line after a bare ``file:``.
+    """
+    lines = out.splitlines()
+    for i, line in enumerate(lines):
+        exempt = i > 0 and lines[i - 1] == "file:" and line.startswith("  ")
+        assert exempt or len(line) <= REPORT_WIDTH, (i, len(line), line)
+
+
+LONG_FOLDER = (
+    "a class folder with spaces, accents (Élève Ångström, ñandú) and a name "
+    "long enough to push any path past the width of a terminal"
+)
+
+
+def test_text_report_long_student_path_keeps_the_width_rule(
+    capsys, tmp_path, monkeypatch
+):
+    """A student folder with spaces, accents and 130 characters of name."""
+    folder = tmp_path / LONG_FOLDER / "élève 1"
+    folder.mkdir(parents=True)
+    student = folder / "my ex01 (version 2).py"
+    shutil.copyfile(WRONG / "link-sdh" / "degrees-for-radians.py", student)
+    monkeypatch.chdir(HERE)  # the working folder is not above the file
+    code, out, _ = _run(capsys, "link-sdh", student)
+    assert code == 1
+    lines = out.splitlines()
+    assert lines[1:3] == ["file:", f"  {student}"]
+    assert_width_rule(out)
+    # From the student's folder the same report names the file relatively.
+    monkeypatch.chdir(folder)
+    code, out, _ = _run(capsys, "link-sdh", student)
+    assert code == 1 and out.splitlines()[1] == "file: my ex01 (version 2).py"
+    assert max(len(line) for line in out.splitlines()) <= REPORT_WIDTH
 
 
 @pytest.mark.parametrize(
