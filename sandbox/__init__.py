@@ -36,7 +36,6 @@ logging.getLogger(__name__).addHandler(logging.NullHandler())
 _LAZY = {
     "bullet",
     "compare",
-    "conventions",
     "dh",
     "grading",
     "ik",

@@ -6,7 +6,7 @@ matplotlib.pyplot as plt`` at import time but use ``plt`` only in helpers the
 sandbox never calls (toppra's debug plots; pytransform3d's ``make_3d_axis``,
 which we avoid by always passing our own axes).  Importing pyplot selects a
 GUI backend and creates global figure state, which the sandbox keeps out of
-the library (STYLE.md section 7).  So such modules are imported here with a
+the library.  So such modules are imported here with a
 stand-in ``matplotlib.pyplot`` that loads the real module only if an attribute
 of it is ever touched; the stand-in is removed from ``sys.modules`` right
 after, so a later ``import matplotlib.pyplot`` by the user gets the real thing.

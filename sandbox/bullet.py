@@ -26,7 +26,7 @@ end-effector link index), ``frame_indices`` (the links after joints 1..n),
 that calls PyBullet itself takes the id from ``client_id()`` (which refuses a
 closed session) and checks joint vectors with ``check_q(q)``.
 
-Rules it follows (STYLE.md section 8):
+Rules it follows:
 
 * one ``connect(DIRECT)`` per session; every PyBullet call passes
   ``physicsClientId``; :meth:`close` (and ``__exit__``, also on an exception

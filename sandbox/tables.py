@@ -1,6 +1,6 @@
 """DH table files (TOML): reading with precise errors, and writing.
 
-Owns the file format of DESIGN.md section 4 and the built-in arms in
+Owns the file format of ``docs/contract.md`` and the built-in arms in
 ``sandbox/robots/``.  Values are converted to metres and radians here, at the
 boundary, through ``sandbox.units``; a :class:`~sandbox.dh.DHRobot` never sees
 a millimetre or a degree.

@@ -1,4 +1,4 @@
-"""DESIGN.md section 4: the public names, shapes and CLI exit codes others rely on."""
+"""docs/contract.md: the public names, shapes and CLI exit codes others rely on."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """Named tolerances for the test suite, each with its unit and its reason.
 
 Every comparison with an oracle states which oracle (and which reading of it)
-a tolerance is for; see DESIGN.md section 3.
+a tolerance is for; see docs/architecture.md, "Oracles".
 """
 
 #: [m] FK position against a double-precision oracle (roboticstoolbox-python,

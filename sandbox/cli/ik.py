@@ -22,7 +22,8 @@ from sandbox.units import rad_from_deg
 
 METHODS = ("analytic", "numeric", "pybullet")
 
-#: The PyBullet settings of ``--method pybullet``: the best REFERENCE.md found.
+#: The PyBullet settings of ``--method pybullet``: the best measured on UR5
+#: (README.md, "PyBullet's IK, measured"; lesson 7).
 BULLET_SETTINGS = {"max_iter": 200, "threshold": 1e-12, "joint_damping": 1e-6}
 
 

@@ -489,7 +489,8 @@ def format_vendor(v: VendorComparison) -> str:
 
 # -- IK methods side by side (appended by the numeric-IK work, issue 4) ----------
 #: PyBullet settings compared by :func:`ik_methods`: name -> bullet_ik keywords.
-#: "tuned" is what REFERENCE.md found to work best (IK_DLS, tiny damping).
+#: "tuned" is what worked best when measured on UR5 (IK_DLS, tiny damping;
+#: README.md, "PyBullet's IK, measured", and lesson 7).
 BULLET_IK_SETTINGS: dict[str, dict[str, Any]] = {
     "pybullet (defaults)": {},
     "pybullet (200 it, damping 1e-6)": {
@@ -575,8 +576,8 @@ def ik_methods(
     rng : Generator, int or None
         Seeds the targets and the numeric restarts.
     tol_pos, tol_rot : float
-        Success tolerances [m], [rad].  REFERENCE.md measured PyBullet at
-        1e-6; the sandbox's own default is 1e-10.
+        Success tolerances [m], [rad].  PyBullet's IK is measured at 1e-6
+        (README.md, "Inverse kinematics"); the sandbox's own default is 1e-10.
     bullet : bool
         Include PyBullet (needs ``pybullet``).
 

@@ -4,7 +4,7 @@ Owns the mathematics of a serial chain described by a Denavit-Hartenberg
 table.  Does not own reading files (``sandbox.tables``), IK (``sandbox.ik``),
 PyBullet (``sandbox.bullet``) or plotting (``sandbox.plot``).
 
-Conventions (see ``sandbox.conventions`` for the whole page):
+Conventions (the whole page: ``docs/conventions.md``):
 
 * **Standard DH** (SDH; Denavit & Hartenberg 1955, Spong/Corke, MATLAB
   ``'standard'``): row i is ``(a_i, alpha_i, d_i, theta_i)`` and the link

@@ -19,10 +19,10 @@ Two code paths share the same operations in the same order, so a batch and
 the loop over its elements agree to the last bit: Python floats for one
 configuration (numpy's per-call overhead would dominate), and ``(3, N)``
 arrays for batches, processed in chunks of :data:`CHUNK` rows so that the
-temporaries stay in cache (REFERENCE.md: one-shot N = 1e6 is 3x slower per
-configuration than 8192-row chunks).  With Numba installed, large batches go
-through the compiled loop in :mod:`sandbox.dh._numba`, which repeats the same
-operations.
+temporaries stay in cache (measured: a one-shot N = 1e6 is 3x slower
+per configuration than 8192-row chunks; lesson 11 times it).  With Numba
+installed, large batches go through the compiled loop in
+:mod:`sandbox.dh._numba`, which repeats the same operations.
 
 Cosines and sines of the joint angles come from :func:`cos_sin` in every
 path, one tangent of the half angle per joint.  numpy evaluates ``tan`` with

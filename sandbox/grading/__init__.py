@@ -31,7 +31,7 @@ dls-step   damping-not-squared, damping-ignored, jacobian-transpose,
            error-sign, low-precision
 =========  ==========================================================
 
-The codes of DESIGN.md section 4 keep their meaning everywhere; the others
+The codes of ``docs/contract.md`` keep their meaning everywhere; the others
 are this package's: ``convention-ignored`` (the convention argument not
 read: always SDH or always MDH), ``a-d-swapped`` (link length and offset exchanged),
 ``alpha-theta-swapped`` (twist and joint angle exchanged), ``low-precision``

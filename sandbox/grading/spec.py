@@ -58,7 +58,7 @@ class Mistake:
     Parameters
     ----------
     code : str
-        Diagnosis code (DESIGN.md section 4), e.g. ``"degrees-for-radians"``.
+        Diagnosis code (``docs/contract.md``), e.g. ``"degrees-for-radians"``.
         Several mistakes may share a code (alpha in degrees, theta in
         degrees): they are variants of the same misunderstanding.
     sentence : str

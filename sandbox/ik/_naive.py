@@ -42,8 +42,9 @@ def position_only_slsqp(
 
     The objective ``|p(q) - p_target|^2`` ignores orientation, so the answer
     reaches the point with whatever orientation the optimizer ends at: the
-    rotation error is typically large (REFERENCE.md measured a median of
-    2.4 rad on UR5).  Kept as a named function so a lesson can show it.
+    rotation error is typically large (measured: a median of about
+    2.3 rad on UR5; README.md, "Inverse kinematics", and lesson 5).  Kept
+    as a named function so a lesson can show it.
 
     Parameters
     ----------

@@ -5,7 +5,11 @@ Owns :func:`bullet_ik`, a wrapper that calls PyBullet's IK inside an open
 (:func:`sandbox.dh.fkine`), because PyBullet reports no error and no "no
 solution" (bullet3 issue 2405).  Does not own the session or the URDF.
 
-What the wrapper does, and why (REFERENCE.md, "What PyBullet's IK does"):
+What the wrapper does, and why (read in bullet3's source:
+``examples/pybullet/pybullet.c`` for the keywords,
+``PhysicsServerCommandProcessor.cpp``,
+``processCalculateInverseKinematicsCommand``, for the loop; the issue numbers
+are bullet3's GitHub issues):
 
 * **Start state.** PyBullet seeds its iteration with the body's *current*
   joint state unless ``currentPositions`` is given, so answers depend on what

@@ -34,9 +34,10 @@ Owns pictures only: no kinematics is computed here that ``sandbox.dh`` does
 not provide.  Everything drawn is in metres and radians except the joint
 values printed in titles, which are in degrees for reading.
 
-pytransform3d's own frame artist is not used because importing
-``pytransform3d.plot_utils`` imports ``matplotlib.pyplot``; the triads are
-drawn the same way with plain ``Line3D`` artists.  Each drawn element carries
+The frame triads are pytransform3d's ``Frame`` artist
+(``pytransform3d.plot_utils``), added to our own axes; because importing
+``pytransform3d.plot_utils`` imports ``matplotlib.pyplot``, it is imported
+through ``sandbox._nopyplot`` so that pyplot never loads.  Each drawn element carries
 a ``gid`` (``"arm0:skeleton"``, ``"arm0:frame3:z"``, ``"limit:qd:2:high"``,
 ...) so that tests, and curious students, can find the data behind it.
 

@@ -25,7 +25,8 @@ How the limits are made to hold *between* toppra's grid points
 -----------------------------------------------------------------
 toppra enforces the constraints only at its grid points.  With its default
 spline parametrizer the sampled trajectory exceeds them between grid points
-(REFERENCE.md: 1.003 x vmax and 1.089 x amax).  Here:
+(measured with 6 joints, 5 random waypoints, |qd| <= pi, |qdd| <= 2 pi:
+1.003 x vmax and 1.089 x amax; lesson 9 measures it on the Panda).  Here:
 
 * the parametrizer is ``ParametrizeConstAccel`` (path acceleration constant
   on each grid interval, so the timing between grid points is exactly the one

@@ -1,4 +1,4 @@
-"""Trajectory files: waypoint CSV in, sampled trajectory CSV out (DESIGN.md 4).
+"""Trajectory files: waypoint CSV in, sampled trajectory CSV out (``docs/contract.md``).
 
 Waypoints: a header row ``q1,...,qn`` then one waypoint per row, in rad and m,
 or degrees for revolute joints with ``deg=True``.  Output: a header row

@@ -86,12 +86,13 @@ def test_builtin_float32_fields_are_rounded_and_bounded(
             worst = max(worst, float(pose_error(got, want)[0].max()))
     assert worst > BULLET_F32_VISIBLE, (
         f"{builtin_robot.name}: link-frame fields agreed to {worst:.1e} m; are they"
-        " no longer single precision? Update DESIGN.md section 3."
+        " no longer single precision? Update docs/architecture.md, 'Oracles'."
     )
 
 
 def test_float32_reading_of_a_known_offset() -> None:
-    # The DESIGN.md example: a 0.088 m offset reads 0.08799999952 in fields 4/5.
+    # docs/architecture.md's example: a 0.088 m offset reads 0.08799999952
+    # in fields 4/5.
     robot = DHRobot([sandbox.DHLink(a=0.088)], convention="modified")
     with BulletArm(robot) as arm:
         assert arm.fk([0.0], link="link1", exact=True)[0, 3] == 0.088

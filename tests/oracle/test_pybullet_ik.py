@@ -1,7 +1,8 @@
 """PyBullet's calculateInverseKinematics through sandbox.ik.pybullet_ik.
 
 Oracle: our FK (``sandbox.dh.fkine``) of PyBullet's answer.  These tests pin
-the behaviour REFERENCE.md describes (defaults stop far from the target, small
+the behaviour bullet3's source and issues describe (see
+sandbox/ik/pybullet_ik.py: defaults stop far from the target, small
 damping helps, the start state matters, wrong-length lists are refused).
 """
 
@@ -29,7 +30,7 @@ from sandbox.spatial import pose_error, quat_xyzw_from_matrix  # noqa: E402
 
 pytestmark = pytest.mark.oracle
 
-#: [m, rad] the success level REFERENCE.md measured PyBullet's IK at.
+#: [m, rad] the success level PyBullet's IK is measured at (README.md).
 BULLET_IK_TOL = 1e-6
 
 
@@ -63,7 +64,7 @@ def test_errors_are_measured_with_our_fk(ur5_arm, targets):
 
 
 def test_defaults_never_reach_1e_6(ur5_arm, targets):
-    # REFERENCE.md: 0 of 1000 UR5 targets, median position error 0.16 m
+    # Measured (README.md): 0% of UR5 targets, median position error 0.15 m
     _, arm = ur5_arm
     res, rate = _rate(arm, targets)
     assert rate == 0.0
@@ -72,7 +73,7 @@ def test_defaults_never_reach_1e_6(ur5_arm, targets):
 
 
 def test_small_damping_and_more_iterations_help(ur5_arm, targets):
-    # REFERENCE.md: about 87% with jointDamping 1e-6 and 200 iterations
+    # Measured (README.md): about 85% with jointDamping 1e-6, 200 iterations
     _, arm = ur5_arm
     _, rate = _rate(arm, targets, max_iter=200, threshold=1e-12, joint_damping=1e-6)
     assert rate >= 0.7

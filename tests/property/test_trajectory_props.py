@@ -192,7 +192,7 @@ def test_faster_than_baselines_100(robot) -> None:
 # -- the numbers quoted in the docs (python -m pytest -m slow -s -k measured) ----
 @pytest.mark.slow
 def test_measured_limits_at_20khz() -> None:
-    """REFERENCE.md's setup: 6 joints, |qd| <= pi, |qdd| <= 2 pi, 20 kHz."""
+    """The README's measured setup: 6 joints, |qd| <= pi, |qdd| <= 2 pi, 20 kHz."""
     v, a = math.pi, 2 * math.pi
     rng = np.random.default_rng(0)
     for m, count in ((5, 50), (20, 20)):

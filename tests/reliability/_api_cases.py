@@ -1,5 +1,5 @@
-"""The bad-input matrix of the Python API (DESIGN.md section 4 and each module's
-main functions).
+"""The bad-input matrix of the Python API (docs/contract.md and each
+module's main functions).
 
 A :class:`Raises` case must raise a :class:`~sandbox.errors.SandboxError`
 subclass (the given one) whose message matches; a :class:`Returns` case is a

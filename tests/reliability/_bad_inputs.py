@@ -1,7 +1,7 @@
 """The bad-input matrix of the command line: every command, the classic mistakes.
 
 Each :class:`CliCase` is an argv (with ``{name}`` placeholders for the files
-that :func:`make_files` writes), the exit code DESIGN.md section 4 asks for
+that :func:`make_files` writes), the exit code docs/contract.md asks for
 (2 bad input, 1 a failed verdict, 0 a warning that still runs) and a regular
 expression the one stderr line must match, so that "answered correctly" means
 the message names the problem, not only that the code was right.

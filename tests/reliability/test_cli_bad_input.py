@@ -47,7 +47,7 @@ def test_cli_answers_bad_input(case: CliCase, files, capsys):
 
 
 def test_matrix_covers_every_command():
-    """Each sub-command of DESIGN.md section 4 has at least two bad inputs."""
+    """Each sub-command of docs/contract.md has at least two bad inputs."""
     commands = [c.argv[0] for c in CLI_CASES]
     for name in (
         "robots",

@@ -55,7 +55,7 @@ def test_mm_deg_table_equals_si_table():
 
 
 def test_puma560_in_mm_deg_matches_corke_si_numbers():
-    """Corke's mdl_puma560.m in metres/radians (REFERENCE.md section 4.2)."""
+    """Corke's mdl_puma560.m (Robotics Toolbox for MATLAB) in metres/radians."""
     puma = sandbox.load_robot("puma560")
     assert [lk.a for lk in puma.links] == [0.0, 0.4318, 0.0203, 0.0, 0.0, 0.0]
     assert [lk.d for lk in puma.links] == [0.0, 0.0, 0.15005, 0.4318, 0.0, 0.0]
