@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import importlib
 import json
+import re
 import subprocess
 import sys
+import types
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,21 +16,182 @@ import pytest
 import sandbox
 from sandbox.cli import main
 
+ROOT = Path(__file__).resolve().parents[1]
 
-def test_public_names_exist():
+
+#: Every public name the README and docs/contract.md document, by module.
+#: A name the README starts to document must be added here (a test checks),
+#: with a behaviour check below.
+PUBLIC = {
+    "sandbox": ["DHLink", "DHRobot", "list_robots", "load_robot", "errors"],
+    "sandbox.dh": [
+        "DHLink",
+        "DHRobot",
+        "sdh_transform",
+        "mdh_transform",
+        "fkine",
+        "fkine_all",
+        "jacobian",
+        "convert",
+        "random_q",
+    ],
+    "sandbox.ik": [
+        "IKResult",
+        "analytic",
+        "analytic_batch",
+        "analytic_info",
+        "classify_singularity",
+        "numeric",
+        "numeric_batch",
+    ],
+    "sandbox.ik.numerical": ["numeric", "position_only_slsqp", "pinv_newton_steps"],
+    "sandbox.ik.closed_form": ["analytic"],
+    "sandbox.ik.select": ["within_limits", "wrap_into_limits", "nearest"],
+    "sandbox.ik.pybullet_ik": ["bullet_ik"],
+    "sandbox.urdf": ["to_urdf"],
+    "sandbox.matlab": ["load"],
+    "sandbox.bullet": ["BulletArm"],
+    "sandbox.trajectory": ["plan", "quintic", "trapezoid", "cartesian_line", "replay"],
+    "sandbox.plot": [
+        "DPI",
+        "along_path",
+        "animation",
+        "branch_labels",
+        "configurations",
+        "conventions",
+        "error_histograms",
+        "ik_solutions",
+        "path_metrics",
+        "png_bytes",
+        "robot",
+        "save",
+        "simulator_view",
+        "tool_path",
+        "trajectory",
+    ],
+    "sandbox.compare": ["ik_methods"],
+    "sandbox.lesson": ["Narrator"],
+    "sandbox.errors": ["SandboxError", "NoClosedForm", "TableError", "ShapeError"],
+}
+
+#: Documented names that are not there yet, with the reason (the lead
+#: removes an entry when its branch is merged).
+NOT_YET = {"sandbox.urdf.from_urdf": "round 2: URDF import, being added"}
+
+#: The lazy submodules ``import sandbox`` offers as attributes.
+LAZY = (
+    "bullet",
+    "compare",
+    "dh",
+    "grading",
+    "ik",
+    "matlab",
+    "plot",
+    "spatial",
+    "tables",
+    "trajectory",
+    "units",
+    "urdf",
+    "bench",
+    "lesson",
+)
+
+DOCUMENTED = re.compile(r"(?<![\w./-])sandbox(?:\.[A-Za-z_]\w*)+")
+
+
+def test_every_documented_name_is_listed_here():
+    """Each ``sandbox.x.y`` of the README and docs/contract.md is in PUBLIC."""
+    listed = set(PUBLIC) | {f"{m}.{n}" for m, names in PUBLIC.items() for n in names}
+    listed |= {f"sandbox.{m}" for m in LAZY} | set(NOT_YET)
+    for doc in ("README.md", "docs/contract.md"):
+        text = (ROOT / doc).read_text(encoding="utf-8")
+        names = set(DOCUMENTED.findall(text))
+        assert len(names) > 10, doc  # the pattern finds the API listing
+        assert names <= listed, f"{doc}: {sorted(names - listed)}"
+
+
+@pytest.mark.parametrize("module", sorted(PUBLIC))
+def test_public_names_import_and_are_exported(module):
+    mod = importlib.import_module(module)
+    exported = getattr(mod, "__all__", None)
+    for name in PUBLIC[module]:
+        obj = getattr(mod, name)  # AttributeError names the missing one
+        assert isinstance(obj, (type, types.ModuleType, int)) or callable(obj), name
+        if exported is not None and name != "errors":
+            assert name in exported, f"{module}.{name} is not in __all__"
+
+
+def test_lazy_submodules_are_modules():
+    code = (
+        "import sys, types, sandbox; "
+        f"mods = [getattr(sandbox, m) for m in {LAZY!r}]; "
+        "print(all(isinstance(m, types.ModuleType) for m in mods), "
+        "sorted(set(sandbox._LAZY)) == sorted(%r))" % (LAZY,)
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    )
+    assert out.stdout.split() == ["True", "True"], out
+    for sub in ("closed_form", "numerical", "select", "pybullet_ik"):
+        assert isinstance(getattr(sandbox.ik, sub), types.ModuleType)
+    assert sorted(sandbox.plot.__all__) == sorted(PUBLIC["sandbox.plot"])
+    assert len(sandbox.plot.__all__) == 15
+
+
+def test_robot_model_names(tmp_path):
     assert "ur5" in sandbox.list_robots()
+    assert all(isinstance(name, str) for name in sandbox.list_robots())
     robot = sandbox.load_robot("ur5")
     assert isinstance(robot, sandbox.DHRobot)
     assert robot.n == 6 and robot.convention == "standard"
     assert isinstance(robot.links, tuple) and isinstance(robot.links[0], sandbox.DHLink)
-    assert robot.qlim.shape == (6, 2)
+    assert robot.qlim.shape == (6, 2) and robot.qlim.dtype == np.float64
     link = sandbox.DHLink(
         a=0.0, alpha=0.0, d=0.0, theta=0.0, kind="revolute", qlim=None
     )
-    sandbox.DHRobot([link], convention="standard", name="", base=None, tool=None)
-    for module in ("ik", "urdf", "matlab", "errors"):
-        assert getattr(sandbox, module) is not None
-    assert issubclass(sandbox.errors.NoClosedForm, sandbox.errors.SandboxError)
+    one = sandbox.DHRobot([link], convention="standard", name="", base=None, tool=None)
+    np.testing.assert_array_equal(one.fkine([0.0]), np.eye(4))
+    table = tmp_path / "arm.toml"
+    table.write_text(sandbox.tables.dumps(robot), encoding="utf-8")
+    assert sandbox.load_robot(table).links == robot.links  # a path works too
+    mdh = sandbox.dh.convert(robot, "modified")
+    assert mdh.convention == "modified" and mdh.n == robot.n
+    for cls in (sandbox.errors.NoClosedForm, sandbox.errors.TableError):
+        assert issubclass(cls, sandbox.errors.SandboxError)
+    assert issubclass(sandbox.errors.TableError, ValueError)
+
+
+def test_ik_names_keep_their_shapes():
+    ur5 = sandbox.load_robot("ur5")
+    q = np.array([0.3, -1.2, 1.1, -0.4, 0.8, 0.2])
+    T = ur5.fkine(q)
+    sols = sandbox.ik.analytic(ur5, T)
+    assert sols.ndim == 2 and sols.shape[1] == 6 and 1 <= sols.shape[0] <= 8
+    far = np.eye(4)
+    far[0, 3] = 10.0
+    assert sandbox.ik.analytic(ur5, far).shape == (0, 6)
+    assert sandbox.ik.analytic_info(ur5, T).dropped >= 0
+    with pytest.raises(sandbox.errors.NoClosedForm):
+        sandbox.ik.analytic(sandbox.load_robot("panda"), np.eye(4))
+    res = sandbox.ik.numeric(ur5, T, rng=0)
+    assert isinstance(res, sandbox.ik.IKResult)
+    assert res.q.shape == (6,) and res.success and res.pos_err < 1e-9
+    assert isinstance(res.iterations, int) and isinstance(res.reason, str)
+    miss = sandbox.ik.numeric(ur5, far, rng=0)
+    assert not miss.success and "reach" in miss.reason
+    assert isinstance(sandbox.ik.classify_singularity(ur5, np.zeros(6)), tuple)
+
+
+def test_urdf_and_matlab_names():
+    text = sandbox.urdf.to_urdf(sandbox.load_robot("ur5"))
+    assert text.lstrip().startswith("<?xml") or "<robot" in text
+    assert all(f'<joint name="j{i}"' in text for i in range(1, 7))
+    assert '<link name="tool0"' in text
+    arm = sandbox.matlab.load(
+        "L(1) = Link([0 0.1 0.2 pi/2]);\nL(2) = Link([0 0 0.3 0]);\n"
+        "r = SerialLink(L, 'name', 'two');\n"
+    )
+    assert isinstance(arm, sandbox.DHRobot) and arm.n == 2
 
 
 def test_shapes(rng):
