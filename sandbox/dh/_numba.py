@@ -50,6 +50,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from sandbox._jit import njit_cached
+
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot
 
@@ -213,14 +215,15 @@ def _load(name: str) -> Any:
         start = time.perf_counter()
         import numba
 
-        jit = numba.njit(cache=True, nogil=True)
         # Helpers are inlined into the kernels' loops (Numba IR level): called
         # as functions, passing the pose tuple cost ~40 ns per configuration.
         inline = numba.njit(inline="always")
         for helper in _HELPERS:
             if globals()[helper] is None:
                 globals()[helper] = inline(globals()[helper + "_py"])
-        kernel = jit(_frames_py if name == "frames" else _jacobian_py)
+        kernel = njit_cached(
+            _frames_py if name == "frames" else _jacobian_py, nogil=True
+        )
         # Compile (or load from cache) now, so the first timing is honest.
         q, links, pose = np.zeros((1, 1)), np.zeros((7, 1)), np.eye(4)
         c, s = np.ones((1, 1)), np.zeros((1, 1))

@@ -37,6 +37,7 @@ import numpy as np
 import numpy.typing as npt
 
 from sandbox._checks import ORTHONORMAL_ATOL
+from sandbox._jit import njit_cached
 
 if TYPE_CHECKING:
     from sandbox.ik._geometry import Geometry
@@ -260,9 +261,7 @@ def _load() -> Any:
     global _kernel, load_seconds
     if _kernel is None:
         start = time.perf_counter()
-        import numba
-
-        _kernel = numba.njit(cache=True, nogil=True)(_solve_py)
+        _kernel = njit_cached(_solve_py, nogil=True)
         # Compile (or load from cache) now, so the first timing is honest.
         _kernel(
             np.eye(4)[None], np.ones(_N_CONSTS), True, np.zeros(6, np.bool_),

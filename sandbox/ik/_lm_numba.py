@@ -24,6 +24,7 @@ import os
 import numpy as np
 
 from sandbox._checks import check_rng
+from sandbox._jit import njit_cached
 from sandbox.ik._lm_kernels import _fk_jac, _log_error, _project
 from sandbox.ik._lm_numpy import (
     CLOSE_ITER_FACTOR,
@@ -307,10 +308,9 @@ def _nb_kernel(load: bool = True):
 
     if not _numba.available():
         return None
-    import numba
 
-    _nb_eval = numba.njit(cache=True, nogil=True)(_nb_eval_py)
-    _NB_KERNEL = numba.njit(cache=True, nogil=True)(_nb_lm_py)
+    _nb_eval = njit_cached(_nb_eval_py, nogil=True)
+    _NB_KERNEL = njit_cached(_nb_lm_py, nogil=True)
     return _NB_KERNEL
 
 
