@@ -5,16 +5,18 @@
 #   tests/env_matrix.sh                 every setting, one after the other
 #   tests/env_matrix.sh tz lang-c       only the settings named
 #   PYTHON=/path/to/python tests/env_matrix.sh
+#   REV=b030622 tests/env_matrix.sh     an older commit (default HEAD)
 #
-# The committed state of this checkout (HEAD) is cloned twice into a fresh
-# temporary folder: once under a path of more than 120 characters with spaces
-# and accented letters, once under a short path for the other settings.  Each
-# setting runs pytest once, sequentially (the subset takes 30-60 s on two
-# shared cores, about ten minutes for all settings).  Logs stay in the printed
-# folder; the exit status is 1 when any setting failed.
+# The committed state of this checkout (HEAD, or REV) is cloned twice into a
+# fresh temporary folder: once under a path of more than 120 characters with
+# spaces and accented letters, once under a short path for the other
+# settings.  Each setting runs pytest once, sequentially (the subset takes
+# 30-60 s on two idle cores; several minutes each on a loaded machine).  Logs
+# stay in the printed folder; the exit status is 1 when any setting failed.
 #
 # The subset covers CLI output and exit codes, the grader and its text report,
-# student paths, plots and their bytes, a lesson run, the Numba and matplotlib
+# student paths, plots and their bytes, a lesson run, the bad-input matrix of
+# the Python API (it imports helpers from `tests.`), the Numba and matplotlib
 # caches, the README and the references/layering checks.
 set -u
 
@@ -35,7 +37,7 @@ TESTS=(
     "tests/reliability/test_determinism.py::test_plot_twice_same_bytes"
     "tests/reliability/test_determinism.py::test_traj_csv_twice_same_bytes"
     "tests/reliability/test_determinism.py::test_compare_and_plan_same_seed_same_numbers"
-    sandbox/grading/report.py
+    tests/reliability/test_api_bad_input.py
 )
 
 SETTINGS=(long-path columns-200 columns-40 lang-c tz home-unwritable
@@ -57,9 +59,17 @@ if [ ${#LONG} -le 120 ]; then
     echo "the long path has only ${#LONG} characters" >&2
     exit 2
 fi
-git clone -q "$HERE" "$LONG" || exit 2
-git clone -q "$HERE" "$SHORT" || exit 2
-echo "cloned $(git -C "$HERE" rev-parse --short HEAD) (${#LONG}-character path for long-path)"
+REV=${REV:-HEAD}
+for tree in "$LONG" "$SHORT"; do
+    git clone -q "$HERE" "$tree" && git -C "$tree" checkout -q "$(git -C "$HERE" rev-parse "$REV")" || exit 2
+    # What an install puts on the path: the packages sandbox and lessons only
+    # (as the editable install's finder does), not the repository root, so
+    # that `tests` is importable only the way pytest itself makes it.
+    mkdir -p "$tree/.site"
+    ln -s ../sandbox "$tree/.site/sandbox"
+    ln -s ../lessons "$tree/.site/lessons"
+done
+echo "cloned $(git -C "$HERE" rev-parse --short "$REV") (${#LONG}-character path for long-path)"
 
 # run NAME TREE CWD [--rootdir] [env's -u VAR ...] [VAR=VALUE ...]: the subset of TREE, from CWD.
 run() {
@@ -80,7 +90,7 @@ run() {
     local start=$SECONDS
     (
         cd "$cwd" &&
-        env "$@" PYTHONPATH="$tree${PYTHONPATH:+:$PYTHONPATH}" \
+        env "$@" PYTHONPATH="$tree/.site" \
             "$PY" -m pytest -q -p no:cacheprovider "${extra[@]}" "${paths[@]}"
     ) >"$LOGS/$name.log" 2>&1
     local rc=$?
