@@ -100,7 +100,7 @@ DOCUMENTED = re.compile(r"(?<![\w./-])sandbox(?:\.[A-Za-z_]\w*)+")
 
 
 def test_every_documented_name_is_listed_here():
-    """Each ``sandbox.x.y`` of the README and docs/contract.md is in PUBLIC."""
+    """Each dotted sandbox name of the README and docs/contract.md is listed."""
     listed = set(PUBLIC) | {f"{m}.{n}" for m, names in PUBLIC.items() for n in names}
     listed |= {f"sandbox.{m}" for m in LAZY} | set(NOT_YET)
     for doc in ("README.md", "docs/contract.md"):
