@@ -127,7 +127,9 @@ def test_public_names_import_and_are_exported(module):
     exported = getattr(mod, "__all__", None)
     for name in PUBLIC[module]:
         obj = getattr(mod, name)  # AttributeError names the missing one
-        assert isinstance(obj, (type, types.ModuleType, int, float, Mapping)) or callable(obj), name
+        assert isinstance(
+            obj, (type, types.ModuleType, int, float, Mapping)
+        ) or callable(obj), name
         if exported is not None and name != "errors":
             assert name in exported, f"{module}.{name} is not in __all__"
 
