@@ -52,7 +52,7 @@ __all__ = [
 ]
 
 _TOP_KEYS = ("name", "convention", "source", "units", "links", "tool", "base")
-_LINK_KEYS = ("a", "alpha", "d", "theta", "type", "qlim", "vmax", "amax")
+_LINK_KEYS = ("a", "alpha", "d", "theta", "type", "qlim", "vmax", "amax", "flip")
 _UNIT_KEYS = ("length", "angle")
 _POSE_KEYS = ("xyz", "rpy")
 
@@ -300,8 +300,20 @@ def loads(text: str, where: str = "<table>") -> DHRobot:
                         f"expected a positive number, got {row[key]!r}",
                     )
                 limits[key] = value
+        flip = row.get("flip", False)
+        if not isinstance(flip, bool):
+            raise rd.fail(f"{field}.flip", f"expected true or false, got {flip!r}")
         links.append(
-            DHLink(a=a, alpha=alpha, d=d, theta=theta, kind=kind, qlim=qlim, **limits)
+            DHLink(
+                a=a,
+                alpha=alpha,
+                d=d,
+                theta=theta,
+                kind=kind,
+                qlim=qlim,
+                flip=flip,
+                **limits,
+            )
         )
 
     poses = {
@@ -412,6 +424,8 @@ def dumps(robot: DHRobot) -> str:
             value = getattr(link, key)
             if value is not None:
                 lines.append(f"{key} = {_num(value)}")
+        if link.flip:
+            lines.append("flip = true")
     for key in ("base", "tool"):
         T = getattr(robot, key)
         if not np.array_equal(T, np.eye(4)):

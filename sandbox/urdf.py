@@ -167,7 +167,7 @@ def _movable(
         f'    <parent link="{parent}"/>',
         f'    <child link="{child}"/>',
         f"    {_origin(T)}",
-        '    <axis xyz="0 0 1"/>',
+        f'    <axis xyz="0 0 {-1 if link.flip else 1}"/>',  # flip: moves along -z
         f'    <limit lower="{_num(low)}" upper="{_num(high)}" '
         f'effort="{_num(DEFAULT_EFFORT[link.kind])}" velocity="{_num(vmax)}"/>',
         "  </joint>",

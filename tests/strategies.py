@@ -21,9 +21,13 @@ twists = st.one_of(st.sampled_from([0.0, math.pi / 2, -math.pi / 2, math.pi]), a
 
 
 @st.composite
-def dh_link(draw: st.DrawFn, prismatic: bool | None = None) -> DHLink:
-    """One link; prismatic with probability 1/4 unless fixed."""
+def dh_link(
+    draw: st.DrawFn, prismatic: bool | None = None, flip: bool | None = False
+) -> DHLink:
+    """One link; prismatic with probability 1/4 unless fixed; flipped when
+    ``flip`` is True, half the time when it is None."""
     kind_prismatic = draw(st.integers(0, 3)) == 0 if prismatic is None else prismatic
+    flipped = draw(st.booleans()) if flip is None else flip
     if kind_prismatic:
         low = draw(st.floats(-0.5, 0.5))
         return DHLink(
@@ -33,6 +37,7 @@ def dh_link(draw: st.DrawFn, prismatic: bool | None = None) -> DHLink:
             theta=draw(angles),
             kind="prismatic",
             qlim=(low, low + 0.5),
+            flip=flipped,
         )
     return DHLink(
         a=draw(lengths),
@@ -40,6 +45,7 @@ def dh_link(draw: st.DrawFn, prismatic: bool | None = None) -> DHLink:
         d=draw(lengths),
         theta=draw(angles),
         kind="revolute",
+        flip=flipped,
     )
 
 
@@ -56,11 +62,13 @@ def dh_robot(
     min_joints: int = 1,
     max_joints: int = 8,
     convention: str | None = None,
+    flip: bool | None = False,
 ) -> DHRobot:
     """A random arm: 1..8 joints, either convention, prismatic joints, offsets,
-    and (half the time each) a base and a tool transform."""
+    and (half the time each) a base and a tool transform.  ``flip`` as for
+    :func:`dh_link` (None: each joint flipped half the time)."""
     n = draw(st.integers(min_joints, max_joints))
-    links = [draw(dh_link()) for _ in range(n)]
+    links = [draw(dh_link(flip=flip)) for _ in range(n)]
     conv = convention or draw(st.sampled_from(["standard", "modified"]))
     base = draw(st.one_of(st.none(), poses()))
     tool = draw(st.one_of(st.none(), poses()))

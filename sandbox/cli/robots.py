@@ -96,6 +96,7 @@ def run_show(args: argparse.Namespace) -> int:
                         "qlim": list(lim),
                         "vmax": lk.vmax,
                         "amax": lk.amax,
+                        "flip": lk.flip,
                     }
                     for lk, lim in zip(robot.links, robot.qlim, strict=True)
                 ],
@@ -126,6 +127,12 @@ def run_show(args: argparse.Namespace) -> int:
         print(
             f"{i:>2} {lk.kind:<9} {lk.a:>9.5f} {float(deg_from_rad(lk.alpha)):>11.3f} "
             f"{lk.d:>9.5f} {float(deg_from_rad(lk.theta)):>11.3f}  {lim_text:<24}"
+        )
+    flipped = [str(i) for i, lk in enumerate(robot.links, start=1) if lk.flip]
+    if flipped:
+        print(
+            f"flipped joints (move the other way: -q + theta, -q + d): "
+            f"{', '.join(flipped)}"
         )
     for label, values, unit in (
         ("vmax", robot.vmax, "/s"),

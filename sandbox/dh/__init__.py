@@ -17,7 +17,10 @@ Conventions (see ``sandbox.conventions`` for the whole page):
 
 For a revolute joint the joint angle is ``q_i + theta_i``; for a prismatic
 joint the offset along z is ``q_i + d_i``.  ``theta`` and ``d`` are the values
-at q = 0 (MATLAB's ``offset``).  Everything is in metres and radians.
+at q = 0 (MATLAB's ``offset``).  A joint with ``flip=True`` moves the other
+way: ``-q_i + theta_i`` and ``-q_i + d_i`` (Corke's toolboxes and
+roboticstoolbox-python define ``flip`` so).  Everything is in metres and
+radians.
 """
 
 from __future__ import annotations
@@ -84,6 +87,10 @@ class DHLink:
         ``(low, high)`` joint limits [rad or m]; default :data:`DEFAULT_QLIM`.
     vmax, amax : float, optional
         Velocity [rad/s or m/s] and acceleration [rad/s^2 or m/s^2] limits.
+    flip : bool
+        The joint moves the other way: q is negated before the offset is
+        added (angle ``-q + theta``, or offset ``-q + d``), as ``flip`` in
+        Corke's toolboxes.  ``qlim`` stays in terms of q.
 
     In a ``"modified"`` table ``a`` and ``alpha`` are Craig's ``a_{i-1}`` and
     ``alpha_{i-1}``: they describe the link *before* joint i.
@@ -97,8 +104,12 @@ class DHLink:
     qlim: tuple[float, float] | None = None
     vmax: float | None = None
     amax: float | None = None
+    flip: bool = False
 
     def __post_init__(self) -> None:
+        if not isinstance(self.flip, (bool, np.bool_)):
+            raise TableError(f"DHLink.flip: expected True or False, got {self.flip!r}")
+        object.__setattr__(self, "flip", bool(self.flip))
         for name in ("a", "alpha", "d", "theta"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(
@@ -152,6 +163,11 @@ class DHLink:
         """True for a prismatic joint."""
         return self.kind == "prismatic"
 
+    @property
+    def sign(self) -> float:
+        """-1.0 for a flipped joint, else 1.0: the joint value is ``sign * q``."""
+        return -1.0 if self.flip else 1.0
+
 
 def _frozen(arr: npt.ArrayLike) -> npt.NDArray[np.float64]:
     out = np.array(arr, dtype=np.float64)
@@ -200,12 +216,15 @@ class DHRobot:
     _d: npt.NDArray[np.float64] = field(init=False, repr=False)
     _theta: npt.NDArray[np.float64] = field(init=False, repr=False)
     _prismatic: npt.NDArray[np.bool_] = field(init=False, repr=False)
+    _sign: npt.NDArray[np.float64] = field(init=False, repr=False)
+    _any_flip: bool = field(init=False, repr=False)
     _tool_is_identity: bool = field(init=False, repr=False)
     _link_constants: tuple = field(init=False, repr=False)
     # The same columns as Python lists, for the one-configuration path.
     _theta_list: list = field(init=False, repr=False)
     _d_list: list = field(init=False, repr=False)
     _prismatic_list: list = field(init=False, repr=False)
+    _sign_list: list = field(init=False, repr=False)
     _base_list: list = field(init=False, repr=False)
     _tool_list: list = field(init=False, repr=False)
 
@@ -240,11 +259,14 @@ class DHRobot:
         prismatic = np.array([lk.is_prismatic for lk in links])
         prismatic.setflags(write=False)
         set_(self, "_prismatic", prismatic)
+        set_(self, "_sign", _frozen([lk.sign for lk in links]))
+        set_(self, "_any_flip", any(lk.flip for lk in links))
         set_(self, "_tool_is_identity", bool(np.array_equal(self.tool, np.eye(4))))
         set_(self, "_link_constants", _fast.link_constants(links))
         set_(self, "_theta_list", [lk.theta for lk in links])
         set_(self, "_d_list", [lk.d for lk in links])
         set_(self, "_prismatic_list", [lk.is_prismatic for lk in links])
+        set_(self, "_sign_list", [lk.sign for lk in links])
         set_(self, "_base_list", self.base.tolist())
         set_(self, "_tool_list", self.tool.tolist())
 
@@ -503,12 +525,13 @@ def jacobian(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     Notes
     -----
     Column i is ``[z x (p - o); z]`` for a revolute joint and ``[z; 0]`` for a
-    prismatic one, with ``z`` and ``o`` the axis and origin of joint i (Spong,
-    *Robot Modeling and Control*, eq. 4.61).  Joint i moves along z of frame
-    i-1 in SDH and of frame i in MDH.  With Numba installed, batches of at
-    least ``sandbox.dh._numba.MIN_BATCH`` configurations run the same formula
-    compiled (:func:`sandbox.dh._numba.jacobian_batch`, equal to this code to
-    the last bit).
+    prismatic one (negated for a flipped joint), with ``z`` and ``o`` the axis
+    and origin of joint i (Spong, *Robot Modeling and Control*, eq. 4.61).
+    Joint i moves along z of frame i-1 in SDH and of frame i in MDH.  With
+    Numba installed, batches of at least ``sandbox.dh._numba.MIN_BATCH``
+    configurations run the same formula compiled
+    (:func:`sandbox.dh._numba.jacobian_batch`, equal to this code to the last
+    bit).
     """
     q = check_q(robot, q)
     if _numba.wanted(q):
@@ -525,7 +548,10 @@ def jacobian(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     revolute = ~robot.is_prismatic[:, None]
     v = np.where(revolute, np.cross(z, p_tool[..., None, :] - o), z)
     w = np.where(revolute, z, 0.0)
-    return np.concatenate([np.swapaxes(v, -1, -2), np.swapaxes(w, -1, -2)], axis=-2)
+    J = np.concatenate([np.swapaxes(v, -1, -2), np.swapaxes(w, -1, -2)], axis=-2)
+    if robot._any_flip:  # d(joint value)/dq = -1 for a flipped joint
+        J *= robot._sign
+    return J
 
 
 def manipulability(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -615,6 +641,7 @@ def convert(robot: DHRobot, convention: Convention) -> DHRobot:
             qlim=lk.qlim,
             vmax=lk.vmax,
             amax=lk.amax,
+            flip=lk.flip,
         )
         for lk, (a, alpha) in zip(links, shifted, strict=True)
     ]

@@ -57,9 +57,13 @@ def joint_values(
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """(theta, d) of every link at q: the joint variable adds to its offset.
 
-    theta is (..., n); d is (..., n), or the table's constant column (n,)
-    when no joint is prismatic (it then broadcasts against theta).
+    A flipped joint's variable is ``-q`` (the sign is exact, so arms without
+    flipped joints compute the same bits as before flip existed).  theta is
+    (..., n); d is (..., n), or the table's constant column (n,) when no
+    joint is prismatic (it then broadcasts against theta).
     """
+    if robot._any_flip:
+        q = q * robot._sign
     prismatic = robot.is_prismatic
     if not prismatic.any():
         return q + robot._theta, robot._d
@@ -127,8 +131,11 @@ def frames_single(
     repeated here on floats (same IEEE operations, same bits).
     """
     half_theta, d_all = [], []
+    qs = q.tolist()
+    if robot._any_flip:
+        qs = [sign * qi for sign, qi in zip(robot._sign_list, qs, strict=True)]
     for qi, theta0, d0, prismatic in zip(
-        q.tolist(), robot._theta_list, robot._d_list, robot._prismatic_list, strict=True
+        qs, robot._theta_list, robot._d_list, robot._prismatic_list, strict=True
     ):
         theta, d = (theta0, qi + d0) if prismatic else (qi + theta0, d0)
         half_theta.append(0.5 * theta)

@@ -124,7 +124,7 @@ def _frames_py(q, c, s, links, base, standard, out):
     (N, 1, 4, 4) for the last frame only.
     """
     N, n = q.shape
-    d0, prismatic = links[_D], links[_PRISMATIC]
+    d0, prismatic, sign = links[_D], links[_PRISMATIC], links[_SIGN]
     a, ca, sa = links[_A], links[_CA], links[_SA]
     twist, z_offset = links[_TWIST], links[_Z_OFFSET]
     every = out.shape[1] > 1
@@ -134,7 +134,7 @@ def _frames_py(q, c, s, links, base, standard, out):
         if every:
             _store(out[row, 0], T)
         for i in range(n):
-            d = q[row, i] + d0[i] if prismatic[i] else d0[i]
+            d = sign[i] * q[row, i] + d0[i] if prismatic[i] else d0[i]
             T = _link(T, c[row, i], s[row, i], d, a[i], ca[i], sa[i],
                       twist[i], z_offset[i], standard)  # fmt: skip
             if every:
@@ -151,7 +151,7 @@ def _jacobian_py(q, c, s, links, base, tool, standard, out):
     and ``s`` as in :func:`_frames_py`.
     """
     N, n = q.shape
-    d0, prismatic = links[_D], links[_PRISMATIC]
+    d0, prismatic, sign = links[_D], links[_PRISMATIC], links[_SIGN]
     a, ca, sa = links[_A], links[_CA], links[_SA]
     twist, z_offset = links[_TWIST], links[_Z_OFFSET]
     zo = np.empty((n, 6))  # axis z and origin o of every joint
@@ -162,7 +162,7 @@ def _jacobian_py(q, c, s, links, base, tool, standard, out):
             if standard:
                 zo[i, 0], zo[i, 1], zo[i, 2] = T[6], T[7], T[8]
                 zo[i, 3], zo[i, 4], zo[i, 5] = T[9], T[10], T[11]
-            d = q[row, i] + d0[i] if prismatic[i] else d0[i]
+            d = sign[i] * q[row, i] + d0[i] if prismatic[i] else d0[i]
             T = _link(T, c[row, i], s[row, i], d, a[i], ca[i], sa[i],
                       twist[i], z_offset[i], standard)  # fmt: skip
             if not standard:
@@ -184,6 +184,9 @@ def _jacobian_py(q, c, s, links, base, tool, standard, out):
                 J[1, i] = zz * rx - zx * rz
                 J[2, i] = zx * ry - zy * rx
                 J[3, i], J[4, i], J[5, i] = zx, zy, zz
+            if sign[i] < 0.0:  # a flipped joint: d(joint value)/dq = -1
+                for k in range(6):
+                    J[k, i] = -J[k, i]
 
 
 # Compiled versions of the helpers (``_link`` is ``_link_py`` compiled, ...),
@@ -222,7 +225,7 @@ def _load(name: str) -> Any:
                 globals()[helper] = inline(globals()[helper + "_py"])
         kernel = jit(_frames_py if name == "frames" else _jacobian_py)
         # Compile (or load from cache) now, so the first timing is honest.
-        q, links, pose = np.zeros((1, 1)), np.zeros((7, 1)), np.eye(4)
+        q, links, pose = np.zeros((1, 1)), np.zeros((8, 1)), np.eye(4)
         c, s = np.ones((1, 1)), np.zeros((1, 1))
         if name == "frames":
             kernel(q, c, s, links, pose, True, np.empty((1, 2, 4, 4)))
@@ -234,12 +237,12 @@ def _load(name: str) -> Any:
 
 
 # Rows of the link table handed to the kernels (flags as 0.0 / 1.0).
-_D, _PRISMATIC, _A, _CA, _SA, _TWIST, _Z_OFFSET = range(7)
+_D, _PRISMATIC, _A, _CA, _SA, _TWIST, _Z_OFFSET, _SIGN = range(8)
 _tables: dict[int, tuple[Any, tuple]] = {}
 
 
 def _link_table(robot: DHRobot) -> tuple:
-    """(links (7, n), base, tool) of robot as writable float64 arrays, cached.
+    """(links (8, n), base, tool) of robot as writable float64 arrays, cached.
 
     Building them costs ~4 us, as much as the kernel on 70 configurations, and
     a DHRobot never changes, so they are kept until the robot is collected.
@@ -251,7 +254,9 @@ def _link_table(robot: DHRobot) -> tuple:
     if hit is not None and hit[0]() is robot:
         return hit[1]
     columns = zip(*robot._link_constants, strict=True)  # a, ca, sa, twist, z_offset
-    links = np.array([robot._d, robot.is_prismatic, *columns], dtype=np.float64)
+    links = np.array(
+        [robot._d, robot.is_prismatic, *columns, robot._sign], dtype=np.float64
+    )
     base, tool = np.array(robot.base, dtype=float), np.array(robot.tool, dtype=float)
     arrays = (links, base, tool)
     _tables[key] = (weakref.ref(robot, lambda _: _tables.pop(key, None)), arrays)

@@ -303,4 +303,7 @@ def solve_batch(
         np.ascontiguousarray(M), consts, g.family == "ur", limited, q, valid, dropped,
         rigid,
     )  # fmt: skip
+    if g.any_flip:  # back from the unflipped joint values (slots not valid stay 0)
+        q *= g.sign
+        q[~valid] = 0.0
     return q, valid, dropped, rigid

@@ -83,12 +83,16 @@ class Geometry:
     phi3: float  # its angle at theta3 = 0 [rad]
     pre: npt.NDArray[np.float64]
     post: npt.NDArray[np.float64]
-    qlim: npt.NDArray[np.float64]  # shape (6, 2)
+    # Limits of the unflipped joint values sign * q, shape (6, 2): the solvers
+    # work on those and multiply by ``sign`` last.
+    qlim: npt.NDArray[np.float64]
     limited: tuple[int, ...]  # joints whose limits do not hold all of [-pi, pi]
     offset_list: tuple[float, ...]  # the same as Python floats, for speed
     has_offset: bool  # some theta offset is not 0
     qlim_list: tuple[tuple[float, float], ...]
     pre_is_identity: bool
+    sign: npt.NDArray[np.float64]  # -1 for a flipped joint, shape (6,)
+    any_flip: bool
 
 
 def _rigid_inverse(T: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
@@ -190,6 +194,10 @@ def _build(robot: DHRobot, sdh: DHRobot, family: str) -> Geometry:
         L3, phi3 = math.hypot(bx, by), math.atan2(by, bx)
     # Row 6 is Rz(theta6) C6 with C6 = Tz(d6) Tx(a6) Rx(alpha6), a constant.
     C6 = sdh_transform(a[5], al[5], d[5], 0.0)
+    # A flipped joint's value is -q: solve for the unflipped value, whose
+    # limits are (-high, -low), and negate at the end.
+    sign = np.array([lk.sign for lk in links])
+    qlim = np.sort(robot.qlim * sign[:, None], axis=1)
     return Geometry(
         family=family,
         name=robot.name,
@@ -207,14 +215,16 @@ def _build(robot: DHRobot, sdh: DHRobot, family: str) -> Geometry:
         phi3=phi3,
         pre=_rigid_inverse(np.asarray(sdh.base)),
         post=_rigid_inverse(C6 @ np.asarray(sdh.tool)),
-        qlim=robot.qlim,
+        qlim=qlim,
         limited=tuple(
-            j for j, (lo, hi) in enumerate(robot.qlim) if lo > -math.pi or hi < math.pi
+            j for j, (lo, hi) in enumerate(qlim) if lo > -math.pi or hi < math.pi
         ),
         offset_list=tuple(lk.theta for lk in links),
         has_offset=any(lk.theta != 0.0 for lk in links),
-        qlim_list=tuple((float(lo), float(hi)) for lo, hi in robot.qlim),
+        qlim_list=tuple((float(lo), float(hi)) for lo, hi in qlim),
         pre_is_identity=bool(np.array_equal(sdh.base, np.eye(4))),
+        sign=sign,
+        any_flip=bool(np.any(sign < 0)),
     )
 
 

@@ -55,6 +55,9 @@ class _Kin:
     revolute: npt.NDArray[np.bool_]
     revolute_list: tuple[bool, ...]
     any_prismatic: bool
+    sign: npt.NDArray[np.float64]  # -1 for a flipped joint (value -q + offset)
+    sign_list: tuple[float, ...]
+    any_flip: bool
     base: npt.NDArray[np.float64]
     tool: npt.NDArray[np.float64]
     axis_first: bool  # SDH: joint i moves about z of frame i-1
@@ -95,6 +98,9 @@ def _kin(robot: DHRobot) -> _Kin:
         revolute=revolute,
         revolute_list=tuple(bool(v) for v in revolute),
         any_prismatic=bool(np.any(~revolute)),
+        sign=np.array(robot._sign),
+        sign_list=tuple(robot._sign_list),
+        any_flip=robot._any_flip,
         base=np.array(robot.base),
         tool=np.array(robot.tool),
         axis_first=robot.convention == "standard",
@@ -133,6 +139,8 @@ def _fk_jac(
     """
     m, n = q.shape
     qT = np.ascontiguousarray(q.T)
+    if kin.any_flip:  # the joint value is -q for a flipped joint
+        qT = qT * kin.sign[:, None]
     if kin.any_prismatic:  # a prismatic joint keeps its fixed theta
         ang = np.where(kin.revolute[:, None], qT, 0.0) + kin.theta[:, None]
     else:
@@ -187,6 +195,8 @@ def _fk_jac(
         if not kin.revolute_list[j]:  # prismatic: [z_j; 0]
             J[:3, j] = Z[j]
             J[3:, j] = 0.0
+    if kin.any_flip:
+        J *= kin.sign[:, None]
     return T, np.ascontiguousarray(J.transpose(2, 0, 1))
 
 
@@ -315,6 +325,8 @@ def _fk_jac_cols(
     for the twist about x), three numpy calls instead of six.
     """
     n, m = q.shape
+    if kin.any_flip:  # the joint value is -q for a flipped joint
+        q = q * kin.sign[:, None]
     if kin.any_prismatic:  # a prismatic joint keeps its fixed theta
         ang = np.where(kin.revolute_col, q, 0.0) + kin.theta_col
     else:
@@ -359,6 +371,8 @@ def _fk_jac_cols(
         if not kin.revolute_list[j]:  # prismatic: [z_j; 0]
             J[j, :3] = Z[j]
             J[j, 3:] = 0.0
+    if kin.any_flip:
+        J *= kin.sign[:, None, None]
     return F, J
 
 
@@ -477,6 +491,11 @@ def _jac_cols(
             )
         else:
             cols.append([zx, zy, zz, 0.0, 0.0, 0.0])
+    if kin.any_flip:  # d(joint value)/dq = -1 for a flipped joint
+        cols = [
+            c if sg > 0 else [-v for v in c]
+            for c, sg in zip(cols, kin.sign_list, strict=True)
+        ]
     return cols
 
 

@@ -41,9 +41,12 @@ _nb_eval = None  # the compiled _nb_eval_py, set by _nb_kernel()
 _NB_KERNEL = None
 
 
-def _nb_eval_py(q, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool,
+def _nb_eval_py(q, theta, d, prismatic, sign, a, ca, sa, twist, zoff, base, tool,
                 standard, Tt, J, e):  # fmt: skip
-    """FK, Jacobian and log-map error at q; returns (E, |dp|^2, |w|^2)."""
+    """FK, Jacobian and log-map error at q; returns (E, |dp|^2, |w|^2).
+
+    ``sign`` is -1 for a flipped joint (joint value ``-q + offset``), else 1.
+    """
     n = q.shape[0]
     x0, x1, x2 = base[0, 0], base[1, 0], base[2, 0]
     y0, y1, y2 = base[0, 1], base[1, 1], base[2, 1]
@@ -53,9 +56,9 @@ def _nb_eval_py(q, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool,
     os_ = np.empty((n, 3))
     for i in range(n):
         if prismatic[i]:
-            th, di = theta[i], q[i] + d[i]
+            th, di = theta[i], sign[i] * q[i] + d[i]
         else:
-            th, di = q[i] + theta[i], d[i]
+            th, di = sign[i] * q[i] + theta[i], d[i]
         if standard:
             zs[i, 0], zs[i, 1], zs[i, 2] = z0, z1, z2
             os_[i, 0], os_[i, 1], os_[i, 2] = p0, p1, p2
@@ -105,6 +108,9 @@ def _nb_eval_py(q, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool,
             J[1, j] = zz * rx - zx * rz
             J[2, j] = zx * ry - zy * rx
             J[3, j], J[4, j], J[5, j] = zx, zy, zz
+        if sign[j] < 0.0:  # flipped: d(joint value)/dq = -1
+            for k in range(6):
+                J[k, j] = -J[k, j]
     # error [p_t - p; log(R_t R^T)]
     e[0], e[1], e[2] = Tt[0, 3] - px, Tt[1, 3] - py, Tt[2, 3] - pz
     M = np.empty((3, 3))
@@ -139,7 +145,7 @@ def _nb_eval_py(q, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool,
     return 0.5 * (pos2 + rot2), pos2, rot2
 
 
-def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, a, ca, sa, twist, zoff,
+def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, sign, a, ca, sa, twist, zoff,
               base, tool, standard, lo, hi, mid, bounded, tol_p2, tol_r2,
               max_iter, params, out_q, out_conv, out_iters, out_starts):  # fmt: skip
     """The LM iteration of ``_lm_numpy._solve_one`` over every target, compiled."""
@@ -173,8 +179,8 @@ def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, a, ca, sa, twist, zoff,
         for st in range(n_seeds[t]):
             for r in range(n):
                 q[r] = seeds[t, st, r]
-            E, p2, r2 = _nb_eval(q, theta, d, prismatic, a, ca, sa, twist, zoff,
-                                 base, tool, standard, Tt, J, e)  # fmt: skip
+            E, p2, r2 = _nb_eval(q, theta, d, prismatic, sign, a, ca, sa, twist,
+                                 zoff, base, tool, standard, Tt, J, e)  # fmt: skip
             lam, nu, E_check, it = lam0, 2.0, E, 0
             done = False
             while True:
@@ -259,7 +265,7 @@ def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, a, ca, sa, twist, zoff,
                             v = mid[i] + ((v - mid[i] + np.pi) % two_pi) - np.pi
                         v = min(max(v, lo[i]), hi[i])
                     cand[i] = v
-                Ec, p2c, r2c = _nb_eval(cand, theta, d, prismatic, a, ca, sa,
+                Ec, p2c, r2c = _nb_eval(cand, theta, d, prismatic, sign, a, ca, sa,
                                         twist, zoff, base, tool, standard, Tt,
                                         Jc, ec)  # fmt: skip
                 if Ec < E:

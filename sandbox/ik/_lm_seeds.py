@@ -85,7 +85,7 @@ def _prepare_key(key: tuple) -> _Prepared:
     consts = kin.link_constants
     nb_args = (
         np.ascontiguousarray(robot._theta), np.ascontiguousarray(robot._d),
-        np.ascontiguousarray(robot.is_prismatic),
+        np.ascontiguousarray(robot.is_prismatic), np.ascontiguousarray(robot._sign),
         np.array([c[0] for c in consts], dtype=np.float64),
         np.array([c[1] for c in consts], dtype=np.float64),
         np.array([c[2] for c in consts], dtype=np.float64),
@@ -116,7 +116,10 @@ def reach_bound(robot: DHRobot) -> float:
     """
     total = float(np.linalg.norm(robot.tool[:3, 3]))
     for link, (lo, hi) in zip(robot.links, robot.qlim, strict=True):
-        d = max(abs(lo + link.d), abs(hi + link.d)) if link.is_prismatic else link.d
+        if link.is_prismatic:  # d at the farther limit (-q + d if flipped)
+            d = max(abs(link.sign * lo + link.d), abs(link.sign * hi + link.d))
+        else:
+            d = link.d
         total += math.hypot(link.a, d)
     return total
 

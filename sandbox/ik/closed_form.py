@@ -453,6 +453,8 @@ def _finish(g: Geometry, theta, ok):
     q, inside = _fit_limits(g, _wrap(q, out=q))
     valid = unique & inside
     dropped = np.count_nonzero(unique & ~inside, axis=-1)
+    if g.any_flip:  # back from the unflipped joint values
+        q *= g.sign
     q[~valid] = 0.0
     return q, valid, dropped
 
@@ -499,9 +501,12 @@ def _finish_rows(g: Geometry, rows, suspect: bool = True):
         q -= g.offset
     _wrap(q, out=q)
     if not g.limited:
-        return q, 0
+        return (q * g.sign if g.any_flip else q), 0
     fitted = [row for row in q.tolist() if _fit_limits_row(g, row)]
-    return (np.array(fitted) if fitted else np.empty((0, 6))), len(keep) - len(fitted)
+    out = np.array(fitted) if fitted else np.empty((0, 6))
+    if g.any_flip:  # back from the unflipped joint values
+        out *= g.sign
+    return out, len(keep) - len(fitted)
 
 
 def _fit_limits_row(g: Geometry, q: list[float]) -> bool:
@@ -813,7 +818,7 @@ def singularity_distances(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.fl
     """
     g = geometry(robot)
     q = check_q(robot, q)
-    theta = q + g.offset
+    theta = q * g.sign + g.offset
     p = (g.pre @ robot.fkine(q) @ g.post)[..., :3, 3]
     # u: the x component of p in Rz(theta1)^T, as in the theta1 step
     u = p[..., 0] * np.cos(theta[..., 0]) + p[..., 1] * np.sin(theta[..., 0])

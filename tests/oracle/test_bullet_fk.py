@@ -182,3 +182,19 @@ def test_iiwa_offsets_exact_reading() -> None:
     np.testing.assert_allclose(
         res.frame_offsets[:, 0, 0], [1, -1, 1, 1, -1, -1, 1], rtol=0, atol=1e-9
     )
+
+
+@given(robot=dh_robot(flip=None), data=st.data())
+def test_flipped_joints_exact_fields(robot: DHRobot, data: st.DataObject) -> None:
+    """A flipped joint is written with axis ``0 0 -1``: PyBullet moving it by
+    q about -z is our joint value -q + offset (exact COM fields)."""
+    with BulletArm(robot) as arm:
+        for _ in range(2):
+            q = data.draw(q_within(robot))
+            assert_poses(
+                _theirs(arm, q, True),
+                _ours(robot, q),
+                FK_ATOL_M,
+                ROT_ATOL_RAD,
+                f"{robot} q={q}",
+            )

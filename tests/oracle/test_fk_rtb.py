@@ -29,7 +29,7 @@ pytestmark = pytest.mark.oracle
 def rtb_model(robot: DHRobot):
     links = []
     for lk, lim in zip(robot.links, robot.qlim, strict=True):
-        common = dict(a=lk.a, alpha=lk.alpha, qlim=list(lim))
+        common = dict(a=lk.a, alpha=lk.alpha, qlim=list(lim), flip=lk.flip)
         if robot.convention == "standard":
             cls = rtb.PrismaticDH if lk.is_prismatic else rtb.RevoluteDH
         else:
@@ -73,6 +73,26 @@ def test_random_arm_fk_matches_rtb(robot, seed):
         atol=FK_ATOL_M,
         err_msg=f"{robot}",
     )
+
+
+@given(
+    robot=dh_robot(flip=None),
+    seed=st.integers(0, 2**32 - 1),
+    n_q=st.sampled_from([1, 3, 100]),
+)
+def test_flipped_joints_fk_matches_rtb_flip(robot, seed, n_q):
+    """``flip=True`` is roboticstoolbox-python's ``flip=True``: q -> -q before
+    the offset.  One configuration, a small batch (row by row) and a batch
+    over the compiled threshold (Numba when installed), SDH and MDH."""
+    model = rtb_model(robot)
+    assert [lk.isflip for lk in model.links] == [lk.flip for lk in robot.links]
+    q = dh.random_q(robot, seed, n_q)
+    want = rtb_fkine(model, q)
+    np.testing.assert_allclose(robot.fkine(q), want, rtol=0, atol=FK_ATOL_M)
+    np.testing.assert_allclose(robot.fkine(q[0]), want[0], rtol=0, atol=FK_ATOL_M)
+    # every DH frame (rtb: base, then frames 1..n, no tool), not only the tool
+    theirs = np.array([np.asarray(model.fkine_all(qi).A) for qi in q[:3]])
+    np.testing.assert_allclose(robot.fkine_all(q[:3]), theirs, rtol=0, atol=FK_ATOL_M)
 
 
 def test_rtb_ur5_d1_differs_from_ours_by_the_known_typo():

@@ -8,6 +8,8 @@ against finite differences in test_dh.py) and
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -49,9 +51,18 @@ def _random_arms(count, seed):
         )
 
 
+def _flipped_arms():
+    """Random arms with every other joint flipped (joint value -q + offset)."""
+    for robot in _random_arms(4, 8):
+        links = [replace(lk, flip=i % 2 == 0) for i, lk in enumerate(robot.links)]
+        yield replace(robot, links=links, name=f"flipped{robot.n}")
+
+
 def _arms():
-    return [sandbox.load_robot(n) for n in sandbox.list_robots()] + list(
-        _random_arms(20, 3)
+    return (
+        [sandbox.load_robot(n) for n in sandbox.list_robots()]
+        + list(_random_arms(20, 3))
+        + list(_flipped_arms())
     )
 
 
@@ -68,19 +79,23 @@ def test_fk_and_jacobian_kernels(robot):
         np.testing.assert_allclose(J1, Ji, rtol=0, atol=KERNEL_ATOL)
 
 
-@pytest.mark.parametrize("robot", _arms()[:12], ids=lambda r: r.name or "random")
+@pytest.mark.parametrize(
+    "robot", _arms()[:12] + _arms()[-2:], ids=lambda r: r.name or "random"
+)
 def test_compiled_kernel_source_matches(robot):
     # _nb_eval_py is plain Python: check it without compiling it
     kin = kern._kin(robot)
     prep_args = seeds._prepare(robot).nb_args
-    theta, d, prismatic, a, ca, sa, twist, zoff, base, tool, standard = prep_args[:11]
+    theta, d, prismatic, sign, a, ca, sa, twist, zoff, base, tool, standard = prep_args[
+        :12
+    ]
     Tt = robot.fkine(random_q(robot, rng=6))
     for qi in random_q(robot, rng=5, size=3):
         J = np.empty((6, robot.n))
         e = np.empty(6)
         E, p2, r2 = nb._nb_eval_py(
-            qi, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool, standard,
-            Tt, J, e,
+            qi, theta, d, prismatic, sign, a, ca, sa, twist, zoff, base, tool,
+            standard, Tt, J, e,
         )  # fmt: skip
         T1, J1 = kern._fk_jac_one(kin, qi)
         np.testing.assert_allclose(J, J1, rtol=0, atol=KERNEL_ATOL)
