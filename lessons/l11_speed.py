@@ -34,8 +34,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 import sandbox
-from sandbox import bench, dh, ik
-from sandbox.dh import _numba
+from sandbox import accel, bench, dh, ik
 from sandbox.lesson import Narrator
 from sandbox.spatial import pose_error
 
@@ -81,15 +80,19 @@ def step_1_loop_versus_batch(nr: Narrator) -> None:
     )
     nr.show_value("speed-up of the batch over the naive loop", t_loop / t_batch, "x")
     nr.check(t_loop / t_batch > 5, "one batched call is more than 5x faster per pose")
-    if _numba.available():
-        nr.say("Numba is installed: batches of 64 or more run a compiled loop.")
+    if accel.available():
+        nr.say(
+            f"Numba is installed: batches of {accel.MIN_BATCH} or more run a "
+            "compiled loop."
+        )
 
 
 def step_2_cost_against_batch_size(nr: Narrator) -> dict[str, list[float]]:
     nr.step("Cost per configuration against batch size")
     robot = sandbox.load_robot(ROBOT)
     sizes = [n for n in BATCH_SIZES if not (nr.quick and n > 10_000)]
-    ours = "sandbox fkine" + (" (Numba for N >= 64)" if _numba.available() else "")
+    compiled = f" (Numba for N >= {accel.MIN_BATCH})" if accel.available() else ""
+    ours = "sandbox fkine" + compiled
     curves: dict[str, list[float]] = {
         ours: [],
         "textbook (N, n, 4, 4) product": [],
@@ -132,7 +135,7 @@ def step_2_cost_against_batch_size(nr: Narrator) -> dict[str, list[float]]:
 
 def step_3_trig_inside(nr: Narrator) -> None:
     nr.step("Inside the batch: sines and cosines, and which numpy calls are SIMD")
-    from sandbox.dh._chain import cos_sin
+    from sandbox.dh import cos_sin
 
     n = 2_000 if nr.quick else 10_000
     theta = np.ascontiguousarray(dh.random_q(sandbox.load_robot(ROBOT), nr.rng, n).T)

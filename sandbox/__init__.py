@@ -49,6 +49,7 @@ _LAZY = {
     "urdf",
     "bench",
     "lesson",
+    "accel",
 }
 
 

@@ -61,9 +61,8 @@ from types import ModuleType, TracebackType
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_q
 from sandbox._io import atomic_write_bytes, atomic_write_text
-from sandbox.dh import DHRobot
+from sandbox.dh import DHRobot, check_q
 from sandbox.errors import BulletError, ShapeError
 from sandbox.spatial import invert_pose, pose_from_xyz_quat_xyzw
 from sandbox.urdf import to_urdf
@@ -372,7 +371,7 @@ class BulletArm:
         """Return ``q`` as float64 of shape (..., n) for this arm, or raise.
 
         For an arm built from a :class:`~sandbox.dh.DHRobot` this is
-        :func:`sandbox._checks.check_q` on that robot; for an arm loaded with
+        :func:`sandbox.dh.check_q` on that robot; for an arm loaded with
         :meth:`from_urdf`, the last axis must be ``n`` and every value finite.
 
         Raises

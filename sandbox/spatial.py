@@ -13,6 +13,7 @@ or ``quat_wxyz`` (pytransform3d), never ``q`` (a joint vector).
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import numpy.typing as npt
@@ -34,7 +35,56 @@ __all__ = [
     "invert_pose",
     "rpy_from_matrix",
     "random_rotation",
+    "check_pose",
+    "ORTHONORMAL_ATOL",
 ]
+
+#: How far a rotation may be from orthonormal (max |R^T R - I|) before it is an
+#: error: loose enough for values printed with 9 digits, tight enough to catch
+#: a matrix assembled from wrong entries.
+ORTHONORMAL_ATOL = 1e-6
+
+
+# -- the input gate of poses ------------------------------------------------------
+def check_pose(
+    T: npt.ArrayLike, name: str = "T", strict: bool = True
+) -> npt.NDArray[np.float64]:
+    """Return ``T`` as a float64 homogeneous transform of shape ``(..., 4, 4)``.
+
+    Parameters
+    ----------
+    strict : bool
+        If True (default) a rotation that is not orthonormal (to
+        :data:`ORTHONORMAL_ATOL`) or a last row other than ``[0, 0, 0, 1]``
+        raises; if False it warns.
+    """
+    try:
+        arr = np.asarray(T, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ShapeError(f"{name} must be a 4x4 array of numbers, got {T!r}") from None
+    if arr.ndim < 2 or arr.shape[-2:] != (4, 4):
+        raise ShapeError(f"{name} needs shape (..., 4, 4), got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ShapeError(f"{name} must be finite, got NaN or inf")
+    R = arr[..., :3, :3]
+    ortho = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(initial=0.0)
+    det_ok = np.all(np.linalg.det(R) > 0) if R.size else True
+    row_err = np.abs(arr[..., 3, :] - [0.0, 0.0, 0.0, 1.0]).max(initial=0.0)
+    problems = []
+    if ortho > ORTHONORMAL_ATOL:
+        problems.append(
+            f"its rotation is not orthonormal (max |R^T R - I| = {ortho:.3g})"
+        )
+    elif not det_ok:
+        problems.append("its rotation has det -1 (a reflection)")
+    if row_err > ORTHONORMAL_ATOL:
+        problems.append("its last row is not [0, 0, 0, 1]")
+    if problems:
+        msg = f"{name} is not a rigid transform: " + " and ".join(problems)
+        if strict:
+            raise ShapeError(msg + ". Use sandbox.spatial.orthonormalize to repair it.")
+        warnings.warn(msg, stacklevel=3)
+    return arr
 
 
 def _finite(x: npt.ArrayLike, name: str) -> npt.NDArray[np.float64]:

@@ -23,9 +23,8 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
-from sandbox._checks import check_robot
 from sandbox._io import atomic_write_text
-from sandbox.dh import CONVENTIONS, JOINT_KINDS, DHLink, DHRobot
+from sandbox.dh import CONVENTIONS, JOINT_KINDS, DHLink, DHRobot, check_robot
 from sandbox.errors import TableError
 from sandbox.spatial import rpy_from_matrix
 from sandbox.units import (

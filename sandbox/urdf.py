@@ -61,8 +61,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_robot
-from sandbox.dh import DHRobot, mdh_transform, sdh_transform
+from sandbox.dh import DHRobot, check_robot, mdh_transform, sdh_transform
 from sandbox.spatial import rpy_from_matrix  # re-exported: sandbox.urdf.rpy_from_matrix
 
 __all__ = ["to_urdf", "rpy_from_matrix", "DEFAULT_EFFORT", "DEFAULT_VELOCITY"]

@@ -31,8 +31,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from sandbox import dh
-from sandbox.dh import _numba
+from sandbox import accel, dh
 from sandbox.errors import NoClosedForm
 from sandbox.tables import load_robot
 
@@ -186,7 +185,7 @@ def machine_info() -> dict[str, Any]:
         "toppra": _version("toppra"),
         "numba": _version("numba"),
         "roboticstoolbox-python": _version("roboticstoolbox-python"),
-        "numba_kernel": "on" if _numba.available() else "off",
+        "numba_kernel": "on" if accel.available() else "off",
     }
 
 
@@ -216,15 +215,15 @@ def naive_fkine(robot: dh.DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
 
 @contextmanager
 def _numba_switched(on: bool) -> Iterator[None]:
-    old = os.environ.get("SANDBOX_NUMBA")
-    os.environ["SANDBOX_NUMBA"] = "1" if on else "0"
+    old = os.environ.get(accel.ENV_VAR)
+    os.environ[accel.ENV_VAR] = "1" if on else "0"
     try:
         yield
     finally:
         if old is None:
-            del os.environ["SANDBOX_NUMBA"]
+            del os.environ[accel.ENV_VAR]
         else:
-            os.environ["SANDBOX_NUMBA"] = old
+            os.environ[accel.ENV_VAR] = old
 
 
 def fk_single_cases(robot_name: str = "ur5") -> list[BenchCase]:
@@ -321,7 +320,7 @@ def fk_batch_cases(
     (if installed) Numba; the compiled kernels run on one thread."""
     robot = load_robot(robot_name)
     cases: list[BenchCase] = []
-    paths = [("numpy", False)] + ([("numba", True)] if _numba.available() else [])
+    paths = [("numpy", False)] + ([("numba", True)] if accel.available() else [])
     work = [("fkine", robot.fkine, N) for N in sizes]
     work += [("jacobian", robot.jacobian, N) for N in jacobian_sizes]
     for what, fn, N in work:
@@ -490,7 +489,7 @@ def _closed_form_batch_cases(
     for batch in batches:
         m = len(batch)
         paths = [("numpy", False)]
-        if _numba.available() and m >= _numba.MIN_BATCH:
+        if accel.wanted(m):
             paths.append(("Numba, 1 thread", True))
         for label, on in paths:
 
@@ -742,29 +741,6 @@ def run(
 def numba_kernels() -> str:
     """The compiled kernels loaded so far: seconds to load each family, and
     whether it came from Numba's on-disk cache or was compiled now (the first
-    run on a machine, or after the source changed).  The first family's time
-    includes importing Numba itself.  "" without Numba."""
-    from sandbox.ik import _closed_form_numba, _lm_numba, numerical
-
-    families = (
-        ("FK+Jacobian", list(_numba._kernels.values()), _numba.load_seconds),
-        (
-            "closed-form IK",
-            [_closed_form_numba._kernel],
-            _closed_form_numba.load_seconds,
-        ),
-        (
-            "numeric IK",
-            [_lm_numba._NB_KERNEL, _lm_numba._nb_eval],
-            numerical.load_seconds,
-        ),
-    )
-    parts = []
-    for name, dispatchers, seconds in families:
-        loaded = [d for d in dispatchers if d is not None]
-        if not loaded or seconds is None:
-            continue
-        compiled = any(sum(d.stats.cache_misses.values()) for d in loaded)
-        how = "compiled now" if compiled else "from cache"
-        parts.append(f"{name} {seconds:.2f} s {how}")
-    return "; ".join(parts)
+    run on a machine, or after the source changed); see
+    :func:`sandbox.accel.report`.  "" without Numba."""
+    return accel.report()

@@ -29,10 +29,16 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_pose, check_rng, check_robot
-from sandbox.dh import DHRobot, random_q
+from sandbox._checks import check_rng
+from sandbox.dh import DHRobot, check_robot, random_q
 from sandbox.errors import SandboxError, ShapeError
-from sandbox.spatial import invert_pose, orthonormalize, pose_error, rpy_from_matrix
+from sandbox.spatial import (
+    check_pose,
+    invert_pose,
+    orthonormalize,
+    pose_error,
+    rpy_from_matrix,
+)
 
 __all__ = [
     "FKAgreement",

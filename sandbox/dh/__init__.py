@@ -4,7 +4,7 @@ Owns the mathematics of a serial chain described by a Denavit-Hartenberg
 table.  Does not own reading files (``sandbox.tables``), IK (``sandbox.ik``),
 PyBullet (``sandbox.bullet``) or plotting (``sandbox.plot``).
 
-Conventions (see ``sandbox.conventions`` for the whole page):
+Conventions (``docs/conventions.md`` has the whole page):
 
 * **Standard DH** (SDH; Denavit & Hartenberg 1955, Spong/Corke, MATLAB
   ``'standard'``): row i is ``(a_i, alpha_i, d_i, theta_i)`` and the link
@@ -21,21 +21,48 @@ at q = 0 (MATLAB's ``offset``).  A joint with ``flip=True`` moves the other
 way: ``-q_i + theta_i`` and ``-q_i + d_i`` (Corke's toolboxes and
 roboticstoolbox-python define ``flip`` so).  Everything is in metres and
 radians.
+
+Inside the package (no module imports one that imports it back):
+``_links`` (the :class:`LinkTable`, a leaf) <- ``_chain`` (the numpy batch
+chain) <- ``_numba`` (its compiled twin) <- ``_model`` (:class:`DHLink`,
+:class:`DHRobot`, their gates :func:`check_robot` and :func:`check_q`, and
+:func:`fkine`, :func:`fkine_all`, :func:`jacobian`) <- this face (the link
+transforms, the textbook chain, :func:`convert`).  Other packages' fast paths
+take ``robot.table`` and the chain helpers re-exported here
+(:func:`frames_single`, :func:`tool_single`, :func:`as_matrix`,
+:func:`cos_sin`), never the private modules.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Sequence
-from dataclasses import dataclass, field
-from typing import Any, Literal
-
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_pose, check_q, check_rng
-from sandbox.dh import _chain as _fast
-from sandbox.dh import _numba
+from sandbox._checks import check_rng
+from sandbox.dh import _chain
+
+# Re-exported for the rest of the sandbox (``as`` marks them; not in __all__):
+# the chain helpers the IK kernels share with FK, the model's constants.
+from sandbox.dh._chain import as_matrix as as_matrix
+from sandbox.dh._chain import cos_sin as cos_sin
+from sandbox.dh._chain import frames_single as frames_single
+from sandbox.dh._chain import tool_single as tool_single
+from sandbox.dh._links import LinkTable
+from sandbox.dh._links import link_table as link_table
+from sandbox.dh._model import CONVENTIONS as CONVENTIONS
+from sandbox.dh._model import DEFAULT_QLIM as DEFAULT_QLIM
+from sandbox.dh._model import JOINT_KINDS as JOINT_KINDS
+from sandbox.dh._model import (
+    Convention,
+    DHLink,
+    DHRobot,
+    check_q,
+    check_robot,
+    fkine,
+    fkine_all,
+    jacobian,
+)
+from sandbox.dh._model import JointKind as JointKind
 from sandbox.errors import TableError
 
 __all__ = [
@@ -52,275 +79,10 @@ __all__ = [
     "condition_number",
     "random_q",
     "convert",
+    "check_robot",
+    "check_q",
+    "LinkTable",
 ]
-
-Convention = Literal["standard", "modified"]
-JointKind = Literal["revolute", "prismatic"]
-
-CONVENTIONS = ("standard", "modified")
-JOINT_KINDS = ("revolute", "prismatic")
-
-#: Joint limits used when a table gives none: a full turn for revolute joints
-#: (as roboticstoolbox-python), one metre of travel for prismatic joints.
-DEFAULT_QLIM = {"revolute": (-math.pi, math.pi), "prismatic": (0.0, 1.0)}
-
-
-@dataclass(frozen=True)
-class DHLink:
-    """One row of a DH table (metres, radians).
-
-    Parameters
-    ----------
-    a : float
-        Link length [m]: distance along x between successive z axes.
-    alpha : float
-        Link twist [rad]: angle about x between successive z axes.
-    d : float
-        Link offset [m]: distance along z; for a prismatic joint, its value at
-        q = 0.
-    theta : float
-        Joint angle [rad] at q = 0 (the zero offset); for a prismatic joint the
-        fixed joint angle.
-    kind : {"revolute", "prismatic"}
-        Joint type.
-    qlim : tuple of two floats, optional
-        ``(low, high)`` joint limits [rad or m]; default :data:`DEFAULT_QLIM`.
-    vmax, amax : float, optional
-        Velocity [rad/s or m/s] and acceleration [rad/s^2 or m/s^2] limits.
-    flip : bool
-        The joint moves the other way: q is negated before the offset is
-        added (angle ``-q + theta``, or offset ``-q + d``), as ``flip`` in
-        Corke's toolboxes.  ``qlim`` stays in terms of q.
-
-    In a ``"modified"`` table ``a`` and ``alpha`` are Craig's ``a_{i-1}`` and
-    ``alpha_{i-1}``: they describe the link *before* joint i.
-    """
-
-    a: float = 0.0
-    alpha: float = 0.0
-    d: float = 0.0
-    theta: float = 0.0
-    kind: JointKind = "revolute"
-    qlim: tuple[float, float] | None = None
-    vmax: float | None = None
-    amax: float | None = None
-    flip: bool = False
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.flip, (bool, np.bool_)):
-            raise TableError(f"DHLink.flip: expected True or False, got {self.flip!r}")
-        object.__setattr__(self, "flip", bool(self.flip))
-        for name in ("a", "alpha", "d", "theta"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(
-                value, (int, float, np.number)
-            ):
-                raise TableError(f"DHLink.{name}: expected a number, got {value!r}")
-            if not math.isfinite(value):
-                raise TableError(
-                    f"DHLink.{name}: expected a finite number, got {value!r}"
-                )
-            object.__setattr__(self, name, float(value))
-        if self.kind not in JOINT_KINDS:
-            raise TableError(
-                f"DHLink.kind: expected 'revolute' or 'prismatic', got {self.kind!r}"
-            )
-        if self.qlim is not None:
-            try:
-                low, high = (float(v) for v in self.qlim)
-            except (TypeError, ValueError):
-                raise TableError(
-                    f"DHLink.qlim: expected two numbers (low, high), got {self.qlim!r}"
-                ) from None
-            if not (math.isfinite(low) and math.isfinite(high)):
-                raise TableError(
-                    f"DHLink.qlim: expected finite limits, got {self.qlim!r}"
-                )
-            if low > high:
-                raise TableError(
-                    f"DHLink.qlim: low must not exceed high, got ({low!r}, {high!r})."
-                    " Are the limits reversed?"
-                )
-            object.__setattr__(self, "qlim", (low, high))
-        for name in ("vmax", "amax"):
-            value = getattr(self, name)
-            if value is None:
-                continue
-            try:
-                value = float(value)
-            except (TypeError, ValueError):
-                raise TableError(
-                    f"DHLink.{name}: expected a number, got {value!r}"
-                ) from None
-            if not (math.isfinite(value) and value > 0):
-                raise TableError(
-                    f"DHLink.{name}: expected a positive finite number, got {value!r}"
-                )
-            object.__setattr__(self, name, value)
-
-    @property
-    def is_prismatic(self) -> bool:
-        """True for a prismatic joint."""
-        return self.kind == "prismatic"
-
-    @property
-    def sign(self) -> float:
-        """-1.0 for a flipped joint, else 1.0: the joint value is ``sign * q``."""
-        return -1.0 if self.flip else 1.0
-
-
-def _frozen(arr: npt.ArrayLike) -> npt.NDArray[np.float64]:
-    out = np.array(arr, dtype=np.float64)
-    out.setflags(write=False)
-    return out
-
-
-@dataclass(frozen=True, eq=False)
-class DHRobot:
-    """A serial arm described by a DH table, with optional base and tool.
-
-    Parameters
-    ----------
-    links : sequence of DHLink
-        One per joint, base to tip.
-    convention : {"standard", "modified"}
-        How the rows are read (module docstring).
-    name : str
-        Display name.
-    base : array_like, shape (4, 4), optional
-        ``T_world_base``: pose of DH frame 0 in the world.  Default identity.
-    tool : array_like, shape (4, 4), optional
-        ``T_n_tool``: pose of the tool in the last DH frame.  Default identity.
-    source : str
-        Where the numbers come from (a paper, a data sheet, a file).  Not part
-        of equality: the same arm from two sources is the same arm.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> robot = DHRobot([DHLink(a=1.0), DHLink(a=1.0)], name="planar2")
-    >>> robot.fkine([0.0, np.pi / 2])[:3, 3].round(6)
-    array([1., 1., 0.])
-    """
-
-    links: Sequence[DHLink]  # stored as a tuple
-    convention: Convention = "standard"
-    name: str = ""
-    # Accept any (4, 4) array-like or None; stored as read-only float64 arrays.
-    base: Any = None
-    tool: Any = None
-    source: str = ""
-    # Columns of the table as read-only arrays, derived once.
-    _a: npt.NDArray[np.float64] = field(init=False, repr=False)
-    _alpha: npt.NDArray[np.float64] = field(init=False, repr=False)
-    _d: npt.NDArray[np.float64] = field(init=False, repr=False)
-    _theta: npt.NDArray[np.float64] = field(init=False, repr=False)
-    _prismatic: npt.NDArray[np.bool_] = field(init=False, repr=False)
-    _sign: npt.NDArray[np.float64] = field(init=False, repr=False)
-    _any_flip: bool = field(init=False, repr=False)
-    _tool_is_identity: bool = field(init=False, repr=False)
-    _link_constants: tuple = field(init=False, repr=False)
-    # The same columns as Python lists, for the one-configuration path.
-    _theta_list: list = field(init=False, repr=False)
-    _d_list: list = field(init=False, repr=False)
-    _prismatic_list: list = field(init=False, repr=False)
-    _sign_list: list = field(init=False, repr=False)
-    _base_list: list = field(init=False, repr=False)
-    _tool_list: list = field(init=False, repr=False)
-
-    def __post_init__(self) -> None:
-        links = tuple(self.links)
-        if not links:
-            raise TableError("DHRobot needs at least one link, got none")
-        for i, link in enumerate(links):
-            if not isinstance(link, DHLink):
-                raise TableError(f"DHRobot links[{i}]: expected a DHLink, got {link!r}")
-        if self.convention not in CONVENTIONS:
-            raise TableError(
-                "DHRobot convention: expected 'standard' or 'modified', "
-                f"got {self.convention!r}"
-            )
-        if not isinstance(self.name, str):
-            raise TableError(f"DHRobot name: expected a string, got {self.name!r}")
-        set_ = object.__setattr__
-        set_(self, "links", links)
-        for which in ("base", "tool"):
-            value = getattr(self, which)
-            pose = np.eye(4) if value is None else check_pose(value, name=which)
-            if pose.shape != (4, 4):
-                raise TableError(
-                    f"DHRobot {which}: expected shape (4, 4), got {pose.shape}"
-                )
-            set_(self, which, _frozen(pose))
-        set_(self, "_a", _frozen([lk.a for lk in links]))
-        set_(self, "_alpha", _frozen([lk.alpha for lk in links]))
-        set_(self, "_d", _frozen([lk.d for lk in links]))
-        set_(self, "_theta", _frozen([lk.theta for lk in links]))
-        prismatic = np.array([lk.is_prismatic for lk in links])
-        prismatic.setflags(write=False)
-        set_(self, "_prismatic", prismatic)
-        set_(self, "_sign", _frozen([lk.sign for lk in links]))
-        set_(self, "_any_flip", any(lk.flip for lk in links))
-        set_(self, "_tool_is_identity", bool(np.array_equal(self.tool, np.eye(4))))
-        set_(self, "_link_constants", _fast.link_constants(links))
-        set_(self, "_theta_list", [lk.theta for lk in links])
-        set_(self, "_d_list", [lk.d for lk in links])
-        set_(self, "_prismatic_list", [lk.is_prismatic for lk in links])
-        set_(self, "_sign_list", [lk.sign for lk in links])
-        set_(self, "_base_list", self.base.tolist())
-        set_(self, "_tool_list", self.tool.tolist())
-
-    # -- description ---------------------------------------------------------
-    @property
-    def n(self) -> int:
-        """Number of joints."""
-        return len(self.links)
-
-    @property
-    def is_prismatic(self) -> npt.NDArray[np.bool_]:
-        """Boolean mask of prismatic joints, shape (n,)."""
-        return self._prismatic
-
-    @property
-    def qlim(self) -> npt.NDArray[np.float64]:
-        """Joint limits, shape (n, 2), rad or m (defaults filled in)."""
-        return np.array([lk.qlim or DEFAULT_QLIM[lk.kind] for lk in self.links])
-
-    @property
-    def vmax(self) -> npt.NDArray[np.float64]:
-        """Velocity limits, shape (n,), rad/s or m/s; ``inf`` where none given."""
-        return np.array([math.inf if lk.vmax is None else lk.vmax for lk in self.links])
-
-    @property
-    def amax(self) -> npt.NDArray[np.float64]:
-        """Acceleration limits, shape (n,), rad/s^2 or m/s^2; ``inf`` if none."""
-        return np.array([math.inf if lk.amax is None else lk.amax for lk in self.links])
-
-    def __eq__(self, other: object) -> bool:
-        if not isinstance(other, DHRobot):
-            return NotImplemented
-        return (
-            self.links == other.links
-            and self.convention == other.convention
-            and self.name == other.name
-            and np.array_equal(self.base, other.base)
-            and np.array_equal(self.tool, other.tool)
-        )
-
-    __hash__ = None  # type: ignore[assignment]
-
-    # -- kinematics (delegating to the free functions below) -----------------
-    def fkine(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
-        """Tool pose ``T_world_tool = base @ A_1 ... A_n @ tool``; see :func:`fkine`."""
-        return fkine(self, q)
-
-    def fkine_all(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
-        """Base frame, then DH frames 1..n: (..., n+1, 4, 4); see :func:`fkine_all`."""
-        return fkine_all(self, q)
-
-    def jacobian(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
-        """Geometric Jacobian at the tool point, (..., 6, n); see :func:`jacobian`."""
-        return jacobian(self, q)
 
 
 # -- the two link transforms, side by side ------------------------------------
@@ -442,8 +204,9 @@ def link_transforms(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]
         Joint coordinates; rad for revolute joints, m for prismatic joints.
     """
     q = check_q(robot, q)
-    theta, d = _fast.joint_values(robot, q)
-    return _LINK_TRANSFORM[robot.convention](robot._a, robot._alpha, d, theta)
+    table = robot.table
+    theta, d = _chain.joint_values(table, q)
+    return _LINK_TRANSFORM[robot.convention](table.a, table.alpha, d, theta)
 
 
 def chain_by_matrices(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -460,98 +223,6 @@ def chain_by_matrices(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float6
     for i in range(robot.n):
         frames[..., i + 1, :, :] = frames[..., i, :, :] @ A[..., i, :, :]
     return frames
-
-
-def _frames(robot: DHRobot, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """Frames 0..n, (..., n+1, 4, 4), through the fast evaluation."""
-    if q.ndim == 1:
-        return np.array([_fast.as_matrix(row) for row in _fast.frames_single(robot, q)])
-    return _fast.frames_batch(robot, q, all_frames=True)
-
-
-def fkine_all(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
-    """Poses of the base frame and of DH frames 1..n (no tool).
-
-    Parameters
-    ----------
-    robot : DHRobot
-    q : array_like, shape (..., n)
-        Joint coordinates; rad for revolute joints, m for prismatic joints.
-
-    Returns
-    -------
-    frames : ndarray, shape (..., n+1, 4, 4)
-        ``frames[..., 0]`` is ``robot.base``; ``frames[..., i]`` is
-        ``T_world_i = base @ A_1 ... A_i``.
-    """
-    return _frames(robot, check_q(robot, q))
-
-
-def fkine(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
-    """Tool pose ``T_world_tool = base @ A_1 ... A_n @ tool``.
-
-    Parameters
-    ----------
-    robot : DHRobot
-    q : array_like, shape (..., n)
-        Joint coordinates; rad for revolute joints, m for prismatic joints.
-
-    Returns
-    -------
-    T : ndarray, shape (..., 4, 4)
-        Pose of the tool in the world (base) frame.
-    """
-    q = check_q(robot, q)
-    if q.ndim == 1:
-        last = _fast.frames_single(robot, q, last_only=True)[-1]
-        return _fast.as_matrix(_fast.tool_single(robot, last))
-    return _fast.tool_batch(robot, _fast.frames_batch(robot, q, all_frames=False))
-
-
-def jacobian(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
-    """Geometric Jacobian in the world frame at the tool point, rows ``[v; w]``.
-
-    Parameters
-    ----------
-    robot : DHRobot
-    q : array_like, shape (..., n)
-
-    Returns
-    -------
-    J : ndarray, shape (..., 6, n)
-        ``[v; w] = J @ qd``: linear velocity of the tool point [m/s] and angular
-        velocity [rad/s], both in the world frame.
-
-    Notes
-    -----
-    Column i is ``[z x (p - o); z]`` for a revolute joint and ``[z; 0]`` for a
-    prismatic one (negated for a flipped joint), with ``z`` and ``o`` the axis
-    and origin of joint i (Spong, *Robot Modeling and Control*, eq. 4.61).
-    Joint i moves along z of frame i-1 in SDH and of frame i in MDH.  With
-    Numba installed, batches of at least ``sandbox.dh._numba.MIN_BATCH``
-    configurations run the same formula compiled
-    (:func:`sandbox.dh._numba.jacobian_batch`, equal to this code to the last
-    bit).
-    """
-    q = check_q(robot, q)
-    if _numba.wanted(q):
-        return _numba.jacobian_batch(robot, q)
-    frames = _frames(robot, q)
-    p_tool = _fast.tool_batch(robot, frames[..., -1, :, :])[..., :3, 3]
-    axis_frames = (
-        frames[..., :-1, :, :]
-        if robot.convention == "standard"
-        else frames[..., 1:, :, :]
-    )
-    z = axis_frames[..., :3, 2]  # (..., n, 3)
-    o = axis_frames[..., :3, 3]
-    revolute = ~robot.is_prismatic[:, None]
-    v = np.where(revolute, np.cross(z, p_tool[..., None, :] - o), z)
-    w = np.where(revolute, z, 0.0)
-    J = np.concatenate([np.swapaxes(v, -1, -2), np.swapaxes(w, -1, -2)], axis=-2)
-    if robot._any_flip:  # d(joint value)/dq = -1 for a flipped joint
-        J *= robot._sign
-    return J
 
 
 def manipulability(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:

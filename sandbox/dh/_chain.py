@@ -19,10 +19,13 @@ Two code paths share the same operations in the same order, so a batch and
 the loop over its elements agree to the last bit: Python floats for one
 configuration (numpy's per-call overhead would dominate), and ``(3, N)``
 arrays for batches, processed in chunks of :data:`CHUNK` rows so that the
-temporaries stay in cache (REFERENCE.md: one-shot N = 1e6 is 3x slower per
-configuration than 8192-row chunks).  With Numba installed, large batches go
-through the compiled loop in :mod:`sandbox.dh._numba`, which repeats the same
-operations.
+temporaries stay in cache (measured: one-shot N = 1e6 is 3x slower per
+configuration than 8192-row chunks).  With Numba installed, ``sandbox.dh``
+sends large batches to the compiled loop in ``sandbox.dh._numba`` instead,
+which repeats the same operations.
+
+Every function takes the arm's :class:`~sandbox.dh.LinkTable` (not the
+robot): this module imports only ``sandbox.dh._links``.
 
 Cosines and sines of the joint angles come from :func:`cos_sin` in every
 path, one tangent of the half angle per joint.  numpy evaluates ``tan`` with
@@ -35,15 +38,10 @@ configuration instead of about 180 ns, most of the cost of a numpy FK batch
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 import numpy.typing as npt
 
-from sandbox.dh import _numba
-
-if TYPE_CHECKING:
-    from sandbox.dh import DHRobot
+from sandbox.dh._links import LinkTable
 
 #: Batches up to this size run the one-configuration path row by row.
 SMALL_BATCH = 8
@@ -53,7 +51,7 @@ CHUNK = 8192
 
 
 def joint_values(
-    robot: DHRobot, q: npt.NDArray[np.float64]
+    table: LinkTable, q: npt.NDArray[np.float64]
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """(theta, d) of every link at q: the joint variable adds to its offset.
 
@@ -62,13 +60,13 @@ def joint_values(
     (..., n); d is (..., n), or the table's constant column (n,) when no
     joint is prismatic (it then broadcasts against theta).
     """
-    if robot._any_flip:
-        q = q * robot._sign
-    prismatic = robot.is_prismatic
+    if table.any_flip:
+        q = q * table.sign
+    prismatic = table.prismatic
     if not prismatic.any():
-        return q + robot._theta, robot._d
-    theta = np.where(prismatic, robot._theta, q + robot._theta)
-    return theta, np.where(prismatic, q + robot._d, robot._d)
+        return q + table.theta, table.d
+    theta = np.where(prismatic, table.theta, q + table.theta)
+    return theta, np.where(prismatic, q + table.d, table.d)
 
 
 def cos_sin(
@@ -88,39 +86,21 @@ def cos_sin(
 
 
 def _joint_rows(
-    robot: DHRobot, q: npt.NDArray[np.float64]
+    table: LinkTable, q: npt.NDArray[np.float64]
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """cos(theta), sin(theta) and d of every link of a chunk q (N, n), link-major.
 
     Returns (n, N) rows (d may be the (n,) table column, see
     :func:`joint_values`), so that link i's values are one contiguous row.
     """
-    theta, d = joint_values(robot, q)
+    theta, d = joint_values(table, q)
     c, s = cos_sin(np.ascontiguousarray(theta.T))
     return c, s, np.ascontiguousarray(d.T)
 
 
-def link_constants(links: tuple) -> tuple[tuple[float, float, float, bool, bool], ...]:
-    """(a, cos alpha, sin alpha, has_twist, has_z_offset) per link, as floats.
-
-    ``has_z_offset`` is False only for a revolute joint with d = 0: then
-    Tz(d) is the identity and is skipped.
-    """
-    return tuple(
-        (
-            lk.a,
-            float(np.cos(lk.alpha)),
-            float(np.sin(lk.alpha)),
-            lk.alpha != 0.0,
-            lk.is_prismatic or lk.d != 0.0,
-        )
-        for lk in links
-    )
-
-
 # -- one configuration, Python floats ---------------------------------------------
 def frames_single(
-    robot: DHRobot, q: npt.NDArray[np.float64], last_only: bool = False
+    table: LinkTable, q: npt.NDArray[np.float64], last_only: bool = False
 ) -> list[list[float]]:
     """Frames 0..n of one configuration, q of shape (n,).
 
@@ -132,24 +112,24 @@ def frames_single(
     """
     half_theta, d_all = [], []
     qs = q.tolist()
-    if robot._any_flip:
-        qs = [sign * qi for sign, qi in zip(robot._sign_list, qs, strict=True)]
+    if table.any_flip:
+        qs = [sign * qi for sign, qi in zip(table.sign_list, qs, strict=True)]
     for qi, theta0, d0, prismatic in zip(
-        qs, robot._theta_list, robot._d_list, robot._prismatic_list, strict=True
+        qs, table.theta_list, table.d_list, table.prismatic_list, strict=True
     ):
         theta, d = (theta0, qi + d0) if prismatic else (qi + theta0, d0)
         half_theta.append(0.5 * theta)
         d_all.append(d)
     t_all = np.tan(half_theta).tolist()
-    B = robot._base_list
+    B = table.base_rows
     x0, x1, x2 = B[0][0], B[1][0], B[2][0]
     y0, y1, y2 = B[0][1], B[1][1], B[2][1]
     z0, z1, z2 = B[0][2], B[1][2], B[2][2]
     p0, p1, p2 = B[0][3], B[1][3], B[2][3]
     out = [[x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2]]
-    standard = robot.convention == "standard"
+    standard = table.standard
     for (a, ca, sa, twist, z_offset), t, d in zip(
-        robot._link_constants, t_all, d_all, strict=True
+        table.constants, t_all, d_all, strict=True
     ):
         tt = t * t  # cos_sin, on floats
         one_plus = 1.0 + tt
@@ -200,7 +180,7 @@ def _translate(p, length, axis, t1) -> None:
 
 
 def _chain_block(
-    robot: DHRobot,
+    table: LinkTable,
     c_all: npt.NDArray[np.float64],
     s_all: npt.NDArray[np.float64],
     d_all: npt.NDArray[np.float64],
@@ -216,15 +196,15 @@ def _chain_block(
     The arithmetic is the same, in the same order, as :func:`frames_single`.
     """
     N = c_all.shape[1]
-    B = robot.base
+    B = table.base
     pose = np.empty((4, 3, N))  # the columns x, y, z, p of every frame
     pose[:] = B[:3, :4].T[:, :, None]
     x, y, z, p = pose
     t1, t2 = np.empty((3, N)), np.empty((3, N))
-    standard = robot.convention == "standard"
+    standard = table.standard
     if all_frames:
         out[:, 0] = B
-    for i, (a, ca, sa, twist, z_offset) in enumerate(robot._link_constants):
+    for i, (a, ca, sa, twist, z_offset) in enumerate(table.constants):
         c, s, d = c_all[i], s_all[i], d_all[i]
         if not standard and twist:  # MDH: Rx(alpha) Tx(a) first
             _rotate(y, z, ca, sa, t1, t2)
@@ -250,33 +230,31 @@ def _store(frame: npt.NDArray[np.float64], pose: npt.NDArray[np.float64]) -> Non
 
 
 def frames_batch(
-    robot: DHRobot, q: npt.NDArray[np.float64], all_frames: bool
+    table: LinkTable, q: npt.NDArray[np.float64], all_frames: bool
 ) -> npt.NDArray[np.float64]:
     """Frames 0..n, (..., n+1, 4, 4), or frame n only, (..., 4, 4)."""
     lead = q.shape[:-1]
-    flat = q.reshape(-1, robot.n)
+    flat = q.reshape(-1, table.n)
     N = flat.shape[0]
-    if _numba.wanted(flat):
-        return _numba.frames_batch(robot, q, all_frames)
-    shape = (N, robot.n + 1, 4, 4) if all_frames else (N, 4, 4)
+    shape = (N, table.n + 1, 4, 4) if all_frames else (N, 4, 4)
     if 0 < N <= SMALL_BATCH:  # numpy's per-call overhead would dominate
-        frames = [frames_single(robot, qi) for qi in flat]
+        frames = [frames_single(table, qi) for qi in flat]
         picked = [f if all_frames else f[-1:] for f in frames]
         out = np.array([[as_matrix(row) for row in f] for f in picked])
         return out.reshape(lead + shape[1:])
     out = np.zeros(shape)
     for start in range(0, N, CHUNK):
         block = slice(start, start + CHUNK)
-        c, s, d = _joint_rows(robot, flat[block])
-        _chain_block(robot, c, s, d, out[block], all_frames)
+        c, s, d = _joint_rows(table, flat[block])
+        _chain_block(table, c, s, d, out[block], all_frames)
     return out.reshape(lead + shape[1:])
 
 
-def tool_single(robot: DHRobot, row: list[float]) -> list[float]:
+def tool_single(table: LinkTable, row: list[float]) -> list[float]:
     """``frame_n @ tool`` for one 12-float row (same operation order as batch)."""
-    if robot._tool_is_identity:
+    if table.tool_is_identity:
         return row
-    t0, t1, t2 = robot._tool_list[:3]
+    t0, t1, t2 = table.tool_rows[:3]
     out = []
     for r in range(3):
         x, y, z, p = row[4 * r : 4 * r + 4]
@@ -287,12 +265,12 @@ def tool_single(robot: DHRobot, row: list[float]) -> list[float]:
 
 
 def tool_batch(
-    robot: DHRobot, frame: npt.NDArray[np.float64]
+    table: LinkTable, frame: npt.NDArray[np.float64]
 ) -> npt.NDArray[np.float64]:
     """``frame_n @ tool`` for frames (..., 4, 4) (same operation order as single)."""
-    if robot._tool_is_identity:
+    if table.tool_is_identity:
         return frame
-    t = robot.tool
+    t = table.tool
     x, y, z, p = (
         frame[..., :3, 0],
         frame[..., :3, 1],

@@ -2,8 +2,9 @@
 
 The numpy path (:mod:`sandbox.dh._chain` for frames, :func:`sandbox.dh.jacobian`
 for the Jacobian) is the reference and the default.  When Numba is installed,
-batches of at least :data:`MIN_BATCH` configurations go through the compiled
-loops here:
+batches of at least :data:`sandbox.accel.MIN_BATCH` configurations go
+through the compiled loops here (``sandbox.dh`` decides, with
+:func:`sandbox.accel.wanted`):
 
 * :func:`frames_batch` -- frames 0..n or frame n, the chain of
   ``sandbox.dh._chain`` (pose kept as columns x, y, z, p; elementary transforms
@@ -40,30 +41,16 @@ reports it) is paid once per machine.
 
 from __future__ import annotations
 
-import importlib.util
-import os
-import time
 import weakref
 from collections.abc import Iterator
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-if TYPE_CHECKING:
-    from sandbox.dh import DHRobot
-
-#: Batches of at least this many configurations use the compiled kernels (FK,
-#: Jacobian, and closed-form IK in sandbox.ik._closed_form_numba).  For FK and
-#: the Jacobian the compiled call is already about 5x faster at N = 9 (UR5
-#: FK: 17 against 94 us, timeit minimum on a busy machine; the numpy batch's
-#: cost below 100 is mostly fixed per-call overhead); 64 keeps small batches
-#: on the reference path that the lessons read, and one threshold for all
-#: kernels.
-MIN_BATCH = 64
-#: Seconds spent compiling or loading kernels from cache (for the benchmark).
-load_seconds: float | None = None
-_kernels: dict[str, Any] = {}
+from sandbox import accel
+from sandbox.dh import _chain
+from sandbox.dh._links import LinkTable
 
 
 # -- the chain, one link at a time (same steps as sandbox.dh._chain) ----------------
@@ -120,7 +107,7 @@ def _frames_py(q, c, s, links, base, standard, out):
 
     ``c`` and ``s`` (N, n) are the cosines and sines of the joint angles
     (:func:`sandbox.dh._chain.cos_sin`); ``links`` is the table of
-    :func:`_link_table`; ``out`` is (N, n+1, 4, 4) for all frames 0..n, or
+    :func:`_kernel_table`; ``out`` is (N, n+1, 4, 4) for all frames 0..n, or
     (N, 1, 4, 4) for the last frame only.
     """
     N, n = q.shape
@@ -197,43 +184,31 @@ _base_pose: Any = None
 _store: Any = None
 
 
-def available() -> bool:
-    """True when Numba is installed and not switched off by SANDBOX_NUMBA=0."""
-    if os.environ.get("SANDBOX_NUMBA", "1") == "0":
-        return False
-    return importlib.util.find_spec("numba") is not None
+def _build(name: str) -> tuple[Any, list[Any]]:
+    """Compile (or load from Numba's cache) the kernel ``name``, and warm it up."""
+    import numba
 
-
-def wanted(q: npt.NDArray[np.float64]) -> bool:
-    """True when a batch q (..., n) should take the compiled path."""
-    return q.ndim > 1 and q.size >= MIN_BATCH * q.shape[-1] and available()
+    jit = numba.njit(cache=True, nogil=True)
+    # Helpers are inlined into the kernels' loops (Numba IR level): called
+    # as functions, passing the pose tuple cost ~40 ns per configuration.
+    inline = numba.njit(inline="always")
+    for helper in _HELPERS:
+        if globals()[helper] is None:
+            globals()[helper] = inline(globals()[helper + "_py"])
+    kernel = jit(_frames_py if name == "frames" else _jacobian_py)
+    # Compile (or load from cache) now, so the first timing is honest.
+    q, links, pose = np.zeros((1, 1)), np.zeros((8, 1)), np.eye(4)
+    c, s = np.ones((1, 1)), np.zeros((1, 1))
+    if name == "frames":
+        kernel(q, c, s, links, pose, True, np.empty((1, 2, 4, 4)))
+    else:
+        kernel(q, c, s, links, pose, pose, True, np.empty((1, 6, 1)))
+    return kernel, [kernel]
 
 
 def _load(name: str) -> Any:
-    """The compiled kernel ``name`` ("frames" or "jacobian"), compiling once."""
-    global load_seconds
-    if name not in _kernels:
-        start = time.perf_counter()
-        import numba
-
-        jit = numba.njit(cache=True, nogil=True)
-        # Helpers are inlined into the kernels' loops (Numba IR level): called
-        # as functions, passing the pose tuple cost ~40 ns per configuration.
-        inline = numba.njit(inline="always")
-        for helper in _HELPERS:
-            if globals()[helper] is None:
-                globals()[helper] = inline(globals()[helper + "_py"])
-        kernel = jit(_frames_py if name == "frames" else _jacobian_py)
-        # Compile (or load from cache) now, so the first timing is honest.
-        q, links, pose = np.zeros((1, 1)), np.zeros((8, 1)), np.eye(4)
-        c, s = np.ones((1, 1)), np.zeros((1, 1))
-        if name == "frames":
-            kernel(q, c, s, links, pose, True, np.empty((1, 2, 4, 4)))
-        else:
-            kernel(q, c, s, links, pose, pose, True, np.empty((1, 6, 1)))
-        _kernels[name] = kernel
-        load_seconds = (load_seconds or 0.0) + time.perf_counter() - start
-    return _kernels[name]
+    """The compiled kernel ``name`` ("frames" or "jacobian"), built once."""
+    return accel.load(f"dh.{name}", "FK+Jacobian", lambda: _build(name))
 
 
 # Rows of the link table handed to the kernels (flags as 0.0 / 1.0).
@@ -241,71 +216,70 @@ _D, _PRISMATIC, _A, _CA, _SA, _TWIST, _Z_OFFSET, _SIGN = range(8)
 _tables: dict[int, tuple[Any, tuple]] = {}
 
 
-def _link_table(robot: DHRobot) -> tuple:
-    """(links (8, n), base, tool) of robot as writable float64 arrays, cached.
+def _kernel_table(table: LinkTable) -> tuple:
+    """(links (8, n), base, tool) of a link table as writable float64 arrays.
 
     Building them costs ~4 us, as much as the kernel on 70 configurations, and
-    a DHRobot never changes, so they are kept until the robot is collected.
+    a LinkTable never changes, so they are kept until the table is collected.
     Writable copies: Numba compiles one version per array type, and the
-    robot's read-only arrays are a different type.
+    table's read-only arrays are a different type.
     """
-    key = id(robot)
+    key = id(table)
     hit = _tables.get(key)
-    if hit is not None and hit[0]() is robot:
+    if hit is not None and hit[0]() is table:
         return hit[1]
-    columns = zip(*robot._link_constants, strict=True)  # a, ca, sa, twist, z_offset
     links = np.array(
-        [robot._d, robot.is_prismatic, *columns, robot._sign], dtype=np.float64
-    )
-    base, tool = np.array(robot.base, dtype=float), np.array(robot.tool, dtype=float)
+        [table.d, table.prismatic, table.a, table.cos_alpha, table.sin_alpha,
+         table.twist, table.z_offset, table.sign],
+        dtype=np.float64,
+    )  # fmt: skip
+    base, tool = np.array(table.base, dtype=float), np.array(table.tool, dtype=float)
     arrays = (links, base, tool)
-    _tables[key] = (weakref.ref(robot, lambda _: _tables.pop(key, None)), arrays)
+    _tables[key] = (weakref.ref(table, lambda _: _tables.pop(key, None)), arrays)
     return arrays
 
 
-def _chunks(robot: DHRobot, flat: npt.NDArray[np.float64]) -> Iterator[tuple]:
+def _chunks(table: LinkTable, flat: npt.NDArray[np.float64]) -> Iterator[tuple]:
     """(rows, q, cos, sin) per chunk of ``sandbox.dh._chain.CHUNK`` rows of flat.
 
     The cosines and sines are numpy's, from the same
     :func:`sandbox.dh._chain.cos_sin` as the numpy path: that is what makes the
     two paths agree to the last bit.
     """
-    from sandbox.dh import _chain  # (it imports this module)
-
     for start in range(0, flat.shape[0], _chain.CHUNK):
         rows = slice(start, start + _chain.CHUNK)
         q = flat[rows]
-        theta, _ = _chain.joint_values(robot, q)
+        theta, _ = _chain.joint_values(table, q)
         c, s = _chain.cos_sin(np.ascontiguousarray(theta))
         yield rows, q, c, s
 
 
 def frames_batch(
-    robot: DHRobot, q: npt.NDArray[np.float64], all_frames: bool
+    table: LinkTable, q: npt.NDArray[np.float64], all_frames: bool
 ) -> npt.NDArray[np.float64]:
     """Frames 0..n of q (..., n) as (..., n+1, 4, 4), or frame n, (..., 4, 4)."""
     kernel = _load("frames")
-    links, base, _ = _link_table(robot)
-    flat = np.ascontiguousarray(q.reshape(-1, robot.n), dtype=np.float64)
+    links, base, _ = _kernel_table(table)
+    n = table.n
+    flat = np.ascontiguousarray(q.reshape(-1, n), dtype=np.float64)
     # np.empty, not np.zeros: the kernel writes every element, and zeroing
     # 128 MB first (N = 1e6) would cost as much as a third of the FK.
-    out = np.empty((flat.shape[0], robot.n + 1 if all_frames else 1, 4, 4))
-    standard = robot.convention == "standard"
-    for rows, q_rows, c, s in _chunks(robot, flat):
-        kernel(q_rows, c, s, links, base, standard, out[rows])
-    shape = (robot.n + 1, 4, 4) if all_frames else (4, 4)
+    out = np.empty((flat.shape[0], n + 1 if all_frames else 1, 4, 4))
+    for rows, q_rows, c, s in _chunks(table, flat):
+        kernel(q_rows, c, s, links, base, table.standard, out[rows])
+    shape = (n + 1, 4, 4) if all_frames else (4, 4)
     return out.reshape(q.shape[:-1] + shape)
 
 
 def jacobian_batch(
-    robot: DHRobot, q: npt.NDArray[np.float64]
+    table: LinkTable, q: npt.NDArray[np.float64]
 ) -> npt.NDArray[np.float64]:
     """Geometric Jacobian of q (..., n) at the tool point, (..., 6, n)."""
     kernel = _load("jacobian")
-    links, base, tool = _link_table(robot)
-    flat = np.ascontiguousarray(q.reshape(-1, robot.n), dtype=np.float64)
-    out = np.empty((flat.shape[0], 6, robot.n))
-    standard = robot.convention == "standard"
-    for rows, q_rows, c, s in _chunks(robot, flat):
-        kernel(q_rows, c, s, links, base, tool, standard, out[rows])
-    return out.reshape(q.shape[:-1] + (6, robot.n))
+    links, base, tool = _kernel_table(table)
+    n = table.n
+    flat = np.ascontiguousarray(q.reshape(-1, n), dtype=np.float64)
+    out = np.empty((flat.shape[0], 6, n))
+    for rows, q_rows, c, s in _chunks(table, flat):
+        kernel(q_rows, c, s, links, base, tool, table.standard, out[rows])
+    return out.reshape(q.shape[:-1] + (6, n))

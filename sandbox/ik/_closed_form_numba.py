@@ -1,8 +1,8 @@
 """Compiled closed-form IK for large batches (optional, needs Numba).
 
 The numpy path of :func:`sandbox.ik.closed_form.analytic_batch` is the
-reference and the default.  When :func:`sandbox.dh._numba.available` says so,
-batches of at least :data:`sandbox.dh._numba.MIN_BATCH` targets go through
+reference and the default.  When :func:`sandbox.accel.wanted` says so,
+batches of at least :data:`sandbox.accel.MIN_BATCH` targets go through
 :func:`solve_batch`, a loop over targets that repeats the steps of
 :mod:`sandbox.ik.closed_form` (same names, same elementary operations in the
 same order) and its ``_finish`` (duplicates, offsets, joint limits), filling
@@ -30,29 +30,22 @@ here.
 from __future__ import annotations
 
 import math
-import time
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import ORTHONORMAL_ATOL
-
-if TYPE_CHECKING:
-    from sandbox.ik._geometry import Geometry
-
-# Copies of the closed_form constants (importing them would be circular);
-# a test checks they are equal.
-TAU = 2.0 * math.pi
-REACH_RTOL = 1e-12
-_REACH_FLOOR_M2 = 1e-30
-SNAP_RTOL = 1e-13
-DUPLICATE_ATOL = 1e-9
-LIMIT_SLACK = 1e-12
-
-_kernel: Any = None
-#: Seconds spent compiling or loading the kernel from cache.
-load_seconds: float | None = None
+from sandbox import accel
+from sandbox.ik._geometry import (
+    _REACH_FLOOR_M2,
+    DUPLICATE_ATOL,
+    LIMIT_SLACK,
+    REACH_RTOL,
+    SNAP_RTOL,
+    TAU,
+    Geometry,
+)
+from sandbox.spatial import ORTHONORMAL_ATOL
 
 # Layout of the ``consts`` vector handed to the kernel.
 _A, _D = 0, 6
@@ -256,21 +249,22 @@ def _solve_py(M, consts, ur, limited, q_out, valid_out, dropped_out, rigid_out):
                 q[:] = 0.0
 
 
-def _load() -> Any:
-    global _kernel, load_seconds
-    if _kernel is None:
-        start = time.perf_counter()
-        import numba
+def _build() -> tuple[Any, list[Any]]:
+    """Compile (or load from Numba's cache) the kernel, and warm it up."""
+    import numba
 
-        _kernel = numba.njit(cache=True, nogil=True)(_solve_py)
-        # Compile (or load from cache) now, so the first timing is honest.
-        _kernel(
-            np.eye(4)[None], np.ones(_N_CONSTS), True, np.zeros(6, np.bool_),
-            np.zeros((1, 8, 6)), np.zeros((1, 8), np.bool_), np.zeros(1, np.int64),
-            np.zeros(1, np.bool_),
-        )  # fmt: skip
-        load_seconds = time.perf_counter() - start
-    return _kernel
+    kernel = numba.njit(cache=True, nogil=True)(_solve_py)
+    # Compile (or load from cache) now, so the first timing is honest.
+    kernel(
+        np.eye(4)[None], np.ones(_N_CONSTS), True, np.zeros(6, np.bool_),
+        np.zeros((1, 8, 6)), np.zeros((1, 8), np.bool_), np.zeros(1, np.int64),
+        np.zeros(1, np.bool_),
+    )  # fmt: skip
+    return kernel, [kernel]
+
+
+def _load() -> Any:
+    return accel.load("ik.closed_form", "closed-form IK", _build)
 
 
 def solve_batch(

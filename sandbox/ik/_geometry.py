@@ -38,8 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_robot
-from sandbox.dh import DHRobot, convert, sdh_transform
+from sandbox.dh import DHRobot, check_robot, convert, sdh_transform
 from sandbox.errors import NoClosedForm
 
 __all__ = ["Geometry", "geometry", "closed_form_family", "FAMILIES"]
@@ -54,6 +53,28 @@ FAMILIES = ("spherical-wrist", "ur")
 #: miss by 6e-17; a twist typed with 7 digits (1.5707963) misses by 2.7e-8 and
 #: is rejected with a message saying so.
 GEOMETRY_ATOL = 1e-12
+
+# -- the solvers' tolerances (sandbox.ik.closed_form and its compiled twin) ----
+TAU = 2.0 * math.pi
+
+#: [unitless] how far past +-1 the cosine of the elbow angle, or how far below
+#: zero the shoulder discriminant (relative to r^2 + h^2), may be and still
+#: count as reachable (then clamped).  Rounding of a reachable target
+#: produces about 1e-16; clamping 1e-12 moves the tool by under 1e-12 m.
+REACH_RTOL = 1e-12
+# [m^2] absolute floor of that test, for p on axis 1 with h = 0: clamping
+# r^2 - h^2 = -1e-30 moves the point by at most sqrt(1e-30) = 1e-15 m.
+_REACH_FLOOR_M2 = 1e-30
+#: [unitless] inside the reachable range, an elbow cosine within this of +-1,
+#: or a shoulder discriminant below this (relative to r^2 + h^2), is snapped
+#: onto the singularity, so that its two branches become one solution instead
+#: of two that differ by ~sqrt(eps) = 1.5e-8 rad, the noise of arccos there.
+#: Snapping moves the tool by under 1e-13 m for arms up to a few metres.
+SNAP_RTOL = 1e-13
+#: [rad] two solutions whose joints all agree to this (modulo 2 pi) are one.
+DUPLICATE_ATOL = 1e-9
+#: [rad] a solution this far outside a joint limit is clipped onto it.
+LIMIT_SLACK = 1e-12
 
 
 @dataclass(frozen=True)

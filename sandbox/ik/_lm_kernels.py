@@ -25,12 +25,12 @@ from typing import cast
 import numpy as np
 import numpy.typing as npt
 
-from sandbox.dh import DHRobot
-from sandbox.dh._chain import (
+from sandbox.dh import (
+    DHRobot,
+    LinkTable,
     as_matrix,
     cos_sin,
     frames_single,
-    link_constants,
     tool_single,
 )
 
@@ -47,7 +47,7 @@ class _Kin:
     """The arm's constants in the forms the kernels below read them."""
 
     n: int
-    robot: DHRobot  # for the one-configuration chain of sandbox.dh._chain
+    table: LinkTable  # the arm's link table (the one-configuration chain reads it)
     link_constants: tuple  # (a, cos alpha, sin alpha, has twist, has z offset)
     theta: npt.NDArray[np.float64]  # theta column of the table (n,)
     d0: npt.NDArray[np.float64]  # d of prismatic links, 0 for revolute ones
@@ -84,26 +84,27 @@ class _Kin:
 
 
 def _kin(robot: DHRobot) -> _Kin:
-    d, theta = robot._d, robot._theta
-    revolute = ~robot.is_prismatic
+    table = robot.table
+    d, theta = table.d, table.theta
+    revolute = ~table.prismatic
     qlim = robot.qlim
     bounded = ~revolute | (qlim[:, 1] - qlim[:, 0] < 2 * math.pi)
     return _Kin(
         n=robot.n,
-        robot=robot,
-        link_constants=link_constants(tuple(robot.links)),
+        table=table,
+        link_constants=table.constants,
         theta=np.array(theta),
         d0=np.where(revolute, 0.0, d),
         d_const=tuple(float(v) for v in d),
         revolute=revolute,
         revolute_list=tuple(bool(v) for v in revolute),
         any_prismatic=bool(np.any(~revolute)),
-        sign=np.array(robot._sign),
-        sign_list=tuple(robot._sign_list),
-        any_flip=robot._any_flip,
-        base=np.array(robot.base),
-        tool=np.array(robot.tool),
-        axis_first=robot.convention == "standard",
+        sign=np.array(table.sign),
+        sign_list=table.sign_list,
+        any_flip=table.any_flip,
+        base=np.array(table.base),
+        tool=np.array(table.tool),
+        axis_first=table.standard,
         lo=qlim[:, 0].copy(),
         hi=qlim[:, 1].copy(),
         mid=qlim.mean(axis=1),
@@ -120,10 +121,10 @@ def _kin(robot: DHRobot) -> _Kin:
         mid_col=qlim.mean(axis=1)[:, None],
         revolute_col=revolute[:, None],
         bounded_col=bounded[:, None],
-        base_cols=np.array(robot.base)[:3, :4].T[:, :, None].copy(),
-        twist_pm=np.array(
-            [[lc[2], -lc[2]] for lc in link_constants(tuple(robot.links))]
-        ).reshape(robot.n, 2, 1, 1),
+        base_cols=np.array(table.base)[:3, :4].T[:, :, None].copy(),
+        twist_pm=np.array([[sa, -sa] for sa in table.sin_alpha]).reshape(
+            robot.n, 2, 1, 1
+        ),
     )
 
 
@@ -132,7 +133,7 @@ def _fk_jac(
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None]:
     """Tool poses (m, 4, 4) and geometric Jacobians (m, 6, n) at q (m, n).
 
-    Evaluated on frame columns (as :mod:`sandbox.dh._chain` does): a frame is
+    Evaluated on frame columns (as :mod:`sandbox.dh` does): a frame is
     kept as its axes ``x, y, z`` and origin ``p``, each a (3, m) array, and
     each elementary transform of the link updates only what it changes, so
     every operation runs along the long axis m.
@@ -174,7 +175,7 @@ def _fk_jac(
                 y, z = ca * y + sa * z, ca * z - sa * y
     # the tool: [x y z p] @ tool (skipped when it is the identity)
     F = np.stack([x, y, z, p], axis=1)  # (3, 4, m): the top three rows of T
-    if not kin.robot._tool_is_identity:
+    if not kin.table.tool_is_identity:
         F = np.einsum("ikm,kj->ijm", F, kin.tool)
     T = np.empty((m, 4, 4))
     T[:, :3] = F.transpose(2, 0, 1)
@@ -358,7 +359,7 @@ def _fk_jac_cols(
                 np.add(P[1:3] * ca, P[2:0:-1] * kin.twist_pm[i], out=P[1:3])
     # the tool: column j of [x y z p] @ tool is sum_k tool[k, j] P[k]
     F = P
-    if not kin.robot._tool_is_identity:
+    if not kin.table.tool_is_identity:
         F = (kin.tool.T @ P.reshape(4, 3 * m)).reshape(4, 3, m)
     # columns [z_j x (p - o_j); z_j] of every joint at once
     Z = ZO[:, 0]
@@ -463,12 +464,12 @@ def _project_cols(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float
 def _pose_one(kin: _Kin, q: list[float]) -> tuple[list[list[float]], list[float]]:
     """Frames 0..n of q and the tool pose, as 12-float rows.
 
-    The frames come from :func:`sandbox.dh._chain.frames_single` (the same chain
+    The frames come from :func:`sandbox.dh.frames_single` (the same chain
     as :func:`_fk_jac`, on floats), the tool row from
-    :func:`sandbox.dh._chain.tool_single`.
+    :func:`sandbox.dh.tool_single`.
     """
-    frames = frames_single(kin.robot, np.array(q))
-    return frames, tool_single(kin.robot, frames[-1])
+    frames = frames_single(kin.table, np.array(q))
+    return frames, tool_single(kin.table, frames[-1])
 
 
 def _jac_cols(

@@ -2,7 +2,7 @@
 
 The numpy code (``sandbox.ik._lm_numpy``) is the reference and is what a
 reader should study.  With Numba installed (``pip install dh-sandbox[fast]``;
-``SANDBOX_NUMBA=0`` switches it off, see ``sandbox.dh._numba``), the iteration
+``SANDBOX_NUMBA=0`` switches it off, see :mod:`sandbox.accel`), the iteration
 here runs compiled: the same Levenberg-Marquardt steps, gain ratio,
 active-set limit handling, progress check and start order, written as loops
 over floats.  Seeds are computed by the numpy code (nearest table entries,
@@ -19,11 +19,11 @@ the solver's constants (``sandbox.ik._lm_numpy``), the seed table
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 
+from sandbox import accel
 from sandbox._checks import check_rng
+from sandbox.dh import DHLink, DHRobot
 from sandbox.ik._lm_kernels import _fk_jac, _log_error, _project
 from sandbox.ik._lm_numpy import (
     CLOSE_ITER_FACTOR,
@@ -35,7 +35,13 @@ from sandbox.ik._lm_numpy import (
     PROGRESS_EVERY,
     SHRINK_MIN,
 )
-from sandbox.ik._lm_seeds import NEAREST_SEEDS, SEED_QUERY_EPS, _by_margin, _features
+from sandbox.ik._lm_seeds import (
+    NEAREST_SEEDS,
+    SEED_QUERY_EPS,
+    _by_margin,
+    _features,
+    _prepare,
+)
 
 _nb_eval = None  # the compiled _nb_eval_py, set by _nb_kernel()
 _NB_KERNEL = None
@@ -301,23 +307,31 @@ def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, sign, a, ca, sa, twist, 
         out_iters[t] = total
 
 
-def _nb_kernel(load: bool = True):
-    """The compiled kernel, or None (no Numba, SANDBOX_NUMBA=0, or not loaded
-    yet and ``load`` is False)."""
+def _build():
+    """Compile (or load from Numba's cache) the kernel, and warm it up."""
     global _NB_KERNEL, _nb_eval
-    if os.environ.get("SANDBOX_NUMBA", "1") == "0":
-        return None
-    if _NB_KERNEL is not None or not load:
-        return _NB_KERNEL
-    from sandbox.dh import _numba
-
-    if not _numba.available():
-        return None
     import numba
 
     _nb_eval = numba.njit(cache=True, nogil=True)(_nb_eval_py)
-    _NB_KERNEL = numba.njit(cache=True, nogil=True)(_nb_lm_py)
-    return _NB_KERNEL
+    kernel = numba.njit(cache=True, nogil=True)(_nb_lm_py)
+    # one target of a one-link arm: compiles both now, so that the first
+    # timing is honest (the argument types are those of every real call)
+    robot = DHRobot([DHLink(a=1.0)], name="warm-up")
+    Tt = robot.fkine(np.zeros((1, 1)))
+    _nb_run(kernel, _prepare(robot), Tt, np.zeros((1, 1, 1)), np.ones(1), 1e-10,
+            1e-10, 5)  # fmt: skip
+    _NB_KERNEL = kernel
+    return kernel, [kernel, _nb_eval]
+
+
+def _nb_kernel(load: bool = True):
+    """The compiled kernel, or None (no Numba, ``SANDBOX_NUMBA=0``, or not
+    loaded yet and ``load`` is False); see :mod:`sandbox.accel`."""
+    if not accel.available():
+        return None
+    if not load:
+        return _NB_KERNEL
+    return accel.load("ik.lm", "numeric IK", _build)
 
 
 def _nb_run(kernel, prep, Tt, seeds, n_seeds, tol_pos, tol_rot, max_iter):

@@ -82,10 +82,10 @@ def _prepare_key(key: tuple) -> _Prepared:
     reach = reach_bound(robot)
     tree = cKDTree(_features(T, max(reach, 1e-3)))
     seed_q.setflags(write=False)
-    consts = kin.link_constants
+    consts, table = kin.link_constants, robot.table
     nb_args = (
-        np.ascontiguousarray(robot._theta), np.ascontiguousarray(robot._d),
-        np.ascontiguousarray(robot.is_prismatic), np.ascontiguousarray(robot._sign),
+        np.ascontiguousarray(table.theta), np.ascontiguousarray(table.d),
+        np.ascontiguousarray(table.prismatic), np.ascontiguousarray(table.sign),
         np.array([c[0] for c in consts], dtype=np.float64),
         np.array([c[1] for c in consts], dtype=np.float64),
         np.array([c[2] for c in consts], dtype=np.float64),

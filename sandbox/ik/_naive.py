@@ -19,13 +19,12 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_pose, check_q
-from sandbox.dh import DHRobot
+from sandbox.dh import DHRobot, check_q
 from sandbox.errors import SandboxError
 from sandbox.ik._lm_kernels import _fk_jac_one, _log_error_one, _project
 from sandbox.ik._lm_seeds import _prepare
 from sandbox.ik.result import IKResult
-from sandbox.spatial import pose_error
+from sandbox.spatial import check_pose, pose_error
 
 __all__ = ["position_only_slsqp", "NewtonHistory", "pinv_newton_steps"]
 

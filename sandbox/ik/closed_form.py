@@ -46,10 +46,22 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import ORTHONORMAL_ATOL, check_pose, check_q
-from sandbox.dh import DHRobot, _numba
+from sandbox import accel
+from sandbox.dh import DHRobot, check_q
 from sandbox.errors import ShapeError
-from sandbox.ik._geometry import Geometry, closed_form_family, geometry
+from sandbox.ik import _closed_form_numba
+from sandbox.ik._geometry import (
+    _REACH_FLOOR_M2,
+    DUPLICATE_ATOL,
+    LIMIT_SLACK,
+    REACH_RTOL,
+    SNAP_RTOL,
+    TAU,
+    Geometry,
+    closed_form_family,
+    geometry,
+)
+from sandbox.spatial import ORTHONORMAL_ATOL, check_pose
 
 __all__ = [
     "analytic",
@@ -67,26 +79,8 @@ __all__ = [
 #: A 6R arm of these families has at most 8 inverse-kinematics solutions.
 MAX_SOLUTIONS = 8
 
-TAU = 2.0 * math.pi
-
-#: [unitless] how far past +-1 the cosine of the elbow angle, or how far below
-#: zero the shoulder discriminant (relative to r^2 + h^2), may be and still
-#: count as reachable (then clamped).  Rounding of a reachable target
-#: produces about 1e-16; clamping 1e-12 moves the tool by under 1e-12 m.
-REACH_RTOL = 1e-12
-# [m^2] absolute floor of that test, for p on axis 1 with h = 0: clamping
-# r^2 - h^2 = -1e-30 moves the point by at most sqrt(1e-30) = 1e-15 m.
-_REACH_FLOOR_M2 = 1e-30
-#: [unitless] inside the reachable range, an elbow cosine within this of +-1,
-#: or a shoulder discriminant below this (relative to r^2 + h^2), is snapped
-#: onto the singularity, so that its two branches become one solution instead
-#: of two that differ by ~sqrt(eps) = 1.5e-8 rad, the noise of arccos there.
-#: Snapping moves the tool by under 1e-13 m for arms up to a few metres.
-SNAP_RTOL = 1e-13
-#: [rad] two solutions whose joints all agree to this (modulo 2 pi) are one.
-DUPLICATE_ATOL = 1e-9
-#: [rad] a solution this far outside a joint limit is clipped onto it.
-LIMIT_SLACK = 1e-12
+# The solvers' tolerances live with the geometry (the compiled twin reads
+# them there too): TAU, REACH_RTOL, SNAP_RTOL, DUPLICATE_ATOL, LIMIT_SLACK.
 
 _MATH = SimpleNamespace(
     sin=math.sin,
@@ -531,7 +525,7 @@ def _fit_limits_row(g: Geometry, q: list[float]) -> bool:
 def _rigid(xp, rows):
     """Whether ``rows`` (4 rows of 4) is a finite rigid transform.
 
-    A sufficient test for :func:`sandbox._checks.check_pose` (which costs
+    A sufficient test for :func:`sandbox.spatial.check_pose` (which costs
     about 35 us per call, and 0.5 us per target of a batch): the six entries
     of ``R^T R - I`` sum to at most what check_pose allows for the largest,
     ``det R > 0``, the last row is ``[0, 0, 0, 1]``.  On any doubt the caller
@@ -741,7 +735,7 @@ def analytic_batch(robot: DHRobot, T: npt.ArrayLike) -> AnalyticBatch:
     Notes
     -----
     With Numba installed (and ``SANDBOX_NUMBA`` not ``0``), batches of at
-    least ``sandbox.dh._numba.MIN_BATCH`` targets run a compiled loop over the
+    least :data:`sandbox.accel.MIN_BATCH` targets run a compiled loop over the
     same steps (:mod:`sandbox.ik._closed_form_numba`); it calls libm like
     :func:`analytic` does, so off the exact singularities it matches this
     numpy path to 1e-13 (more loosely within about 1e-3 of one).
@@ -761,9 +755,7 @@ def analytic_batch(robot: DHRobot, T: npt.ArrayLike) -> AnalyticBatch:
     flat = arr.reshape(-1, 4, 4)
     # as _stripped_target does it, so that both see the same M
     M = flat @ g.post if g.pre_is_identity else g.pre @ flat @ g.post
-    if M.shape[0] >= _numba.MIN_BATCH and _numba.available():
-        from sandbox.ik import _closed_form_numba
-
+    if accel.wanted(M.shape[0]):
         q, valid, dropped, rigid = _closed_form_numba.solve_batch(g, M)
         if not rigid.all():
             check_pose(T)  # raises the precise message, unless borderline

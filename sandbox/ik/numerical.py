@@ -60,20 +60,20 @@ the naive methods in ``sandbox.ik._naive``.
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_pose, check_q, check_rng, check_robot
-from sandbox.dh import DHLink, DHRobot
+from sandbox import accel
+from sandbox._checks import check_rng
+from sandbox.dh import DHRobot, check_q, check_robot
 from sandbox.errors import SandboxError
 from sandbox.ik._lm_numba import _nb_kernel, _solve_compiled
 from sandbox.ik._lm_numpy import _solve_one, _solve_phased
 from sandbox.ik._lm_seeds import _prepare, _Prepared, reach_bound
 from sandbox.ik._naive import NewtonHistory, pinv_newton_steps, position_only_slsqp
 from sandbox.ik.result import IKResult
-from sandbox.spatial import distance, pose_error
+from sandbox.spatial import check_pose, distance, pose_error
 
 __all__ = [
     "numeric",
@@ -85,8 +85,10 @@ __all__ = [
     "load_compiled",
 ]
 
-#: numeric_batch loads the optional compiled kernel for this many targets.
-COMPILED_MIN_BATCH = 64
+#: numeric_batch takes the optional compiled kernel for this many targets
+#: (the one threshold of :mod:`sandbox.accel`); numeric takes it whenever
+#: Numba is available.
+COMPILED_MIN_BATCH = accel.MIN_BATCH
 #: Seconds the first :func:`load_compiled` took (compiling, or loading from
 #: Numba's cache, and one warm-up batch); None until then.
 load_seconds: float | None = None
@@ -220,7 +222,7 @@ def numeric_batch(
     starts = np.zeros(m, dtype=np.int64)
     q[far] = prep.kin.mid if q0_arr is None else q0_arr[far]
     near = np.flatnonzero(~far)
-    kernel = _nb_kernel(load=len(near) >= COMPILED_MIN_BATCH)
+    kernel = _nb_kernel() if accel.wanted(len(near)) else None
     if len(near) and kernel is not None:
         q[near], conv[near], iters[near], starts[near] = _solve_compiled(
             kernel,
@@ -377,7 +379,7 @@ def numeric(
     if far:
         q, iters, starts = (prep.kin.mid if q0 is None else q0), 0, 0
     else:
-        kernel = _nb_kernel(load=False)
+        kernel = _nb_kernel()  # loaded now if wanted: the path is not history
         if kernel is not None:
             Q, _, it_, st_ = _solve_compiled(
                 kernel, prep, T[None], None if q0 is None else q0[None],
@@ -396,19 +398,15 @@ def numeric(
 def load_compiled() -> bool:
     """Load the optional compiled kernel now; True if it is in use.
 
-    With Numba installed, :func:`numeric_batch` loads it on its first batch
-    of :data:`COMPILED_MIN_BATCH` targets or more (about a second from the
-    on-disk cache; the first compile on a machine takes longer), and
-    :func:`numeric` uses it from then on.  Call this first to make single
-    solves fast from the start.  ``SANDBOX_NUMBA=0`` keeps the numpy path.
+    With Numba installed (and ``SANDBOX_NUMBA`` not ``0``), :func:`numeric`
+    and batches of :data:`COMPILED_MIN_BATCH` targets or more load it when
+    they first need it (about a second from the on-disk cache; the first
+    compile on a machine takes longer).  Call this first to pay that before
+    timing anything.
     """
     global load_seconds
-    start = time.perf_counter()
-    kernel = _nb_kernel(load=True)
-    if kernel is None:
+    if _nb_kernel() is None:
         return False
-    robot = DHRobot([DHLink(a=1.0)], name="warm-up")
-    numeric_batch(robot, robot.fkine(np.zeros((COMPILED_MIN_BATCH, 1))), rng=0)
     if load_seconds is None:
-        load_seconds = time.perf_counter() - start
+        load_seconds = sum(k.seconds for k in accel.kernels() if k.name == "ik.lm")
     return True

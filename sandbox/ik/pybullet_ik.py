@@ -39,12 +39,11 @@ import numpy as np
 import numpy.typing as npt
 import pybullet as pb
 
-from sandbox._checks import check_pose
 from sandbox.bullet import BulletArm
 from sandbox.dh import DHRobot
 from sandbox.errors import BulletError
 from sandbox.ik.result import IKResult
-from sandbox.spatial import pose_error, quat_xyzw_from_matrix
+from sandbox.spatial import check_pose, pose_error, quat_xyzw_from_matrix
 
 __all__ = ["NullSpace", "null_space_from_limits", "movable_joints", "bullet_ik"]
 

@@ -24,8 +24,7 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_q
-from sandbox.dh import DHRobot
+from sandbox.dh import DHRobot, check_q
 from sandbox.errors import SandboxError, ShapeError
 
 __all__ = [

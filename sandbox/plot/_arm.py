@@ -16,8 +16,7 @@ import numpy.typing as npt
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.axes3d import Axes3D
 
-from sandbox._checks import check_q
-from sandbox.dh import DHRobot, convert
+from sandbox.dh import DHRobot, check_q, convert
 from sandbox.errors import SandboxError, ShapeError
 from sandbox.plot._common import (
     FONT,

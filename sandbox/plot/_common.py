@@ -26,10 +26,9 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 from mpl_toolkits.mplot3d.axes3d import Axes3D  # also registers "3d"
 
-from sandbox._checks import check_q
 from sandbox._io import atomic_write_bytes
 from sandbox._nopyplot import import_without_pyplot
-from sandbox.dh import DHRobot
+from sandbox.dh import DHRobot, check_q
 from sandbox.errors import SandboxError, ShapeError
 from sandbox.units import deg_from_rad
 
@@ -150,7 +149,7 @@ def convention_name(robot: DHRobot) -> str:
 
 def reach(robot: DHRobot) -> float:
     """A length scale of the arm [m]: sum of |a|, |d|, prismatic travel, tool."""
-    total = float(np.sum(np.abs(robot._a)) + np.sum(np.abs(robot._d)))
+    total = float(np.sum(np.abs(robot.table.a)) + np.sum(np.abs(robot.table.d)))
     total += float(np.sum(np.abs(robot.qlim[robot.is_prismatic]).max(axis=-1)))
     total += float(np.linalg.norm(robot.tool[:3, 3]))
     return max(total, 1e-3)

@@ -13,7 +13,6 @@ import numpy as np
 import numpy.typing as npt
 from matplotlib.figure import Figure
 
-from sandbox._checks import check_pose
 from sandbox.dh import DHRobot, convert
 from sandbox.errors import ShapeError
 from sandbox.plot._arm import _configurations, _panels
@@ -29,6 +28,7 @@ from sandbox.plot._common import (
     new_figure,
     reach,
 )
+from sandbox.spatial import check_pose
 
 
 def _solutions(robot: DHRobot, solutions: npt.ArrayLike) -> npt.NDArray[np.float64]:

@@ -33,10 +33,9 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial.transform import Rotation, Slerp
 
-from sandbox._checks import check_pose, check_q
-from sandbox.dh import condition_number, jacobian
+from sandbox.dh import check_q, condition_number, jacobian
 from sandbox.errors import NoClosedForm, TrajectoryError
-from sandbox.spatial import pose_error
+from sandbox.spatial import check_pose, pose_error
 
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot

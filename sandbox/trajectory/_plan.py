@@ -17,7 +17,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.interpolate import CubicSpline
 
-from sandbox._checks import check_robot
+from sandbox.dh import check_robot
 from sandbox.errors import TrajectoryError
 from sandbox.trajectory._common import (
     ACC_TOL,

@@ -132,7 +132,7 @@ def test_bullet_ik_cases_pair_the_wrapper_with_the_raw_call():
 def test_closed_form_batch_cases_time_the_path_they_name(monkeypatch):
     # Both sizes, numpy and (when installed) the compiled loop, which the
     # name and extra["threads"] report; each case returns the batch result.
-    from sandbox.dh import _numba
+    from sandbox import accel
     from sandbox.ik import closed_form as cf
 
     robot = sandbox.load_robot("ur5")
@@ -143,13 +143,13 @@ def test_closed_form_batch_cases_time_the_path_they_name(monkeypatch):
         used.append(len(M))
         return solve_batch(g, M)
 
-    if _numba.available():
+    if accel.available():
         from sandbox.ik import _closed_form_numba
 
         solve_batch = _closed_form_numba.solve_batch
         monkeypatch.setattr(_closed_form_numba, "solve_batch", spy)
     cases = bench._closed_form_batch_cases(robot, T, cf.analytic_batch, large=100)
-    paths = ["numpy"] + (["Numba, 1 thread"] if _numba.available() else [])
+    paths = ["numpy"] + (["Numba, 1 thread"] if accel.available() else [])
     assert [c.name for c in cases] == [
         f"closed form, batch of {m} ({p})" for m in (70, 100) for p in paths
     ]

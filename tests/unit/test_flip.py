@@ -20,7 +20,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import sandbox
-from sandbox import dh, ik
+from sandbox import accel, dh, ik
 from sandbox.cli import main
 from sandbox.dh import DHLink, DHRobot
 from sandbox.errors import TableError
@@ -64,7 +64,7 @@ def test_flip_negates_the_joint_value_before_the_offset():
     )
     q = np.array([0.5, 0.1])
     np.testing.assert_array_equal(flip.fkine(q), plain.fkine(-q))
-    theta, d = dh._chain.joint_values(flip, q)
+    theta, d = dh._chain.joint_values(flip.table, q)
     assert theta[0] == -0.5 + 0.3 and d[1] == -0.1 + 0.2
 
 
@@ -76,7 +76,7 @@ def test_flip_must_be_a_bool():
 @settings(max_examples=40)
 @given(robot=dh_robot(flip=None), seed=st.integers(0, 2**32 - 1))
 def test_jacobian_of_flipped_arms_matches_central_differences(robot, seed):
-    q = dh.random_q(robot, seed, dh._numba.MIN_BATCH)  # compiled when installed
+    q = dh.random_q(robot, seed, accel.MIN_BATCH)  # compiled when installed
     J = robot.jacobian(q)
     for k in (0, 1):
         np.testing.assert_allclose(
@@ -144,7 +144,7 @@ def test_closed_form_of_flipped_arms(name, joints):
     """Every solution reproduces the target, lies within the limits, and the
     source configuration is among them; single and batch paths agree."""
     robot = flipped(name, joints)
-    q = dh.random_q(robot, 7, dh._numba.MIN_BATCH)  # compiled batch when installed
+    q = dh.random_q(robot, 7, accel.MIN_BATCH)  # compiled batch when installed
     T = robot.fkine(q)
     batch = cf.analytic_batch(robot, T)
     qlim = robot.qlim

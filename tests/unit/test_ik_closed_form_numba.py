@@ -22,8 +22,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import sandbox
-from sandbox import dh
-from sandbox.dh import DHLink, DHRobot, _numba
+from sandbox import accel, dh
+from sandbox.dh import DHLink, DHRobot
 from sandbox.ik import closed_form as cf
 from sandbox.spatial import pose_error
 from tests.property.test_ik_closed_form_props import closed_form_arm
@@ -89,7 +89,7 @@ def check_agree(robot, T, monkeypatch):
 def test_builtin_arms_agree(name, monkeypatch):
     robot = sandbox.load_robot(name)
     check_agree(robot, targets(robot, 10), monkeypatch)
-    assert _closed_form_numba.load_seconds is not None  # the kernel really ran
+    assert "ik.closed_form" in [k.name for k in accel.kernels()]  # it really ran
 
 
 @settings(max_examples=8)
@@ -131,13 +131,6 @@ def test_small_batches_and_switch_off_use_numpy(monkeypatch):
     robot = sandbox.load_robot("ur5")
     monkeypatch.setattr(_closed_form_numba, "solve_batch", refuse)
     monkeypatch.setenv("SANDBOX_NUMBA", "1")
-    cf.analytic_batch(robot, targets(robot, 1)[: _numba.MIN_BATCH - 1])
+    cf.analytic_batch(robot, targets(robot, 1)[: accel.MIN_BATCH - 1])
     monkeypatch.setenv("SANDBOX_NUMBA", "0")
     cf.analytic_batch(robot, targets(robot, 1))
-
-
-def test_copied_constants_match_closed_form():
-    for name in ("TAU", "REACH_RTOL", "_REACH_FLOOR_M2", "SNAP_RTOL"):
-        assert getattr(_closed_form_numba, name) == getattr(cf, name)
-    for name in ("DUPLICATE_ATOL", "LIMIT_SLACK"):
-        assert getattr(_closed_form_numba, name) == getattr(cf, name)

@@ -55,10 +55,10 @@ def solver_path(request, monkeypatch):
     if request.param == "numpy":
         monkeypatch.setenv("SANDBOX_NUMBA", "0")
     else:
-        from sandbox.dh import _numba
+        from sandbox import accel
 
         monkeypatch.delenv("SANDBOX_NUMBA", raising=False)
-        if not _numba.available():
+        if not accel.available():
             pytest.skip("numba not installed")
     return request.param
 
@@ -267,9 +267,9 @@ def test_pinv_newton_bad_steps():
 
 
 def test_compiled_and_numpy_paths_agree_on_success(monkeypatch):
-    from sandbox.dh import _numba
+    from sandbox import accel
 
-    if not _numba.available():
+    if not accel.available():
         pytest.skip("numba not installed")
     robot = sandbox.load_robot("panda")
     T = robot.fkine(random_q(robot, rng=51, size=100))

@@ -15,7 +15,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import sandbox
-from sandbox import dh
+from sandbox import accel, dh
 from sandbox.dh import _numba
 from tests.strategies import dh_robot
 from tests.tolerances import FD_STEP, JACOBIAN_FD_ATOL
@@ -60,13 +60,13 @@ def test_builtin_arms_agree(builtin_robot, monkeypatch, compiled_calls):
     q = dh.random_q(builtin_robot, 5, (2, 137))
     reference, compiled = both_paths(builtin_robot, q, monkeypatch)
     assert compiled_calls == {"frames_batch": 2, "jacobian_batch": 1}
-    assert _numba.load_seconds is not None
+    assert {"dh.frames", "dh.jacobian"} <= {k.name for k in accel.kernels()}
     assert_agree(reference, compiled, builtin_robot.name)
 
 
 @given(robot=dh_robot(), seed=st.integers(0, 2**32 - 1))
 def test_random_arms_agree(robot, seed):
-    q = dh.random_q(robot, seed, _numba.MIN_BATCH)
+    q = dh.random_q(robot, seed, accel.MIN_BATCH)
     with pytest.MonkeyPatch.context() as mp:
         reference, compiled = both_paths(robot, q, mp)
     assert_agree(reference, compiled, str(robot))
@@ -75,7 +75,7 @@ def test_random_arms_agree(robot, seed):
 def test_far_angles_agree(monkeypatch):
     """Angles of many turns: the trig is numpy's in both paths."""
     robot = sandbox.load_robot("ur5")
-    q = dh.random_q(robot, 6, _numba.MIN_BATCH)
+    q = dh.random_q(robot, 6, accel.MIN_BATCH)
     q[::2] += 1e6
     reference, compiled = both_paths(robot, q, monkeypatch)
     assert_agree(reference, compiled, "far angles")
@@ -85,7 +85,7 @@ def test_a_compiled_batch_equals_the_loop(builtin_robot, monkeypatch, compiled_c
     """The issue-2 promise (batch == per configuration, exactly) on the
     compiled path: the loop takes the Python-float single path."""
     monkeypatch.setenv("SANDBOX_NUMBA", "1")
-    q = dh.random_q(builtin_robot, 11, _numba.MIN_BATCH)
+    q = dh.random_q(builtin_robot, 11, accel.MIN_BATCH)
     T, F, J = (
         builtin_robot.fkine(q),
         builtin_robot.fkine_all(q),
@@ -124,14 +124,14 @@ def check_against_finite_differences(robot, q, monkeypatch):
 def test_jacobian_matches_finite_differences_builtin(
     builtin_robot, monkeypatch, compiled_calls
 ):
-    q = dh.random_q(builtin_robot, 8, _numba.MIN_BATCH)
+    q = dh.random_q(builtin_robot, 8, accel.MIN_BATCH)
     check_against_finite_differences(builtin_robot, q, monkeypatch)
     assert compiled_calls["jacobian_batch"] == 1
 
 
 @given(robot=dh_robot(), seed=st.integers(0, 2**32 - 1))
 def test_jacobian_matches_finite_differences_random(robot, seed):
-    q = dh.random_q(robot, seed, _numba.MIN_BATCH)
+    q = dh.random_q(robot, seed, accel.MIN_BATCH)
     with pytest.MonkeyPatch.context() as mp:
         check_against_finite_differences(robot, q, mp)
 
@@ -144,16 +144,16 @@ def test_small_batches_single_and_switch_off_use_numpy(monkeypatch):
     for name in ("frames_batch", "jacobian_batch"):
         monkeypatch.setattr(_numba, name, refuse)
     monkeypatch.setenv("SANDBOX_NUMBA", "1")
-    q = dh.random_q(robot, 1, _numba.MIN_BATCH - 1)
+    q = dh.random_q(robot, 1, accel.MIN_BATCH - 1)
     robot.fkine(q), robot.fkine_all(q), robot.jacobian(q), robot.jacobian(q[0])
     monkeypatch.setenv("SANDBOX_NUMBA", "0")
-    q = dh.random_q(robot, 1, _numba.MIN_BATCH)
+    q = dh.random_q(robot, 1, accel.MIN_BATCH)
     robot.fkine(q), robot.fkine_all(q), robot.jacobian(q)
 
 
 def test_switch_off_with_environment(monkeypatch):
     monkeypatch.setenv("SANDBOX_NUMBA", "0")
-    assert not _numba.available()
+    assert not accel.available()
 
 
 def test_the_bench_reports_how_each_kernel_family_was_loaded(monkeypatch):
@@ -161,7 +161,7 @@ def test_the_bench_reports_how_each_kernel_family_was_loaded(monkeypatch):
 
     monkeypatch.setenv("SANDBOX_NUMBA", "1")
     robot = sandbox.load_robot("ur5")
-    robot.fkine(dh.random_q(robot, 2, _numba.MIN_BATCH))
+    robot.fkine(dh.random_q(robot, 2, accel.MIN_BATCH))
     report = bench.numba_kernels()
     assert report.startswith("FK+Jacobian ")
     assert report.split(";")[0].endswith(("from cache", "compiled now"))
