@@ -335,3 +335,23 @@ def test_large_batches_are_chunked_consistently(monkeypatch, numba):
     T = robot.fkine(q)
     np.testing.assert_array_equal(T[-5:], robot.fkine(q[-5:]))
     np.testing.assert_array_equal(T[:3], robot.fkine(q[:3]))
+
+
+def test_the_link_table_holds_the_columns_once_read_only():
+    """robot.table: what the fast paths read, computed once from the links."""
+    robot = sandbox.load_robot("stanford")
+    table = robot.table
+    assert isinstance(table, dh.LinkTable) and robot.table is table
+    for name in ("a", "alpha", "d", "theta"):
+        np.testing.assert_array_equal(
+            getattr(table, name), [getattr(lk, name) for lk in robot.links]
+        )
+        assert not getattr(table, name).flags.writeable
+    np.testing.assert_array_equal(table.prismatic, robot.is_prismatic)
+    np.testing.assert_array_equal(table.cos_alpha, np.cos(table.alpha))
+    assert table.n == robot.n and table.standard and table.any_prismatic
+    assert not table.any_flip and table.sign_list == (1.0,) * robot.n
+    np.testing.assert_array_equal(table.base, robot.base)
+    assert table.tool_is_identity == bool(np.array_equal(robot.tool, np.eye(4)))
+    with pytest.raises(AttributeError):
+        table.n = 3  # type: ignore[misc]
