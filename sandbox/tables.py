@@ -23,9 +23,8 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial.transform import Rotation
 
-from sandbox._checks import check_robot
 from sandbox._io import atomic_write_text
-from sandbox.dh import CONVENTIONS, JOINT_KINDS, DHLink, DHRobot
+from sandbox.dh import CONVENTIONS, JOINT_KINDS, DHLink, DHRobot, check_robot
 from sandbox.errors import TableError
 from sandbox.spatial import rpy_from_matrix
 from sandbox.units import (
@@ -57,7 +56,7 @@ __all__ = [
 ]
 
 _TOP_KEYS = ("name", "convention", "source", "units", "links", "tool", "base")
-_LINK_KEYS = ("a", "alpha", "d", "theta", "type", "qlim", "vmax", "amax")
+_LINK_KEYS = ("a", "alpha", "d", "theta", "type", "qlim", "vmax", "amax", "flip")
 _UNIT_KEYS = ("length", "angle")
 _POSE_KEYS = ("xyz", "rpy")
 #: Per-link rates: not held to the units policy (a rate may exceed a turn).
@@ -354,8 +353,20 @@ def _loads(text: str, where: str) -> DHRobot:
                         f"expected a positive number, got {row[key]!r}",
                     )
                 limits[key] = value
+        flip = row.get("flip", False)
+        if not isinstance(flip, bool):
+            raise rd.fail(f"{field}.flip", f"expected true or false, got {flip!r}")
         links.append(
-            DHLink(a=a, alpha=alpha, d=d, theta=theta, kind=kind, qlim=qlim, **limits)
+            DHLink(
+                a=a,
+                alpha=alpha,
+                d=d,
+                theta=theta,
+                kind=kind,
+                qlim=qlim,
+                flip=flip,
+                **limits,
+            )
         )
 
     poses = {
@@ -466,6 +477,8 @@ def dumps(robot: DHRobot) -> str:
             value = getattr(link, key)
             if value is not None:
                 lines.append(f"{key} = {_num(value)}")
+        if link.flip:
+            lines.append("flip = true")
     for key in ("base", "tool"):
         T = getattr(robot, key)
         if not np.array_equal(T, np.eye(4)):

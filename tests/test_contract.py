@@ -90,6 +90,7 @@ NOT_YET: dict[str, str] = {}
 
 #: The lazy submodules ``import sandbox`` offers as attributes.
 LAZY = (
+    "accel",
     "bullet",
     "compare",
     "dh",

@@ -301,12 +301,6 @@ def test_sandbox_sees_its_modules():
     assert any(e.dst == "sandbox.dh" and e.src.startswith("sandbox.ik") for e in edges)
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="issue 15: the cross-package private imports (bench -> dh._numba, "
-    "ik -> dh._chain and dh._numba, ...) are being removed by the core and rules "
-    "helpers; the lead removes this mark after merging them",
-)
 def test_sandbox_layering():
     problems = layering_problems(ROOT / "sandbox")
     print("\n".join(problems))

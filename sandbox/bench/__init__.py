@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from sandbox import accel
 from sandbox.bench._fk import fk_batch_cases, fk_single_cases, naive_fkine
 from sandbox.bench._ik import ik_cases
 from sandbox.bench._timing import MIN_REPEAT_SECONDS as MIN_REPEAT_SECONDS
@@ -35,7 +36,6 @@ from sandbox.bench._timing import (
     time_interleaved,
 )
 from sandbox.bench._trajectory import trajectory_cases
-from sandbox.dh import _numba
 
 __all__ = [
     "BenchCase",
@@ -91,7 +91,7 @@ def machine_info() -> dict[str, Any]:
         "toppra": _version("toppra"),
         "numba": _version("numba"),
         "roboticstoolbox-python": _version("roboticstoolbox-python"),
-        "numba_kernel": "on" if _numba.available() else "off",
+        "numba_kernel": "on" if accel.available() else "off",
     }
 
 
@@ -163,29 +163,6 @@ def run(
 def numba_kernels() -> str:
     """The compiled kernels loaded so far: seconds to load each family, and
     whether it came from Numba's on-disk cache or was compiled now (the first
-    run on a machine, or after the source changed).  The first family's time
-    includes importing Numba itself.  "" without Numba."""
-    from sandbox.ik import _closed_form_numba, _lm_numba, numerical
-
-    families = (
-        ("FK+Jacobian", list(_numba._kernels.values()), _numba.load_seconds),
-        (
-            "closed-form IK",
-            [_closed_form_numba._kernel],
-            _closed_form_numba.load_seconds,
-        ),
-        (
-            "numeric IK",
-            [_lm_numba._NB_KERNEL, _lm_numba._nb_eval],
-            numerical.load_seconds,
-        ),
-    )
-    parts = []
-    for name, dispatchers, seconds in families:
-        loaded = [d for d in dispatchers if d is not None]
-        if not loaded or seconds is None:
-            continue
-        compiled = any(sum(d.stats.cache_misses.values()) for d in loaded)
-        how = "compiled now" if compiled else "from cache"
-        parts.append(f"{name} {seconds:.2f} s {how}")
-    return "; ".join(parts)
+    run on a machine, or after the source changed); see
+    :func:`sandbox.accel.report`.  "" without Numba."""
+    return accel.report()

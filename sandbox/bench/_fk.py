@@ -16,9 +16,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from sandbox import dh
+from sandbox import accel, dh
 from sandbox.bench._timing import BenchCase, _numba_switched
-from sandbox.dh import _numba
 from sandbox.tables import load_robot
 
 
@@ -149,7 +148,7 @@ def fk_batch_cases(
     (if installed) Numba; the compiled kernels run on one thread."""
     robot = load_robot(robot_name)
     cases: list[BenchCase] = []
-    paths = [("numpy", False)] + ([("numba", True)] if _numba.available() else [])
+    paths = [("numpy", False)] + ([("numba", True)] if accel.available() else [])
     work = [("fkine", robot.fkine, N) for N in sizes]
     work += [("jacobian", robot.jacobian, N) for N in jacobian_sizes]
     for what, fn, N in work:

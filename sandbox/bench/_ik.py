@@ -20,9 +20,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from sandbox import dh
+from sandbox import accel, dh
 from sandbox.bench._timing import BenchCase, _numba_switched
-from sandbox.dh import _numba
 from sandbox.errors import NoClosedForm
 from sandbox.ik import judge
 from sandbox.tables import load_robot
@@ -191,7 +190,7 @@ def _closed_form_batch_cases(
     for batch in batches:
         m = len(batch)
         paths = [("numpy", False)]
-        if _numba.available() and m >= _numba.MIN_BATCH:
+        if accel.wanted(m):
             paths.append(("Numba, 1 thread", True))
         for label, on in paths:
 

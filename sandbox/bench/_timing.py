@@ -14,6 +14,8 @@ from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from sandbox import accel
+
 #: Seconds one timed repeat should last at least (amortises timer overhead).
 MIN_REPEAT_SECONDS = 0.005
 
@@ -123,12 +125,12 @@ def peak_bytes(fn: Callable[[], Any]) -> int:
 
 @contextmanager
 def _numba_switched(on: bool) -> Iterator[None]:
-    old = os.environ.get("SANDBOX_NUMBA")
-    os.environ["SANDBOX_NUMBA"] = "1" if on else "0"
+    old = os.environ.get(accel.ENV_VAR)
+    os.environ[accel.ENV_VAR] = "1" if on else "0"
     try:
         yield
     finally:
         if old is None:
-            del os.environ["SANDBOX_NUMBA"]
+            del os.environ[accel.ENV_VAR]
         else:
-            os.environ["SANDBOX_NUMBA"] = old
+            os.environ[accel.ENV_VAR] = old

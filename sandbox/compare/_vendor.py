@@ -15,11 +15,17 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_pose, check_rng
+from sandbox._checks import check_rng
 from sandbox.compare._fk import READINGS, _samples
 from sandbox.dh import DHRobot
 from sandbox.errors import SandboxError, ShapeError
-from sandbox.spatial import invert_pose, orthonormalize, pose_error, rpy_from_matrix
+from sandbox.spatial import (
+    check_pose,
+    invert_pose,
+    orthonormalize,
+    pose_error,
+    rpy_from_matrix,
+)
 
 #: [m, rad] a vendor URDF matches a DH table when, after removing the constant
 #: base/tool offsets, every frame agrees to this: vendor files write numbers

@@ -38,9 +38,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_robot
-from sandbox.dh import DHRobot, convert, sdh_transform
+from sandbox.dh import DHRobot, check_robot, convert, sdh_transform
 from sandbox.errors import NoClosedForm
+from sandbox.limits import LIMIT_ATOL
 
 __all__ = ["Geometry", "geometry", "closed_form_family", "FAMILIES"]
 
@@ -54,6 +54,29 @@ FAMILIES = ("spherical-wrist", "ur")
 #: miss by 6e-17; a twist typed with 7 digits (1.5707963) misses by 2.7e-8 and
 #: is rejected with a message saying so.
 GEOMETRY_ATOL = 1e-12
+
+# -- the solvers' tolerances (sandbox.ik.closed_form and its compiled twin) ----
+TAU = 2.0 * math.pi
+
+#: [unitless] how far past +-1 the cosine of the elbow angle, or how far below
+#: zero the shoulder discriminant (relative to r^2 + h^2), may be and still
+#: count as reachable (then clamped).  Rounding of a reachable target
+#: produces about 1e-16; clamping 1e-12 moves the tool by under 1e-12 m.
+REACH_RTOL = 1e-12
+# [m^2] absolute floor of that test, for p on axis 1 with h = 0: clamping
+# r^2 - h^2 = -1e-30 moves the point by at most sqrt(1e-30) = 1e-15 m.
+_REACH_FLOOR_M2 = 1e-30
+#: [unitless] inside the reachable range, an elbow cosine within this of +-1,
+#: or a shoulder discriminant below this (relative to r^2 + h^2), is snapped
+#: onto the singularity, so that its two branches become one solution instead
+#: of two that differ by ~sqrt(eps) = 1.5e-8 rad, the noise of arccos there.
+#: Snapping moves the tool by under 1e-13 m for arms up to a few metres.
+SNAP_RTOL = 1e-13
+#: [rad] two solutions whose joints all agree to this (modulo 2 pi) are one.
+DUPLICATE_ATOL = 1e-9
+#: [rad] a solution this far outside a joint limit is clipped onto it (the
+#: project's one policy, :data:`sandbox.limits.LIMIT_ATOL`).
+LIMIT_SLACK = LIMIT_ATOL
 
 
 @dataclass(frozen=True)
@@ -83,12 +106,16 @@ class Geometry:
     phi3: float  # its angle at theta3 = 0 [rad]
     pre: npt.NDArray[np.float64]
     post: npt.NDArray[np.float64]
-    qlim: npt.NDArray[np.float64]  # shape (6, 2)
+    # Limits of the unflipped joint values sign * q, shape (6, 2): the solvers
+    # work on those and multiply by ``sign`` last.
+    qlim: npt.NDArray[np.float64]
     limited: tuple[int, ...]  # joints whose limits do not hold all of [-pi, pi]
     offset_list: tuple[float, ...]  # the same as Python floats, for speed
     has_offset: bool  # some theta offset is not 0
     qlim_list: tuple[tuple[float, float], ...]
     pre_is_identity: bool
+    sign: npt.NDArray[np.float64]  # -1 for a flipped joint, shape (6,)
+    any_flip: bool
 
 
 def _rigid_inverse(T: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
@@ -190,6 +217,10 @@ def _build(robot: DHRobot, sdh: DHRobot, family: str) -> Geometry:
         L3, phi3 = math.hypot(bx, by), math.atan2(by, bx)
     # Row 6 is Rz(theta6) C6 with C6 = Tz(d6) Tx(a6) Rx(alpha6), a constant.
     C6 = sdh_transform(a[5], al[5], d[5], 0.0)
+    # A flipped joint's value is -q: solve for the unflipped value, whose
+    # limits are (-high, -low), and negate at the end.
+    sign = np.array([lk.sign for lk in links])
+    qlim = np.sort(robot.qlim * sign[:, None], axis=1)
     return Geometry(
         family=family,
         name=robot.name,
@@ -207,14 +238,16 @@ def _build(robot: DHRobot, sdh: DHRobot, family: str) -> Geometry:
         phi3=phi3,
         pre=_rigid_inverse(np.asarray(sdh.base)),
         post=_rigid_inverse(C6 @ np.asarray(sdh.tool)),
-        qlim=robot.qlim,
+        qlim=qlim,
         limited=tuple(
-            j for j, (lo, hi) in enumerate(robot.qlim) if lo > -math.pi or hi < math.pi
+            j for j, (lo, hi) in enumerate(qlim) if lo > -math.pi or hi < math.pi
         ),
         offset_list=tuple(lk.theta for lk in links),
         has_offset=any(lk.theta != 0.0 for lk in links),
-        qlim_list=tuple((float(lo), float(hi)) for lo, hi in robot.qlim),
+        qlim_list=tuple((float(lo), float(hi)) for lo, hi in qlim),
         pre_is_identity=bool(np.array_equal(sdh.base, np.eye(4))),
+        sign=sign,
+        any_flip=bool(np.any(sign < 0)),
     )
 
 

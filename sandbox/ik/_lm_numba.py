@@ -2,7 +2,7 @@
 
 The numpy code (``sandbox.ik._lm_numpy``) is the reference and is what a
 reader should study.  With Numba installed (``pip install dh-sandbox[fast]``;
-``SANDBOX_NUMBA=0`` switches it off, see ``sandbox.dh._numba``), the iteration
+``SANDBOX_NUMBA=0`` switches it off, see :mod:`sandbox.accel`), the iteration
 here runs compiled: the same Levenberg-Marquardt steps, gain ratio,
 active-set limit handling, progress check and start order, written as loops
 over floats.  Seeds are computed by the numpy code (nearest table entries,
@@ -19,12 +19,12 @@ the solver's constants (``sandbox.ik._lm_numpy``), the seed table
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 
+from sandbox import accel
 from sandbox._checks import check_rng
 from sandbox._jit import njit_cached
+from sandbox.dh import DHLink, DHRobot
 from sandbox.ik._lm_kernels import _fk_jac, _log_error, _project
 from sandbox.ik._lm_numpy import (
     CLOSE_ITER_FACTOR,
@@ -36,15 +36,24 @@ from sandbox.ik._lm_numpy import (
     PROGRESS_EVERY,
     SHRINK_MIN,
 )
-from sandbox.ik._lm_seeds import NEAREST_SEEDS, SEED_QUERY_EPS, _by_margin, _features
+from sandbox.ik._lm_seeds import (
+    NEAREST_SEEDS,
+    SEED_QUERY_EPS,
+    _by_margin,
+    _features,
+    _prepare,
+)
 
 _nb_eval = None  # the compiled _nb_eval_py, set by _nb_kernel()
 _NB_KERNEL = None
 
 
-def _nb_eval_py(q, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool,
+def _nb_eval_py(q, theta, d, prismatic, sign, a, ca, sa, twist, zoff, base, tool,
                 standard, Tt, J, e):  # fmt: skip
-    """FK, Jacobian and log-map error at q; returns (E, |dp|^2, |w|^2)."""
+    """FK, Jacobian and log-map error at q; returns (E, |dp|^2, |w|^2).
+
+    ``sign`` is -1 for a flipped joint (joint value ``-q + offset``), else 1.
+    """
     n = q.shape[0]
     x0, x1, x2 = base[0, 0], base[1, 0], base[2, 0]
     y0, y1, y2 = base[0, 1], base[1, 1], base[2, 1]
@@ -54,9 +63,9 @@ def _nb_eval_py(q, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool,
     os_ = np.empty((n, 3))
     for i in range(n):
         if prismatic[i]:
-            th, di = theta[i], q[i] + d[i]
+            th, di = theta[i], sign[i] * q[i] + d[i]
         else:
-            th, di = q[i] + theta[i], d[i]
+            th, di = sign[i] * q[i] + theta[i], d[i]
         if standard:
             zs[i, 0], zs[i, 1], zs[i, 2] = z0, z1, z2
             os_[i, 0], os_[i, 1], os_[i, 2] = p0, p1, p2
@@ -106,6 +115,9 @@ def _nb_eval_py(q, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool,
             J[1, j] = zz * rx - zx * rz
             J[2, j] = zx * ry - zy * rx
             J[3, j], J[4, j], J[5, j] = zx, zy, zz
+        if sign[j] < 0.0:  # flipped: d(joint value)/dq = -1
+            for k in range(6):
+                J[k, j] = -J[k, j]
     # error [p_t - p; log(R_t R^T)]
     e[0], e[1], e[2] = Tt[0, 3] - px, Tt[1, 3] - py, Tt[2, 3] - pz
     M = np.empty((3, 3))
@@ -140,7 +152,7 @@ def _nb_eval_py(q, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool,
     return 0.5 * (pos2 + rot2), pos2, rot2
 
 
-def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, a, ca, sa, twist, zoff,
+def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, sign, a, ca, sa, twist, zoff,
               base, tool, standard, lo, hi, mid, bounded, tol_p2, tol_r2,
               max_iter, params, out_q, out_conv, out_iters, out_starts):  # fmt: skip
     """The LM iteration of ``_lm_numpy._solve_one`` over every target, compiled."""
@@ -174,8 +186,8 @@ def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, a, ca, sa, twist, zoff,
         for st in range(n_seeds[t]):
             for r in range(n):
                 q[r] = seeds[t, st, r]
-            E, p2, r2 = _nb_eval(q, theta, d, prismatic, a, ca, sa, twist, zoff,
-                                 base, tool, standard, Tt, J, e)  # fmt: skip
+            E, p2, r2 = _nb_eval(q, theta, d, prismatic, sign, a, ca, sa, twist,
+                                 zoff, base, tool, standard, Tt, J, e)  # fmt: skip
             lam, nu, E_check, it = lam0, 2.0, E, 0
             done = False
             while True:
@@ -260,7 +272,7 @@ def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, a, ca, sa, twist, zoff,
                             v = mid[i] + ((v - mid[i] + np.pi) % two_pi) - np.pi
                         v = min(max(v, lo[i]), hi[i])
                     cand[i] = v
-                Ec, p2c, r2c = _nb_eval(cand, theta, d, prismatic, a, ca, sa,
+                Ec, p2c, r2c = _nb_eval(cand, theta, d, prismatic, sign, a, ca, sa,
                                         twist, zoff, base, tool, standard, Tt,
                                         Jc, ec)  # fmt: skip
                 if Ec < E:
@@ -296,22 +308,30 @@ def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, a, ca, sa, twist, zoff,
         out_iters[t] = total
 
 
-def _nb_kernel(load: bool = True):
-    """The compiled kernel, or None (no Numba, SANDBOX_NUMBA=0, or not loaded
-    yet and ``load`` is False)."""
+def _build():
+    """Compile (or load from Numba's cache) the kernel, and warm it up."""
     global _NB_KERNEL, _nb_eval
-    if os.environ.get("SANDBOX_NUMBA", "1") == "0":
-        return None
-    if _NB_KERNEL is not None or not load:
-        return _NB_KERNEL
-    from sandbox.dh import _numba
-
-    if not _numba.available():
-        return None
 
     _nb_eval = njit_cached(_nb_eval_py, nogil=True)
-    _NB_KERNEL = njit_cached(_nb_lm_py, nogil=True)
-    return _NB_KERNEL
+    kernel = njit_cached(_nb_lm_py, nogil=True)
+    # one target of a one-link arm: compiles both now, so that the first
+    # timing is honest (the argument types are those of every real call)
+    robot = DHRobot([DHLink(a=1.0)], name="warm-up")
+    Tt = robot.fkine(np.zeros((1, 1)))
+    _nb_run(kernel, _prepare(robot), Tt, np.zeros((1, 1, 1)), np.ones(1), 1e-10,
+            1e-10, 5)  # fmt: skip
+    _NB_KERNEL = kernel
+    return kernel, [kernel, _nb_eval]
+
+
+def _nb_kernel(load: bool = True):
+    """The compiled kernel, or None (no Numba, ``SANDBOX_NUMBA=0``, or not
+    loaded yet and ``load`` is False); see :mod:`sandbox.accel`."""
+    if not accel.available():
+        return None
+    if not load:
+        return _NB_KERNEL
+    return accel.load("ik.lm", "numeric IK", _build)
 
 
 def _nb_run(kernel, prep, Tt, seeds, n_seeds, tol_pos, tol_rot, max_iter):

@@ -49,14 +49,13 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_pose
 from sandbox.bullet import BulletArm, pb
 from sandbox.dh import DHRobot
 from sandbox.errors import BulletError
 from sandbox.ik._judge import IK_TOL_POS, IK_TOL_ROT, judge
 from sandbox.ik.result import IKResult
 from sandbox.limits import joints_outside
-from sandbox.spatial import quat_xyzw_from_matrix
+from sandbox.spatial import check_pose, quat_xyzw_from_matrix
 
 __all__ = [
     "NullSpace",

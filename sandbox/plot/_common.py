@@ -26,10 +26,9 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 from mpl_toolkits.mplot3d.axes3d import Axes3D  # also registers "3d"
 
-from sandbox._checks import check_q
 from sandbox._io import atomic_write_bytes
 from sandbox._nopyplot import import_without_pyplot
-from sandbox.dh import DHRobot
+from sandbox.dh import DHRobot, check_q
 from sandbox.errors import SandboxError, ShapeError
 from sandbox.limits import reach_bound
 from sandbox.units import deg_from_rad

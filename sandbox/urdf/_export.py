@@ -61,8 +61,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_robot
-from sandbox.dh import DHRobot, mdh_transform, sdh_transform
+from sandbox.dh import DHRobot, check_robot, mdh_transform, sdh_transform
 from sandbox.spatial import rpy_from_matrix  # re-exported: sandbox.urdf.rpy_from_matrix
 
 __all__ = ["to_urdf", "DEFAULT_EFFORT", "DEFAULT_VELOCITY"]
@@ -167,7 +166,7 @@ def _movable(
         f'    <parent link="{parent}"/>',
         f'    <child link="{child}"/>',
         f"    {_origin(T)}",
-        '    <axis xyz="0 0 1"/>',
+        f'    <axis xyz="0 0 {-1 if link.flip else 1}"/>',  # flip: moves along -z
         f'    <limit lower="{_num(low)}" upper="{_num(high)}" '
         f'effort="{_num(DEFAULT_EFFORT[link.kind])}" velocity="{_num(vmax)}"/>',
         "  </joint>",

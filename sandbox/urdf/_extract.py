@@ -276,7 +276,17 @@ def import_urdf(
     for k, j in enumerate(movable):
         row = _row(frames[k], frames[k + 1], modified)
         kind: JointKind = "prismatic" if j.kind == "prismatic" else "revolute"
-        links.append(DHLink(**row, kind=kind, qlim=_limits(j), vmax=j.velocity))
+        links.append(
+            DHLink(
+                a=row["a"],
+                alpha=row["alpha"],
+                d=row["d"],
+                theta=row["theta"],
+                kind=kind,
+                qlim=_limits(j),
+                vmax=j.velocity,
+            )
+        )
     base = _clean_pose(frames[0])
     arm = DHRobot(links, convention=convention, name=model.name, base=base)
     tool = _clean_pose(invert_pose(arm.fkine(np.zeros(arm.n))) @ T)

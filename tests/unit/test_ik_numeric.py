@@ -55,12 +55,10 @@ def solver_path(request, monkeypatch):
     if request.param == "numpy":
         monkeypatch.setenv("SANDBOX_NUMBA", "0")
     else:
-        from sandbox.dh import _numba
+        from sandbox import accel
 
         monkeypatch.delenv("SANDBOX_NUMBA", raising=False)
-        assert _numba.available(), (
-            "numba is in the test extra: pip install -e '.[test]'"
-        )
+        assert accel.available(), "numba is in the test extra: pip install -e '.[test]'"
     return request.param
 
 
@@ -268,9 +266,9 @@ def test_pinv_newton_bad_steps():
 
 
 def test_compiled_and_numpy_paths_agree_on_success(monkeypatch):
-    from sandbox.dh import _numba
+    from sandbox import accel
 
-    assert _numba.available(), "numba is in the test extra: pip install -e '.[test]'"
+    assert accel.available(), "numba is in the test extra: pip install -e '.[test]'"
     robot = sandbox.load_robot("panda")
     T = robot.fkine(random_q(robot, rng=51, size=100))
     compiled = numeric_batch(robot, T, rng=1)
