@@ -36,6 +36,9 @@ from sandbox.dh._chain import (
 
 #: From this many rows on, :func:`_spd_solve` uses its vectorized Cholesky.
 SPD_VECTOR_ROWS = 500
+#: A joint this close to a limit [rad] counts as held there (the limit step
+#: and the projection put it exactly on the limit).
+AT_LIMIT_ATOL = 1e-9
 #: Floor of a Cholesky pivot [m^2]: H = J^T J + lambda I has pivots of at
 #: least LAMBDA_MIN in exact arithmetic; rounding must not make one negative.
 SPD_PIVOT_MIN = 1e-300
@@ -296,6 +299,21 @@ def _project(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     return np.clip(q, kin.lo, kin.hi)
 
 
+def _jump(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """q (m, n) with every revolute joint held at a limit moved to its other limit.
+
+    A revolute joint with less than a turn of range has a gap between its
+    limits that the arm cannot cross: a start that needs the joint a little
+    past ``hi`` stalls there, though the target may be solved just past
+    ``lo`` (the same angle, the long way round).  Rows with no such joint
+    come back unchanged.
+    """
+    held = kin.bounded & kin.revolute
+    at_hi = held & (q >= kin.hi - AT_LIMIT_ATOL)
+    at_lo = held & (q <= kin.lo + AT_LIMIT_ATOL)
+    return np.where(at_hi, kin.lo, np.where(at_lo, kin.hi, q))
+
+
 # -- the same kernels on columns: (., m) arrays, rows m last -------------------
 # The batch iteration (sandbox.ik._lm_numpy._solve) keeps every quantity with
 # the row axis last: q (n, m), e (6, m), frames as columns x, y, z, p of shape
@@ -517,6 +535,20 @@ def _project_one(kin: _Kin, q: list[float]) -> list[float]:
             v = min(max(v, lo), hi)
         out.append(v)
     return out
+
+
+def _jump_one(kin: _Kin, q: list[float]) -> list[float] | None:
+    """:func:`_jump` for one configuration; None when no joint is held."""
+    out, moved = list(q), False
+    for i, (v, lo, hi, bounded, revolute) in enumerate(
+        zip(q, kin.lo_list, kin.hi_list, kin.bounded_list, kin.revolute_list,
+            strict=True)
+    ):  # fmt: skip
+        if bounded and revolute and v >= hi - AT_LIMIT_ATOL:
+            out[i], moved = lo, True
+        elif bounded and revolute and v <= lo + AT_LIMIT_ATOL:
+            out[i], moved = hi, True
+    return out if moved else None
 
 
 def _limit_step_one(

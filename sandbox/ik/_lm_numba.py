@@ -23,8 +23,7 @@ import os
 
 import numpy as np
 
-from sandbox._checks import check_rng
-from sandbox.ik._lm_kernels import _fk_jac, _log_error, _project
+from sandbox.ik._lm_kernels import AT_LIMIT_ATOL, _fk_jac, _log_error
 from sandbox.ik._lm_numpy import (
     CLOSE_ITER_FACTOR,
     E_CLOSE,
@@ -35,9 +34,10 @@ from sandbox.ik._lm_numpy import (
     PROGRESS_EVERY,
     SHRINK_MIN,
 )
-from sandbox.ik._lm_seeds import NEAREST_SEEDS, SEED_QUERY_EPS, _by_margin, _features
+from sandbox.ik._lm_seeds import _listed_starts, _random_starts
 
 _nb_eval = None  # the compiled _nb_eval_py, set by _nb_kernel()
+_nb_leg = None  # the compiled _nb_leg_py, set by _nb_kernel()
 _NB_KERNEL = None
 
 
@@ -139,30 +139,146 @@ def _nb_eval_py(q, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool,
     return 0.5 * (pos2 + rot2), pos2, rot2
 
 
-def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, a, ca, sa, twist, zoff,
-              base, tool, standard, lo, hi, mid, bounded, tol_p2, tol_r2,
-              max_iter, params, out_q, out_conv, out_iters, out_starts):  # fmt: skip
-    """The LM iteration of ``_lm_numpy._solve_one`` over every target, compiled."""
+def _nb_leg_py(q, Tt, theta, d, prismatic, a, ca, sa, twist, zoff, base, tool,
+               standard, lo, hi, mid, bounded, tol_p2, tol_r2, max_iter, params,
+               ws):  # fmt: skip
+    """LM from q (updated in place) until converged or spent, compiled:
+    ``_lm_numpy._lm_leg``.  Returns (E, converged, iterations)."""
     lam0, lam_min, lam_stuck, max_step, e_close, shrink_min = (
         params[0], params[1], params[2], params[3], params[4], params[5],
     )  # fmt: skip
     progress_every, close_factor = int(params[6]), int(params[7])
-    m, _, n = seeds.shape
+    n = q.shape[0]
     two_pi = 2.0 * np.pi
-    J = np.empty((6, n))
-    Jc = np.empty((6, n))
-    e = np.empty(6)
-    ec = np.empty(6)
-    H = np.empty((n, n))
-    L = np.empty((n, n))
-    g = np.empty(n)
-    rhs = np.empty(n)
-    h = np.empty(n)
-    dfix = np.empty(n)
-    q = np.empty(n)
-    cand = np.empty(n)
+    J, Jc, H, L = ws[0, :6, :n], ws[1, :6, :n], ws[2, :n, :n], ws[3, :n, :n]
+    e, ec, eres = ws[4, 0, :6], ws[4, 1, :6], ws[4, 2, :6]  # 6-vectors
+    g, rhs, h, dfix, cand = (
+        ws[4, 3, :n],
+        ws[4, 4, :n],
+        ws[4, 5, :n],
+        ws[4, 6, :n],
+        ws[4, 7, :n],
+    )
     free = np.empty(n, np.bool_)
-    eres = np.empty(6)
+    E, p2, r2 = _nb_eval(q, theta, d, prismatic, a, ca, sa, twist, zoff,
+                         base, tool, standard, Tt, J, e)  # fmt: skip
+    lam, nu, E_check, it = lam0, 2.0, E, 0
+    while True:
+        if p2 <= tol_p2 and r2 <= tol_r2:
+            return E, True, it
+        if it >= close_factor * max_iter or (it >= max_iter and E > e_close):
+            return E, False, it
+        if lam > lam_stuck:
+            return E, False, it
+        if it > 0 and it % progress_every == 0:
+            if E > 0.5 * E_check and E > e_close:
+                return E, False, it
+            E_check = E
+        it += 1
+        for i in range(n):
+            free[i] = True
+            dfix[i] = 0.0
+        for sweep in range(2):  # 2nd sweep: blocked joints held
+            for k in range(6):
+                eres[k] = e[k]
+                for j in range(n):
+                    eres[k] -= J[k, j] * dfix[j]
+            for i in range(n):
+                acc = 0.0
+                for k in range(6):
+                    acc += J[k, i] * eres[k]
+                g[i] = acc if free[i] else 0.0
+                for j in range(n):
+                    if free[i] and free[j]:
+                        acc = 0.0
+                        for k in range(6):
+                            acc += J[k, i] * J[k, j]
+                        H[i, j] = acc
+                    else:
+                        H[i, j] = 0.0
+                H[i, i] += lam
+            # Cholesky H = L L^T, then two triangular solves
+            for j in range(n):
+                s_ = H[j, j]
+                for k in range(j):
+                    s_ -= L[j, k] * L[j, k]
+                L[j, j] = np.sqrt(max(s_, 1e-300))
+                for i in range(j + 1, n):
+                    s_ = H[i, j]
+                    for k in range(j):
+                        s_ -= L[i, k] * L[j, k]
+                    L[i, j] = s_ / L[j, j]
+            for i in range(n):
+                s_ = g[i]
+                for k in range(i):
+                    s_ -= L[i, k] * rhs[k]
+                rhs[i] = s_ / L[i, i]
+            for i in range(n - 1, -1, -1):
+                s_ = rhs[i]
+                for k in range(i + 1, n):
+                    s_ -= L[k, i] * h[k]
+                h[i] = s_ / L[i, i]
+            for i in range(n):
+                h[i] += dfix[i]
+            if sweep == 1:
+                break
+            blocked = False
+            for i in range(n):
+                tgt_i = q[i] + h[i]
+                if bounded[i] and (tgt_i < lo[i] or tgt_i > hi[i]):
+                    blocked = True
+                    free[i] = False
+                    dfix[i] = min(max(tgt_i, lo[i]), hi[i]) - q[i]
+            if not blocked:
+                break
+        big = 0.0
+        for i in range(n):
+            big = max(big, abs(h[i]))
+        if big > max_step:
+            for i in range(n):
+                h[i] *= max_step / big
+        for i in range(n):
+            v = q[i] + h[i]
+            if v < lo[i] or v > hi[i]:
+                if not prismatic[i]:
+                    v = mid[i] + ((v - mid[i] + np.pi) % two_pi) - np.pi
+                v = min(max(v, lo[i]), hi[i])
+            cand[i] = v
+        Ec, p2c, r2c = _nb_eval(cand, theta, d, prismatic, a, ca, sa,
+                                twist, zoff, base, tool, standard, Tt,
+                                Jc, ec)  # fmt: skip
+        if Ec < E:
+            pred = 0.0
+            for i in range(n):
+                hh = cand[i] - q[i]
+                pred += hh * (lam * hh + g[i])
+            pred *= 0.5
+            rho = (E - Ec) / pred if pred > 0.0 else 0.0
+            lam *= max(shrink_min, 1.0 - (2.0 * rho - 1.0) ** 3)
+            nu = 2.0
+            for i in range(n):
+                q[i] = cand[i]
+            for k in range(6):
+                e[k] = ec[k]
+                for j in range(n):
+                    J[k, j] = Jc[k, j]
+            E, p2, r2 = Ec, p2c, r2c
+        else:
+            lam *= nu
+            nu *= 2.0
+        lam = max(lam, lam_min)
+
+
+def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, a, ca, sa, twist, zoff,
+              base, tool, standard, lo, hi, mid, bounded, tol_p2, tol_r2,
+              max_iter, params, out_q, out_conv, out_iters, out_starts):  # fmt: skip
+    """``_lm_numpy._solve_one`` over every target, compiled: each start runs
+    one leg, and a second from the other limit of every joint held at one
+    (``_lm_kernels._jump_one``) if the first stalled there."""
+    at_limit = params[8]
+    m, _, n = seeds.shape
+    ws = np.empty((5, max(n, 8), max(n, 8)))  # the legs' work arrays
+    q = np.empty(n)
     for t in range(m):
         Tt = Tts[t]
         best_E = np.inf
@@ -173,132 +289,39 @@ def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, a, ca, sa, twist, zoff,
         for st in range(n_seeds[t]):
             for r in range(n):
                 q[r] = seeds[t, st, r]
-            E, p2, r2 = _nb_eval(q, theta, d, prismatic, a, ca, sa, twist, zoff,
-                                 base, tool, standard, Tt, J, e)  # fmt: skip
-            lam, nu, E_check, it = lam0, 2.0, E, 0
             done = False
-            while True:
-                if p2 <= tol_p2 and r2 <= tol_r2:
-                    done = True
+            for leg in range(2):
+                E, done, it = _nb_leg(q, Tt, theta, d, prismatic, a, ca, sa, twist,
+                                      zoff, base, tool, standard, lo, hi, mid,
+                                      bounded, tol_p2, tol_r2, max_iter, params,
+                                      ws)  # fmt: skip
+                total += it
+                if done or E < best_E:
+                    best_E = E
+                    for r in range(n):
+                        out_q[t, r] = q[r]
+                if done or leg == 1:
                     break
-                if it >= close_factor * max_iter or (it >= max_iter and E > e_close):
-                    break
-                if lam > lam_stuck:
-                    break
-                if it > 0 and it % progress_every == 0:
-                    if E > 0.5 * E_check and E > e_close:
-                        break
-                    E_check = E
-                it += 1
-                for i in range(n):
-                    free[i] = True
-                    dfix[i] = 0.0
-                for sweep in range(2):  # 2nd sweep: blocked joints held
-                    for k in range(6):
-                        eres[k] = e[k]
-                        for j in range(n):
-                            eres[k] -= J[k, j] * dfix[j]
-                    for i in range(n):
-                        acc = 0.0
-                        for k in range(6):
-                            acc += J[k, i] * eres[k]
-                        g[i] = acc if free[i] else 0.0
-                        for j in range(n):
-                            if free[i] and free[j]:
-                                acc = 0.0
-                                for k in range(6):
-                                    acc += J[k, i] * J[k, j]
-                                H[i, j] = acc
-                            else:
-                                H[i, j] = 0.0
-                        H[i, i] += lam
-                    # Cholesky H = L L^T, then two triangular solves
-                    for j in range(n):
-                        s_ = H[j, j]
-                        for k in range(j):
-                            s_ -= L[j, k] * L[j, k]
-                        L[j, j] = np.sqrt(max(s_, 1e-300))
-                        for i in range(j + 1, n):
-                            s_ = H[i, j]
-                            for k in range(j):
-                                s_ -= L[i, k] * L[j, k]
-                            L[i, j] = s_ / L[j, j]
-                    for i in range(n):
-                        s_ = g[i]
-                        for k in range(i):
-                            s_ -= L[i, k] * rhs[k]
-                        rhs[i] = s_ / L[i, i]
-                    for i in range(n - 1, -1, -1):
-                        s_ = rhs[i]
-                        for k in range(i + 1, n):
-                            s_ -= L[k, i] * h[k]
-                        h[i] = s_ / L[i, i]
-                    for i in range(n):
-                        h[i] += dfix[i]
-                    if sweep == 1:
-                        break
-                    blocked = False
-                    for i in range(n):
-                        tgt_i = q[i] + h[i]
-                        if bounded[i] and (tgt_i < lo[i] or tgt_i > hi[i]):
-                            blocked = True
-                            free[i] = False
-                            dfix[i] = min(max(tgt_i, lo[i]), hi[i]) - q[i]
-                    if not blocked:
-                        break
-                big = 0.0
-                for i in range(n):
-                    big = max(big, abs(h[i]))
-                if big > max_step:
-                    for i in range(n):
-                        h[i] *= max_step / big
-                for i in range(n):
-                    v = q[i] + h[i]
-                    if v < lo[i] or v > hi[i]:
-                        if not prismatic[i]:
-                            v = mid[i] + ((v - mid[i] + np.pi) % two_pi) - np.pi
-                        v = min(max(v, lo[i]), hi[i])
-                    cand[i] = v
-                Ec, p2c, r2c = _nb_eval(cand, theta, d, prismatic, a, ca, sa,
-                                        twist, zoff, base, tool, standard, Tt,
-                                        Jc, ec)  # fmt: skip
-                if Ec < E:
-                    pred = 0.0
-                    for i in range(n):
-                        hh = cand[i] - q[i]
-                        pred += hh * (lam * hh + g[i])
-                    pred *= 0.5
-                    rho = (E - Ec) / pred if pred > 0.0 else 0.0
-                    lam *= max(shrink_min, 1.0 - (2.0 * rho - 1.0) ** 3)
-                    nu = 2.0
-                    for i in range(n):
-                        q[i] = cand[i]
-                    for k in range(6):
-                        e[k] = ec[k]
-                        for j in range(n):
-                            J[k, j] = Jc[k, j]
-                    E, p2, r2 = Ec, p2c, r2c
-                else:
-                    lam *= nu
-                    nu *= 2.0
-                lam = max(lam, lam_min)
-            total += it
-            if done or E < best_E:
-                best_E = E
+                moved = False  # the other limit of every joint held at one
                 for r in range(n):
-                    out_q[t, r] = q[r]
+                    if bounded[r] and not prismatic[r]:
+                        if q[r] >= hi[r] - at_limit:
+                            q[r], moved = lo[r], True
+                        elif q[r] <= lo[r] + at_limit:
+                            q[r], moved = hi[r], True
+                if not moved:
+                    break
+            out_starts[t] = st + 1
             if done:
                 out_conv[t] = True
-                out_starts[t] = st + 1
                 break
-            out_starts[t] = st + 1
         out_iters[t] = total
 
 
 def _nb_kernel(load: bool = True):
     """The compiled kernel, or None (no Numba, SANDBOX_NUMBA=0, or not loaded
     yet and ``load`` is False)."""
-    global _NB_KERNEL, _nb_eval
+    global _NB_KERNEL, _nb_eval, _nb_leg
     if os.environ.get("SANDBOX_NUMBA", "1") == "0":
         return None
     if _NB_KERNEL is not None or not load:
@@ -310,6 +333,7 @@ def _nb_kernel(load: bool = True):
     import numba
 
     _nb_eval = numba.njit(cache=True, nogil=True)(_nb_eval_py)
+    _nb_leg = numba.njit(cache=True, nogil=True)(_nb_leg_py)
     _NB_KERNEL = numba.njit(cache=True, nogil=True)(_nb_lm_py)
     return _NB_KERNEL
 
@@ -332,28 +356,21 @@ def _nb_run(kernel, prep, Tt, seeds, n_seeds, tol_pos, tol_rot, max_iter):
 #: Solver constants in the order the compiled kernel reads them.
 _NB_PARAMS = np.array(
     [LAMBDA0, LAMBDA_MIN, LAMBDA_STUCK, MAX_STEP, E_CLOSE, SHRINK_MIN,
-     PROGRESS_EVERY, CLOSE_ITER_FACTOR], dtype=np.float64,
+     PROGRESS_EVERY, CLOSE_ITER_FACTOR, AT_LIMIT_ATOL], dtype=np.float64,
 )  # fmt: skip
 _NB_PARAMS.setflags(write=False)
 
 
-def _solve_compiled(kernel, prep, Tt, q0, rng, tol_pos, tol_rot, max_iter, restarts):
-    """The compiled iteration over the same starts as the numpy solver.
+def _solve_compiled(kernel, prep, Tt, q0, keys, tol_pos, tol_rot, max_iter, restarts):
+    """The compiled iteration over the same start list as the numpy solver.
 
     First the listed starts (q0, the nearest table entries by margin), then,
-    for the targets still unsolved, uniformly random ones from ``rng``.
+    for the targets still unsolved, the random ones (``_lm_seeds``).
     """
     kin = prep.kin
     m = Tt.shape[0]
     n_starts = 1 + restarts
-    k_near = min(NEAREST_SEEDS, n_starts)
-    _, idx = prep.tree.query(
-        _features(Tt, max(prep.reach, 1e-3)), k=k_near, eps=SEED_QUERY_EPS
-    )
-    near = _by_margin(kin, prep.seed_q[np.asarray(idx).reshape(m, k_near)])
-    if q0 is not None:
-        near = np.concatenate([_project(kin, q0)[:, None, :], near], axis=1)
-    near = near[:, :n_starts]
+    near = _listed_starts(prep, Tt, q0, n_starts)
     listed = near.shape[1]
     q, conv, iters, starts = _nb_run(
         kernel, prep, Tt, near, np.full(m, listed), tol_pos, tol_rot, max_iter
@@ -361,11 +378,11 @@ def _solve_compiled(kernel, prep, Tt, q0, rng, tol_pos, tol_rot, max_iter, resta
     left = np.flatnonzero(~conv)
     n_random = n_starts - listed
     if len(left) and n_random > 0:
-        rng = check_rng(rng)
-        seeds = rng.uniform(kin.lo, kin.hi, size=(len(left), n_random, kin.n))
+        k = np.tile(np.arange(listed, n_starts), len(left))
+        seeds = _random_starts(kin, np.repeat(keys[left], n_random), k)
         q2, c2, i2, s2 = _nb_run(
-            kernel, prep, Tt[left], seeds, np.full(len(left), n_random), tol_pos,
-            tol_rot, max_iter,
+            kernel, prep, Tt[left], seeds.reshape(len(left), n_random, kin.n),
+            np.full(len(left), n_random), tol_pos, tol_rot, max_iter,
         )  # fmt: skip
         # keep the better of the two passes for targets that failed both
         T1, _ = _fk_jac(kin, q[left], want_jac=False)

@@ -24,27 +24,21 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_rng
 from sandbox.ik._lm_kernels import (
     _error_one,
     _fk_jac_cols,
     _jac_cols,
+    _jump,
+    _jump_one,
     _limit_step_cols,
     _limit_step_one,
     _log_error_cols,
     _pose_one,
-    _project,
     _project_cols,
     _project_one,
     _spd_solve_cols,
 )
-from sandbox.ik._lm_seeds import (
-    NEAREST_SEEDS,
-    SEED_QUERY_EPS,
-    _by_margin,
-    _features,
-    _Prepared,
-)
+from sandbox.ik._lm_seeds import _listed_starts, _Prepared, _random_starts
 
 #: Starting damping [m^2, i.e. units of J^T J] of every start.
 LAMBDA0 = 1e-3
@@ -86,11 +80,127 @@ E_CLOSE = 1e-8
 CLOSE_ITER_FACTOR = 16
 
 
+class _Rows:
+    """The running (target, start) rows of the batch iteration.
+
+    Every array keeps the row axis last (q (n, r), e (6, r), J (n, 6, r),
+    the target's frame columns Ft (4, 3, r)): see the column kernels in
+    ``sandbox.ik._lm_kernels``.  ``E = inf`` marks a fresh start, evaluated
+    as it is on the next iteration.
+    """
+
+    FIELDS = ("tgt", "k", "lam", "nu", "E", "E_check", "it", "jumped")
+    COLUMNS = ("q", "e", "J", "g", "Ft")
+
+    def __init__(self, kin, tgt, k, q, Ft):
+        rows = len(tgt)
+        self.tgt, self.k, self.q, self.Ft = tgt, k, q, Ft
+        self.lam = np.full(rows, LAMBDA0)
+        self.nu = np.full(rows, 2.0)
+        self.E = np.full(rows, np.inf)
+        self.E_check = np.full(rows, np.inf)  # E at the last progress check
+        self.it = np.zeros(rows, dtype=np.int64)
+        self.jumped = np.zeros(rows, dtype=bool)  # continued past a limit yet
+        self.e = np.zeros((6, rows))
+        self.J = np.zeros((kin.n, 6, rows))
+        self.g = np.zeros((kin.n, rows))
+
+    def keep(self, sel: npt.NDArray[np.intp]) -> None:
+        for name in self.FIELDS:
+            setattr(self, name, getattr(self, name)[sel])
+        for name in self.COLUMNS:
+            setattr(self, name, getattr(self, name)[..., sel])
+
+
+def _accept(kin, rows, cand, tol_p2, tol_r2):
+    """Evaluate the candidates; keep those that lower E and adapt the damping.
+
+    Returns the rows that converged.  Fresh starts (E = inf) are always
+    accepted and get the starting damping.
+    """
+    fresh = np.isinf(rows.E)
+    Fc, Jc = _fk_jac_cols(kin, cand)
+    ec = _log_error_cols(Fc, rows.Ft)
+    p2 = np.einsum("ij,ij->j", ec[:3], ec[:3])
+    r2 = np.einsum("ij,ij->j", ec[3:], ec[3:])
+    Ec = 0.5 * (p2 + r2)
+    accept = Ec < rows.E
+    # gain ratio: actual / predicted decrease (Madsen et al. eq. 2.21)
+    h = cand - rows.q
+    pred = 0.5 * np.einsum("ij,ij->j", h, rows.lam * h + rows.g)
+    ok = (pred > 0) & ~fresh
+    rho = np.divide(rows.E - Ec, pred, out=np.zeros(len(Ec)), where=ok)
+    shrink = np.maximum(SHRINK_MIN, 1.0 - (2.0 * rho - 1.0) ** 3)
+    lam = np.where(accept, rows.lam * shrink, rows.lam * rows.nu)
+    rows.lam = np.where(fresh, LAMBDA0, np.maximum(lam, LAMBDA_MIN))
+    rows.nu = np.where(accept, 2.0, 2.0 * rows.nu)
+    rows.q = np.where(accept, cand, rows.q)
+    rows.e = np.where(accept, ec, rows.e)
+    rows.J = np.where(accept, Jc, rows.J)
+    rows.E = np.where(accept, Ec, rows.E)
+    rows.it += ~fresh
+    if fresh.any():
+        rows.E_check = np.where(fresh, rows.E, rows.E_check)
+    # a rejected row kept its old, unconverged error
+    return accept & (p2 <= tol_p2) & (r2 <= tol_r2)
+
+
+def _spent(rows, max_iter):
+    """Rows whose start is over: out of iterations, stuck (damping huge), or
+    not halving E every PROGRESS_EVERY iterations (a local minimum)."""
+    check = (rows.it % PROGRESS_EVERY == 0) & (rows.it > 0)
+    slow = check & (rows.E > 0.5 * rows.E_check) & (rows.E > E_CLOSE)
+    rows.E_check = np.where(check, rows.E, rows.E_check)
+    close = rows.E <= E_CLOSE
+    out_of_iter = (rows.it >= max_iter) & ~close
+    out_of_iter |= rows.it >= CLOSE_ITER_FACTOR * max_iter
+    return out_of_iter | (rows.lam > LAMBDA_STUCK) | slow
+
+
+def _step(kin, rows):
+    """The damped, limit-respecting LM candidate of every row (fresh rows:
+    their start as it is)."""
+    J, e, q, n = rows.J, rows.e, rows.q, kin.n
+    rows.g = np.einsum("ikj,kj->ij", J, e)
+    H = np.einsum("ikj,lkj->ilj", J, J)
+    H.reshape(n * n, -1)[:: n + 1] += rows.lam  # the diagonal, as a view
+    h = _spd_solve_cols(H, rows.g)
+    if kin.any_bounded:
+        h = _limit_step_cols(kin, q, h, J, e, rows.lam)
+    big = np.abs(h).max(axis=0)
+    h = h * (MAX_STEP / np.maximum(big, MAX_STEP))  # at most MAX_STEP
+    cand = _project_cols(kin, q + h)
+    fresh = np.isinf(rows.E)
+    if fresh.any():
+        np.copyto(cand, q, where=fresh)
+    return cand
+
+
+class _Best:
+    """Per target: the best q and E so far, done, iterations, starts used."""
+
+    def __init__(self, first_q):
+        m = len(first_q)
+        self.q = first_q.copy()
+        self.E = np.full(m, np.inf)
+        self.done = np.zeros(m, dtype=bool)
+        self.iters = np.zeros(m, dtype=np.int64)
+        self.used = np.zeros(m, dtype=np.int64)
+
+    def offer(self, tgt, E, q):
+        """Keep the lower E per target (rows ``tgt`` with E, q (n, r))."""
+        order = np.argsort(-E)  # the lowest E is written last
+        better = E[order] < self.E[tgt[order]]
+        sel = order[better]
+        self.E[tgt[sel]] = E[sel]
+        self.q[tgt[sel]] = q[:, sel].T
+
+
 def _solve(
     prep: _Prepared,
     Tt: npt.NDArray[np.float64],
     q0: npt.NDArray[np.float64] | None,
-    rng: np.random.Generator,
+    keys: npt.NDArray[np.uint64],
     tol_pos: float,
     tol_rot: float,
     max_iter: int,
@@ -98,6 +208,7 @@ def _solve(
     parallel: int,
     first_start: int = 0,
     stop_below: int = 0,
+    resume: npt.NDArray[np.float64] | None = None,
 ) -> tuple[
     npt.NDArray[np.float64],
     npt.NDArray[np.float64],
@@ -107,153 +218,103 @@ def _solve(
 ]:
     """LM over (target, start) rows.
 
-    ``Tt`` (m, 4, 4) are trusted targets.  Each target runs starts
-    ``first_start .. restarts`` (0 is q0 if given, then the nearest
-    seed-table entries, then random ones), ``parallel`` at a time, and is
-    finished by the first start that meets both tolerances.  With
-    ``stop_below``, the loop returns as soon as fewer rows are running (a
-    nearly empty batch costs as much per iteration as a full one); the
-    running rows' current q then counts as their target's best.
+    ``Tt`` (m, 4, 4) are trusted targets, ``keys`` (m,) their random-start
+    keys.  Each target runs starts ``first_start .. restarts`` of its start
+    list (``sandbox.ik._lm_seeds``), ``parallel`` at a time, and is finished
+    by the first start that meets both tolerances.  A start that stalls with
+    a joint held at a limit is continued once from that joint's other limit
+    (``_jump``).  With ``stop_below``, the loop returns as soon as fewer rows
+    are running (a nearly empty batch costs as much per iteration as a full
+    one); the running rows' current q then counts as their target's best.
+    With ``resume`` (m, n), start ``first_start`` is replaced by it (a
+    target's best point from an earlier phase, continued).
 
     Returns the best q (m, n), its E, converged (m,), iterations (m,) and the
-    number of starts used (m,).
+    number of starts used (m,), counted from the start of the list.
     """
     kin = prep.kin
-    n = kin.n
     m = Tt.shape[0]
     n_starts = 1 + restarts
-    k_near = min(NEAREST_SEEDS, n_starts)
-    _, idx = prep.tree.query(
-        _features(Tt, max(prep.reach, 1e-3)), k=k_near, eps=SEED_QUERY_EPS
-    )
-    near = _by_margin(kin, prep.seed_q[np.asarray(idx).reshape(m, k_near)])
-    if q0 is not None:
-        near = np.concatenate([_project(kin, q0)[:, None, :], near], axis=1)
-    n_listed = near.shape[1]
+    listed = _listed_starts(prep, Tt, q0, n_starts)
+    best = _Best(listed[:, 0] if resume is None else resume)
 
-    def seed_of(target, k):
-        out = np.empty((len(target), n))
-        listed = k < n_listed
-        out[listed] = near[target[listed], k[listed]]
-        rand = ~listed
-        if rand.any():
-            out[rand] = rng.uniform(kin.lo, kin.hi, size=(int(rand.sum()), n))
+    def start_q(tgt, k):
+        out = np.empty((len(tgt), kin.n))
+        inside = k < listed.shape[1]
+        out[inside] = listed[tgt[inside], k[inside]]
+        if (~inside).any():
+            out[~inside] = _random_starts(kin, keys[tgt[~inside]], k[~inside])
         return out
-
-    best_q = near[:, 0].copy()
-    best_E = np.full(m, np.inf)
-    done = np.zeros(m, dtype=bool)
-    iters = np.zeros(m, dtype=np.int64)
-    used = np.zeros(m, dtype=np.int64)
 
     # Row slot j of a target takes starts first + j, first + j + p, ...
     p = max(1, min(parallel, n_starts - first_start))
     tgt = np.repeat(np.arange(m), p)
     k = first_start + np.tile(np.arange(p), m)
-    keep = k < n_starts
-    tgt, k = tgt[keep], k[keep]
-    np.maximum.at(used, tgt, k + 1)
-    # Every row quantity keeps the row axis last (q (n, rows), e (6, rows),
-    # J (n, 6, rows)): see the column kernels in sandbox.ik._lm_kernels.
-    q = seed_of(tgt, k).T
-    rows = len(tgt)
-    lam = np.full(rows, LAMBDA0)
-    nu = np.full(rows, 2.0)
-    E = np.full(rows, np.inf)  # inf marks a fresh start, not yet evaluated
-    E_check = np.full(rows, np.inf)  # E at the last progress check
-    e = np.zeros((6, rows))
-    J = np.zeros((n, 6, rows))
-    g = np.zeros((n, rows))
-    it = np.zeros(rows, dtype=np.int64)
-    fresh = np.ones(rows, dtype=bool)
-    cand = q.copy()
-    # each row's target as columns x, y, z, p, kept in step with the rows
-    Ft_all = np.ascontiguousarray(Tt[:, :3, :].transpose(2, 1, 0))
-    Ft = Ft_all[..., tgt]
+    tgt, k = tgt[k < n_starts], k[k < n_starts]
+    np.maximum.at(best.used, tgt, k + 1)
+    Ft = np.ascontiguousarray(Tt[:, :3, :].transpose(2, 1, 0))[..., tgt]
+    q = start_q(tgt, k)
+    if resume is not None:
+        slot0 = k == first_start
+        q[slot0] = resume[tgt[slot0]]
+    rows = _Rows(kin, tgt, k, q.T, Ft)
+    cand = rows.q.copy()
     tol_p2, tol_r2 = (0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2
-
-    while len(tgt):
-        # evaluate the candidates (fresh starts have E = inf: always accepted)
-        Fc, Jc = _fk_jac_cols(kin, cand)
-        ec = _log_error_cols(Fc, Ft)
-        p2 = np.einsum("ij,ij->j", ec[:3], ec[:3])
-        r2 = np.einsum("ij,ij->j", ec[3:], ec[3:])
-        Ec = 0.5 * (p2 + r2)
-        accept = Ec < E
-        # gain ratio: actual / predicted decrease (Madsen et al. eq. 2.21)
-        h = cand - q
-        pred = 0.5 * np.einsum("ij,ij->j", h, lam * h + g)
-        ok = (pred > 0) & ~fresh
-        rho = np.divide(E - Ec, pred, out=np.zeros(len(E)), where=ok)
-        shrink = np.maximum(SHRINK_MIN, 1.0 - (2.0 * rho - 1.0) ** 3)
-        lam = np.where(accept, lam * shrink, lam * nu)
-        lam = np.where(fresh, LAMBDA0, np.maximum(lam, LAMBDA_MIN))
-        nu = np.where(accept, 2.0, 2.0 * nu)
-        q = np.where(accept, cand, q)
-        e = np.where(accept, ec, e)
-        J = np.where(accept, Jc, J)
-        E = np.where(accept, Ec, E)
-        it += ~fresh
-        # a rejected row kept its old, unconverged error
-        conv = accept & (p2 <= tol_p2) & (r2 <= tol_r2)
+    while len(rows.tgt):
+        conv = _accept(kin, rows, cand, tol_p2, tol_r2)
         if conv.any():
-            done[tgt[conv]] = True
-            best_q[tgt[conv]] = q[:, conv].T
-            best_E[tgt[conv]] = E[conv]
-        # a start is spent when out of iterations, stuck (damping huge), or
-        # not halving E every PROGRESS_EVERY iterations (a local minimum)
-        check = (it % PROGRESS_EVERY == 0) & ~fresh
-        slow = check & (E > 0.5 * E_check) & (E > E_CLOSE)
-        E_check = np.where(check | fresh, E, E_check)
-        close = E <= E_CLOSE
-        out_of_iter = (it >= max_iter) & ~close | (it >= CLOSE_ITER_FACTOR * max_iter)
-        spent = (out_of_iter | (lam > LAMBDA_STUCK) | slow) & ~conv
-        finished = done[tgt]
-        leaving = spent | finished
-        if leaving.any():
-            np.add.at(iters, tgt[leaving], it[leaving])
-            s = np.flatnonzero(spent & ~finished)
-            s = s[np.argsort(-E[s])]  # the lowest E is written last
-            better = E[s] < best_E[tgt[s]]
-            best_E[tgt[s[better]]] = E[s[better]]
-            best_q[tgt[s[better]]] = q[:, s[better]].T
-            k = np.where(spent, k + p, k)
-            stay = ~finished & (k < n_starts)
-            sel = np.flatnonzero(stay)
-            tgt, k, lam, nu, E, E_check, it, spent = (
-                tgt[sel], k[sel], lam[sel], nu[sel], E[sel], E_check[sel],
-                it[sel], spent[sel],
-            )  # fmt: skip
-            q, e, J, Ft = q[:, sel], e[:, sel], J[..., sel], Ft[..., sel]
-            if not len(tgt):
-                break
-            if len(tgt) < stop_below:
-                np.add.at(iters, tgt, it)
-                order = np.argsort(-E)
-                better = E[order] < best_E[tgt[order]]
-                sel = order[better]
-                best_E[tgt[sel]] = E[sel]
-                best_q[tgt[sel]] = q[:, sel].T
-                break
-            if spent.any():
-                np.maximum.at(used, tgt[spent], k[spent] + 1)
-                q[:, spent] = seed_of(tgt[spent], k[spent]).T
-                E[spent], it[spent] = np.inf, 0
-        fresh = np.isinf(E)
-        # the LM step of every running row; fresh starts are evaluated as is
-        g = np.einsum("ikj,kj->ij", J, e)
-        H = np.einsum("ikj,lkj->ilj", J, J)
-        H.reshape(n * n, -1)[:: n + 1] += lam  # the diagonal, as a view
-        h = _spd_solve_cols(H, g)
-        if kin.any_bounded:
-            h = _limit_step_cols(kin, q, h, J, e, lam)
-        big = np.abs(h).max(axis=0)
-        h = h * (MAX_STEP / np.maximum(big, MAX_STEP))  # at most MAX_STEP
-        cand = _project_cols(kin, q + h)
-        if fresh.any():
-            np.copyto(cand, q, where=fresh)
+            best.done[rows.tgt[conv]] = True
+            best.q[rows.tgt[conv]] = rows.q[:, conv].T
+            best.E[rows.tgt[conv]] = rows.E[conv]
+        spent = _spent(rows, max_iter) & ~conv
+        finished = best.done[rows.tgt]
+        if (spent | finished).any() and not _retire(
+            kin, rows, best, spent, finished, n_starts, p, start_q, stop_below
+        ):
+            break
+        cand = _step(kin, rows)
+    return best.q, best.E, best.done, best.iters, best.used
 
-    return best_q, best_E, done, iters, used
+
+def _retire(kin, rows, best, spent, finished, n_starts, p, start_q, stop_below):
+    """Retire finished rows; continue or replace spent ones.  False when the
+    loop should end (no row left, or fewer than ``stop_below``).
+
+    A spent start with a joint held at a limit is continued once from the
+    other limit (``_jump``); otherwise its row takes the target's next start
+    (p further on), if any is left.
+    """
+    spent = spent & ~finished
+    leaving = spent | finished
+    np.add.at(best.iters, rows.tgt[leaving], rows.it[leaving])
+    best.offer(rows.tgt[spent], rows.E[spent], rows.q[:, spent])
+    jump = np.zeros_like(spent)
+    jq = rows.q
+    if kin.any_bounded and spent.any():
+        jq = _jump(kin, rows.q.T).T
+        jump = spent & ~rows.jumped & np.any(jq != rows.q, axis=0)
+    new = spent & ~jump
+    rows.k = np.where(new, rows.k + p, rows.k)
+    sel = np.flatnonzero(~finished & (rows.k < n_starts))
+    rows.keep(sel)
+    jump, new, jq = jump[sel], new[sel], jq[:, sel]
+    if not len(rows.tgt):
+        return False
+    if len(rows.tgt) < stop_below:
+        run = ~(jump | new)  # rows still running: their q counts as best
+        np.add.at(best.iters, rows.tgt[run], rows.it[run])
+        best.offer(rows.tgt[run], rows.E[run], rows.q[:, run])
+        return False
+    if jump.any():
+        rows.q[:, jump] = jq[:, jump]
+        rows.jumped |= jump
+    if new.any():
+        np.maximum.at(best.used, rows.tgt[new], rows.k[new] + 1)
+        rows.q[:, new] = start_q(rows.tgt[new], rows.k[new]).T
+        rows.jumped[new] = False
+    restart = new | jump
+    rows.E[restart], rows.it[restart] = np.inf, 0
+    return True
 
 
 # -- one target: the same method on Python floats ------------------------------
@@ -261,111 +322,133 @@ def _solve_one(
     prep: _Prepared,
     Tt: npt.NDArray[np.float64],
     q0: npt.NDArray[np.float64] | None,
-    rng: np.random.Generator | int | None,
+    key: np.uint64,
     tol_pos: float,
     tol_rot: float,
     max_iter: int,
     restarts: int,
+    first_start: int = 0,
+    resume: npt.NDArray[np.float64] | None = None,
 ) -> tuple[npt.NDArray[np.float64], bool, int, int]:
     """One target, starts one after another; returns q, converged, iterations, starts.
 
     The same Levenberg-Marquardt iteration as :func:`_solve` (read that one
-    first).  For one target numpy's cost per call, not the arithmetic,
-    dominates, so q, e and the step are Python lists, and numpy does only
-    the normal equations: one product ``[J e]^T [J e]`` gives both ``J^T J``
-    and ``g = J^T e``, then one ``numpy.linalg.solve``.  The Jacobian is
-    built only for accepted steps; a rejected candidate needs just its error.
+    first), over the same start list from ``first_start`` on (``resume``
+    first, if given: an earlier phase's best point, continued).  A start that
+    stalls with a joint held at a limit is continued once from the other
+    limit (``_jump_one``).  The starts count includes ``resume``.
     """
     kin = prep.kin
-    n = kin.n
     n_starts = 1 + restarts
-    k_near = min(NEAREST_SEEDS, n_starts)
-    _, idx = prep.tree.query(
-        _features(Tt[None], max(prep.reach, 1e-3))[0], k=k_near, eps=SEED_QUERY_EPS
-    )
-    seeds = list(_by_margin(kin, prep.seed_q[np.atleast_1d(idx)][None])[0])
-    if q0 is not None:
-        seeds.insert(0, _project(kin, q0))
+    listed = _listed_starts(prep, Tt[None], None if q0 is None else q0[None], n_starts)
     target = Tt[:3].ravel().tolist()
-    tol_p2, tol_r2 = (0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2
-    eye = np.eye(n)
-    best_q, best_E = seeds[0].tolist(), math.inf
+    tol2 = ((0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2)
+    best_q = (listed[0, 0] if resume is None else resume).tolist()
+    best_E = math.inf
     total = 0
-    for start in range(n_starts):
-        if start < len(seeds):
-            q = seeds[start].tolist()
+    keys = np.array([key], dtype=np.uint64)
+    extra = 0 if resume is None else 1
+    for start in range(first_start - extra, n_starts):
+        if start < first_start:
+            q = resume.tolist()
+        elif start < listed.shape[1]:
+            q = listed[0, start].tolist()
         else:
-            if not isinstance(rng, np.random.Generator):
-                rng = check_rng(rng)  # made only when a random start is needed
-            q = rng.uniform(kin.lo, kin.hi).tolist()
-        frames, tool = _pose_one(kin, q)
-        e = _error_one(tool, target)
-        Jcols = _jac_cols(kin, frames, tool)
-        p2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
-        r2 = e[3] * e[3] + e[4] * e[4] + e[5] * e[5]
-        E = 0.5 * (p2 + r2)
-        lam, nu, E_check = LAMBDA0, 2.0, E
-        it = 0
-        while True:
-            if p2 <= tol_p2 and r2 <= tol_r2:
-                return np.array(q), True, total + it, start + 1
-            if it >= CLOSE_ITER_FACTOR * max_iter or (it >= max_iter and E > E_CLOSE):
+            q = _random_starts(kin, keys, np.array([start]))[0].tolist()
+        for leg in range(2):
+            q, E, conv, it = _lm_leg(kin, target, q, tol2, max_iter)
+            total += it
+            if conv:
+                return np.array(q), True, total, start + 1 - first_start + extra
+            if E < best_E:
+                best_q, best_E = q, E
+            jumped = _jump_one(kin, q) if leg == 0 and kin.any_bounded else None
+            if jumped is None:
                 break
-            if lam > LAMBDA_STUCK:
-                break
-            if it and it % PROGRESS_EVERY == 0:
-                if E > 0.5 * E_check and E > E_CLOSE:
-                    break
-                E_check = E
-            it += 1
-            Je = np.array(Jcols + [e])  # [J e]^T, (n + 1, 6)
-            M = Je.dot(Je.T)  # [[J^T J, J^T e], [e^T J, e^T e]]
-            JtJ, g_arr = M[:n, :n], M[:n, n]
-            h = np.linalg.solve(JtJ + lam * eye, g_arr).tolist()
-            if kin.any_bounded:
-                h = _limit_step_one(kin, q, h, JtJ, g_arr, lam)
-            big = max(map(abs, h))
-            if big > MAX_STEP:
-                h = [hi * (MAX_STEP / big) for hi in h]
-            cand = _project_one(kin, [qi + hi for qi, hi in zip(q, h, strict=True)])
-            frames, tool = _pose_one(kin, cand)
-            ec = _error_one(tool, target)
-            p2c = ec[0] * ec[0] + ec[1] * ec[1] + ec[2] * ec[2]
-            r2c = ec[3] * ec[3] + ec[4] * ec[4] + ec[5] * ec[5]
-            Ec = 0.5 * (p2c + r2c)
-            if Ec < E:
-                pred = 0.0
-                for ci, qi, gi in zip(cand, q, g_arr.tolist(), strict=True):
-                    pred += (ci - qi) * (lam * (ci - qi) + gi)
-                pred *= 0.5
-                rho = (E - Ec) / pred if pred > 0 else 0.0
-                lam *= max(SHRINK_MIN, 1.0 - (2.0 * rho - 1.0) ** 3)
-                nu = 2.0
-                q, e, E, p2, r2 = cand, ec, Ec, p2c, r2c
-                Jcols = _jac_cols(kin, frames, tool)
-            else:
-                lam *= nu
-                nu *= 2.0
-            lam = max(lam, LAMBDA_MIN)
-        total += it
-        if E < best_E:
-            best_q, best_E = q, E
-    return np.array(best_q), False, total, n_starts
+            q = jumped
+    return np.array(best_q), False, total, max(0, n_starts - first_start) + extra
 
 
-def _solve_phased(prep, Tt, q0, rng, tol_pos, tol_rot, max_iter, restarts, parallel):
+def _lm_leg(kin, target, q, tol2, max_iter):
+    """LM from q until converged or spent; returns q, E, converged, iterations.
+
+    For one target numpy's cost per call, not the arithmetic, dominates, so
+    q, e and the step are Python lists, and numpy does only the normal
+    equations: one product ``[J e]^T [J e]`` gives both ``J^T J`` and
+    ``g = J^T e``, then one ``numpy.linalg.solve``.  The Jacobian is built
+    only for accepted steps; a rejected candidate needs just its error.
+    """
+    n = kin.n
+    eye = np.eye(n)
+    frames, tool = _pose_one(kin, q)
+    e = _error_one(tool, target)
+    Jcols = _jac_cols(kin, frames, tool)
+    p2, r2 = _sq3(e, 0), _sq3(e, 3)
+    E = 0.5 * (p2 + r2)
+    lam, nu, E_check = LAMBDA0, 2.0, E
+    it = 0
+    while True:
+        if p2 <= tol2[0] and r2 <= tol2[1]:
+            return q, E, True, it
+        if it >= CLOSE_ITER_FACTOR * max_iter or (it >= max_iter and E > E_CLOSE):
+            break
+        if lam > LAMBDA_STUCK:
+            break
+        if it and it % PROGRESS_EVERY == 0:
+            if E > 0.5 * E_check and E > E_CLOSE:
+                break
+            E_check = E
+        it += 1
+        Je = np.array(Jcols + [e])  # [J e]^T, (n + 1, 6)
+        M = Je.dot(Je.T)  # [[J^T J, J^T e], [e^T J, e^T e]]
+        JtJ, g_arr = M[:n, :n], M[:n, n]
+        h = np.linalg.solve(JtJ + lam * eye, g_arr).tolist()
+        if kin.any_bounded:
+            h = _limit_step_one(kin, q, h, JtJ, g_arr, lam)
+        big = max(map(abs, h))
+        if big > MAX_STEP:
+            h = [hi * (MAX_STEP / big) for hi in h]
+        cand = _project_one(kin, [qi + hi for qi, hi in zip(q, h, strict=True)])
+        frames, tool = _pose_one(kin, cand)
+        ec = _error_one(tool, target)
+        p2c, r2c = _sq3(ec, 0), _sq3(ec, 3)
+        Ec = 0.5 * (p2c + r2c)
+        if Ec < E:
+            pred = 0.0
+            for ci, qi, gi in zip(cand, q, g_arr.tolist(), strict=True):
+                pred += (ci - qi) * (lam * (ci - qi) + gi)
+            pred *= 0.5
+            rho = (E - Ec) / pred if pred > 0 else 0.0
+            lam *= max(SHRINK_MIN, 1.0 - (2.0 * rho - 1.0) ** 3)
+            nu = 2.0
+            q, e, E, p2, r2 = cand, ec, Ec, p2c, r2c
+            Jcols = _jac_cols(kin, frames, tool)
+        else:
+            lam *= nu
+            nu *= 2.0
+        lam = max(lam, LAMBDA_MIN)
+    return q, E, False, it
+
+
+def _sq3(v: list[float], i: int) -> float:
+    """``v[i]^2 + v[i+1]^2 + v[i+2]^2``, on floats."""
+    return v[i] * v[i] + v[i + 1] * v[i + 1] + v[i + 2] * v[i + 2]
+
+
+def _solve_phased(prep, Tt, q0, keys, tol_pos, tol_rot, max_iter, restarts, parallel):
     """Cheap first starts for all targets, then many starts side by side.
 
     Most targets are solved by one of their first starts.  The rest would run
     their restarts one after another in a nearly empty batch, where each
     iteration costs as much as in a full one; so the second phase runs
     :data:`TAIL_PARALLEL` starts at a time per target, and the last
-    :data:`TAIL_ROWS` or so targets finish in the one-target solver, each
-    continuing from where the batch left it.
+    :data:`TAIL_ROWS` or so targets finish in the one-target solver.  Each
+    phase goes on down the same start list, first continuing from where the
+    previous phase left the target.
     """
     first = min(restarts, FIRST_PHASE_STARTS - 1)
     q, E, done, iters, used = _solve(
-        prep, Tt, q0, rng, tol_pos, tol_rot, min(max_iter, FIRST_PHASE_ITER), first,
+        prep, Tt, q0, keys, tol_pos, tol_rot, min(max_iter, FIRST_PHASE_ITER), first,
         parallel, stop_below=TAIL_ROWS,
     )  # fmt: skip
     left = np.flatnonzero(~done)
@@ -374,20 +457,21 @@ def _solve_phased(prep, Tt, q0, rng, tol_pos, tol_rot, max_iter, restarts, paral
         p2 = int(np.clip(TAIL_BATCH_ROWS // len(left), 1, TAIL_PARALLEL))
         p2 = max(p2, parallel)
         q2, E2, d2, i2, u2 = _solve(
-            prep, Tt[left], q[left], rng, tol_pos, tol_rot, max_iter,
-            restarts - first, p2, stop_below=TAIL_ROWS,
+            prep, Tt[left], None if q0 is None else q0[left], keys[left], tol_pos,
+            tol_rot, max_iter, restarts, p2, first_start=first,
+            stop_below=TAIL_ROWS, resume=q[left],
         )  # fmt: skip
         better = d2 | (E2 < E[left])
         q[left[better]] = q2[better]
         done[left] = d2
         iters[left] += i2
-        used[left] += u2
+        used[left] = np.maximum(used[left], u2)
         left = left[~d2]
     for i in left:
-        budget = max(0, restarts - int(used[i]))
         qi, ok, it, starts = _solve_one(
-            prep, Tt[i], q[i], rng, tol_pos, tol_rot, max_iter, budget
-        )
+            prep, Tt[i], None if q0 is None else q0[i], keys[i], tol_pos, tol_rot,
+            max_iter, restarts, first_start=int(used[i]), resume=q[i],
+        )  # fmt: skip
         q[i], done[i] = qi, ok
         iters[i] += it
         used[i] += starts

@@ -8,9 +8,18 @@ margin to the joint limits (:func:`_by_margin`); the reach bound
 (:func:`reach_bound`, public through ``sandbox.ik.numerical``); and the
 arm's arrays as the compiled kernel takes them.
 
+Also owns the one list of starts every solver path tries, in order
+(:func:`_listed_starts`, then :func:`_random_starts`): q0 if given, the
+nearest table entries, then random configurations within the limits.  The
+random ones are a pure function of a per-target key and the start's index
+(a counter-based generator, :func:`_random_starts`), so the one-target,
+batch and compiled paths try the same starts, and the key comes from the
+target itself when the caller gives no ``rng`` (:func:`_start_keys`): the
+same call gives the same answer (``docs/conventions.md``, "Randomness and
+reproducibility").
+
 Does not own the iteration that runs from those starts
-(``sandbox.ik._lm_numpy``, ``sandbox.ik._lm_numba``) nor the random starts,
-which come from the caller's generator.
+(``sandbox.ik._lm_numpy``, ``sandbox.ik._lm_numba``).
 """
 
 from __future__ import annotations
@@ -23,8 +32,9 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial import cKDTree
 
+from sandbox._checks import check_rng
 from sandbox.dh import DHRobot
-from sandbox.ik._lm_kernels import _fk_jac, _Kin, _kin
+from sandbox.ik._lm_kernels import _fk_jac, _Kin, _kin, _project
 
 #: Number of (q, pose) samples in the per-arm seed table.
 SEED_TABLE_SIZE = 8192
@@ -137,3 +147,89 @@ def _by_margin(kin: _Kin, near: npt.NDArray[np.float64]) -> npt.NDArray[np.float
     margin = np.where(kin.bounded, margin, 0.5).min(axis=2)
     order = np.argsort(-margin, axis=1, kind="stable")
     return np.take_along_axis(near, order[:, :, None], axis=1)
+
+
+# -- the start list -------------------------------------------------------------
+def _listed_starts(
+    prep: _Prepared,
+    Tt: npt.NDArray[np.float64],
+    q0: npt.NDArray[np.float64] | None,
+    n_starts: int,
+) -> npt.NDArray[np.float64]:
+    """The first starts of each target, (m, k, n) with k <= ``n_starts``.
+
+    ``q0`` (m, n) if given (projected into the limits), then the
+    :data:`NEAREST_SEEDS` table entries nearest to each target's pose,
+    ordered by their margin to the limits (:func:`_by_margin`).  Every
+    solver path starts from these, in this order, then from
+    :func:`_random_starts`.
+    """
+    kin = prep.kin
+    m = Tt.shape[0]
+    k_near = min(NEAREST_SEEDS, n_starts)
+    _, idx = prep.tree.query(
+        _features(Tt, max(prep.reach, 1e-3)), k=k_near, eps=SEED_QUERY_EPS
+    )
+    near = _by_margin(kin, prep.seed_q[np.asarray(idx).reshape(m, k_near)])
+    if q0 is not None:
+        near = np.concatenate([_project(kin, q0)[:, None, :], near], axis=1)
+    return near[:, :n_starts]
+
+
+# splitmix64 (Steele, Lea & Flood, "Fast splittable pseudorandom number
+# generators", OOPSLA 2014): a bijective 64-bit mixer, here a counter-based
+# generator that numpy evaluates on whole arrays.
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
+_MIX2 = np.uint64(0x94D049BB133111EB)
+
+
+def _mix(x: npt.NDArray[np.uint64]) -> npt.NDArray[np.uint64]:
+    """The splitmix64 finalizer on a uint64 array (wrapping arithmetic)."""
+    x = (x ^ (x >> np.uint64(30))) * _MIX1
+    x = (x ^ (x >> np.uint64(27))) * _MIX2
+    return x ^ (x >> np.uint64(31))
+
+
+def _start_keys(
+    Tt: npt.NDArray[np.float64],
+    q0: npt.NDArray[np.float64] | None,
+    rng: np.random.Generator | int | None,
+) -> npt.NDArray[np.uint64]:
+    """One 64-bit key per target (m,): its random starts follow from it.
+
+    With ``rng`` None the key is a hash of the target's bytes (and of q0's),
+    so a target's answer depends only on the call's arguments, and a batch
+    row gets the key the one-target call would.  With a seed or a Generator,
+    the keys are drawn from it, one per target in order.
+    """
+    m = Tt.shape[0]
+    if rng is not None:
+        gen = check_rng(rng)
+        return gen.integers(0, 2**64, size=m, dtype=np.uint64, endpoint=False)
+    words = np.ascontiguousarray(Tt[:, :3, :] + 0.0).reshape(m, 12)  # -0.0 -> 0.0
+    if q0 is not None:
+        words = np.concatenate([words, np.asarray(q0, dtype=np.float64) + 0.0], axis=1)
+    key = np.zeros(m, dtype=np.uint64)
+    for col in np.ascontiguousarray(words).view(np.uint64).T:
+        key = _mix(key ^ col) + _GOLDEN
+    return key
+
+
+def _random_starts(
+    kin: _Kin, keys: npt.NDArray[np.uint64], k: npt.NDArray[np.int64]
+) -> npt.NDArray[np.float64]:
+    """Start number ``k`` (r,) of the targets with ``keys`` (r,): q (r, n).
+
+    Uniform within the limits; joint j's value is
+    ``lo + (hi - lo) * u`` with ``u`` the top 53 bits of
+    ``mix(key + golden * (k n + j + 1))``, so any start of any target can be
+    drawn on its own, in any order, by every path.
+    """
+    n = kin.n
+    count = np.asarray(k, dtype=np.uint64)[:, None] * np.uint64(n) + np.arange(
+        1, n + 1, dtype=np.uint64
+    )
+    bits = _mix(np.asarray(keys, dtype=np.uint64)[:, None] + _GOLDEN * count)
+    u = (bits >> np.uint64(11)).astype(np.float64) * (1.0 / 2**53)
+    return kin.lo + (kin.hi - kin.lo) * u

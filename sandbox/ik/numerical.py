@@ -65,12 +65,13 @@ import time
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_pose, check_q, check_rng, check_robot
+from sandbox._checks import check_pose, check_q, check_robot
 from sandbox.dh import DHLink, DHRobot
 from sandbox.errors import SandboxError
+from sandbox.ik._lm_kernels import AT_LIMIT_ATOL
 from sandbox.ik._lm_numba import _nb_kernel, _solve_compiled
 from sandbox.ik._lm_numpy import _solve_one, _solve_phased
-from sandbox.ik._lm_seeds import _prepare, _Prepared, reach_bound
+from sandbox.ik._lm_seeds import _prepare, _Prepared, _start_keys, reach_bound
 from sandbox.ik._naive import NewtonHistory, pinv_newton_steps, position_only_slsqp
 from sandbox.ik.result import IKResult
 from sandbox.spatial import distance, pose_error
@@ -101,34 +102,26 @@ def _reason(
     tol_rot: float,
     starts: int,
 ) -> str:
-    """A human reason for a failure (empty on success)."""
+    """A human reason for a failure (empty on success).
+
+    The target was not shown to be outside the workspace (that reason comes
+    from the reach bound, :func:`_result`), so the reason says what was
+    tried and where the best attempt ended, naming the joints it held at a
+    limit (a hint that the target needs them there, or beyond).
+    """
     if pos_err <= tol_pos and rot_err <= tol_rot:
         return ""
-    at_limit = np.flatnonzero(
-        np.isclose(q, prep.kin.lo, rtol=0, atol=1e-9)
-        | np.isclose(q, prep.kin.hi, rtol=0, atol=1e-9)
-    )
-    limits = (
-        "; joints " + ", ".join(str(int(i) + 1) for i in at_limit) + " at their limits"
-        if len(at_limit)
-        else ""
-    )
+    held = []
+    for j in range(len(q)):
+        for side, bound in (("lower", prep.kin.lo[j]), ("upper", prep.kin.hi[j])):
+            if abs(q[j] - bound) <= AT_LIMIT_ATOL:
+                held.append(f"q{j + 1} at its {side} limit {bound:.4g}")
+    limits = "; " + ", ".join(held) if held else ""
     return (
         f"no solution within {tol_pos:.0e} m / {tol_rot:.0e} rad after {starts} "
-        f"starts (best: {pos_err:.3g} m, {rot_err:.3g} rad{limits}); the target "
-        "may be outside the workspace or need joints beyond their limits"
+        f"starts (best: {pos_err:.3g} m, {rot_err:.3g} rad{limits}); not shown "
+        "to be outside the workspace: more restarts= or another rng= may find it"
     )
-
-
-def _rng_spec(
-    rng: np.random.Generator | int | None,
-) -> np.random.Generator | int | None:
-    """Validate ``rng`` now; build a Generator from a seed only when needed."""
-    if rng is None or isinstance(rng, np.random.Generator):
-        return rng
-    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
-        return rng
-    return check_rng(rng)  # raises the standard message
 
 
 def _check_settings(tol_pos: float, tol_rot: float, max_iter: int, restarts: int):
@@ -206,11 +199,11 @@ def numeric_batch(
         )
     m = T.shape[0]
     prep = _prepare(robot)
-    rng = check_rng(rng)
     q0_arr = None
     if q0 is not None:
         q0_arr = check_q(robot, q0, name="q0")
         q0_arr = np.broadcast_to(q0_arr, (m, robot.n)).copy()
+    keys = _start_keys(T, q0_arr, rng)
     # targets beyond the reach bound fail at once
     dist = distance(T[:, :3, 3], prep.base_origin)
     far = dist > prep.reach + tol_pos
@@ -227,7 +220,7 @@ def numeric_batch(
             prep,
             T[near],
             None if q0_arr is None else q0_arr[near],
-            rng,
+            keys[near],
             tol_pos,
             tol_rot,
             max_iter,
@@ -238,7 +231,7 @@ def numeric_batch(
             prep,
             T[near],
             None if q0_arr is None else q0_arr[near],
-            rng,
+            keys[near],
             tol_pos,
             tol_rot,
             max_iter,
@@ -372,6 +365,7 @@ def numeric(
             )
     _check_settings(tol_pos, tol_rot, max_iter, restarts)
     prep = _prepare(robot)
+    key = _start_keys(T[None], None if q0 is None else q0[None], rng)
     dist = float(distance(T[:3, 3], prep.base_origin))
     far = dist > prep.reach + tol_pos
     if far:
@@ -381,12 +375,12 @@ def numeric(
         if kernel is not None:
             Q, _, it_, st_ = _solve_compiled(
                 kernel, prep, T[None], None if q0 is None else q0[None],
-                _rng_spec(rng), tol_pos, tol_rot, max_iter, restarts,
+                key, tol_pos, tol_rot, max_iter, restarts,
             )  # fmt: skip
             q, iters, starts = Q[0], int(it_[0]), int(st_[0])
         else:
             q, _, iters, starts = _solve_one(
-                prep, T, q0, _rng_spec(rng), tol_pos, tol_rot, max_iter, restarts
+                prep, T, q0, key[0], tol_pos, tol_rot, max_iter, restarts
             )
     q = _tidy(robot, prep, q[None], None if q0 is None else q0[None])[0]
     pos, rot = pose_error(robot.fkine(q), T)
