@@ -129,13 +129,24 @@ def check_pose(
     return arr
 
 
+#: The seed a function that draws random numbers uses when no ``rng`` is
+#: given: the same call gives the same numbers, in any process
+#: (docs/conventions.md, "Randomness and reproducibility").
+DEFAULT_SEED = 0
+
+
 def check_rng(rng: np.random.Generator | int | None) -> np.random.Generator:
-    """Return a ``numpy.random.Generator`` from a generator, a seed or None."""
+    """Return a ``numpy.random.Generator`` from a generator, a seed or None.
+
+    None means :data:`DEFAULT_SEED`, never fresh entropy: a function's
+    result depends only on its arguments.  A Generator is used as it is
+    (its state advances); a seed starts a new one.
+    """
     if isinstance(rng, np.random.Generator):
         return rng
-    if rng is None or (
-        isinstance(rng, (int, np.integer)) and not isinstance(rng, bool)
-    ):
+    if rng is None:
+        return np.random.default_rng(DEFAULT_SEED)
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
         return np.random.default_rng(rng)
     raise SandboxError(
         f"rng must be a numpy Generator, an int seed or None, got {rng!r}"

@@ -214,7 +214,12 @@ def invert_pose(T: npt.ArrayLike) -> npt.NDArray[np.float64]:
 def random_rotation(
     rng: np.random.Generator | int | None = None, size: int | None = None
 ) -> npt.NDArray[np.float64]:
-    """Uniformly distributed rotation matrices, shape (3, 3) or (size, 3, 3)."""
+    """Uniformly distributed rotation matrices, shape (3, 3) or (size, 3, 3).
+
+    ``rng`` is a Generator, a seed, or None for a fixed default seed: the
+    same call gives the same rotations in any process (docs/conventions.md,
+    "Randomness and reproducibility").
+    """
     return Rotation.random(size, random_state=check_rng(rng)).as_matrix()
 
 

@@ -160,7 +160,9 @@ def fk_vs_bullet(
     samples : int
         Number of random configurations inside ``robot.qlim``.
     rng : Generator, int or None
-        Random source or seed.
+        Random source or seed; None means a fixed default seed, so the same
+        call samples the same configurations (docs/conventions.md,
+        "Randomness and reproducibility").
     exact : bool
         True: COM fields 0/1 (``"bullet-exact"``); False: the single-precision
         link-frame fields 4/5 (``"bullet-f32"``).
@@ -369,7 +371,9 @@ def compare_vendor(
         Random configurations used for the spread (the offsets are estimated
         on as many separate small motions).
     rng : Generator, int or None
-        Random source or seed.
+        Random source or seed; None means a fixed default seed, so the same
+        call samples the same configurations (docs/conventions.md,
+        "Randomness and reproducibility").
     exact : bool
         Read PyBullet's exact COM fields with the inertial frame removed
         (True) or the single-precision link-frame fields (False, default: the
@@ -573,7 +577,9 @@ def ik_methods(
     samples : int
         Number of targets N.
     rng : Generator, int or None
-        Seeds the targets and the numeric restarts.
+        Seeds the targets and the numeric restarts; None means a fixed
+        default seed (docs/conventions.md, "Randomness and
+        reproducibility").
     tol_pos, tol_rot : float
         Success tolerances [m], [rad].  REFERENCE.md measured PyBullet at
         1e-6; the sandbox's own default is 1e-10.

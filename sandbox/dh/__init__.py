@@ -562,6 +562,16 @@ def random_q(
 ) -> npt.NDArray[np.float64]:
     """Joint vectors drawn uniformly within the joint limits.
 
+    Parameters
+    ----------
+    robot : DHRobot
+    rng : Generator, int or None
+        Random source or seed; None means a fixed default seed, so
+        ``random_q(robot)`` gives the same vector every time, in any process
+        (docs/conventions.md, "Randomness and reproducibility").  Pass a
+        Generator to draw a fresh vector on each call.
+    size : int or tuple of int, optional
+
     Returns
     -------
     q : ndarray, shape (n,) when ``size`` is None, else ``size + (n,)``.

@@ -38,7 +38,12 @@ from sandbox.ik._lm_kernels import (
     _project_one,
     _spd_solve_cols,
 )
-from sandbox.ik._lm_seeds import _listed_starts, _Prepared, _random_starts
+from sandbox.ik._lm_seeds import (
+    _listed_starts,
+    _Prepared,
+    _random_start_one,
+    _random_starts,
+)
 
 #: Starting damping [m^2, i.e. units of J^T J] of every start.
 LAMBDA0 = 1e-3
@@ -346,7 +351,6 @@ def _solve_one(
     best_q = (listed[0, 0] if resume is None else resume).tolist()
     best_E = math.inf
     total = 0
-    keys = np.array([key], dtype=np.uint64)
     extra = 0 if resume is None else 1
     for start in range(first_start - extra, n_starts):
         if start < first_start:
@@ -354,7 +358,7 @@ def _solve_one(
         elif start < listed.shape[1]:
             q = listed[0, start].tolist()
         else:
-            q = _random_starts(kin, keys, np.array([start]))[0].tolist()
+            q = _random_start_one(kin, int(key), start)
         for leg in range(2):
             q, E, conv, it = _lm_leg(kin, target, q, tol2, max_iter)
             total += it

@@ -177,11 +177,19 @@ def _listed_starts(
 
 
 # splitmix64 (Steele, Lea & Flood, "Fast splittable pseudorandom number
-# generators", OOPSLA 2014): a bijective 64-bit mixer, here a counter-based
-# generator that numpy evaluates on whole arrays.
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
-_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
-_MIX2 = np.uint64(0x94D049BB133111EB)
+# generators", OOPSLA 2014): a bijective 64-bit mixer, used here as a
+# counter-based generator.  numpy evaluates it on whole arrays, Python ints
+# for one target (numpy's cost per call would dominate); a test checks that
+# both give the same bits.
+_GOLDEN_INT = 0x9E3779B97F4A7C15
+_MIX_INTS = (0xBF58476D1CE4E5B9, 0x94D049BB133111EB)
+_MASK = (1 << 64) - 1
+_GOLDEN = np.uint64(_GOLDEN_INT)
+_MIX1, _MIX2 = np.uint64(_MIX_INTS[0]), np.uint64(_MIX_INTS[1])
+#: Up to this many targets, keys are hashed on Python ints.
+_INT_HASH_ROWS = 8
+#: Odd 64-bit weights of the words hashed into a key (target, then q0).
+_HASH_INTS = tuple(((_GOLDEN_INT * (2 * j + 1)) & _MASK) | 1 for j in range(64))
 
 
 def _mix(x: npt.NDArray[np.uint64]) -> npt.NDArray[np.uint64]:
@@ -191,6 +199,13 @@ def _mix(x: npt.NDArray[np.uint64]) -> npt.NDArray[np.uint64]:
     return x ^ (x >> np.uint64(31))
 
 
+def _mix_int(x: int) -> int:
+    """:func:`_mix` on one Python int."""
+    x = ((x ^ (x >> 30)) * _MIX_INTS[0]) & _MASK
+    x = ((x ^ (x >> 27)) * _MIX_INTS[1]) & _MASK
+    return x ^ (x >> 31)
+
+
 def _start_keys(
     Tt: npt.NDArray[np.float64],
     q0: npt.NDArray[np.float64] | None,
@@ -198,22 +213,40 @@ def _start_keys(
 ) -> npt.NDArray[np.uint64]:
     """One 64-bit key per target (m,): its random starts follow from it.
 
-    With ``rng`` None the key is a hash of the target's bytes (and of q0's),
-    so a target's answer depends only on the call's arguments, and a batch
-    row gets the key the one-target call would.  With a seed or a Generator,
-    the keys are drawn from it, one per target in order.
+    With ``rng`` None the key is a hash of the target's bytes (and of q0's):
+    ``mix(sum_j c_j w_j mod 2^64)`` over its 64-bit words, so a
+    target's answer depends only on the call's arguments, and a batch row
+    gets the key the one-target call would.  With a seed, key i is
+    ``mix(seed + golden (i + 1))``; with a Generator, keys are drawn from
+    it, one per target in order.
     """
     m = Tt.shape[0]
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool) and rng >= 0:
+        # a seed: key i is mix(seed + golden (i + 1)), no Generator needed
+        seed = int(rng) & _MASK
+        if m <= _INT_HASH_ROWS:
+            keys = [_mix_int((seed + _GOLDEN_INT * (i + 1)) & _MASK) for i in range(m)]
+            return np.array(keys, dtype=np.uint64)
+        return _mix(np.uint64(seed) + _GOLDEN * np.arange(1, m + 1, dtype=np.uint64))
     if rng is not None:
-        gen = check_rng(rng)
+        gen = check_rng(rng)  # a Generator, or the standard error
         return gen.integers(0, 2**64, size=m, dtype=np.uint64, endpoint=False)
-    words = np.ascontiguousarray(Tt[:, :3, :] + 0.0).reshape(m, 12)  # -0.0 -> 0.0
+    words = (Tt[:, :3, :] + 0.0).reshape(m, 12)  # + 0.0: -0.0 hashes as 0.0
     if q0 is not None:
         words = np.concatenate([words, np.asarray(q0, dtype=np.float64) + 0.0], axis=1)
-    key = np.zeros(m, dtype=np.uint64)
-    for col in np.ascontiguousarray(words).view(np.uint64).T:
-        key = _mix(key ^ col) + _GOLDEN
-    return key
+    bits = np.ascontiguousarray(words).view(np.uint64)
+    if m <= _INT_HASH_ROWS:
+        return np.array(
+            [
+                _mix_int(
+                    sum(w * c for w, c in zip(row, _HASH_INTS, strict=False)) & _MASK
+                )
+                for row in bits.tolist()
+            ],
+            dtype=np.uint64,
+        )
+    weights = np.array(_HASH_INTS[: bits.shape[1]], dtype=np.uint64)
+    return _mix((bits * weights).sum(axis=1, dtype=np.uint64))
 
 
 def _random_starts(
@@ -233,3 +266,13 @@ def _random_starts(
     bits = _mix(np.asarray(keys, dtype=np.uint64)[:, None] + _GOLDEN * count)
     u = (bits >> np.uint64(11)).astype(np.float64) * (1.0 / 2**53)
     return kin.lo + (kin.hi - kin.lo) * u
+
+
+def _random_start_one(kin: _Kin, key: int, k: int) -> list[float]:
+    """:func:`_random_starts` for one target and start, on Python ints."""
+    n = kin.n
+    out = []
+    for j, (lo, hi) in enumerate(zip(kin.lo_list, kin.hi_list, strict=True)):
+        bits = _mix_int((key + _GOLDEN_INT * (k * n + j + 1)) & _MASK)
+        out.append(lo + (hi - lo) * ((bits >> 11) * (1.0 / 2**53)))
+    return out

@@ -164,7 +164,12 @@ def numeric_batch(
     q0 : array_like, shape (n,) or (m, n), optional
         Current configuration(s), tried first (rad, m).
     rng : Generator, int or None
-        Source of the random restarts.
+        Source of the random restarts.  None (the default): each target's
+        restarts follow from a hash of its bytes (and of q0's), so a row's
+        answer depends only on that target, not on the other rows, on
+        earlier calls or on the process (docs/conventions.md, "Randomness
+        and reproducibility").  A seed or Generator gives one key per row,
+        in order.
     tol_pos, tol_rot : float
         Success tolerances [m] and [rad] on the position distance and the
         rotation angle.
@@ -180,6 +185,19 @@ def numeric_batch(
     Returns
     -------
     results : list of IKResult, length m
+
+    Notes
+    -----
+    Every row tries the start list that :func:`numeric` tries for that
+    target.  With ``rng=None`` and the compiled kernel, which runs the
+    starts of each target one after another as :func:`numeric` does, row i
+    is bit-for-bit ``numeric(robot, T[i], q0[i])``.  The numpy path runs
+    the first starts of all rows with a shorter iteration budget and the
+    rest several side by side (one numpy call per iteration serves every
+    row), so a row may be solved from a later start of the same list and
+    land on another of the arm's solutions; it is still the same for the
+    same call.  With a seed, row i uses the seed's i-th key, so only row 0
+    matches ``numeric(..., rng=seed)``.
 
     Examples
     --------
@@ -317,7 +335,11 @@ def numeric(
         Current configuration (rad, m), tried as the first start, so that the
         answer tends to be the solution nearest to it.
     rng : Generator, int or None
-        Source of the random restarts (seed it for reproducible answers).
+        Source of the random restarts.  None (the default): they follow
+        from a hash of the target's bytes (and of q0's), so the same call
+        gives bit-identical ``q``, ``success`` and ``iterations`` every time,
+        in any process (docs/conventions.md, "Randomness and
+        reproducibility"); pass a seed or Generator for other restarts.
     tol_pos, tol_rot : float
         Success tolerances: position distance [m] and rotation angle [rad].
     max_iter : int
