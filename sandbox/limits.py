@@ -475,10 +475,11 @@ def reach_bound(robot: DHRobot) -> float:
     -------
     float
         ``|t_tool| + sum_i sqrt(a_i^2 + d_i^2)`` [m], with ``d_i`` at the
-        limit farthest from 0 (``max(|lo + d|, |hi + d|)``) for a prismatic
-        joint: for every ``q`` within the limits,
-        ``|p(q) - p_base| <= reach_bound(robot)`` where ``p(q) =
-        fkine(q)[:3, 3]`` and ``p_base = robot.base[:3, 3]``.  Every frame
+        limit farthest from 0 (``max(|s lo + d|, |s hi + d|)``, ``s = -1``
+        for a flipped joint, else 1) for a prismatic joint: for every
+        ``q`` within the limits, ``|p(q) - p_base| <= reach_bound(robot)``
+        where ``p(q) = fkine(q)[:3, 3]`` and ``p_base = robot.base[:3, 3]``.
+        Every frame
         of ``fkine_all`` lies within it too.
 
     Notes
@@ -507,6 +508,9 @@ def reach_bound(robot: DHRobot) -> float:
     """
     total = float(np.linalg.norm(robot.tool[:3, 3]))
     for link, (lo, hi) in zip(robot.links, robot.qlim, strict=True):
-        d = max(abs(lo + link.d), abs(hi + link.d)) if link.is_prismatic else link.d
+        if link.is_prismatic:  # d = sign q + d_i, sign -1 for a flipped joint
+            d = max(abs(link.sign * lo + link.d), abs(link.sign * hi + link.d))
+        else:
+            d = link.d
         total += math.hypot(link.a, d)
     return total

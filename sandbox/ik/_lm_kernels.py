@@ -33,6 +33,7 @@ from sandbox.dh._chain import (
     link_constants,
     tool_single,
 )
+from sandbox.limits import shift_into_range, shift_row_into_range
 
 #: From this many rows on, :func:`_spd_solve` uses its vectorized Cholesky.
 SPD_VECTOR_ROWS = 500
@@ -75,6 +76,7 @@ class _Kin:
     hi_list: tuple[float, ...]
     mid_list: tuple[float, ...]
     bounded_list: tuple[bool, ...]
+    bounds_list: tuple[tuple[float, float], ...]  # (lo, hi) of every joint
     # column shapes (n, 1), (4, 3, 1), (n, 2, 1, 1) for the (., m) batch path
     theta_col: npt.NDArray[np.float64]
     lo_col: npt.NDArray[np.float64]
@@ -117,6 +119,7 @@ def _kin(robot: DHRobot) -> _Kin:
         hi_list=tuple(qlim[:, 1].tolist()),
         mid_list=tuple(qlim.mean(axis=1).tolist()),
         bounded_list=tuple(bool(v) for v in bounded),
+        bounds_list=tuple((float(lo), float(hi)) for lo, hi in qlim),
         theta_col=np.array(theta, dtype=float)[:, None],
         lo_col=qlim[:, :1].copy(),
         hi_col=qlim[:, 1:].copy(),
@@ -300,12 +303,15 @@ def _spd_solve(
 
 
 def _project(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """Into the limits: a 2*pi-equivalent for revolute joints, else clipped."""
+    """Into the limits, q (m, n): a revolute joint outside moves to its
+    2*pi-equivalent inside (:func:`sandbox.limits.shift_into_range`), else
+    every joint is clipped."""
     outside = (q < kin.lo) | (q > kin.hi)
     if not outside.any():
         return q
-    wrapped = kin.mid + np.remainder(q - kin.mid + math.pi, 2 * math.pi) - math.pi
-    q = np.where(outside & kin.revolute, wrapped, q)
+    if kin.revolute.any():
+        shifted, _ = shift_into_range(q, kin.lo, kin.hi)
+        q = np.where(kin.revolute, shifted, q)
     return np.clip(q, kin.lo, kin.hi)
 
 
@@ -468,9 +474,7 @@ def _project_cols(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float
     outside = (q < kin.lo_col) | (q > kin.hi_col)
     if not outside.any():
         return q
-    wrapped = kin.mid_col + np.remainder(q - kin.mid_col + math.pi, 2 * math.pi)
-    q = np.where(outside & kin.revolute_col, wrapped - math.pi, q)
-    return np.clip(q, kin.lo_col, kin.hi_col)
+    return _project(kin, q.T).T
 
 
 # -- one configuration: the same kernels in Python floats ----------------------
@@ -543,16 +547,16 @@ def _error_one(tool: list[float], target: list[float]) -> list[float]:
 
 
 def _project_one(kin: _Kin, q: list[float]) -> list[float]:
-    """:func:`_project` for one configuration, on floats."""
-    out = []
-    for v, lo, hi, mid, revolute in zip(
-        q, kin.lo_list, kin.hi_list, kin.mid_list, kin.revolute_list, strict=True
+    """:func:`_project` for one configuration, on floats
+    (:func:`sandbox.limits.shift_row_into_range`, the same operations)."""
+    out = list(q)
+    for j, (v, lo, hi, revolute) in enumerate(
+        zip(q, kin.lo_list, kin.hi_list, kin.revolute_list, strict=True)
     ):
         if v < lo or v > hi:
             if revolute:
-                v = mid + (v - mid + math.pi) % (2 * math.pi) - math.pi
-            v = min(max(v, lo), hi)
-        out.append(v)
+                shift_row_into_range(out, (j,), kin.bounds_list)
+            out[j] = min(max(out[j], lo), hi)
     return out
 
 

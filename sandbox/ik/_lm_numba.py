@@ -35,6 +35,7 @@ from sandbox.ik._lm_numpy import (
     SHRINK_MIN,
 )
 from sandbox.ik._lm_seeds import _listed_starts, _random_starts
+from sandbox.limits import LIMIT_ATOL
 
 _nb_eval = None  # the compiled _nb_eval_py, set by _nb_kernel()
 _nb_leg = None  # the compiled _nb_leg_py, set by _nb_kernel()
@@ -154,6 +155,7 @@ def _nb_leg_py(q, Tt, theta, d, prismatic, sign, a, ca, sa, twist, zoff, base,
         params[0], params[1], params[2], params[3], params[4], params[5],
     )  # fmt: skip
     progress_every, close_factor = int(params[6]), int(params[7])
+    limit_atol = params[9]
     n = q.shape[0]
     two_pi = 2.0 * np.pi
     J, Jc, H, L = ws[0, :6, :n], ws[1, :6, :n], ws[2, :n, :n], ws[3, :n, :n]
@@ -243,11 +245,17 @@ def _nb_leg_py(q, Tt, theta, d, prismatic, sign, a, ca, sa, twist, zoff, base,
         if big > max_step:
             for i in range(n):
                 h[i] *= max_step / big
-        for i in range(n):
+        for i in range(n):  # limits.shift_row_into_range, then clipped
             v = q[i] + h[i]
             if v < lo[i] or v > hi[i]:
                 if not prismatic[i]:
-                    v = mid[i] + ((v - mid[i] + np.pi) % two_pi) - np.pi
+                    x = v
+                    if x < lo[i] - limit_atol:
+                        x += two_pi * np.ceil((lo[i] - x) / two_pi)
+                    elif x > hi[i] + limit_atol:
+                        x -= two_pi * np.ceil((x - hi[i]) / two_pi)
+                    if lo[i] - limit_atol <= x <= hi[i] + limit_atol:
+                        v = x
                 v = min(max(v, lo[i]), hi[i])
             cand[i] = v
         Ec, p2c, r2c = _nb_eval(cand, theta, d, prismatic, sign, a, ca, sa,
@@ -362,7 +370,8 @@ def _nb_run(kernel, prep, Tt, seeds, n_seeds, tol_pos, tol_rot, max_iter):
 #: Solver constants in the order the compiled kernel reads them.
 _NB_PARAMS = np.array(
     [LAMBDA0, LAMBDA_MIN, LAMBDA_STUCK, MAX_STEP, E_CLOSE, SHRINK_MIN,
-     PROGRESS_EVERY, CLOSE_ITER_FACTOR, AT_LIMIT_ATOL], dtype=np.float64,
+     PROGRESS_EVERY, CLOSE_ITER_FACTOR, AT_LIMIT_ATOL, LIMIT_ATOL],
+    dtype=np.float64,
 )  # fmt: skip
 _NB_PARAMS.setflags(write=False)
 

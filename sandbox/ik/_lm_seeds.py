@@ -5,7 +5,8 @@ kinematics constants, a table of random configurations and a k-d tree over
 their poses (position and weighted rotation, :func:`_features`), from which
 the first starts of every target are the nearest entries, ordered by their
 margin to the joint limits (:func:`_by_margin`); the reach bound
-(:func:`reach_bound`, public through ``sandbox.ik.numerical``); and the
+(:func:`sandbox.limits.reach_bound`, also public as
+``sandbox.ik.numerical.reach_bound``); and the
 arm's arrays as the compiled kernel takes them.
 
 Also owns the one list of starts every solver path tries, in order
@@ -25,7 +26,6 @@ Does not own the iteration that runs from those starts
 from __future__ import annotations
 
 import functools
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,6 +35,7 @@ from scipy.spatial import cKDTree
 from sandbox._checks import check_rng
 from sandbox.dh import DHRobot
 from sandbox.ik._lm_kernels import _fk_jac, _Kin, _kin, _project
+from sandbox.limits import reach_bound
 
 #: Number of (q, pose) samples in the per-arm seed table.
 SEED_TABLE_SIZE = 8192
@@ -109,29 +110,6 @@ def _prepare_key(key: tuple) -> _Prepared:
 
 def _prepare(robot: DHRobot) -> _Prepared:
     return _prepare_key(_robot_key(robot))
-
-
-def reach_bound(robot: DHRobot) -> float:
-    """An upper bound [m] on the distance of the tool point from the base.
-
-    The sum of the translations of every link transform (``sqrt(a^2 + d^2)``,
-    with ``d`` at its farthest joint limit for a prismatic joint) plus the
-    tool offset: the triangle inequality along the chain.
-
-    Examples
-    --------
-    >>> import sandbox
-    >>> round(reach_bound(sandbox.load_robot("ur5")), 4)
-    1.1925
-    """
-    total = float(np.linalg.norm(robot.tool[:3, 3]))
-    for link, (lo, hi) in zip(robot.links, robot.qlim, strict=True):
-        if link.is_prismatic:  # d at the farther limit (-q + d if flipped)
-            d = max(abs(link.sign * lo + link.d), abs(link.sign * hi + link.d))
-        else:
-            d = link.d
-        total += math.hypot(link.a, d)
-    return total
 
 
 def _by_margin(kin: _Kin, near: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:

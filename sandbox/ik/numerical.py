@@ -71,9 +71,10 @@ from sandbox.errors import SandboxError
 from sandbox.ik._lm_kernels import AT_LIMIT_ATOL
 from sandbox.ik._lm_numba import _nb_kernel, _solve_compiled
 from sandbox.ik._lm_numpy import _solve_one, _solve_phased
-from sandbox.ik._lm_seeds import _prepare, _Prepared, _start_keys, reach_bound
+from sandbox.ik._lm_seeds import _prepare, _Prepared, _start_keys
 from sandbox.ik._naive import NewtonHistory, pinv_newton_steps, position_only_slsqp
 from sandbox.ik.result import IKResult
+from sandbox.limits import nearest_equivalent, reach_bound
 from sandbox.spatial import distance, pose_error
 
 __all__ = [
@@ -278,21 +279,15 @@ def numeric_batch(
 
 def _tidy(robot, prep, q, q0):
     """The 2*pi-equivalent (within limits) of each answer nearest q0, else the
-    middle of the limits: the same pose, joint values people recognise."""
+    middle of the limits: the same pose, joint values people recognise
+    (:func:`sandbox.limits.nearest_equivalent`, clipped onto the limits it
+    admits within their tolerance)."""
     kin = prep.kin
     if not np.any(kin.wraps):
         return q
     ref = kin.mid if q0 is None else q0
-    best = q.copy()
-    best_dist = np.where(kin.wraps, np.abs(q - ref), np.inf)
-    turns = np.round((ref - q) / (2 * math.pi))
-    for dj in (-1.0, 0.0, 1.0):
-        c = q + 2 * math.pi * (turns + dj)
-        dist = np.abs(c - ref)
-        take = kin.wraps & (c >= kin.lo) & (c <= kin.hi) & (dist < best_dist)
-        best = np.where(take, c, best)
-        best_dist = np.where(take, dist, best_dist)
-    return best
+    best = np.clip(nearest_equivalent(robot, q, ref), kin.lo, kin.hi)
+    return np.where(kin.wraps, best, q)
 
 
 def _result(robot, prep, q, dist, pos, rot, iters, starts, far, tol_pos, tol_rot):

@@ -17,11 +17,13 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import sandbox
 from sandbox import compare, spatial
 from sandbox.dh import DHLink, DHRobot, random_q
 from sandbox.ik import numeric, numeric_batch
+from sandbox.ik.numerical import load_compiled
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -47,7 +49,12 @@ def _bits(x) -> str:
 
 
 def fingerprint() -> dict[str, object]:
-    """Every default-rng result, as exact bytes (hex)."""
+    """Every default-rng result, as exact bytes (hex).
+
+    Loads the compiled kernel first when it is on (``load_compiled``), so
+    the single solves take one path whatever ran before.
+    """
+    load_compiled()
     out: dict[str, object] = {}
     for robot in (sandbox.load_robot("panda"), _arm()):
         Q = random_q(robot, rng=3, size=6)
@@ -79,13 +86,17 @@ def _unrelated_calls() -> None:
     numeric(robot, T[1])
 
 
-def test_same_call_same_bits_in_one_process():
+@pytest.mark.parametrize("numba", ["0", "1"])
+def test_same_call_same_bits_in_one_process(numba, monkeypatch):
+    monkeypatch.setenv("SANDBOX_NUMBA", numba)
     first = fingerprint()
     _unrelated_calls()
     assert fingerprint() == first
 
 
-def test_same_call_same_bits_in_fresh_processes():
+@pytest.mark.parametrize("numba", ["0", "1"])
+def test_same_call_same_bits_in_fresh_processes(numba, monkeypatch):
+    monkeypatch.setenv("SANDBOX_NUMBA", numba)
     code = (
         "import json; from tests.reliability.test_default_rng import fingerprint; "
         "print(json.dumps(fingerprint()))"
