@@ -80,3 +80,28 @@ def q_within(draw: st.DrawFn, robot: DHRobot) -> np.ndarray:
     """A joint vector inside the robot's limits."""
     qlim = robot.qlim
     return np.array([draw(st.floats(lo, hi)) for lo, hi in qlim])
+
+
+@st.composite
+def general_arm(draw: st.DrawFn, min_joints: int = 6, max_joints: int = 7) -> DHRobot:
+    """An arm a user might bring: standard DH, revolute joints, random
+    geometry and theta offsets, and tight limits (+-3.1 rad, just under a
+    turn, or an asymmetric sub-range such as [-2.2, 1.4])."""
+    n = draw(st.integers(min_joints, max_joints))
+    symmetric = draw(st.booleans())
+    links = []
+    for _ in range(n):
+        if symmetric:
+            lim = (-3.1, 3.1)
+        else:
+            lim = (draw(st.floats(-3.1, -1.0)), draw(st.floats(1.0, 3.1)))
+        links.append(
+            DHLink(
+                a=draw(st.floats(-0.5, 0.5)),
+                alpha=draw(twists),
+                d=draw(st.floats(-0.5, 0.5)),
+                theta=draw(angles),
+                qlim=lim,
+            )
+        )
+    return DHRobot(links, name=f"general{n}")

@@ -5,8 +5,8 @@ on a shared and noisy machine.  Each case is timed ``repeat`` times (each time
 over enough calls to last a few milliseconds), the cases of a group taking
 their repeats in turns (:func:`time_interleaved`), and reported as the
 **median** with the spread (min..max of the repeats).
-Groups (FK single, FK batch, IK, trajectories) name a reference case and print
-the ratio of every case to it.
+Groups (FK single, FK batch, IK, IK on general arms (``_general``),
+trajectories) name a reference case and print the ratio of every case to it.
 
 Owns the cases and the timing; prints nothing (the CLI and lesson 11 render
 the :class:`BenchResult` rows).  Optional peers (roboticstoolbox-python,
@@ -32,6 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from sandbox import dh
+from sandbox.bench._general import general_arm_cases
 from sandbox.dh import _numba
 from sandbox.errors import NoClosedForm
 from sandbox.tables import load_robot
@@ -45,6 +46,7 @@ __all__ = [
     "fk_single_cases",
     "fk_batch_cases",
     "ik_cases",
+    "general_arm_cases",
     "trajectory_cases",
     "run",
     "naive_fkine",
@@ -684,7 +686,13 @@ def _evaluate_extra(case: BenchCase) -> dict[str, Any]:
 def run(
     quick: bool = False,
     progress: Callable[[str], None] | None = None,
-    groups: tuple[str, ...] = ("fk single", "fk batch", "ik", "trajectory"),
+    groups: tuple[str, ...] = (
+        "fk single",
+        "fk batch",
+        "ik",
+        "ik general arms",
+        "trajectory",
+    ),
 ) -> tuple[dict[str, Any], list[BenchResult]]:
     """Run the benchmark; return (machine info, results in group order).
 
@@ -698,6 +706,9 @@ def run(
             sizes=(100, 10_000) if quick else (100, 10_000, 1_000_000)
         ),
         "ik": lambda: ik_cases(targets=50 if quick else 200),
+        "ik general arms": lambda: general_arm_cases(
+            arms=2 if quick else 6, targets=25 if quick else 200
+        ),
         "trajectory": lambda: trajectory_cases(quick=quick),
     }
     info = machine_info()

@@ -7,7 +7,7 @@ import sys
 
 from sandbox.cli._common import print_json
 
-GROUPS = ("fk single", "fk batch", "ik", "trajectory")
+GROUPS = ("fk single", "fk batch", "ik", "ik general arms", "trajectory")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -53,6 +53,8 @@ def run(args: argparse.Namespace) -> int:
     groups: tuple[str, ...] = GROUPS
     if args.only == "fk":
         groups = ("fk single", "fk batch")
+    elif args.only == "ik":
+        groups = ("ik", "ik general arms")
     elif args.only:
         groups = (args.only,)
     progress = (

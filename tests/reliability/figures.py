@@ -11,7 +11,8 @@ It runs ``tests/reliability`` (and the MATLAB reader's fuzz tests,
 hypothesis seed 0 so the counts repeat), then prints: bad inputs tried (CLI
 and API) and the share answered correctly (exit code, one line naming the
 problem, no traceback; or a failure returned as data), fuzz cases run,
-property cases run, known bugs (tests marked xfail), and crashes (any test
+property cases run, numeric IK's solved share of reachable targets on
+hypothesis-generated general arms, known bugs (tests marked xfail), and crashes (any test
 that failed: an exception that was not the project's own, a NaN, a leaked
 client, a partial file; lint and type failures of ``test_hygiene.py`` are
 listed apart).  Exit status 0 when there was no crash.
@@ -110,6 +111,8 @@ def collect(slow: bool = False, quiet: bool = True) -> dict:
         "fuzz_cases_tables_waypoints": COUNTS["fuzz"],
         "fuzz_cases_matlab": COUNTS["fuzz_matlab"],
         "property_cases": COUNTS["property"],
+        "ik_general_targets": COUNTS["ik_general_targets"],
+        "ik_general_solved": COUNTS["ik_general_solved"],
         "tests": dict(plugin.outcomes),
         "known_bugs_xfail": plugin.xfailed,
         "crashes": len(crashed),
@@ -133,6 +136,8 @@ def render(fig: dict) -> str:
         f"({fig['fuzz_cases_tables_waypoints']} tables and waypoints, "
         f"{fig['fuzz_cases_matlab']} MATLAB reader)",
         f"  property cases run:      {fig['property_cases']}",
+        f"  numeric IK, general arms: {fig['ik_general_solved']} of "
+        f"{fig['ik_general_targets']} reachable targets solved",
         f"  known bugs (xfail):      {len(fig['known_bugs_xfail'])}",
         f"  crashes:                 {fig['crashes']}",
         f"  tests: {', '.join(f'{k} {v}' for k, v in sorted(fig['tests'].items()))}",
