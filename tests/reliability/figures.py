@@ -12,10 +12,10 @@ hypothesis seed 0 so the counts repeat), then prints: bad inputs tried (CLI
 and API) and the share answered correctly (exit code, one line naming the
 problem, no traceback; or a failure returned as data), fuzz cases run,
 property cases run, numeric IK's solved share of reachable targets on
-hypothesis-generated general arms, known bugs (tests marked xfail), and crashes (any test
-that failed: an exception that was not the project's own, a NaN, a leaked
-client, a partial file; lint and type failures of ``test_hygiene.py`` are
-listed apart).  Exit status 0 when there was no crash.
+hypothesis-generated general arms, known bugs (tests marked xfail), and
+crashes (any test that failed: an exception that was not the project's
+own, a NaN, a leaked client, a partial file; lint and type failures of
+``test_hygiene.py`` are listed apart).  Exit status 0 when there was no crash.
 """
 
 from __future__ import annotations
