@@ -1,0 +1,140 @@
+"""The start list of numeric IK and the continuation past a limit (issue 24).
+
+Every solver path (one target, batch, compiled) tries the same starts in the
+same order (``sandbox.ik._lm_seeds``): the listed ones, then random ones that
+are a pure function of a per-target key and the start's number.  A start
+that stalls with a joint held at a limit just under a turn from the other
+continues from that other limit (``_lm_kernels._jump``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import sandbox
+from sandbox.dh import DHLink, DHRobot, random_q
+from sandbox.ik import _lm_kernels as kern
+from sandbox.ik import _lm_seeds as seeds
+from sandbox.ik.numerical import load_compiled, numeric, numeric_batch
+
+#: A 6-joint arm with limits +-3.1 rad and the target that found the gap:
+#: its solution has q4 = -2.817, and a start from the other side ends with
+#: q4 held at +3.1 (0.366 rad the other way round), 0.03 m away.  Before the
+#: continuation, 10 of 40 seeds failed it; now none does.
+GAP_ARM = [
+    (0.3349816305020089, -1.5707963267948966, 0.09655402696788729, 2.9760583360123993),
+    (0.09647170406468841, 1.5707963267948966, 0.29026316441872124, 1.1822092605889445),
+    (
+        -0.31000852661227685,
+        -1.5707963267948966,
+        0.48147898062726646,
+        0.5091672128183062,
+    ),
+    (0.09991227313227291, 0.0, 0.03524810536165068, 0.012227610774252717),
+    (
+        0.2710225764025075,
+        -1.5707963267948966,
+        -0.005838221371690433,
+        -0.6687316960796315,
+    ),
+    (-0.178074737207795, 1.8807137846552493, 0.3621806511192496, 1.2027941388189713),
+]
+GAP_Q = [-1.37751688, -1.60410812, 1.66659329, -2.81666073, 1.76263167, 2.46291405]
+
+
+def _gap_arm() -> DHRobot:
+    links = [
+        DHLink(a=a, alpha=al, d=d, theta=th, qlim=(-3.1, 3.1))
+        for a, al, d, th in GAP_ARM
+    ]
+    return DHRobot(links, name="gap")
+
+
+@pytest.mark.parametrize("numba", ["0", "1"])
+def test_a_target_past_the_limit_gap_is_solved(numba, monkeypatch):
+    monkeypatch.setenv("SANDBOX_NUMBA", numba)
+    if numba == "1":
+        pytest.importorskip("numba")
+        assert load_compiled()
+    robot = _gap_arm()
+    T = robot.fkine(GAP_Q)
+    for rng in [None, *range(20)]:
+        res = numeric(robot, T, rng=rng)
+        assert res.success, (rng, res.reason)
+    batch = numeric_batch(robot, np.stack([T, T]))
+    assert all(r.success for r in batch), [r.reason for r in batch]
+
+
+def test_jump_moves_held_revolute_joints_to_the_other_limit():
+    robot = _gap_arm()
+    kin = kern._kin(robot)
+    q = np.array(
+        [[3.1, 0.0, -3.1, 1.0, 3.1 - 1e-12, 0.2], [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]]
+    )
+    moved = kern._jump(kin, q)
+    np.testing.assert_array_equal(moved[0], [-3.1, 0.0, 3.1, 1.0, -3.1, 0.2])
+    np.testing.assert_array_equal(moved[1], q[1])  # nothing held: unchanged
+    assert kern._jump_one(kin, q[0].tolist()) == moved[0].tolist()
+    assert kern._jump_one(kin, q[1].tolist()) is None
+    # a joint that wraps (a turn or more of range) or slides never jumps
+    ur5 = kern._kin(sandbox.load_robot("ur5"))  # limits +-2 pi
+    assert kern._jump_one(ur5, [2 * np.pi] * 6) is None
+
+
+def test_random_starts_are_within_limits_and_the_same_on_both_kernels():
+    robot = sandbox.load_robot("panda")
+    kin = seeds._prepare(robot).kin
+    T = robot.fkine(random_q(robot, rng=1, size=20))
+    keys = seeds._start_keys(T, None, None)
+    k = np.arange(20) % 7 + 17
+    Q = seeds._random_starts(kin, keys, k)
+    assert np.all((Q >= kin.lo) & (Q <= kin.hi))
+    for i in range(20):
+        assert seeds._random_start_one(kin, int(keys[i]), int(k[i])) == Q[i].tolist()
+    # many draws of one target: uniform within the limits (mean, spread)
+    many = seeds._random_starts(kin, np.repeat(keys[:1], 4000), np.arange(4000))
+    span = kin.hi - kin.lo
+    np.testing.assert_allclose(many.mean(axis=0), kin.mid, atol=0.03 * span.max())
+    np.testing.assert_allclose(many.std(axis=0), span / np.sqrt(12), rtol=0.05)
+
+
+def test_start_keys_of_a_row_do_not_depend_on_the_other_rows():
+    """Python-int hashing (few rows) and numpy hashing (many) agree."""
+    robot = sandbox.load_robot("ur5")
+    T = robot.fkine(random_q(robot, rng=2, size=30))
+    q0 = random_q(robot, rng=3, size=30)
+    for q in (None, q0):
+        many = seeds._start_keys(T, q, None)
+        for i in (0, 13, 29):
+            one = seeds._start_keys(
+                T[i : i + 1], None if q is None else q[i : i + 1], None
+            )
+            assert one[0] == many[i]
+    assert len(set(seeds._start_keys(T, None, None).tolist())) == 30
+    # -0.0 and 0.0 are the same target
+    Tz = T[:1].copy()
+    Tz[0, 0, 3] = 0.0
+    Tn = Tz.copy()
+    Tn[0, 0, 3] = -0.0
+    assert seeds._start_keys(Tz, None, None) == seeds._start_keys(Tn, None, None)
+    # a seed gives key i to row i, with or without the other rows
+    assert seeds._start_keys(T, None, 5)[0] == seeds._start_keys(T[:1], None, 5)[0]
+    assert np.array_equal(
+        seeds._start_keys(T, None, 5)[:8], seeds._start_keys(T[:8], None, 5)
+    )
+
+
+def test_compiled_batch_rows_equal_single_calls(monkeypatch):
+    """numeric_batch's Notes: with the compiled kernel and no rng, row i is
+    bit for bit the one-target call."""
+    pytest.importorskip("numba")
+    monkeypatch.delenv("SANDBOX_NUMBA", raising=False)
+    assert load_compiled()
+    robot = _gap_arm()
+    T = robot.fkine(random_q(robot, rng=8, size=70))
+    batch = numeric_batch(robot, T)
+    for i in range(0, 70, 7):
+        one = numeric(robot, T[i])
+        np.testing.assert_array_equal(one.q, batch[i].q)
+        assert (one.success, one.iterations) == (batch[i].success, batch[i].iterations)
