@@ -20,16 +20,33 @@ and accepts the step only if it lowers ``E = |e|^2 / 2``.  The damping
 for Non-Linear Least Squares Problems*, 2004, eq. 2.21 and Algorithm 3.16):
 small where the linear model is good (Gauss-Newton, quadratic convergence),
 large where it is not (short gradient steps, robust near singularities).
-Every candidate is projected into the joint limits: a revolute joint first
-tries a 2*pi-equivalent inside its limits, then it is clipped.
+A step that would carry a joint past a limit it cannot wrap around stops
+that joint on the limit and re-solves the others (an active set); every
+candidate is then projected into the limits (a revolute joint first tries a
+2*pi-equivalent inside them, :func:`sandbox.limits.shift_into_range`, then
+it is clipped).
+
+Solutions against the limits.  A revolute joint with just under a turn of
+range (+-3.1 rad, say) has a gap it cannot cross: a start that needs the
+joint a little past +3.1 stalls there, though the target is solved just
+past -3.1.  So a start that stalls with a joint held at a limit continues
+once from that joint's other limit.  Measured on 12 random 6- and 7-joint
+arms (limits +-3.1 or sub-ranges such as [-2.2, 1.4]) x 400 reachable
+targets, one target at a time: 99.375% solved before, 99.958% after, with
+the median iterations unchanged (11) and the 99th percentile down from 353
+to 223.
 
 Initial guesses matter more than anything else for speed.  For each arm a
-table of random configurations and their poses is built once (and cached);
-the first starts are the configurations whose poses are nearest to the target
-(a k-d tree over position and rotation), then uniformly random ones from the
-caller's seeded generator.  Rows of the batch solver are (target, start)
-pairs; the few targets left after the first starts run several starts side
-by side, and the very last ones finish in the one-target solver.
+table of random configurations and their poses is built once (and cached).
+Every target tries one list of starts, in order, on every path: q0, then
+the table entries whose poses are nearest to the target (a k-d tree over
+position and rotation), then uniformly random ones, drawn from a per-target
+key by a counter-based generator.  With no ``rng`` the key is a hash of the
+target, so the same call gives the same answer (docs/conventions.md,
+"Randomness and reproducibility").  Rows of the batch solver are
+(target, start) pairs.  The few targets left after the first starts run
+several starts side by side, and the very last ones finish in the
+one-target solver.
 
 Speed (measured here, 2 shared cores under a load average of 2 to 5, so
 numbers vary by about 2x; reproduce with ``sandbox.compare.ik_methods(robot,
@@ -41,7 +58,10 @@ small numpy solve per iteration) and 70-110 us per target in batches of 200
 (about 60 iterations, each some 150 numpy calls on (., rows) columns: the
 cost per call, not per row, dominates once few rows are left).
 Success on random reachable targets at 1e-10 m / 1e-10 rad: >= 99.9% for
-every built-in arm (the slow tests run 5000 targets per arm on both paths).
+every built-in arm (the slow tests run 5000 targets per arm on both paths)
+and on hypothesis-generated general arms
+(``tests/reliability/test_numeric_general_arms.py``); ``sandbox bench``
+times the general arms next to roboticstoolbox-python's ``ik_LM``.
 
 Internally, FK and the Jacobian are evaluated on frame columns, the way
 :mod:`sandbox.dh._chain` does (Python floats for one configuration, (3, m) arrays
