@@ -72,15 +72,20 @@ def general_arms(
 
 
 def _per_target(solve: Any, sets: list) -> dict[str, float]:
-    """One timed pass: success rate (by the judge), median and p99 per target."""
+    """One timed pass: success rate (by the judge), median and p99 per target.
+
+    Times are this process's CPU time (``time.process_time``): on a shared
+    machine a wall-clock p99 measures the scheduler (a process put aside for
+    tens of milliseconds), not the target.
+    """
     from sandbox.ik import judge
 
     times, ok = [], []
     for robot, T in sets:
         for t in T:
-            start = time.perf_counter()
+            start = time.process_time()
             q = solve(robot, t)
-            times.append(time.perf_counter() - start)
+            times.append(time.process_time() - start)
             ok.append(bool(judge(robot, t, q).ok))
     return {
         "success": float(np.mean(ok)),
