@@ -353,7 +353,7 @@ def _solve_one(
     total = 0
     extra = 0 if resume is None else 1
     for start in range(first_start - extra, n_starts):
-        if start < first_start:
+        if resume is not None and start < first_start:
             q = resume.tolist()
         elif start < listed.shape[1]:
             q = listed[0, start].tolist()

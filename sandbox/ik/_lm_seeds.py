@@ -211,7 +211,8 @@ def _start_keys(
         return _mix(np.uint64(seed) + _GOLDEN * np.arange(1, m + 1, dtype=np.uint64))
     if rng is not None:
         gen = check_rng(rng)  # a Generator, or the standard error
-        return gen.integers(0, 2**64, size=m, dtype=np.uint64, endpoint=False)
+        drawn = gen.integers(0, 2**64, size=m, dtype=np.uint64, endpoint=False)
+        return np.asarray(drawn, dtype=np.uint64)
     words = (Tt[:, :3, :] + 0.0).reshape(m, 12)  # + 0.0: -0.0 hashes as 0.0
     if q0 is not None:
         words = np.concatenate([words, np.asarray(q0, dtype=np.float64) + 0.0], axis=1)
@@ -244,7 +245,8 @@ def _random_starts(
     count = np.asarray(k, dtype=np.uint64)[:, None] * np.uint64(n) + np.arange(
         1, n + 1, dtype=np.uint64
     )
-    bits = _mix(np.asarray(keys, dtype=np.uint64)[:, None] + _GOLDEN * count)
+    counter = np.asarray(_GOLDEN * count, dtype=np.uint64)
+    bits = _mix(np.add(np.asarray(keys, dtype=np.uint64)[:, None], counter))
     u = (bits >> np.uint64(11)).astype(np.float64) * (1.0 / 2**53)
     return kin.lo + (kin.hi - kin.lo) * u
 
