@@ -306,6 +306,8 @@ def _tidy(robot, prep, q, q0):
     if not np.any(kin.wraps):
         return q
     ref = kin.mid if q0 is None else q0
+    if np.all(np.abs(q - ref)[..., kin.wraps] <= math.pi):
+        return q  # every other equivalent is more than pi further from ref
     best = np.clip(nearest_equivalent(robot, q, ref), kin.lo, kin.hi)
     return np.where(kin.wraps, best, q)
 
