@@ -50,6 +50,7 @@ _LAZY = {
     "urdf",
     "bench",
     "lesson",
+    "accel",
 }
 
 

@@ -12,8 +12,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import numpy.typing as npt
 
-from sandbox._checks import check_rng, check_robot
-from sandbox.dh import DHRobot, random_q
+from sandbox._checks import check_rng
+from sandbox.dh import DHRobot, check_robot, random_q
 from sandbox.errors import SandboxError
 from sandbox.spatial import pose_error
 

@@ -26,8 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from sandbox import limits
-from sandbox._checks import check_q
-from sandbox.dh import DHRobot
+from sandbox.dh import DHRobot, check_q
 from sandbox.errors import SandboxError, ShapeError
 from sandbox.limits import nearest_equivalent, shift_into_limits
 
