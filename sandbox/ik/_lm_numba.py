@@ -150,7 +150,13 @@ def _nb_leg_py(q, Tt, theta, d, prismatic, sign, a, ca, sa, twist, zoff, base,
                tool, standard, lo, hi, mid, bounded, tol_p2, tol_r2, max_iter, params,
                ws):  # fmt: skip
     """LM from q (updated in place) until converged or spent, compiled:
-    ``_lm_numpy._lm_leg``.  Returns (E, converged, iterations)."""
+    ``_lm_numpy._lm_leg``.  Returns (E, converged, iterations).
+
+    One loop nest on purpose (longer than the project's 80 lines): the step
+    (two active-set sweeps, Cholesky, projection) reuses the work rows of
+    ``ws`` in place, and split out it would take some 20 arguments; the
+    numpy twin, which a reader studies, is split.
+    """
     lam0, lam_min, lam_stuck, max_step, e_close, shrink_min = (
         params[0], params[1], params[2], params[3], params[4], params[5],
     )  # fmt: skip

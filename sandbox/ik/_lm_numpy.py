@@ -59,13 +59,11 @@ LAMBDA_STUCK = 1e8
 #: throwing the arm across the workspace before the damping has adapted.
 MAX_STEP = 1.0
 #: A start must halve E = |e|^2 / 2 every this many iterations, else it is
-#: taken to be stuck in a local minimum and the next start begins.  A start
-#: that converges halves E in every iteration or two; one that crawls
-#: seldom recovers.  Measured one target at a time, 3 instead of 5: built-in
-#: arms (10 x 300 targets) all solved either way, mean iterations 10.7 ->
-#: 9.9, 99th percentile 63 -> 50; general arms (6 x 200) 99th percentile
-#: 192 -> 126 (the median stays 11).
-PROGRESS_EVERY = 3
+#: taken to be stuck in a local minimum and the next start begins.  3 was
+#: tried: the 99th percentile of iterations fell (general arms 192 -> 126,
+#: built-ins 63 -> 50), but 3 of 1200 general-arm targets went unsolved
+#: (none with 5), so 5 stays.
+PROGRESS_EVERY = 5
 #: Starts every target gets in the first, cheap phase of the batch solver.
 FIRST_PHASE_STARTS = 2
 #: Iterations per start in that first phase: a start from a good seed
