@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from hypothesis import assume
 from hypothesis import strategies as st
 
 from sandbox.dh import DHLink, DHRobot
@@ -80,3 +81,32 @@ def q_within(draw: st.DrawFn, robot: DHRobot) -> np.ndarray:
     """A joint vector inside the robot's limits."""
     qlim = robot.qlim
     return np.array([draw(st.floats(lo, hi)) for lo, hi in qlim])
+
+
+@st.composite
+def general_arm(draw: st.DrawFn, min_joints: int = 6, max_joints: int = 7) -> DHRobot:
+    """An arm a user might bring: standard DH, revolute joints, random
+    geometry and theta offsets, and tight limits (+-3.1 rad, just under a
+    turn, or an asymmetric sub-range such as [-2.2, 1.4])."""
+    n = draw(st.integers(min_joints, max_joints))
+    symmetric = draw(st.booleans())
+    # A real arm: every link at least 5 cm long (a and d are 0 or 5-50 cm), no
+    # two consecutive joints on one axis, and at least two twisted axes, so
+    # that the arm spans space.  Without these
+    # bounds hypothesis shrinks to arms of zero size with every axis parallel,
+    # which nobody brings and whose Jacobian has rank 1 everywhere.
+    size = st.one_of(st.just(0.0), st.floats(0.05, 0.5), st.floats(-0.5, -0.05))
+    links = []
+    for _ in range(n):
+        if symmetric:
+            lim = (-3.1, 3.1)
+        else:
+            lim = (draw(st.floats(-3.1, -1.0)), draw(st.floats(1.0, 3.1)))
+        a, d, alpha = draw(size), draw(size), draw(twists)
+        assume(math.hypot(a, d) >= 0.05)
+        # no two consecutive joints on one axis (a = 0, parallel z): they
+        # would act as one joint, and the Jacobian would lose rank everywhere
+        assume(a != 0.0 or abs(math.sin(alpha)) > 0.1 or len(links) == n - 1)
+        links.append(DHLink(a=a, alpha=alpha, d=d, theta=draw(angles), qlim=lim))
+    assume(sum(abs(math.sin(link.alpha)) > 0.1 for link in links) >= 2)
+    return DHRobot(links, name=f"general{n}")

@@ -122,7 +122,9 @@ def fk_vs_bullet(
     samples : int
         Number of random configurations inside ``robot.qlim``.
     rng : Generator, int or None
-        Random source or seed.
+        Random source or seed; None means a fixed default seed, so the same
+        call samples the same configurations (docs/conventions.md,
+        "Randomness and reproducibility").
     exact : bool
         True: COM fields 0/1 (``"bullet-exact"``); False: the single-precision
         link-frame fields 4/5 (``"bullet-f32"``).

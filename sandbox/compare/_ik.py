@@ -224,7 +224,9 @@ def ik_methods(
     samples : int
         Number of targets N.
     rng : Generator, int or None
-        Seeds the targets and the numeric restarts.
+        Seeds the targets and the numeric restarts; None means a fixed
+        default seed (docs/conventions.md, "Randomness and
+        reproducibility").
     tol_pos, tol_rot : float
         Success tolerances [m], [rad].  PyBullet's IK is best measured at
         1e-6 (lesson 7); the sandbox's own default is 1e-10.

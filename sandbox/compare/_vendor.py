@@ -150,7 +150,9 @@ def compare_vendor(
         Random configurations used for the spread (the offsets are estimated
         on as many separate small motions).
     rng : Generator, int or None
-        Random source or seed.
+        Random source or seed; None means a fixed default seed, so the same
+        call samples the same configurations (docs/conventions.md,
+        "Randomness and reproducibility").
     exact : bool
         Read PyBullet's exact COM fields with the inertial frame removed
         (True) or the single-precision link-frame fields (False, default: the

@@ -5,26 +5,37 @@ kinematics constants, a table of random configurations and a k-d tree over
 their poses (position and weighted rotation, :func:`_features`), from which
 the first starts of every target are the nearest entries, ordered by their
 margin to the joint limits (:func:`_by_margin`); the reach bound
-(:func:`reach_bound`, public through ``sandbox.ik.numerical``); and the
+(:func:`sandbox.limits.reach_bound`, also public as
+``sandbox.ik.numerical.reach_bound``); and the
 arm's arrays as the compiled kernel takes them.
 
+Also owns the one list of starts every solver path tries, in order
+(:func:`_listed_starts`, then :func:`_random_starts`): q0 if given, the
+nearest table entries, then random configurations within the limits.  The
+random ones are a pure function of a per-target key and the start's index
+(a counter-based generator, :func:`_random_starts`), so the one-target,
+batch and compiled paths try the same starts, and the key comes from the
+target itself when the caller gives no ``rng`` (:func:`_start_keys`): the
+same call gives the same answer (``docs/conventions.md``, "Randomness and
+reproducibility").
+
 Does not own the iteration that runs from those starts
-(``sandbox.ik._lm_numpy``, ``sandbox.ik._lm_numba``) nor the random starts,
-which come from the caller's generator.
+(``sandbox.ik._lm_numpy``, ``sandbox.ik._lm_numba``).
 """
 
 from __future__ import annotations
 
 import functools
-import math
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 from scipy.spatial import cKDTree
 
+from sandbox._checks import check_rng
 from sandbox.dh import DHRobot
-from sandbox.ik._lm_kernels import _fk_jac, _Kin, _kin
+from sandbox.ik._lm_kernels import _fk_jac, _Kin, _kin, _project
+from sandbox.limits import reach_bound
 
 #: Number of (q, pose) samples in the per-arm seed table.
 SEED_TABLE_SIZE = 8192
@@ -101,29 +112,6 @@ def _prepare(robot: DHRobot) -> _Prepared:
     return _prepare_key(_robot_key(robot))
 
 
-def reach_bound(robot: DHRobot) -> float:
-    """An upper bound [m] on the distance of the tool point from the base.
-
-    The sum of the translations of every link transform (``sqrt(a^2 + d^2)``,
-    with ``d`` at its farthest joint limit for a prismatic joint) plus the
-    tool offset: the triangle inequality along the chain.
-
-    Examples
-    --------
-    >>> import sandbox
-    >>> round(reach_bound(sandbox.load_robot("ur5")), 4)
-    1.1925
-    """
-    total = float(np.linalg.norm(robot.tool[:3, 3]))
-    for link, (lo, hi) in zip(robot.links, robot.qlim, strict=True):
-        if link.is_prismatic:  # d at the farther limit (-q + d if flipped)
-            d = max(abs(link.sign * lo + link.d), abs(link.sign * hi + link.d))
-        else:
-            d = link.d
-        total += math.hypot(link.a, d)
-    return total
-
-
 def _by_margin(kin: _Kin, near: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Order each target's nearest seeds (m, k, n) by their distance to the limits.
 
@@ -140,3 +128,134 @@ def _by_margin(kin: _Kin, near: npt.NDArray[np.float64]) -> npt.NDArray[np.float
     margin = np.where(kin.bounded, margin, 0.5).min(axis=2)
     order = np.argsort(-margin, axis=1, kind="stable")
     return np.take_along_axis(near, order[:, :, None], axis=1)
+
+
+# -- the start list -------------------------------------------------------------
+def _listed_starts(
+    prep: _Prepared,
+    Tt: npt.NDArray[np.float64],
+    q0: npt.NDArray[np.float64] | None,
+    n_starts: int,
+) -> npt.NDArray[np.float64]:
+    """The first starts of each target, (m, k, n) with k <= ``n_starts``.
+
+    ``q0`` (m, n) if given (projected into the limits), then the
+    :data:`NEAREST_SEEDS` table entries nearest to each target's pose,
+    ordered by their margin to the limits (:func:`_by_margin`).  Every
+    solver path starts from these, in this order, then from
+    :func:`_random_starts`.
+    """
+    kin = prep.kin
+    m = Tt.shape[0]
+    k_near = min(NEAREST_SEEDS, n_starts)
+    _, idx = prep.tree.query(
+        _features(Tt, max(prep.reach, 1e-3)), k=k_near, eps=SEED_QUERY_EPS
+    )
+    near = _by_margin(kin, prep.seed_q[np.asarray(idx).reshape(m, k_near)])
+    if q0 is not None:
+        near = np.concatenate([_project(kin, q0)[:, None, :], near], axis=1)
+    return near[:, :n_starts]
+
+
+# splitmix64 (Steele, Lea & Flood, "Fast splittable pseudorandom number
+# generators", OOPSLA 2014): a bijective 64-bit mixer, used here as a
+# counter-based generator.  numpy evaluates it on whole arrays, Python ints
+# for one target (numpy's cost per call would dominate); a test checks that
+# both give the same bits.
+_GOLDEN_INT = 0x9E3779B97F4A7C15
+_MIX_INTS = (0xBF58476D1CE4E5B9, 0x94D049BB133111EB)
+_MASK = (1 << 64) - 1
+_GOLDEN = np.uint64(_GOLDEN_INT)
+_MIX1, _MIX2 = np.uint64(_MIX_INTS[0]), np.uint64(_MIX_INTS[1])
+#: Up to this many targets, keys are hashed on Python ints.
+_INT_HASH_ROWS = 8
+#: Odd 64-bit weights of the words hashed into a key (target, then q0).
+_HASH_INTS = tuple(((_GOLDEN_INT * (2 * j + 1)) & _MASK) | 1 for j in range(64))
+
+
+def _mix(x: npt.NDArray[np.uint64]) -> npt.NDArray[np.uint64]:
+    """The splitmix64 finalizer on a uint64 array (wrapping arithmetic)."""
+    x = (x ^ (x >> np.uint64(30))) * _MIX1
+    x = (x ^ (x >> np.uint64(27))) * _MIX2
+    return x ^ (x >> np.uint64(31))
+
+
+def _mix_int(x: int) -> int:
+    """:func:`_mix` on one Python int."""
+    x = ((x ^ (x >> 30)) * _MIX_INTS[0]) & _MASK
+    x = ((x ^ (x >> 27)) * _MIX_INTS[1]) & _MASK
+    return x ^ (x >> 31)
+
+
+def _start_keys(
+    Tt: npt.NDArray[np.float64],
+    q0: npt.NDArray[np.float64] | None,
+    rng: np.random.Generator | int | None,
+) -> npt.NDArray[np.uint64]:
+    """One 64-bit key per target (m,): its random starts follow from it.
+
+    With ``rng`` None the key is a hash of the target's bytes (and of q0's):
+    ``mix(sum_j c_j w_j mod 2^64)`` over its 64-bit words, so a
+    target's answer depends only on the call's arguments, and a batch row
+    gets the key the one-target call would.  With a seed, key i is
+    ``mix(seed + golden (i + 1))``; with a Generator, keys are drawn from
+    it, one per target in order.
+    """
+    m = Tt.shape[0]
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool) and rng >= 0:
+        # a seed: key i is mix(seed + golden (i + 1)), no Generator needed
+        seed = int(rng) & _MASK
+        if m <= _INT_HASH_ROWS:
+            keys = [_mix_int((seed + _GOLDEN_INT * (i + 1)) & _MASK) for i in range(m)]
+            return np.array(keys, dtype=np.uint64)
+        return _mix(np.uint64(seed) + _GOLDEN * np.arange(1, m + 1, dtype=np.uint64))
+    if rng is not None:
+        gen = check_rng(rng)  # a Generator, or the standard error
+        drawn = gen.integers(0, 2**64, size=m, dtype=np.uint64, endpoint=False)
+        return np.asarray(drawn, dtype=np.uint64)
+    words = (Tt[:, :3, :] + 0.0).reshape(m, 12)  # + 0.0: -0.0 hashes as 0.0
+    if q0 is not None:
+        words = np.concatenate([words, np.asarray(q0, dtype=np.float64) + 0.0], axis=1)
+    bits = np.ascontiguousarray(words).view(np.uint64)
+    if m <= _INT_HASH_ROWS:
+        return np.array(
+            [
+                _mix_int(
+                    sum(w * c for w, c in zip(row, _HASH_INTS, strict=False)) & _MASK
+                )
+                for row in bits.tolist()
+            ],
+            dtype=np.uint64,
+        )
+    weights = np.array(_HASH_INTS[: bits.shape[1]], dtype=np.uint64)
+    return _mix((bits * weights).sum(axis=1, dtype=np.uint64))
+
+
+def _random_starts(
+    kin: _Kin, keys: npt.NDArray[np.uint64], k: npt.NDArray[np.int64]
+) -> npt.NDArray[np.float64]:
+    """Start number ``k`` (r,) of the targets with ``keys`` (r,): q (r, n).
+
+    Uniform within the limits; joint j's value is
+    ``lo + (hi - lo) * u`` with ``u`` the top 53 bits of
+    ``mix(key + golden * (k n + j + 1))``, so any start of any target can be
+    drawn on its own, in any order, by every path.
+    """
+    n = kin.n
+    count = np.asarray(k, dtype=np.uint64)[:, None] * np.uint64(n) + np.arange(
+        1, n + 1, dtype=np.uint64
+    )
+    counter = np.asarray(_GOLDEN * count, dtype=np.uint64)
+    bits = _mix(np.add(np.asarray(keys, dtype=np.uint64)[:, None], counter))
+    u = (bits >> np.uint64(11)).astype(np.float64) * (1.0 / 2**53)
+    return kin.lo + (kin.hi - kin.lo) * u
+
+
+def _random_start_one(kin: _Kin, key: int, k: int) -> list[float]:
+    """:func:`_random_starts` for one target and start, on Python ints."""
+    n = kin.n
+    out = []
+    for j, (lo, hi) in enumerate(zip(kin.lo_list, kin.hi_list, strict=True)):
+        bits = _mix_int((key + _GOLDEN_INT * (k * n + j + 1)) & _MASK)
+        out.append(lo + (hi - lo) * ((bits >> 11) * (1.0 / 2**53)))
+    return out

@@ -20,16 +20,33 @@ and accepts the step only if it lowers ``E = |e|^2 / 2``.  The damping
 for Non-Linear Least Squares Problems*, 2004, eq. 2.21 and Algorithm 3.16):
 small where the linear model is good (Gauss-Newton, quadratic convergence),
 large where it is not (short gradient steps, robust near singularities).
-Every candidate is projected into the joint limits: a revolute joint first
-tries a 2*pi-equivalent inside its limits, then it is clipped.
+A step that would carry a joint past a limit it cannot wrap around stops
+that joint on the limit and re-solves the others (an active set); every
+candidate is then projected into the limits (a revolute joint first tries a
+2*pi-equivalent inside them, :func:`sandbox.limits.shift_into_range`, then
+it is clipped).
+
+Solutions against the limits.  A revolute joint with just under a turn of
+range (+-3.1 rad, say) has a gap it cannot cross: a start that needs the
+joint a little past +3.1 stalls there, though the target is solved just
+past -3.1.  So a start that stalls with a joint held at a limit continues
+once from that joint's other limit.  Measured on 12 random 6- and 7-joint
+arms (limits +-3.1 or sub-ranges such as [-2.2, 1.4]) x 400 reachable
+targets, one target at a time: 99.375% solved before, 99.958% after, with
+the median iterations unchanged (11) and the 99th percentile down from 353
+to 223.
 
 Initial guesses matter more than anything else for speed.  For each arm a
-table of random configurations and their poses is built once (and cached);
-the first starts are the configurations whose poses are nearest to the target
-(a k-d tree over position and rotation), then uniformly random ones from the
-caller's seeded generator.  Rows of the batch solver are (target, start)
-pairs; the few targets left after the first starts run several starts side
-by side, and the very last ones finish in the one-target solver.
+table of random configurations and their poses is built once (and cached).
+Every target tries one list of starts, in order, on every path: q0, then
+the table entries whose poses are nearest to the target (a k-d tree over
+position and rotation), then uniformly random ones, drawn from a per-target
+key by a counter-based generator.  With no ``rng`` the key is a hash of the
+target, so the same call gives the same answer (docs/conventions.md,
+"Randomness and reproducibility").  Rows of the batch solver are
+(target, start) pairs.  The few targets left after the first starts run
+several starts side by side, and the very last ones finish in the
+one-target solver.
 
 Speed (measured here, 2 shared cores under a load average of 2 to 5, so
 numbers vary by about 2x; reproduce with ``sandbox.compare.ik_methods(robot,
@@ -41,7 +58,10 @@ small numpy solve per iteration) and 70-110 us per target in batches of 200
 (about 60 iterations, each some 150 numpy calls on (., rows) columns: the
 cost per call, not per row, dominates once few rows are left).
 Success on random reachable targets at 1e-10 m / 1e-10 rad: >= 99.9% for
-every built-in arm (the slow tests run 5000 targets per arm on both paths).
+every built-in arm (the slow tests run 5000 targets per arm on both paths)
+and on hypothesis-generated general arms
+(``tests/reliability/test_numeric_general_arms.py``); ``sandbox bench``
+times the general arms next to roboticstoolbox-python's ``ik_LM``.
 
 Internally, FK and the Jacobian are evaluated on frame columns, the way
 :mod:`sandbox.dh._chain` does (Python floats for one configuration, (3, m) arrays
@@ -65,14 +85,15 @@ import numpy as np
 import numpy.typing as npt
 
 from sandbox import accel
-from sandbox._checks import check_rng
 from sandbox.dh import DHRobot, check_q, check_robot
 from sandbox.errors import SandboxError
+from sandbox.ik._lm_kernels import AT_LIMIT_ATOL
 from sandbox.ik._lm_numba import _nb_kernel, _solve_compiled
 from sandbox.ik._lm_numpy import _solve_one, _solve_phased
-from sandbox.ik._lm_seeds import _prepare, _Prepared, reach_bound
+from sandbox.ik._lm_seeds import _prepare, _Prepared, _start_keys
 from sandbox.ik._naive import NewtonHistory, pinv_newton_steps, position_only_slsqp
 from sandbox.ik.result import IKResult
+from sandbox.limits import nearest_equivalent, reach_bound
 from sandbox.spatial import check_pose, distance, pose_error
 
 __all__ = [
@@ -103,34 +124,26 @@ def _reason(
     tol_rot: float,
     starts: int,
 ) -> str:
-    """A human reason for a failure (empty on success)."""
+    """A human reason for a failure (empty on success).
+
+    The target was not shown to be outside the workspace (that reason comes
+    from the reach bound, :func:`_result`), so the reason says what was
+    tried and where the best attempt ended, naming the joints it held at a
+    limit (a hint that the target needs them there, or beyond).
+    """
     if pos_err <= tol_pos and rot_err <= tol_rot:
         return ""
-    at_limit = np.flatnonzero(
-        np.isclose(q, prep.kin.lo, rtol=0, atol=1e-9)
-        | np.isclose(q, prep.kin.hi, rtol=0, atol=1e-9)
-    )
-    limits = (
-        "; joints " + ", ".join(str(int(i) + 1) for i in at_limit) + " at their limits"
-        if len(at_limit)
-        else ""
-    )
+    held = []
+    for j in range(len(q)):
+        for side, bound in (("lower", prep.kin.lo[j]), ("upper", prep.kin.hi[j])):
+            if abs(q[j] - bound) <= AT_LIMIT_ATOL:
+                held.append(f"q{j + 1} at its {side} limit {bound:.4g}")
+    limits = "; " + ", ".join(held) if held else ""
     return (
         f"no solution within {tol_pos:.0e} m / {tol_rot:.0e} rad after {starts} "
-        f"starts (best: {pos_err:.3g} m, {rot_err:.3g} rad{limits}); the target "
-        "may be outside the workspace or need joints beyond their limits"
+        f"starts (best: {pos_err:.3g} m, {rot_err:.3g} rad{limits}); not shown "
+        "to be outside the workspace: more restarts= or another rng= may find it"
     )
-
-
-def _rng_spec(
-    rng: np.random.Generator | int | None,
-) -> np.random.Generator | int | None:
-    """Validate ``rng`` now; build a Generator from a seed only when needed."""
-    if rng is None or isinstance(rng, np.random.Generator):
-        return rng
-    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
-        return rng
-    return check_rng(rng)  # raises the standard message
 
 
 def _check_settings(tol_pos: float, tol_rot: float, max_iter: int, restarts: int):
@@ -173,7 +186,12 @@ def numeric_batch(
     q0 : array_like, shape (n,) or (m, n), optional
         Current configuration(s), tried first (rad, m).
     rng : Generator, int or None
-        Source of the random restarts.
+        Source of the random restarts.  None (the default): each target's
+        restarts follow from a hash of its bytes (and of q0's), so a row's
+        answer depends only on that target, not on the other rows, on
+        earlier calls or on the process (docs/conventions.md, "Randomness
+        and reproducibility").  A seed or Generator gives one key per row,
+        in order.
     tol_pos, tol_rot : float
         Success tolerances [m] and [rad] on the position distance and the
         rotation angle.
@@ -189,6 +207,19 @@ def numeric_batch(
     Returns
     -------
     results : list of IKResult, length m
+
+    Notes
+    -----
+    Every row tries the start list that :func:`numeric` tries for that
+    target.  With ``rng=None`` and the compiled kernel, which runs the
+    starts of each target one after another as :func:`numeric` does, row i
+    is bit-for-bit ``numeric(robot, T[i], q0[i])``.  The numpy path runs
+    the first starts of all rows with a shorter iteration budget and the
+    rest several side by side (one numpy call per iteration serves every
+    row), so a row may be solved from a later start of the same list and
+    land on another of the arm's solutions; it is still the same for the
+    same call.  With a seed, row i uses the seed's i-th key, so only row 0
+    matches ``numeric(..., rng=seed)``.
 
     Examples
     --------
@@ -208,11 +239,11 @@ def numeric_batch(
         )
     m = T.shape[0]
     prep = _prepare(robot)
-    rng = check_rng(rng)
     q0_arr = None
     if q0 is not None:
         q0_arr = check_q(robot, q0, name="q0")
         q0_arr = np.broadcast_to(q0_arr, (m, robot.n)).copy()
+    keys = _start_keys(T, q0_arr, rng)
     # targets beyond the reach bound fail at once
     dist = distance(T[:, :3, 3], prep.base_origin)
     far = dist > prep.reach + tol_pos
@@ -229,7 +260,7 @@ def numeric_batch(
             prep,
             T[near],
             None if q0_arr is None else q0_arr[near],
-            rng,
+            keys[near],
             tol_pos,
             tol_rot,
             max_iter,
@@ -240,7 +271,7 @@ def numeric_batch(
             prep,
             T[near],
             None if q0_arr is None else q0_arr[near],
-            rng,
+            keys[near],
             tol_pos,
             tol_rot,
             max_iter,
@@ -269,21 +300,17 @@ def numeric_batch(
 
 def _tidy(robot, prep, q, q0):
     """The 2*pi-equivalent (within limits) of each answer nearest q0, else the
-    middle of the limits: the same pose, joint values people recognise."""
+    middle of the limits: the same pose, joint values people recognise
+    (:func:`sandbox.limits.nearest_equivalent`, clipped onto the limits it
+    admits within their tolerance)."""
     kin = prep.kin
     if not np.any(kin.wraps):
         return q
     ref = kin.mid if q0 is None else q0
-    best = q.copy()
-    best_dist = np.where(kin.wraps, np.abs(q - ref), np.inf)
-    turns = np.round((ref - q) / (2 * math.pi))
-    for dj in (-1.0, 0.0, 1.0):
-        c = q + 2 * math.pi * (turns + dj)
-        dist = np.abs(c - ref)
-        take = kin.wraps & (c >= kin.lo) & (c <= kin.hi) & (dist < best_dist)
-        best = np.where(take, c, best)
-        best_dist = np.where(take, dist, best_dist)
-    return best
+    if np.all(np.abs(q - ref)[..., kin.wraps] <= math.pi):
+        return q  # every other equivalent is more than pi further from ref
+    best = np.clip(nearest_equivalent(robot, q, ref), kin.lo, kin.hi)
+    return np.where(kin.wraps, best, q)
 
 
 def _result(robot, prep, q, dist, pos, rot, iters, starts, far, tol_pos, tol_rot):
@@ -326,7 +353,11 @@ def numeric(
         Current configuration (rad, m), tried as the first start, so that the
         answer tends to be the solution nearest to it.
     rng : Generator, int or None
-        Source of the random restarts (seed it for reproducible answers).
+        Source of the random restarts.  None (the default): they follow
+        from a hash of the target's bytes (and of q0's), so the same call
+        gives bit-identical ``q``, ``success`` and ``iterations`` every time,
+        in any process (docs/conventions.md, "Randomness and
+        reproducibility"); pass a seed or Generator for other restarts.
     tol_pos, tol_rot : float
         Success tolerances: position distance [m] and rotation angle [rad].
     max_iter : int
@@ -374,6 +405,7 @@ def numeric(
             )
     _check_settings(tol_pos, tol_rot, max_iter, restarts)
     prep = _prepare(robot)
+    key = _start_keys(T[None], None if q0 is None else q0[None], rng)
     dist = float(distance(T[:3, 3], prep.base_origin))
     far = dist > prep.reach + tol_pos
     if far:
@@ -383,12 +415,12 @@ def numeric(
         if kernel is not None:
             Q, _, it_, st_ = _solve_compiled(
                 kernel, prep, T[None], None if q0 is None else q0[None],
-                _rng_spec(rng), tol_pos, tol_rot, max_iter, restarts,
+                key, tol_pos, tol_rot, max_iter, restarts,
             )  # fmt: skip
             q, iters, starts = Q[0], int(it_[0]), int(st_[0])
         else:
             q, _, iters, starts = _solve_one(
-                prep, T, q0, _rng_spec(rng), tol_pos, tol_rot, max_iter, restarts
+                prep, T, q0, key[0], tol_pos, tol_rot, max_iter, restarts
             )
     q = _tidy(robot, prep, q[None], None if q0 is None else q0[None])[0]
     pos, rot = pose_error(robot.fkine(q), T)
