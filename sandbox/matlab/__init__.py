@@ -175,6 +175,42 @@ FUNCTIONS: dict[str, Callable[..., Any]] = {
 }
 
 
+#: The functions that build the arm: an opaque argument is an error there.
+STRICT = frozenset(
+    {
+        "Link",
+        "Revolute",
+        "Prismatic",
+        "RevoluteMDH",
+        "PrismaticMDH",
+        "SerialLink",
+        "rigidBodyTree",
+        "rigidBody",
+        "rigidBodyJoint",
+        "robotics.RigidBodyTree",
+        "robotics.RigidBody",
+        "robotics.Joint",
+        "setFixedTransform",
+        "addBody",
+    }
+)
+
+#: Functions that only use the robot or its results (trajectories, plots,
+#: timing): not run, their result is an opaque value.
+AFTERWARDS = frozenset(
+    {
+        *("jtraj", "ctraj", "mtraj", "tpoly", "lspb", "trinterp", "mstraj"),
+        *("plot", "plot3", "xlabel", "ylabel", "zlabel", "title", "legend"),
+        *("subplot", "pause", "drawnow", "tic", "toc", "rand", "randn"),
+        *("trplot", "tranimate", "trprint", "tr2rpy", "tr2eul", "tr2angvec"),
+        *("tform2trvec", "tform2rotm", "rotm2eul", "tform2eul", "inverseKinematics"),
+        *("generalizedInverseKinematics", "homeConfiguration", "getTransform"),
+        *("randomConfiguration", "geometricJacobian", "ikine", "fkine", "jacob0"),
+        *("animate", "teach", "plotbotopt", "isequal", "norm", "inv"),
+    }
+)
+
+
 # -- entry points ----------------------------------------------------------------
 def _names_a_file(text: object) -> bool:
     """Is this string a path (a ``.m`` name or an existing file), not code?"""
@@ -258,7 +294,7 @@ def _read(
     path_or_text: str | os.PathLike[str], robot: str | None, stacklevel: int
 ) -> MatlabImport:
     text, where, source = _source_text(path_or_text)
-    ip = Interpreter(where, FUNCTIONS)
+    ip = Interpreter(where, FUNCTIONS, STRICT, AFTERWARDS)
     try:
         ip.run(parse(text, where))
         variable, arm = _pick_and_build(ip, robot, where, source, text.count("\n") + 1)

@@ -15,7 +15,16 @@ from typing import Any
 import numpy as np
 
 from sandbox.dh import DHRobot
-from sandbox.matlab._eval import COLON, Interpreter, MObject, describe, num, scalar
+from sandbox.matlab._eval import (
+    COLON,
+    Interpreter,
+    MCell,
+    MObject,
+    Opaque,
+    describe,
+    num,
+    scalar,
+)
 from sandbox.matlab._tools import (
     _DYNAMICS,
     _dhlink,
@@ -326,6 +335,9 @@ def _link_fn(fn: str, kind: str | None, modified: bool) -> Callable[..., Any]:
 
 _ROBOT_IGNORED_PROPS = (
     "manufacturer",
+    "configs",
+    "ikineType",
+    "ikine_type",
     "comment",
     "model3d",
     "plotopt",
@@ -372,11 +384,14 @@ class CorkeRobot(MObject):
     """A toolbox ``SerialLink`` arm."""
 
     kind = "SerialLink"
+    is_robot = True
 
     def __init__(self, links: LinkArray, line: int) -> None:
         self.links = links
         self.line = line
         self.name = ""
+        #: Named configurations of the 'configs' option, name -> row.
+        self.configs: dict[str, np.ndarray] = {}
         self.base = np.eye(4)
         self.tool = np.eye(4)
 
@@ -399,6 +414,10 @@ class CorkeRobot(MObject):
             return num(rows) if rows else num(np.zeros((0, 2)))
         if name in ("offset", "a", "d", "alpha", "theta"):
             return num([getattr(lk, name) for lk in self.links.links])
+        if name in ("mdh",):
+            return num(self.links.links[0].mdh if self.links.links else 0)
+        if name in _ROBOT_IGNORED_PROPS:
+            return Opaque(f"{name} of the arm, line {line}")
         return super().get(name, ip, line)
 
     def set(self, name: str, value: Any, ip: Interpreter, line: int) -> None:
@@ -435,21 +454,40 @@ class CorkeRobot(MObject):
                     line, f"SerialLink.links: expected Links, got {describe(value)}"
                 )
             self.links = value
-        elif name in _ROBOT_IGNORED_PROPS:
+        elif name == "configs":
+            self.configs.update(_configs(value, ip, line))
+        elif name in ("n", "mdh", "links"):
+            super().set(name, value, ip, line)
+        else:
+            # Every other SerialLink property (plot options, ikine choice,
+            # comments, dynamics) leaves the kinematics as they are.
             ip.note(
                 line, f"SerialLink.{name} ignored: it does not change the kinematics"
             )
-        else:
-            super().set(name, value, ip, line)
 
     def method(self, name: str, args: list[Any], ip: Interpreter, line: int) -> Any:
-        if name in _ROBOT_IGNORED_METHODS:
+        if name in _ROBOT_IGNORED_METHODS or name in _ROBOT_IGNORED_PROPS:
             ip.note(
                 line,
                 f"{name}(...) on the arm ignored: the reader only reads the definition",
             )
-            return num(np.zeros((0, 0)))
+            return Opaque(f"{name}(...) of the arm, line {line}")
         return NotImplemented
+
+
+def _configs(value: Any, ip: Interpreter, line: int) -> dict[str, np.ndarray]:
+    """The 'configs' option, a cell {'qz', qz, 'qr', qr, ...}: name -> row."""
+    if not isinstance(value, MCell) or value.cells.size % 2:
+        ip.note(line, f"'configs' ignored: expected {{'name', q, ...}}, got {describe(value)}")
+        return {}
+    flat = list(value.cells.ravel(order="F"))
+    out = {}
+    for name, q in zip(flat[::2], flat[1::2], strict=True):
+        if isinstance(name, str) and isinstance(q, np.ndarray) and q.size:
+            out[str(name)] = q.ravel().copy()
+        else:
+            ip.note(line, f"configuration {describe(name)} ignored: not a name and numbers")
+    return out
 
 
 def _serial_link(ip: Interpreter, args: list[Any], line: int) -> CorkeRobot:
@@ -467,8 +505,11 @@ def _serial_link(ip: Interpreter, args: list[Any], line: int) -> CorkeRobot:
         "offset",
         "qlim",
         "plotopt",
+        "plotopt3d",
+        "model3d",
         "ikine",
         "gravity",
+        "configs",
     )
     values, flags = _options(
         ip, rest, line, "SerialLink", keys, ("modified", "fast", "nofast")
@@ -517,6 +558,8 @@ def _serial_link(ip: Interpreter, args: list[Any], line: int) -> CorkeRobot:
     for key, value in values.items():
         if key in ("base", "tool", "name", "offset", "qlim"):
             robot.set(key, value, ip, line)
+        elif key == "configs":
+            robot.configs.update(_configs(value, ip, line))
         else:
             ip.note(
                 line,

@@ -22,9 +22,28 @@ import numpy as np
 
 from sandbox.errors import MatlabError
 from sandbox.matlab._parse import Node
+from sandbox.matlab._values import (
+    COLON,
+    MAX_ELEMENTS,
+    MAX_STEPS,
+    MAX_WORK,
+    CSList,
+    MCell,
+    MObject,
+    MString,
+    Opaque,
+    _check_size,
+    _is_one,
+    describe,
+    num,
+    scalar,
+)
 
 __all__ = [
     "COLON",
+    "CSList",
+    "MCell",
+    "Opaque",
     "MAX_ELEMENTS",
     "MAX_STEPS",
     "Interpreter",
@@ -33,115 +52,6 @@ __all__ = [
     "num",
     "scalar",
 ]
-
-#: Statements and loop iterations one file may run.
-MAX_STEPS = 20_000
-#: Largest matrix (elements) a file may build.
-MAX_ELEMENTS = 10_000
-#: Total elements (and multiply-adds of matrix products) a file may compute:
-#: with the step budget, this bounds the time any input can take.
-MAX_WORK = 2_000_000
-
-
-class MString(str):
-    """A double-quoted MATLAB ``string`` (``+`` concatenates)."""
-
-
-class _Colon:
-    def __repr__(self) -> str:
-        return "':'"
-
-
-#: A bare ``:`` in an index.
-COLON = _Colon()
-
-
-class MObject:
-    """Base of the robot objects: fields, methods and (for arrays) indexing."""
-
-    #: Name shown in messages.
-    kind = "object"
-
-    def get(self, name: str, ip: Interpreter, line: int) -> Any:
-        raise ip.fail(line, f"{self.kind} has no property {name!r}")
-
-    def set(self, name: str, value: Any, ip: Interpreter, line: int) -> None:
-        raise ip.fail(line, f"cannot set property {name!r} of a {self.kind}")
-
-    def method(self, name: str, args: list[Any], ip: Interpreter, line: int) -> Any:
-        """Call ``obj.name(args)``; return NotImplemented if no such method."""
-        return NotImplemented
-
-    def length(self) -> int:
-        return 1
-
-    def index(self, idx: list[Any], ip: Interpreter, line: int) -> Any:
-        if all(_is_one(i) for i in idx):
-            return self
-        raise ip.fail(line, f"a {self.kind} cannot be indexed")
-
-    def set_index(self, idx: list[Any], value: Any, ip: Interpreter, line: int) -> Any:
-        raise ip.fail(line, f"a {self.kind} cannot be assigned by index")
-
-    def set_index_new(self, idx: list[Any], ip: Interpreter, line: int) -> Any:
-        """``X(idx) = self`` where X is new: the array to store in X."""
-        if all(_is_one(i) for i in idx):
-            return self
-        raise ip.fail(line, f"a {self.kind} cannot be stored in an array")
-
-    def concat(self, items: list[Any], ip: Interpreter, line: int) -> Any:
-        """``[self, ...]``: the concatenation of ``items`` (self is first)."""
-        if len(items) == 1:
-            return self
-        raise ip.fail(line, f"a {self.kind} cannot be put in '[...]' with other values")
-
-
-def _is_one(i: Any) -> bool:
-    return isinstance(i, np.ndarray) and i.size == 1 and i.item() == 1.0
-
-
-def num(value: float | list[Any] | np.ndarray) -> np.ndarray:
-    """A MATLAB numeric value: a 2-D float64 array."""
-    arr = np.array(value, dtype=np.float64)
-    if arr.ndim == 0:
-        arr = arr.reshape(1, 1)
-    elif arr.ndim == 1:
-        arr = arr.reshape(1, -1)
-    return arr
-
-
-def scalar(value: Any, ip: Interpreter, line: int, what: str) -> float:
-    """A real finite scalar, or a MatlabError naming ``what``."""
-    if not isinstance(value, np.ndarray) or value.size != 1:
-        raise ip.fail(line, f"{what}: expected a number, got {describe(value)}")
-    out = float(value.item())
-    if not math.isfinite(out):
-        raise ip.fail(line, f"{what}: expected a finite number, got {out!r}")
-    return out
-
-
-def describe(value: Any) -> str:
-    """A short description of a value for messages."""
-    if isinstance(value, np.ndarray):
-        if value.size == 1:
-            return f"the number {float(value.item())!r}"
-        return f"a {value.shape[0]}x{value.shape[1]} matrix"
-    if isinstance(value, str):
-        return f"the text {str(value)!r}"
-    if isinstance(value, MObject):
-        return f"a {value.kind}"
-    return type(value).__name__
-
-
-def _check_size(ip: Interpreter, line: int, count: float) -> None:
-    if count <= MAX_ELEMENTS:
-        ip.charge(line, count)
-    else:
-        raise ip.fail(
-            line,
-            f"a matrix of {int(count)} elements is larger than this reader "
-            f"allows ({MAX_ELEMENTS})",
-        )
 
 
 #: Functions the reader refuses by name, with the reason.
@@ -156,13 +66,12 @@ REFUSED = {
     "load": "load(...) reads data files; write the values in the file",
     "input": "input(...) asks for input; write the values in the file",
     "inputname": "inputname(...) is not supported",
-    "exist": "exist(...) is not supported",
     "cellfun": "cellfun(...) is not supported",
     "arrayfun": "arrayfun(...) is not supported",
     "struct": "struct(...) is not supported",
-    "cell": "cell arrays are not supported",
-    "syms": "symbolic variables are not supported",
-    "sym": "symbolic variables are not supported",
+    "syms": "symbolic models are not supported ('syms'): the reader needs "
+    "numbers; give each symbolic length or angle a value",
+    "sym": "symbolic models are not supported ('sym'): the reader needs numbers",
 }
 
 
@@ -178,9 +87,24 @@ class Interpreter:
         names may be dotted (``"robotics.RigidBody"``).
     """
 
-    def __init__(self, where: str, functions: dict[str, Callable[..., Any]]) -> None:
+    def __init__(
+        self,
+        where: str,
+        functions: dict[str, Callable[..., Any]],
+        strict: frozenset[str] = frozenset(),
+        afterwards: frozenset[str] = frozenset(),
+    ) -> None:
         self.where = where
         self.functions = functions
+        #: Functions that build the arm: an opaque argument is an error.
+        self.strict = strict
+        #: Functions not in the table that only use results (``jtraj``,
+        #: ``plot``): a call gives an opaque value.
+        self.afterwards = afterwards
+        #: Inputs of a function file not yet assigned -> the function's name.
+        self.inputs: dict[str, str] = {}
+        #: Local functions of the file, never run.
+        self.local: set[str] = set()
         self.vars: dict[str, Any] = {}
         self.steps = 0
         self.work = 0.0
@@ -236,7 +160,17 @@ class Interpreter:
         elif kind == "for":
             var, rng, body = node.args
             values = self.evaluate(rng)
-            if isinstance(values, np.ndarray):
+            if isinstance(values, Opaque):
+                self.note(
+                    node.line,
+                    f"loop over {describe(values)} skipped: it only uses results",
+                )
+                return
+            if isinstance(values, MCell):
+                columns = [
+                    MCell(values.cells[:, [k]]) for k in range(values.cells.shape[1])
+                ]
+            elif isinstance(values, np.ndarray):
                 columns = [num(values[:, [k]]) for k in range(values.shape[1])]
                 if values.shape[0] == 1:
                     columns = [num(values[0, k]) for k in range(values.shape[1])]
@@ -262,13 +196,17 @@ class Interpreter:
             else:
                 self.run(orelse)
         elif kind == "function":
-            name, outputs = node.args
+            name, outputs, inputs, local = node.args
             self.note(
                 node.line,
-                f"the body of function {name!r} is read as a script, as when the "
-                "file is run by name (nargin = nargout = 0)",
+                f"the body of function {name!r} is read as a script, as MATLAB "
+                "runs the file by name: no inputs (nargin = nargout = 0)",
             )
             self.exported.extend(outputs)
+            self.inputs = {n: name for n in inputs if n != "~"}
+            self.local = set(local)
+        elif kind == "local":
+            self.local = set(node.args)
         elif kind == "command":
             word, words = node.args
             if (
@@ -284,23 +222,59 @@ class Interpreter:
             raise self.fail(node.line, f"unsupported statement {kind!r}")
 
     def truth(self, value: Any, line: int) -> bool:
+        if isinstance(value, Opaque):
+            raise self.fail(
+                line, f"a condition on {describe(value)}: the reader cannot decide it"
+            )
         if isinstance(value, np.ndarray):
             return bool(value.size) and bool(np.all(value != 0))
         raise self.fail(line, f"a condition must be a number, got {describe(value)}")
 
     # -- assignment ----------------------------------------------------------
     def assign(self, target: Node, value: Any, line: int) -> None:
+        if isinstance(value, CSList):
+            if not value:
+                raise self.fail(line, "nothing to assign: c{...} selects no cell")
+            value = value[0]  # as MATLAB: the first of a comma-separated list
         if target.kind == "name":
             self.vars[target.args[0]] = value
+            self.inputs.pop(target.args[0], None)
         elif target.kind == "field":
-            base = self.evaluate(target.args[0])
+            base_node, fname = target.args
+            if base_node.kind == "name" and base_node.args[0] not in self.vars:
+                raise self.fail(
+                    line,
+                    f"cannot set field {fname!r} of {base_node.args[0]!r}: structs "
+                    "are not supported (a struct is not a robot arm)",
+                )
+            base = self.evaluate(base_node)
             if not isinstance(base, MObject):
                 raise self.fail(
                     line,
-                    f"cannot set field {target.args[1]!r} of {describe(base)} "
+                    f"cannot set field {fname!r} of {describe(base)} "
                     "(structs are not supported)",
                 )
-            base.set(target.args[1], value, self, line)
+            if getattr(base, "value_type", False):
+                base = base.copy()
+                base.set(fname, value, self, line)
+                self.assign(base_node, base, line)
+            else:
+                base.set(fname, value, self, line)
+        elif target.kind == "brace":
+            holder, arg_nodes = target.args
+            current = self.lookup_target(holder)
+            if current is None or (
+                isinstance(current, np.ndarray) and current.size == 0
+            ):
+                current = MCell.empty()
+            if isinstance(current, Opaque):
+                return
+            if not isinstance(current, MCell):
+                raise self.fail(
+                    line, f"brace indexing '{{...}}' into {describe(current)}"
+                )
+            idx = self.indices(current, arg_nodes)
+            self.assign(holder, current.set_brace(idx, value, self, line), line)
         elif target.kind == "call":
             holder, arg_nodes = target.args
             current = self.lookup_target(holder)
@@ -312,10 +286,12 @@ class Interpreter:
                 or (isinstance(current, np.ndarray) and current.size == 0)
             ):
                 new = value.set_index_new(idx, self, line)
+            elif isinstance(value, Opaque):
+                new = value
             else:
                 new = self.set_numeric(current, idx, value, line)
             self.assign(holder, new, line)
-        else:  # pragma: no cover - the parser only allows the three kinds
+        else:  # pragma: no cover - the parser only allows these kinds
             raise self.fail(line, "cannot assign to this expression")
 
     def lookup_target(self, node: Node) -> Any:
@@ -424,6 +400,7 @@ class Interpreter:
         return out
 
     def index_value(self, value: Any, idx: list[Any], line: int) -> Any:
+        idx = _flat(idx)
         if isinstance(value, MObject):
             return value.index(idx, self, line)
         if isinstance(value, str):
@@ -466,6 +443,8 @@ class Interpreter:
             holder, k, count = self._end[-1]
             if holder is None:
                 return num(0)
+            if isinstance(holder, MCell):
+                holder = holder.cells
             if isinstance(holder, MObject):
                 return num(holder.length())
             if isinstance(holder, np.ndarray):
@@ -475,9 +454,26 @@ class Interpreter:
             raise self.fail(line, f"'end' inside an index of {describe(holder)}")
         if kind == "matrix":
             return self.matrix(node)
+        if kind == "cell":
+            return self.cell(node)
+        if kind == "brace":
+            holder_node, arg_nodes = node.args
+            holder = self.evaluate(holder_node)
+            if isinstance(holder, Opaque):
+                return holder
+            if not isinstance(holder, MCell):
+                raise self.fail(
+                    line,
+                    f"brace indexing '{{...}}' needs a cell array, got "
+                    f"{describe(holder)}",
+                )
+            return holder.brace(self.indices(holder, arg_nodes), self, line)
         if kind == "unop":
             op, operand = node.args
-            return unary(self, op, self.evaluate(operand), line)
+            value = self.evaluate(operand)
+            if isinstance(value, Opaque):
+                return value
+            return unary(self, op, value, line)
         if kind == "binop":
             op, left, right = node.args
             if op in ("&&", "||"):
@@ -487,11 +483,24 @@ class Interpreter:
                 if op == "||" and lhs:
                     return num(1)
                 return num(float(self.truth(self.evaluate(right), line)))
-            return binary(self, op, self.evaluate(left), self.evaluate(right), line)
+            lhs, rhs = self.evaluate(left), self.evaluate(right)
+            for side in (lhs, rhs):
+                if isinstance(side, Opaque):
+                    return side
+            for side in (lhs, rhs):
+                if isinstance(side, MObject):
+                    result = side.binop(op, lhs, rhs, self, line)
+                    if result is not NotImplemented:
+                        return result
+            return binary(self, op, lhs, rhs, line)
         if kind == "range":
             return self.range_(node)
         if kind == "transpose":
             value = self.evaluate(node.args[0])
+            if isinstance(value, Opaque):
+                return value
+            if isinstance(value, MCell):
+                return MCell(value.cells.T.copy())
             if not isinstance(value, np.ndarray):
                 raise self.fail(line, f"cannot transpose {describe(value)}")
             return value.T.copy()
@@ -522,10 +531,43 @@ class Interpreter:
     ) -> Any:
         if name in self.vars:
             return self.vars[name]
-        if name in self.functions:
-            return self.functions[name](self, args, line)
+        return self.call_function(name, args, line)
+
+    def call_function(self, name: str, args: list[Any], line: int) -> Any:
+        """Call a function by name with evaluated arguments."""
+        if name in self.inputs:
+            raise self.fail(
+                line,
+                f"input {name!r} of function {self.inputs[name]!r} is used before "
+                "it is assigned: the file is run by name, with no inputs "
+                "(nargin = 0); give it a value in the file",
+            )
+        if name in self.local:
+            self.note(line, f"local function {name!r} is not run: its result is opaque")
+            return Opaque(f"local function {name}(...), line {line}")
+        flat: list[Any] = []
+        for a in args:
+            flat.extend(a) if isinstance(a, CSList) else flat.append(a)
+        args = flat
+        fn = self.functions.get(name)
+        if fn is not None:
+            opaque = next((a for a in args if isinstance(a, Opaque)), None)
+            if (
+                opaque is not None
+                and name not in self.strict
+                and not getattr(fn, "ignores_args", False)
+            ):
+                return opaque
+            return fn(self, args, line)
         if name in REFUSED:
             raise self.fail(line, REFUSED[name])
+        if name in self.afterwards or any(getattr(a, "is_robot", False) for a in args):
+            self.note(
+                line,
+                f"{name}(...) is not run: it only uses the robot or results; "
+                "its result is opaque",
+            )
+            return Opaque(f"{name}(...), line {line}")
         raise self.fail(line, _unknown(name))
 
     def call(self, node: Node, statement: bool) -> Any:
@@ -538,10 +580,8 @@ class Interpreter:
                 return self.index_value(holder, self.indices(holder, arg_nodes), line)
             if name in REFUSED:
                 raise self.fail(line, REFUSED[name])
-            if name not in self.functions:
-                raise self.fail(line, _unknown(name))
             args = [self.evaluate(a) if a.kind != "colon" else COLON for a in arg_nodes]
-            return self.functions[name](self, args, line)
+            return self.call_function(name, args, line)
         if target.kind == "field":
             base_node, fname = target.args
             qualified = _qualified(base_node, fname)
@@ -551,10 +591,12 @@ class Interpreter:
                 and (base_node.args[0] not in self.vars)
             ):
                 args = [self.evaluate(a) for a in arg_nodes if a.kind != "colon"]
-                return self.functions[qualified](self, args, line)
+                return self.call_function(qualified, args, line)
             base = self.evaluate(base_node)
             if isinstance(base, MObject):
-                args = [self.evaluate(a) for a in arg_nodes if a.kind != "colon"]
+                args = _flat(
+                    [self.evaluate(a) for a in arg_nodes if a.kind != "colon"]
+                )
                 result = base.method(fname, args, self, line)
                 if result is not NotImplemented:
                     return result
@@ -568,11 +610,16 @@ class Interpreter:
         line = node.line
         rows = []
         for row_nodes in node.args[0]:
-            items = [self.evaluate(n) for n in row_nodes]
+            items = _flat([self.evaluate(n) for n in row_nodes])
             rows.append(items)
         flat = [v for row in rows for v in row]
         if not flat:
             return num(np.zeros((0, 0)))
+        for v in flat:
+            if isinstance(v, Opaque):
+                return v
+        if any(isinstance(v, MCell) for v in flat):
+            return self.join_cells(rows, line)
         if any(isinstance(v, MObject) for v in flat):
             if not all(isinstance(v, MObject) for v in flat):
                 raise self.fail(line, "cannot mix robot objects and numbers in '[...]'")
@@ -610,9 +657,48 @@ class Interpreter:
         _check_size(self, line, out.size)
         return out
 
-    def range_(self, node: Node) -> np.ndarray:
+    def cell(self, node: Node) -> MCell:
+        """``{a, b; c, d}``: each element in its own cell (``c{:}`` expands)."""
+        rows = [
+            _flat([self.evaluate(n) for n in row_nodes]) for row_nodes in node.args[0]
+        ]
+        rows = [r for r in rows if r]
+        if not rows:
+            return MCell.empty()
+        widths = {len(r) for r in rows}
+        if len(widths) != 1:
+            raise self.fail(node.line, "the rows of '{...}' have different lengths")
+        _check_size(self, node.line, len(rows) * len(rows[0]))
+        cells = np.empty((len(rows), len(rows[0])), dtype=object)
+        for i, r in enumerate(rows):
+            for j, v in enumerate(r):
+                cells[i, j] = v
+        return MCell(cells)
+
+    def join_cells(self, rows: list[list[Any]], line: int) -> MCell:
+        """``[c1, c2]`` of cell arrays: one cell array (as MATLAB joins them)."""
+        out_rows = []
+        for items in rows:
+            if not all(isinstance(v, MCell) for v in items):
+                raise self.fail(line, "cannot join cell arrays and other values in '[...]'")
+            parts = [v.cells for v in items if v.cells.size]
+            if parts:
+                if len({p.shape[0] for p in parts}) != 1:
+                    raise self.fail(line, "cell arrays in a row of '[...]' differ in height")
+                out_rows.append(np.hstack(parts))
+        if not out_rows:
+            return MCell.empty()
+        if len({r.shape[1] for r in out_rows}) != 1:
+            raise self.fail(line, "cell arrays in '[...]' differ in width")
+        return MCell(np.vstack(out_rows))
+
+    def range_(self, node: Node) -> Any:
         first, step, last = node.args
         line = node.line
+        ends = [self.evaluate(n) for n in (first, step, last) if n is not None]
+        for v in ends:
+            if isinstance(v, Opaque):
+                return v
         a = scalar(self.evaluate(first), self, line, "range start")
         s = (
             1.0
@@ -627,6 +713,17 @@ class Interpreter:
         return num(a + s * np.arange(count))
 
 
+def _flat(values: list[Any]) -> list[Any]:
+    """Expand the comma-separated lists (``c{:}``) among ``values``."""
+    out: list[Any] = []
+    for v in values:
+        if isinstance(v, CSList):
+            out.extend(v)
+        else:
+            out.append(v)
+    return out
+
+
 def _qualified(base: Node, fname: str) -> str | None:
     if base.kind == "name":
         return f"{base.args[0]}.{fname}"
@@ -636,9 +733,9 @@ def _qualified(base: Node, fname: str) -> str | None:
 def _unknown(name: str) -> str:
     if name.startswith("mdl_"):
         return (
-            f"{name} loads one of the toolbox's own models, which this reader "
-            "cannot run; use sandbox.load_robot with a built-in name, or write "
-            "the DH table in this file"
+            f"this file calls another model file, {name}, which the reader does "
+            "not run; import that file on its own (or use sandbox.load_robot with "
+            "a built-in name), or write the DH table in this file"
         )
     return f"unknown function or variable {name!r}"
 

@@ -34,6 +34,8 @@ __all__ = ["MAX_DEPTH", "Node", "parse"]
 
 #: Deepest nesting of expressions and blocks accepted (guards the recursion).
 MAX_DEPTH = 40
+#: Words that open a block closed by ``end`` (to skip a local function).
+_BLOCK_OPENERS = {"for", "parfor", "while", "if", "switch", "try", "spmd"}
 
 
 @dataclass(frozen=True)
@@ -98,17 +100,16 @@ class _Parser:
             self.next()
         if self.tok.kind == "ID" and self.tok.value == "function":
             return self.function_file()
-        body = self.block(())
+        body = self.block(("function",))
+        local = self.local_functions()
         if self.tok.kind != "EOF":
             raise self.fail(f"unexpected {_show(self.tok)}")
+        if local:
+            body.insert(0, Node("local", body[0].line if body else 1, tuple(local)))
         return body
 
-    def function_file(self) -> list[Node]:
-        """A file that is one function without inputs (toolbox 10 ``mdl_*``).
-
-        Its body is read as a script; ``nargin`` and ``nargout`` are 0, as
-        when the file is run by name.
-        """
+    def header(self) -> tuple[str, list[str], list[str], int]:
+        """``function [outs] = name(ins)``: name, outputs, inputs, line."""
         line = self.next().line
         outputs: list[str] = []
         if self.is_op("["):
@@ -129,25 +130,76 @@ class _Parser:
         if self.tok.kind != "ID" or self.tok.value in _KEYWORDS:
             raise self.fail(f"expected a function name, got {_show(self.tok)}")
         name = self.next().value
+        inputs: list[str] = []
         if self.is_op("("):
             self.next()
-            if not self.is_op(")"):
-                raise self.fail(
-                    f"function {name!r} takes inputs; only a function without "
-                    "inputs can be read (write the values in the file)"
-                )
+            while not self.is_op(")"):
+                if self.tok.kind != "ID" and not self.is_op("~"):
+                    raise self.fail(f"expected an input name, got {_show(self.tok)}")
+                inputs.append(str(self.next().value))
+                if self.is_op(","):
+                    self.next()
+                elif not self.is_op(")"):
+                    raise self.fail(f"expected ',' or ')', got {_show(self.tok)}")
             self.next()
         self.end_of_statement()
+        return name, outputs, inputs, line
+
+    def local_functions(self) -> list[str]:
+        """Skip local functions (``function`` after the main body); their names.
+
+        The reader never runs them: a call gives an opaque value.
+        """
+        names = []
+        while self.tok.kind == "ID" and self.tok.value == "function":
+            name, _, _, _ = self.header()
+            names.append(name)
+            self.skip_function_body()
+            while self.tok.kind == "NL" or self.is_op(";", ","):
+                self.next()
+        return names
+
+    def skip_function_body(self) -> None:
+        depth = 0
+        brackets = 0
+        while self.tok.kind != "EOF":
+            tok = self.tok
+            if tok.kind == "OP" and tok.value in "([{":
+                brackets += 1
+            elif tok.kind == "OP" and tok.value in ")]}":
+                brackets -= 1
+            elif tok.kind == "ID" and brackets == 0:
+                if tok.value == "function" and depth == 0:
+                    return
+                if tok.value in _BLOCK_OPENERS:
+                    depth += 1
+                elif tok.value == "end":
+                    if depth == 0:
+                        self.next()
+                        return
+                    depth -= 1
+            self.next()
+
+    def function_file(self) -> list[Node]:
+        """A function file, read as MATLAB runs it by name (toolbox 10 ``mdl_*``).
+
+        No inputs are given: ``nargin`` and ``nargout`` are 0, and an input
+        used before it is assigned is an error naming it.  Local functions
+        after the main one are skipped (a call gives an opaque value).
+        """
+        name, outputs, inputs, line = self.header()
         body = self.block(("end", "function"))
         if self.tok.kind == "ID" and self.tok.value == "end":
             self.next()
             while self.tok.kind == "NL" or self.is_op(";", ","):
                 self.next()
-        if self.tok.kind == "ID" and self.tok.value == "function":
-            raise self.fail("local functions (a second 'function') are not supported")
+        local = self.local_functions()
         if self.tok.kind != "EOF":
             raise self.fail(f"unexpected {_show(self.tok)} after the function")
-        return [Node("function", line, (name, tuple(outputs))), *body]
+        return [
+            Node("function", line, (name, tuple(outputs), tuple(inputs), tuple(local))),
+            *body,
+        ]
 
     def block(self, enders: tuple[str, ...]) -> list[Node]:
         body: list[Node] = []
@@ -184,6 +236,11 @@ class _Parser:
                     self.depth -= 1
             if word in ("end", "elseif", "else"):
                 raise self.fail(f"{word!r} without a matching 'for' or 'if'")
+            if word == "syms" and self.is_command():
+                raise self.fail(
+                    "symbolic models are not supported ('syms'): the reader "
+                    "needs numbers; give each symbolic length or angle a value"
+                )
             if word in COMMAND_WORDS and self.is_command():
                 words = []
                 self.next()
@@ -369,7 +426,9 @@ class _Parser:
                 args = self.arguments(")")
                 node = Node("call", tok.line, (node, tuple(args)))
             elif self.is_op("{"):
-                raise self.fail("cell indexing '{...}' is not supported")
+                self.next()
+                args = self.arguments("}")
+                node = Node("brace", tok.line, (node, tuple(args)))
             elif self.is_op(".") and self.peek().kind == "ID" and not self.peek().space:
                 self.next()
                 name = self.next().value
@@ -398,6 +457,17 @@ class _Parser:
                 and self.peek().value in (",", closer)
             ):
                 args.append(Node("colon", self.next().line))
+            elif (
+                closer == ")"
+                and self.tok.kind == "ID"
+                and self.peek().kind == "OP"
+                and self.peek().value == "="
+            ):
+                # name=value arguments (MATLAB R2021a) mean 'name', value
+                key = self.next()
+                self.next()
+                args.append(Node("str", key.line, (key.value, False)))
+                args.append(self.expression())
             else:
                 args.append(self.expression())
             if self.is_op(","):
@@ -432,21 +502,21 @@ class _Parser:
         if self.is_op("["):
             return self.matrix()
         if self.is_op("{"):
-            raise self.fail("cell arrays '{...}' are not supported")
+            return self.matrix("}", "cell")
         if self.is_op("@"):
             raise self.fail("function handles ('@') are not supported")
         raise self.fail(f"expected a value, got {_show(tok)}")
 
-    def matrix(self) -> Node:
+    def matrix(self, closer: str = "]", kind: str = "matrix") -> Node:
         start = self.next()
         rows: list[tuple[Node, ...]] = []
         row: list[Node] = []
         while True:
-            if self.is_op("]"):
+            if self.is_op(closer):
                 self.next()
                 if row:
                     rows.append(tuple(row))
-                return Node("matrix", start.line, (tuple(rows),))
+                return Node(kind, start.line, (tuple(rows),))
             if self.is_op(";"):
                 self.next()
                 if row:
@@ -457,16 +527,18 @@ class _Parser:
                 self.next()
                 continue
             if self.tok.kind in ("NL", "EOF"):
-                raise self.fail("'[' is never closed", start)
+                raise self.fail(f"{start.value!r} is never closed", start)
             if row and not self.tok.space and not self.toks[self.pos - 1].value == ",":
-                raise self.fail(f"unexpected {_show(self.tok)} inside '[...]'")
+                raise self.fail(
+                    f"unexpected {_show(self.tok)} inside '{start.value}...{closer}'"
+                )
             row.append(self.expression(matrix=True))
 
 
 def _assignable(node: Node) -> bool:
     if node.kind == "name":
         return True
-    if node.kind == "call":
+    if node.kind in ("call", "brace"):
         return _assignable(node.args[0])
     if node.kind == "field":
         return _assignable(node.args[0])

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from sandbox.dh import DHLink, DHRobot
-from sandbox.matlab._eval import Interpreter, MObject, describe, num, scalar
+from sandbox.matlab._eval import Interpreter, MObject, Opaque, describe, num, scalar
 from sandbox.matlab._tools import (
     _dhlink,
     _dhrobot,
@@ -151,6 +151,7 @@ class RBTree(MObject):
     """A ``rigidBodyTree`` built as a serial chain."""
 
     kind = "rigidBodyTree"
+    is_robot = True
 
     def __init__(self, line: int) -> None:
         self.line = line
@@ -186,7 +187,7 @@ class RBTree(MObject):
             "getTransform",
         ):
             ip.note(line, f"{name}(...) ignored: the reader only reads the definition")
-            return num(np.zeros((0, 0)))
+            return Opaque(f"{name}(...) of the tree, line {line}")
         return NotImplemented
 
 

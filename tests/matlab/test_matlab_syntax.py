@@ -334,19 +334,20 @@ REFUSALS = [
     ("x = 1;\nf = @(q) q + 1;", r"line 2: function handles \('@'\) are not supported"),
     ("x = frobnicate(3);", r"line 1: unknown function or variable 'frobnicate'"),
     ("x = y + 1;", r"line 1: unknown function or variable 'y'"),
-    ("mdl_puma560", r"line 1: mdl_puma560 loads one of the toolbox's own models"),
+    ("mdl_puma560", r"line 1: this file calls another model file, mdl_puma560"),
     (
         "while 1\nend",
         r"line 1: while loops \('while'\) are outside the supported MATLAB subset",
     ),
-    ("x = 1;\nfunction r = f()\nend", r"line 2: function definitions \('function'\)"),
+    ("x = 1;\nfunction r = f()\nend", r"line 3: no robot defined"),
     (
-        "function r = f(a)\nend",
-        r"line 1: function 'f' takes inputs; only a function without inputs",
+        "function r = f(a)\nx = a + 1;\nend",
+        r"line 2: input 'a' of function 'f' is used before it is assigned",
     ),
     (
-        "function f()\nx = 1;\nend\nfunction g()\nend",
-        r"line 4: local functions \(a second 'function'\)",
+        "function f()\nx = g(1);\nL = Link('a', x);\nend\nfunction y = g(a)\ny = a;\nend",
+        r"line 3: Link option 'a': expected a number, got a value the reader "
+        r"cannot compute \(local function g\(\.\.\.\), line 2\)",
     ),
     ("function f()\nx = 1;\nend\nx = 2;", r"line 4: unexpected 'x' after the function"),
     (
@@ -358,12 +359,12 @@ REFUSALS = [
         r"assignin\(\.\.\.\): the text 'x y' is not a variable name",
     ),
     ("switch x\nend", r"switch blocks \('switch'\)"),
-    ("c = {1, 2};", r"line 1: cell arrays '\{\.\.\.\}' are not supported"),
+    ("c = {1, 2}; x = c + 1;", r"line 1: cannot apply '\+' to a 1x2 cell array"),
     (
         "[a, b] = size(1);",
         r"line 1: multiple assignment '\[a, b\] = \.\.\.' is not supported",
     ),
-    ("s.a = 1;", r"line 1: unknown function or variable 's'"),
+    ("s.a = 1;", r"line 1: cannot set field 'a' of 's': structs are not supported"),
     (
         "x = 3; x.a = 1;",
         r"cannot set field 'a' of the number 3.0 \(structs are not supported\)",
@@ -615,7 +616,7 @@ REFUSALS += [
         "for (k = 1:2\nend",
         r"line 1: '\(' is never closed",
     ),
-    ("x = y{1};", r"line 1: cell indexing '\{\.\.\.\}' is not supported"),
+    ("y = 1; x = y{1};", r"brace indexing '\{\.\.\.\}' needs a cell array, got the"),
     ("x = y.(n);", r"line 1: dynamic field names '\.\(name\)' are not supported"),
     ("x = 1 + else;", r"line 1: unexpected keyword 'else' in an expression"),
     (
