@@ -122,6 +122,7 @@ def _ignored(name: str) -> Callable[..., Any]:
         ip.note(line, f"{name}(...) ignored: the reader only reads the definition")
         return num(np.zeros((0, 0)))
 
+    f.ignores_args = True  # type: ignore[attr-defined]
     return f
 
 

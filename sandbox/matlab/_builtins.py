@@ -18,6 +18,7 @@ import numpy as np
 
 from sandbox.matlab._eval import (
     Interpreter,
+    MCell,
     MObject,
     _check_size,
     _num2str,
@@ -103,7 +104,9 @@ def _size(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     _args(ip, args, line, "size", 1, 2)
     v = args[0]
     shape = (
-        (1, v.length())
+        v.cells.shape
+        if isinstance(v, MCell)
+        else (1, v.length())
         if isinstance(v, MObject)
         else ((1, len(v)) if isinstance(v, str) else v.shape)
     )
@@ -128,6 +131,8 @@ def _length(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
 def _numel(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     _args(ip, args, line, "numel", 1, 1)
     v = args[0]
+    if isinstance(v, MCell):
+        return num(v.cells.size)
     if isinstance(v, MObject):
         return num(v.length())
     return num(len(v) if isinstance(v, str) else v.size)
@@ -136,6 +141,8 @@ def _numel(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
 def _isempty(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     _args(ip, args, line, "isempty", 1, 1)
     v = args[0]
+    if isinstance(v, MCell):
+        return num(float(v.cells.size == 0))
     if isinstance(v, MObject):
         return num(float(v.length() == 0))
     return num(float(len(v) == 0 if isinstance(v, str) else v.size == 0))
@@ -248,6 +255,7 @@ def _ignored(name: str) -> Callable[..., Any]:
         ip.note(line, f"{name}(...) ignored: it does not change the arm")
         return num(np.zeros((0, 0)))
 
+    f.ignores_args = True  # type: ignore[attr-defined]
     return f
 
 
@@ -274,7 +282,52 @@ def _assignin(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     return num(np.zeros((0, 0)))
 
 
+def _cell(ip: Interpreter, args: list[Any], line: int) -> MCell:
+    """``cell(n)``, ``cell(m, n)``: empty matrices in an m x n cell array."""
+    shape = _filled(ip, args or [num(0)], line, "cell", 0.0).shape
+    return MCell.empty(*shape)
+
+
+def _iscell(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "iscell", 1, 1)
+    return num(float(isinstance(args[0], MCell)))
+
+
+def _exist(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    """``exist(name)``, ``exist(name, 'var')``: 1 for a variable, as MATLAB."""
+    _args(ip, args, line, "exist", 1, 2)
+    name = args[0]
+    if not isinstance(name, str):
+        raise ip.fail(line, f"exist(...) needs a name, got {describe(name)}")
+    kind = str(args[1]) if len(args) == 2 and isinstance(args[1], str) else None
+    if len(args) == 2 and kind not in ("var", "builtin", "file"):
+        raise ip.fail(line, f"exist(..., {describe(args[1])}): expected 'var'")
+    if str(name) in ip.vars:
+        return num(1)
+    if kind != "var" and str(name) in ip.functions:
+        return num(5)
+    return num(0)
+
+
+def _linspace(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "linspace", 2, 3)
+    a = scalar(args[0], ip, line, "linspace start")
+    b = scalar(args[1], ip, line, "linspace end")
+    n = scalar(args[2], ip, line, "linspace count") if len(args) == 3 else 100.0
+    if n < 0 or n != int(n):
+        raise ip.fail(line, f"linspace(...): count must be a whole number, got {n!r}")
+    _check_size(ip, line, n)
+    return num(np.linspace(a, b, int(n)).reshape(1, -1))
+
+
+_assignin.ignores_args = True  # type: ignore[attr-defined]
+
+
 BUILTINS: dict[str, Callable[..., Any]] = {
+    "cell": _cell,
+    "iscell": _iscell,
+    "exist": _exist,
+    "linspace": _linspace,
     "nargin": _const(0.0),
     "nargout": _const(0.0),
     "assignin": _assignin,

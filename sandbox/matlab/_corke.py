@@ -27,6 +27,7 @@ from sandbox.matlab._eval import (
 )
 from sandbox.matlab._tools import (
     _DYNAMICS,
+    SE3,
     _dhlink,
     _dhrobot,
     _options,
@@ -403,7 +404,7 @@ class CorkeRobot(MObject):
         if name == "name":
             return self.name
         if name in ("base", "tool"):
-            return getattr(self, name).copy()
+            return SE3(getattr(self, name).copy())
         if name == "qlim":
             rows = [
                 lk.qlim

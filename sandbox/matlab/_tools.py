@@ -17,7 +17,7 @@ import numpy as np
 
 from sandbox.dh import DHLink, DHRobot
 from sandbox.errors import SandboxError
-from sandbox.matlab._eval import Interpreter, describe, scalar
+from sandbox.matlab._eval import Interpreter, MObject, describe, num, scalar
 
 # -- small helpers ---------------------------------------------------------------
 _DYNAMICS = ("m", "I", "r", "Jm", "G", "B", "Tc")
@@ -48,7 +48,79 @@ def _qlim(
     return (low, high)
 
 
+class SE3(MObject):
+    """The toolbox's ``SE3`` pose: a value (copied when a field is set)."""
+
+    kind = "SE3 pose"
+    value_type = True
+
+    def __init__(self, T: np.ndarray) -> None:
+        self.T = T
+
+    def copy(self) -> SE3:
+        return SE3(self.T.copy())
+
+    def get(self, name: str, ip: Interpreter, line: int) -> Any:
+        if name == "t":
+            return self.T[:3, [3]].copy()
+        if name == "R":
+            return self.T[:3, :3].copy()
+        if name == "T":
+            return self.T.copy()
+        if name in ("n", "o", "a"):
+            return self.T[:3, ["noa".index(name)]].copy()
+        return super().get(name, ip, line)
+
+    def set(self, name: str, value: Any, ip: Interpreter, line: int) -> None:
+        if name == "t":
+            if not isinstance(value, np.ndarray) or value.size != 3:
+                raise ip.fail(line, f"SE3.t: expected [x; y; z], got {describe(value)}")
+            t = value.ravel()
+            if not np.all(np.isfinite(t)):
+                raise ip.fail(line, "SE3.t: the translation must be finite")
+            self.T[:3, 3] = t
+        elif name == "R":
+            if not isinstance(value, np.ndarray) or value.shape != (3, 3):
+                raise ip.fail(line, f"SE3.R: expected a 3x3 rotation, got {describe(value)}")
+            self.T = _pose(_homog(value, self.T[:3, 3]), ip, line, "SE3.R")
+        elif name == "T":
+            self.T = _pose(value, ip, line, "SE3.T")
+        else:
+            super().set(name, value, ip, line)
+
+    def method(self, name: str, args: list[Any], ip: Interpreter, line: int) -> Any:
+        if name == "inv" and not args:
+            R = self.T[:3, :3]
+            return SE3(_homog(R.T, -R.T @ self.T[:3, 3]))
+        if name == "double" and not args:
+            return self.T.copy()
+        if name == "transl" and not args:
+            return num(self.T[:3, 3])
+        if name in ("plot", "print", "display", "animate", "disp"):
+            ip.note(line, f"SE3 {name}(...) ignored: it does not change the arm")
+            return num(np.zeros((0, 0)))
+        return NotImplemented
+
+    def binop(self, op: str, left: Any, right: Any, ip: Interpreter, line: int) -> Any:
+        if op != "*":
+            raise ip.fail(line, f"{op!r} of an SE3 pose is not supported; compose with '*'")
+        a = left.T if isinstance(left, SE3) else left
+        b = right.T if isinstance(right, SE3) else right
+        for side in (a, b):
+            if not (isinstance(side, np.ndarray) and side.shape == (4, 4)):
+                raise ip.fail(
+                    line, f"an SE3 pose times {describe(side)}: expected a pose"
+                )
+        return SE3(a @ b)
+
+
+def _matrix(value: Any) -> Any:
+    """A 4x4 matrix for an SE3 pose, any other value as it is."""
+    return value.T.copy() if isinstance(value, SE3) else value
+
+
 def _pose(value: Any, ip: Interpreter, line: int, what: str) -> np.ndarray:
+    value = _matrix(value)
     if not isinstance(value, np.ndarray) or value.shape != (4, 4):
         raise ip.fail(
             line, f"{what}: expected a 4x4 homogeneous transform, got {describe(value)}"
@@ -223,6 +295,7 @@ def _eul(homogeneous: bool) -> Callable[..., Any]:
 
 
 def _transl(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    args = [_matrix(a) for a in args]
     if len(args) == 1 and isinstance(args[0], np.ndarray) and args[0].shape == (4, 4):
         return args[0][:3, [3]].copy()
     if len(args) == 1 and isinstance(args[0], np.ndarray) and args[0].size == 3:
@@ -243,6 +316,7 @@ def _r2t(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
 
 
 def _t2r(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    args = [_matrix(a) for a in args]
     if len(args) != 1 or not isinstance(args[0], np.ndarray) or args[0].shape != (4, 4):
         raise ip.fail(line, "t2r(...) takes one 4x4 transform")
     return args[0][:3, :3].copy()
@@ -271,29 +345,43 @@ def _eul2tform(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     return _homog(R)
 
 
-def _se3(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
-    """``SE3()``, ``SE3(x, y, z)``, ``SE3([x y z])``, ``SE3(T)`` as a 4x4 matrix.
-
-    The reader keeps poses as plain 4x4 matrices, so ``*`` composes them as
-    ``SE3`` objects do.
-    """
+def _se3(ip: Interpreter, args: list[Any], line: int) -> SE3:
+    """``SE3()``, ``SE3(x, y, z)``, ``SE3([x y z])``, ``SE3(T)``, ``SE3(R, t)``."""
     if not args:
-        return np.eye(4)
+        return SE3(np.eye(4))
+    args = [_matrix(a) for a in args]
     if len(args) == 1 and isinstance(args[0], np.ndarray) and args[0].shape == (4, 4):
-        return _pose(args[0], ip, line, "SE3(T)")
-    return _transl(ip, args, line)
+        return SE3(_pose(args[0], ip, line, "SE3(T)"))
+    if len(args) == 1 and isinstance(args[0], np.ndarray) and args[0].shape == (3, 3):
+        return SE3(_pose(_homog(args[0]), ip, line, "SE3(R)"))
+    if (
+        len(args) == 2
+        and isinstance(args[0], np.ndarray)
+        and args[0].shape == (3, 3)
+        and isinstance(args[1], np.ndarray)
+        and args[1].size == 3
+    ):
+        return SE3(_pose(_homog(args[0], args[1].ravel()), ip, line, "SE3(R, t)"))
+    return SE3(_transl(ip, args, line))
+
+
+def _as_se3(fn: Callable[..., Any]) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> SE3:
+        return SE3(fn(ip, args, line))
+
+    return f
 
 
 def _se3_axis(kind: str, axis: str) -> Callable[..., Any]:
-    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    def f(ip: Interpreter, args: list[Any], line: int) -> SE3:
         if kind == "R":
             (angle,), _ = _angles(ip, args, line, f"SE3.R{axis}", 1)
-            return _homog(_rot(axis, angle))
+            return SE3(_homog(_rot(axis, angle)))
         if len(args) != 1:
             raise ip.fail(line, f"SE3.T{axis}(...) takes one distance")
         t = [0.0, 0.0, 0.0]
         t["xyz".index(axis)] = scalar(args[0], ip, line, f"SE3.T{axis}(...)")
-        return _homog(t=t)
+        return SE3(_homog(t=t))
 
     return f
 
@@ -303,9 +391,10 @@ SE3_FUNCTIONS: dict[str, Callable[..., Any]] = {
     "SE3": _se3,
     **{f"SE3.R{ax}": _se3_axis("R", ax) for ax in "xyz"},
     **{f"SE3.T{ax}": _se3_axis("T", ax) for ax in "xyz"},
-    "SE3.rpy": _rpy(True),
-    "SE3.RPY": _rpy(True),
-    "SE3.eul": _eul(True),
+    "SE3.rpy": _as_se3(_rpy(True)),
+    "SE3.RPY": _as_se3(_rpy(True)),
+    "SE3.eul": _as_se3(_eul(True)),
+    "SE3.trans": _as_se3(_transl),
 }
 
 

@@ -150,7 +150,8 @@ def test_transforms_match_spatialmath(call, want):
     ],
 )
 def test_se3_constructors_match_spatialmath(call, want):
-    np.testing.assert_allclose(value(f"x = {call};"), want.A, rtol=0, atol=1e-15)
+    got = value(f"x = {call}; y = x.T;", "y")
+    np.testing.assert_allclose(got, want.A, rtol=0, atol=1e-15)
 
 
 def test_rpy2tr_default_is_rz_yaw_ry_pitch_rx_roll():
@@ -514,7 +515,7 @@ REFUSALS = [
     ),
     ("r = SerialLink([Link('d', 1) 2]);", r"cannot mix robot objects and numbers"),
     ("L = Link('d', 1); x = L.a(1, 2);", r"index 2 exceeds the 1 elements"),
-    ("x = SE3.angvec(1, [1 0 0]);", r"line 1: a 4x4 matrix has no field 'angvec'"),
+    ("x = SE3.angvec(1, [1 0 0]);", r"line 1: SE3 pose has no property 'angvec'"),
     ("x = SE3(1, 2);", r"transl\(\.\.\.\) takes x, y, z or \[x y z\]"),
     ("x = rpy2tr(1, 2);", r"rpy2tr\(\.\.\.\) takes 3 angle\(s\), got 2"),
     ("x = rpy2tr(1, 2, 3, 'zyz');", r"rpy2tr\(\.\.\.\): unknown option 'zyz'"),
