@@ -40,9 +40,10 @@ Semantics, as the toolboxes define them:
 from __future__ import annotations
 
 import os
+import re
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -101,12 +102,17 @@ class MatlabImport:
         What was accepted and ignored (dynamics, display calls), by line.
     warnings : tuple of str
         Values the toolbox discards (also issued as warnings).
+    configs : dict of str to tuple of float
+        Named joint configurations of the arm (the ``'configs'`` option, then
+        workspace rows ``qz``, ``qr``, ... with one value per joint), in the
+        file's joint units.
     """
 
     robot: DHRobot
     variable: str
     notes: tuple[str, ...]
     warnings: tuple[str, ...]
+    configs: dict[str, tuple[float, ...]] = field(default_factory=dict)
 
 
 # -- refused with a reason -------------------------------------------------------
@@ -251,9 +257,26 @@ def _source_text(path_or_text: str | os.PathLike[str]) -> tuple[str, str, str]:
     return path_or_text, "<text>", "MATLAB text"
 
 
+def _configs(ip: Interpreter, obj: MObject, n: int) -> dict[str, tuple[float, ...]]:
+    """Named configurations: the 'configs' option, then q* rows of n numbers."""
+    found: dict[str, tuple[float, ...]] = {}
+    given = obj.configs if isinstance(obj, CorkeRobot) else {}
+    named = [(name, value, True) for name, value in given.items()]
+    named += [(name, value, False) for name, value in ip.vars.items()]
+    for name, value, option in named:
+        if name in found or not (option or re.fullmatch(r"q\w*", name)):
+            continue
+        if isinstance(value, np.ndarray) and value.size == n and min(value.shape) == 1:
+            if np.all(np.isfinite(value)):
+                found[name] = tuple(float(v) for v in value.ravel())
+        elif option:
+            ip.note(obj.line, f"configuration {name!r} ignored: not {n} numbers")
+    return found
+
+
 def _pick_and_build(
     ip: Interpreter, robot: str | None, where: str, source: str, last_line: int
-) -> tuple[str, DHRobot]:
+) -> tuple[str, DHRobot, dict[str, tuple[float, ...]]]:
     """The robot variable of the workspace, built into a DHRobot."""
     found: list[tuple[str, MObject]] = []
     # Names a function file hands to its caller come first.
@@ -288,7 +311,7 @@ def _pick_and_build(
         arm = _build_corke(ip, obj, variable, source)
     else:
         arm = _build_tree(ip, obj, variable, source)  # type: ignore[arg-type]
-    return variable, arm
+    return variable, arm, _configs(ip, obj, arm.n)
 
 
 def _read(
@@ -298,7 +321,9 @@ def _read(
     ip = Interpreter(where, FUNCTIONS, STRICT, AFTERWARDS)
     try:
         ip.run(parse(text, where))
-        variable, arm = _pick_and_build(ip, robot, where, source, text.count("\n") + 1)
+        variable, arm, configs = _pick_and_build(
+            ip, robot, where, source, text.count("\n") + 1
+        )
     except MatlabError:
         raise
     except (
@@ -317,7 +342,7 @@ def _read(
         ) from exc
     for message in ip.warnings:
         warnings.warn(message, MatlabImportWarning, stacklevel=stacklevel + 1)
-    return MatlabImport(arm, variable, tuple(ip.notes), tuple(ip.warnings))
+    return MatlabImport(arm, variable, tuple(ip.notes), tuple(ip.warnings), configs)
 
 
 def read(

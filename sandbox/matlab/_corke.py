@@ -61,6 +61,8 @@ class CorkeLink(MObject):
             return num(getattr(self, name))
         if name in ("sigma", "mdh"):
             return num(getattr(self, name))
+        if name == "flip":
+            return num(float(self.flip))
         if name == "qlim":
             return num(np.zeros((0, 0))) if self.qlim is None else num(list(self.qlim))
         if name == "isrevolute":
@@ -86,8 +88,10 @@ class CorkeLink(MObject):
                 line, f"Link.{name} (dynamics) ignored: the sandbox models kinematics"
             )
         elif name == "flip":
-            if scalar(value, ip, line, "Link.flip"):
-                raise ip.fail(line, _FLIP)
+            v = scalar(value, ip, line, "Link.flip")
+            if v not in (0.0, 1.0):
+                raise ip.fail(line, f"Link.flip: expected true or false, got {v!r}")
+            self.flip = bool(v)
         elif name == "name":
             _text(value, ip, line, "Link.name")
         else:
@@ -120,10 +124,6 @@ def _concat_links(items: list[Any], ip: Interpreter, line: int) -> LinkArray:
     return LinkArray(links, line)
 
 
-_FLIP = (
-    "the 'flip' option (joint moving in the opposite direction) has no DH-table "
-    "equivalent here; remove it and negate the joint values instead"
-)
 
 
 class LinkArray(MObject):
@@ -246,12 +246,10 @@ def _corke_link(
         link.mdh = int("modified" in flags or modified)
         explicit = {"revolute": 0.0, "r": 0.0, "prismatic": 1.0, "p": 1.0}
         wanted = [explicit[f] for f in flags if f in explicit]
-        for bad in ("fixed", "sym", "flip"):
+        for bad in ("fixed", "sym"):
             if bad in flags:
-                raise ip.fail(
-                    line,
-                    _FLIP if bad == "flip" else f"Link option {bad!r} is not supported",
-                )
+                raise ip.fail(line, f"Link option {bad!r} is not supported")
+        link.flip = "flip" in flags
         if wanted and sigma is not None and wanted[0] != sigma:
             raise ip.fail(
                 line,
@@ -263,12 +261,10 @@ def _corke_link(
     keys = ("theta", "d", "a", "alpha", "offset", "qlim", *_DYNAMICS)
     kw_flags = ("revolute", "prismatic", "fixed", "sym", "flip", "nofriction")
     values, flags = _options(ip, args, line, fn, keys, conventions + kw_flags)
-    for bad in ("fixed", "sym", "flip"):
+    for bad in ("fixed", "sym"):
         if bad in flags:
-            raise ip.fail(
-                line,
-                _FLIP if bad == "flip" else f"{fn} option {bad!r} is not supported",
-            )
+            raise ip.fail(line, f"{fn} option {bad!r} is not supported")
+    link.flip = "flip" in flags
     if "theta" in values and "d" in values:
         raise ip.fail(
             line,
@@ -485,7 +481,7 @@ def _configs(value: Any, ip: Interpreter, line: int) -> dict[str, np.ndarray]:
     out = {}
     for name, q in zip(flat[::2], flat[1::2], strict=True):
         if isinstance(name, str) and isinstance(q, np.ndarray) and q.size:
-            out[str(name)] = q.ravel().copy()
+            out[str(name)] = num(q.ravel())
         else:
             ip.note(line, f"configuration {describe(name)} ignored: not a name and numbers")
     return out
@@ -592,6 +588,7 @@ def _build_corke(
             fields = dict(
                 a=lk.a, alpha=lk.alpha, d=lk.d, theta=lk.offset, kind="revolute"
             )
+            fields["flip"] = lk.flip
         else:
             if lk.d != 0.0:
                 ip.warn(
@@ -603,6 +600,7 @@ def _build_corke(
             fields = dict(
                 a=lk.a, alpha=lk.alpha, d=lk.offset, theta=lk.theta, kind="prismatic"
             )
+            fields["flip"] = lk.flip
         links.append(_dhlink(ip, lk.line, k, fields, lk.qlim))
     return _dhrobot(
         ip,

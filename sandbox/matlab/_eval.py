@@ -161,10 +161,7 @@ class Interpreter:
             var, rng, body = node.args
             values = self.evaluate(rng)
             if isinstance(values, Opaque):
-                self.note(
-                    node.line,
-                    f"loop over {describe(values)} skipped: it only uses results",
-                )
+                self.skip(body, values, node.line, "loop over")
                 return
             if isinstance(values, MCell):
                 columns = [
@@ -190,7 +187,12 @@ class Interpreter:
         elif kind == "if":
             clauses, orelse = node.args
             for cond, body in clauses:
-                if self.truth(self.evaluate(cond), cond.line):
+                value = self.evaluate(cond)
+                if isinstance(value, Opaque):
+                    rest = [b for _, b in clauses] + [orelse]
+                    self.skip([s for b in rest for s in b], value, cond.line, "'if' on")
+                    break
+                if self.truth(value, cond.line):
                     self.run(body)
                     break
             else:
@@ -220,6 +222,24 @@ class Interpreter:
                 self.vars.clear()
         else:  # pragma: no cover - the parser makes no other kinds
             raise self.fail(node.line, f"unsupported statement {kind!r}")
+
+    def skip(self, body: Any, value: Opaque, line: int, what: str) -> None:
+        """Skip a block the reader cannot decide; what it assigns is opaque.
+
+        A block that builds the arm (``addBody``, ``setFixedTransform``)
+        cannot be skipped: that is an error naming where the value came from.
+        """
+        reason = f"{what} {describe(value)} skipped, line {line}"
+        for name, builds in _assigned(body):
+            if builds and name in self.strict:
+                raise self.fail(
+                    line,
+                    f"{what} {describe(value)}: the block calls {name}(...), which "
+                    "builds the arm; the reader cannot decide it",
+                )
+            if not builds:
+                self.vars[name] = Opaque(f"set in a block the reader skipped, line {line}")
+        self.note(line, f"{reason}: it only uses results")
 
     def truth(self, value: Any, line: int) -> bool:
         if isinstance(value, Opaque):
@@ -711,6 +731,43 @@ class Interpreter:
         count = math.floor((b - a) / s + 1e-10) + 1
         _check_size(self, line, count)
         return num(a + s * np.arange(count))
+
+
+def _root(node: Node) -> str | None:
+    while node.kind in ("call", "brace", "field"):
+        node = node.args[0]
+    return node.args[0] if node.kind == "name" else None
+
+
+def _assigned(body: Any) -> list[tuple[str, bool]]:
+    """(name, False) for each variable a block assigns, (fn, True) per call."""
+    out: list[tuple[str, bool]] = []
+    stack = list(body)
+    while stack:
+        node = stack.pop()
+        if not isinstance(node, Node):
+            continue
+        if node.kind == "assign":
+            root = _root(node.args[0])
+            if root is not None:
+                out.append((root, False))
+            stack.append(node.args[1])
+        elif node.kind == "for":
+            out.append((node.args[0], False))
+            stack.extend(node.args[2])
+        elif node.kind == "if":
+            for _, b in node.args[0]:
+                stack.extend(b)
+            stack.extend(node.args[1])
+        elif node.kind == "call" and node.args[0].kind == "name":
+            out.append((node.args[0].args[0], True))
+            stack.extend(node.args[1])
+        else:
+            stack.extend(a for a in node.args if isinstance(a, Node))
+            for a in node.args:
+                if isinstance(a, tuple):
+                    stack.extend(x for x in a if isinstance(x, Node))
+    return out
 
 
 def _flat(values: list[Any]) -> list[Any]:

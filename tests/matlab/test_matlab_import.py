@@ -32,10 +32,10 @@ DEG = math.pi / 180
 PI = math.pi
 
 
-def R(d=0.0, a=0.0, alpha=0.0, offset=0.0, qlim=None, mdh=False):
+def R(d=0.0, a=0.0, alpha=0.0, offset=0.0, qlim=None, mdh=False, flip=False):
     """A revolute link as the toolbox defines it."""
     cls = rtb.RevoluteMDH if mdh else rtb.RevoluteDH
-    return cls(d=d, a=a, alpha=alpha, offset=offset, qlim=qlim)
+    return cls(d=d, a=a, alpha=alpha, offset=offset, qlim=qlim, flip=flip)
 
 
 def P(theta=0.0, a=0.0, alpha=0.0, offset=0.0, qlim=None, mdh=False):
@@ -134,8 +134,28 @@ IIWA = [
     for (al, d), lim in zip(IIWA_ROWS, IIWA_LIM, strict=True)
 ]
 
+_K = math.sin(PI / 6) / math.sin(PI / 3)
+JACO = [
+    R(d=0.2755, alpha=PI / 2, flip=True),
+    R(a=0.41, alpha=PI, offset=-PI / 2),
+    R(d=-0.0098, alpha=PI / 2, offset=PI / 2),
+    R(d=-(0.2073 + _K * 0.0743), alpha=PI / 3),
+    R(d=-(2 * _K * 0.0743), alpha=PI / 3, offset=-PI),
+    R(d=-(_K * 0.0743 + 0.1687), alpha=PI, offset=100 * DEG),
+]
+
 #: fixture -> (built-in or None, oracle links, base, tool)
 CASES = {
+    "puma560_configs.m": ("puma560", PUMA, None, None),
+    "puma560_rst_cells.m": ("puma560", PUMA, None, None),
+    "ur5_cell_links.m": (
+        None,
+        UR5,
+        SE3.Trans(0.1, -0.2, 0.5) * SE3.Ry(PI / 2) * SE3.Rz(PI / 6),
+        SE3.Tz(0.12) * SE3.Rx(PI),
+    ),
+    "snake_function.m": (None, [R(a=1 / 8, alpha=PI / 2) for _ in range(8)], None, None),
+    "kinova_flip.m": (None, JACO, None, None),
     "puma560_rtb10.m": ("puma560", PUMA, None, None),
     "puma560_legacy.m": ("puma560", PUMA, None, None),
     "puma560_rst.m": (

@@ -453,10 +453,6 @@ REFUSALS = [
     ("L = Link('d');", r"option 'd' needs a value"),
     ("L = Link('d', 1, 3);", r"expected an option name, got the number 3.0"),
     (
-        "L = Link('d', 1, 'flip');",
-        r"the 'flip' option \(joint moving in the opposite direction\)",
-    ),
-    (
         "L = Link('d', 1, 'prismatic');",
         r"'d' fixes the extension, which makes the link revolute, but 'prismatic' was given",  # noqa: E501
     ),
@@ -728,9 +724,8 @@ REFUSALS += [
     ),
     ("L = Link('d', 1, 'sym');", r"Link option 'sym' is not supported"),
     ("L = Link([0 0 1 0], 'fixed');", r"Link option 'fixed' is not supported"),
-    ("L = Link([0 0 1 0], 'flip');", r"the 'flip' option"),
     ("L = Link([0 Inf 1 0]);", r"the DH vector must be finite numbers"),
-    ("L = Link('d', 1); L.flip = 1;", r"the 'flip' option"),
+    ("L = Link('d', 1); L.flip = 2;", r"Link.flip: expected true or false, got 2.0"),
     ("L = Link('d', 1, 'qlim', [-Inf 0]);", r"option 'qlim': expected finite limits"),
     (
         "L = Link('d', 1); r = SerialLink(L); M = Link('d', 1); M.mdh = 1;\n"
