@@ -14,6 +14,7 @@ from __future__ import annotations
 import difflib
 import math
 import os
+import re
 import sys
 from importlib import resources
 from pathlib import Path
@@ -45,13 +46,23 @@ __all__ = [
     "list_robots",
     "load_robot",
     "loads",
+    "load_configs",
     "dumps",
     "save",
     "pose_from_xyz_rpy",
     "xyz_rpy_from_pose",
 ]
 
-_TOP_KEYS = ("name", "convention", "source", "units", "links", "tool", "base")
+_TOP_KEYS = (
+    "name",
+    "convention",
+    "source",
+    "units",
+    "links",
+    "tool",
+    "base",
+    "configs",
+)
 _LINK_KEYS = ("a", "alpha", "d", "theta", "type", "qlim", "vmax", "amax", "flip")
 _UNIT_KEYS = ("length", "angle")
 _POSE_KEYS = ("xyz", "rpy")
@@ -316,6 +327,7 @@ def loads(text: str, where: str = "<table>") -> DHRobot:
             )
         )
 
+    _configs(rd, data, links, lu, au)
     poses = {
         key: rd.pose(data[key], key, lu, au) if key in data else None
         for key in ("base", "tool")
@@ -328,6 +340,55 @@ def loads(text: str, where: str = "<table>") -> DHRobot:
         tool=poses["tool"],
         source=data.get("source", ""),
     )
+
+
+# -- named configurations --------------------------------------------------------------
+def _configs(
+    rd: _Reader, data: dict[str, Any], links: list[DHLink], lu: str, au: str
+) -> dict[str, npt.NDArray[np.float64]]:
+    """The ``[configs]`` section: name -> one value per joint, in SI units."""
+    table = data.get("configs", {})
+    if not isinstance(table, dict):
+        raise rd.fail("configs", f"expected a table of name = [q1, ...], got {table!r}")
+    out = {}
+    for name, row in table.items():
+        field = f"configs.{name}"
+        if not isinstance(row, list) or len(row) != len(links):
+            raise rd.fail(
+                field, f"expected {len(links)} joint values (one per link), got {row!r}"
+            )
+        out[name] = np.array(
+            [
+                rd.number(
+                    v,
+                    f"{field}[{j}]",
+                    *((lu, False) if lk.is_prismatic else (au, True)),
+                )
+                for j, (v, lk) in enumerate(zip(row, links, strict=True))
+            ]
+        )
+    return out
+
+
+def load_configs(robot: str | os.PathLike[str]) -> dict[str, npt.NDArray[np.float64]]:
+    """The named configurations (``[configs]``) of a built-in arm or table file.
+
+    Values are in radians and metres, one per joint, in table order.
+
+    Examples
+    --------
+    >>> load_configs("ur5")["qz"]
+    array([0., 0., 0., 0., 0., 0.])
+    """
+    arm = load_robot(robot)  # resolves the name and checks the whole table
+    text = os.fspath(robot)
+    builtins = _robot_files()
+    source = builtins[text] if text in builtins else Path(text)
+    data = tomllib.loads(source.read_text(encoding="utf-8"))
+    units = data.get("units", {})
+    rd = _Reader(text)
+    lu, au = units.get("length", "m"), units.get("angle", "rad")
+    return _configs(rd, data, list(arm.links), lu, au)
 
 
 # -- poses ---------------------------------------------------------------------------
@@ -390,8 +451,11 @@ def _string(text: str) -> str:
     return f'"{escaped}"'
 
 
-def dumps(robot: DHRobot) -> str:
+def dumps(robot: DHRobot, configs: dict[str, Any] | None = None) -> str:
     """The TOML text of a robot, in metres and radians; :func:`loads` reads it back.
+
+    ``configs`` (name -> one value per joint, rad/m) is written as a
+    ``[configs]`` section (:func:`load_configs` reads it).
 
     Floats are written with ``repr`` (17 significant digits where needed) so
     that saving and loading gives exactly the same links.  Base and tool go
@@ -436,9 +500,25 @@ def dumps(robot: DHRobot) -> str:
                 f"xyz = [{', '.join(_num(v) for v in xyz)}]",
                 f"rpy = [{', '.join(_angle_text(v) for v in rpy)}]",
             ]
+    if configs:
+        lines += ["", "[configs]"]
+        for name, row in configs.items():
+            values = np.asarray(row, dtype=np.float64).ravel()
+            if values.size != robot.n or not re.fullmatch(r"[A-Za-z_]\w*", name):
+                raise TableError(
+                    f"configs.{name}: expected a name and {robot.n} joint values, "
+                    f"got {values.size}"
+                )
+            text = ", ".join(
+                _num(v) if lk.is_prismatic else _angle_text(v)
+                for v, lk in zip(values, robot.links, strict=True)
+            )
+            lines.append(f"{name} = [{text}]")
     return "\n".join(lines) + "\n"
 
 
-def save(robot: DHRobot, path: str | os.PathLike[str]) -> Path:
-    """Write ``robot`` as a TOML table file (atomically); return the path."""
-    return atomic_write_text(path, dumps(robot))
+def save(
+    robot: DHRobot, path: str | os.PathLike[str], configs: dict[str, Any] | None = None
+) -> Path:
+    """Write ``robot`` (and ``configs``) as a TOML table file (atomically)."""
+    return atomic_write_text(path, dumps(robot, configs))

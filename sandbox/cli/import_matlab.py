@@ -55,11 +55,17 @@ def run_import_matlab(args: argparse.Namespace) -> int:
     for message in result.warnings:
         print(f"sandbox import-matlab: warning: {message}", file=sys.stderr)
     robot = result.robot
+    if not args.quiet and result.configs:
+        print(
+            "sandbox import-matlab: note: named configurations kept in [configs]: "
+            + ", ".join(result.configs),
+            file=sys.stderr,
+        )
     if args.output is None:
-        print(dumps(robot), end="")
+        print(dumps(robot, result.configs), end="")
         return 0
     try:
-        out = save(robot, args.output)
+        out = save(robot, args.output, result.configs)
     except OSError as exc:
         raise SandboxError(
             f"cannot write {args.output} ({exc.strerror or exc})"

@@ -270,7 +270,8 @@ def _configs(ip: Interpreter, obj: MObject, n: int) -> dict[str, tuple[float, ..
             if np.all(np.isfinite(value)):
                 found[name] = tuple(float(v) for v in value.ravel())
         elif option:
-            ip.note(obj.line, f"configuration {name!r} ignored: not {n} numbers")
+            where = getattr(obj, "line", 0)
+            ip.note(where, f"configuration {name!r} ignored: not {n} numbers")
     return found
 
 

@@ -124,8 +124,6 @@ def _concat_links(items: list[Any], ip: Interpreter, line: int) -> LinkArray:
     return LinkArray(links, line)
 
 
-
-
 class LinkArray(MObject):
     """A row of links ``[L1 L2 L3]`` or ``L(1) = ...``."""
 
@@ -475,7 +473,10 @@ class CorkeRobot(MObject):
 def _configs(value: Any, ip: Interpreter, line: int) -> dict[str, np.ndarray]:
     """The 'configs' option, a cell {'qz', qz, 'qr', qr, ...}: name -> row."""
     if not isinstance(value, MCell) or value.cells.size % 2:
-        ip.note(line, f"'configs' ignored: expected {{'name', q, ...}}, got {describe(value)}")
+        ip.note(
+            line,
+            f"'configs' ignored: expected {{'name', q, ...}}, got {describe(value)}",
+        )
         return {}
     flat = list(value.cells.ravel(order="F"))
     out = {}
@@ -483,7 +484,9 @@ def _configs(value: Any, ip: Interpreter, line: int) -> dict[str, np.ndarray]:
         if isinstance(name, str) and isinstance(q, np.ndarray) and q.size:
             out[str(name)] = num(q.ravel())
         else:
-            ip.note(line, f"configuration {describe(name)} ignored: not a name and numbers")
+            ip.note(
+                line, f"configuration {describe(name)} ignored: not a name and numbers"
+            )
     return out
 
 

@@ -33,7 +33,6 @@ from sandbox.matlab._values import (
     MString,
     Opaque,
     _check_size,
-    _is_one,
     describe,
     num,
     scalar,
@@ -163,6 +162,7 @@ class Interpreter:
             if isinstance(values, Opaque):
                 self.skip(body, values, node.line, "loop over")
                 return
+            columns: list[Any]
             if isinstance(values, MCell):
                 columns = [
                     MCell(values.cells[:, [k]]) for k in range(values.cells.shape[1])
@@ -238,7 +238,9 @@ class Interpreter:
                     "builds the arm; the reader cannot decide it",
                 )
             if not builds:
-                self.vars[name] = Opaque(f"set in a block the reader skipped, line {line}")
+                self.vars[name] = Opaque(
+                    f"set in a block the reader skipped, line {line}"
+                )
         self.note(line, f"{reason}: it only uses results")
 
     def truth(self, value: Any, line: int) -> bool:
@@ -275,7 +277,7 @@ class Interpreter:
                     "(structs are not supported)",
                 )
             if getattr(base, "value_type", False):
-                base = base.copy()
+                base = base.copy()  # type: ignore[attr-defined]
                 base.set(fname, value, self, line)
                 self.assign(base_node, base, line)
             else:
@@ -614,9 +616,7 @@ class Interpreter:
                 return self.call_function(qualified, args, line)
             base = self.evaluate(base_node)
             if isinstance(base, MObject):
-                args = _flat(
-                    [self.evaluate(a) for a in arg_nodes if a.kind != "colon"]
-                )
+                args = _flat([self.evaluate(a) for a in arg_nodes if a.kind != "colon"])
                 result = base.method(fname, args, self, line)
                 if result is not NotImplemented:
                     return result
@@ -700,11 +700,15 @@ class Interpreter:
         out_rows = []
         for items in rows:
             if not all(isinstance(v, MCell) for v in items):
-                raise self.fail(line, "cannot join cell arrays and other values in '[...]'")
+                raise self.fail(
+                    line, "cannot join cell arrays and other values in '[...]'"
+                )
             parts = [v.cells for v in items if v.cells.size]
             if parts:
                 if len({p.shape[0] for p in parts}) != 1:
-                    raise self.fail(line, "cell arrays in a row of '[...]' differ in height")
+                    raise self.fail(
+                        line, "cell arrays in a row of '[...]' differ in height"
+                    )
                 out_rows.append(np.hstack(parts))
         if not out_rows:
             return MCell.empty()

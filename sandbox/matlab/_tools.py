@@ -81,7 +81,9 @@ class SE3(MObject):
             self.T[:3, 3] = t
         elif name == "R":
             if not isinstance(value, np.ndarray) or value.shape != (3, 3):
-                raise ip.fail(line, f"SE3.R: expected a 3x3 rotation, got {describe(value)}")
+                raise ip.fail(
+                    line, f"SE3.R: expected a 3x3 rotation, got {describe(value)}"
+                )
             self.T = _pose(_homog(value, self.T[:3, 3]), ip, line, "SE3.R")
         elif name == "T":
             self.T = _pose(value, ip, line, "SE3.T")
@@ -103,7 +105,9 @@ class SE3(MObject):
 
     def binop(self, op: str, left: Any, right: Any, ip: Interpreter, line: int) -> Any:
         if op != "*":
-            raise ip.fail(line, f"{op!r} of an SE3 pose is not supported; compose with '*'")
+            raise ip.fail(
+                line, f"{op!r} of an SE3 pose is not supported; compose with '*'"
+            )
         a = left.T if isinstance(left, SE3) else left
         b = right.T if isinstance(right, SE3) else right
         for side in (a, b):

@@ -151,7 +151,9 @@ class MCell(MObject):
         values = list(picked.ravel(order="F"))
         return values[0] if len(values) == 1 else CSList(values)
 
-    def set_brace(self, idx: list[Any], value: Any, ip: Interpreter, line: int) -> MCell:
+    def set_brace(
+        self, idx: list[Any], value: Any, ip: Interpreter, line: int
+    ) -> MCell:
         """``c{idx} = value`` on a copy (cells are values in MATLAB)."""
         cells = self.cells.copy()
         if len(idx) == 1:
@@ -161,7 +163,9 @@ class MCell(MObject):
             k = pos[0]
             if k >= cells.size:
                 if cells.size and min(cells.shape) > 1:
-                    raise ip.fail(line, "cannot grow a 2-D cell array by a linear index")
+                    raise ip.fail(
+                        line, "cannot grow a 2-D cell array by a linear index"
+                    )
                 _check_size(ip, line, k + 1)
                 grown = MCell.empty(1, k + 1).cells
                 if cells.shape[1] == 1 and cells.shape[0] > 1:
@@ -244,5 +248,3 @@ def _check_size(ip: Interpreter, line: int, count: float) -> None:
             f"a matrix of {int(count)} elements is larger than this reader "
             f"allows ({MAX_ELEMENTS})",
         )
-
-

@@ -154,7 +154,12 @@ CASES = {
         SE3.Trans(0.1, -0.2, 0.5) * SE3.Ry(PI / 2) * SE3.Rz(PI / 6),
         SE3.Tz(0.12) * SE3.Rx(PI),
     ),
-    "snake_function.m": (None, [R(a=1 / 8, alpha=PI / 2) for _ in range(8)], None, None),
+    "snake_function.m": (
+        None,
+        [R(a=1 / 8, alpha=PI / 2) for _ in range(8)],
+        None,
+        None,
+    ),
     "kinova_flip.m": (None, JACO, None, None),
     "puma560_rtb10.m": ("puma560", PUMA, None, None),
     "puma560_legacy.m": ("puma560", PUMA, None, None),

@@ -128,10 +128,18 @@ def test_rst_loop_keeps_position_limits():
         ("c = {}; L = [Link('a', 1) Link('a', isempty(c) + 1)];", 2),
         ("x = 2; L = [Link('a', 1) Link('a', exist('x', 'var'))];", 1),
         ("L = [Link('a', 1) Link('a', exist('nope', 'var') + 4)];", 4),
-        ("s = sprintf('%d-%s', 3, 'b'); L = [Link('a', 1) Link('a', strcmp(s, '3-b'))];", 1),
+        (
+            "s = sprintf('%d-%s', 3, 'b');\n"
+            "L = [Link('a', 1) Link('a', strcmp(s, '3-b'))];",
+            1,
+        ),
         ("T = SE3.Rz(0.3); L = [Link('a', 1) Link('a', T.t(1) + 2)];", 2),
         ("T = SE3(); T.t = [1; 2; 3]; L = [Link('a', 1) Link('a', T.t(3))];", 3),
-        ("T = SE3(1, 2, 3); U = T; U.t = [0 0 0]; L = [Link('a', 1) Link('a', T.t(2))];", 2),
+        (
+            "T = SE3(1, 2, 3); U = T; U.t = [0 0 0];\n"
+            "L = [Link('a', 1) Link('a', T.t(2))];",
+            2,
+        ),
         ("c = {Link('a', 1), Link('a', 2)}; c{2}.a = 7; L = [c{:}];", 7),
     ],
 )
@@ -188,9 +196,12 @@ def test_name_value_arguments_and_post_definition_use():
 
 
 def test_a_skipped_block_makes_what_it_sets_opaque():
-    with pytest.raises(MatlabError, match=r"line 6: Link option 'a': expected a "
-                       r"number, got a value the reader cannot compute \(set in a "
-                       r"block the reader skipped, line 3\)"):
+    with pytest.raises(
+        MatlabError,
+        match=r"line 6: Link option 'a': expected a "
+        r"number, got a value the reader cannot compute \(set in a "
+        r"block the reader skipped, line 3\)",
+    ):
         load(
             "r0 = SerialLink(Link('a', 1));\nq = r0.ikine(eye(4));\n"
             "if q(1) > 0\n  len = 2;\nend\nL = Link('a', len);\narm = SerialLink(L);"

@@ -346,7 +346,8 @@ REFUSALS = [
         r"line 2: input 'a' of function 'f' is used before it is assigned",
     ),
     (
-        "function f()\nx = g(1);\nL = Link('a', x);\nend\nfunction y = g(a)\ny = a;\nend",
+        "function f()\nx = g(1);\nL = Link('a', x);\nend\n"
+        "function y = g(a)\ny = a;\nend",
         r"line 3: Link option 'a': expected a number, got a value the reader "
         r"cannot compute \(local function g\(\.\.\.\), line 2\)",
     ),

@@ -202,6 +202,7 @@ CLI_CASES: list[CliCase] = [
     _c("fk-too-many", "fk ur5 0 0 0 0 0 0 0", 2, r"6 joints, got 7 values"),
     _c("fk-none", "fk ur5", 2, r"required: Q"),
     _c("fk-string", "fk ur5 0 0 zero 0 0 0", 2, r"invalid float value: 'zero'"),
+    _c("fk-config", "fk ur5 qx", 2, r"'qx' is neither joint values nor a named config"),
     _c("fk-nan", "fk ur5 0 nan 0 0 0 0", 2, r"finite"),
     _c("fk-inf", "fk ur5 0 0 0 inf 0 0", 2, r"finite"),
     _c("fk-degrees", "fk ur5 90 -45 30 0 0 0", 0, r"look like degrees.*--deg"),
