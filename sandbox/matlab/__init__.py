@@ -214,6 +214,9 @@ AFTERWARDS = frozenset(
         *("generalizedInverseKinematics", "homeConfiguration", "getTransform"),
         *("randomConfiguration", "geometricJacobian", "ikine", "fkine", "jacob0"),
         *("animate", "teach", "plotbotopt", "isequal", "norm", "inv"),
+        *("addVisual", "addCollision", "clearVisual", "clearCollision"),
+        *("interactiveRigidBodyTree", "gravityTorque", "massMatrix"),
+        *("camlight", "light", "lighting", "shading", "colorbar"),
     }
 )
 

@@ -175,7 +175,13 @@ def binary_minmax(
 
 
 def _num2str_fn(ip: Interpreter, args: list[Any], line: int) -> str:
-    _args(ip, args, line, "num2str", 1, 1)
+    _args(ip, args, line, "num2str", 1, 2)
+    if len(args) == 2:
+        digits = scalar(args[1], ip, line, "num2str(..., precision)")
+        v = scalar(_numeric(ip, args[0], line, "num2str"), ip, line, "num2str")
+        if not 1 <= digits <= 17 or digits != int(digits):
+            raise ip.fail(line, f"num2str(..., {digits!r}): precision 1 to 17")
+        return f"{v:.{int(digits)}g}"
     if isinstance(args[0], str):
         return str(args[0])
     v = _numeric(ip, args[0], line, "num2str")
@@ -323,7 +329,49 @@ def _linspace(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
 _assignin.ignores_args = True  # type: ignore[attr-defined]
 
 
+def _error(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    """``error(msg, ...)``: MATLAB stops here, so the import does too."""
+    text = _sprintf(ip, args, line) if args and isinstance(args[0], str) else ""
+    raise ip.fail(line, f"the file calls error(...): {text or 'no message'}")
+
+
+def _strcat(ip: Interpreter, args: list[Any], line: int) -> str:
+    parts = []
+    for a in args:
+        if not isinstance(a, str):
+            raise ip.fail(line, f"strcat(...) joins text, got {describe(a)}")
+        parts.append(str(a))
+    text = "".join(parts)
+    _check_size(ip, line, len(text))
+    return text
+
+
+def _case(name: str) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> str:
+        _args(ip, args, line, name, 1, 1)
+        if not isinstance(args[0], str):
+            raise ip.fail(line, f"{name}(...) needs text, got {describe(args[0])}")
+        return str(args[0]).upper() if name == "upper" else str(args[0]).lower()
+
+    return f
+
+
+def _anyall(name: str) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        _args(ip, args, line, name, 1, 1)
+        a = _numeric(ip, args[0], line, name) != 0
+        return num(float(a.any() if name == "any" else a.all()))
+
+    return f
+
+
 BUILTINS: dict[str, Callable[..., Any]] = {
+    "error": _error,
+    "strcat": _strcat,
+    "upper": _case("upper"),
+    "lower": _case("lower"),
+    "any": _anyall("any"),
+    "all": _anyall("all"),
     "cell": _cell,
     "iscell": _iscell,
     "exist": _exist,

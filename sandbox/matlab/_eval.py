@@ -184,6 +184,19 @@ class Interpreter:
                 self.tick(node.line)
                 self.vars[var] = value
                 self.run(body)
+        elif kind == "while":
+            cond, body = node.args
+            while True:
+                value = self.evaluate(cond)
+                if isinstance(value, Opaque):
+                    self.skip(body, value, cond.line, "'while' on")
+                    break
+                if not self.truth(value, cond.line):
+                    break
+                self.tick(node.line)
+                self.run(body)
+        elif kind == "switch":
+            self.switch(node)
         elif kind == "if":
             clauses, orelse = node.args
             for cond, body in clauses:
@@ -222,6 +235,21 @@ class Interpreter:
                 self.vars.clear()
         else:  # pragma: no cover - the parser makes no other kinds
             raise self.fail(node.line, f"unsupported statement {kind!r}")
+
+    def switch(self, node: Node) -> None:
+        subject_node, cases, orelse = node.args
+        subject = self.evaluate(subject_node)
+        if isinstance(subject, Opaque):
+            every = [s for _, b in cases for s in b] + list(orelse)
+            self.skip(every, subject, node.line, "'switch' on")
+            return
+        for value_node, body in cases:
+            value = self.evaluate(value_node)
+            options = list(value.cells.ravel()) if isinstance(value, MCell) else [value]
+            if any(_matches(subject, v) for v in options):
+                self.run(body)
+                return
+        self.run(orelse)
 
     def skip(self, body: Any, value: Opaque, line: int, what: str) -> None:
         """Skip a block the reader cannot decide; what it assigns is opaque.
@@ -737,6 +765,15 @@ class Interpreter:
         return num(a + s * np.arange(count))
 
 
+def _matches(subject: Any, value: Any) -> bool:
+    """Does a switch subject equal a case value (text or a number)?"""
+    if isinstance(subject, str) or isinstance(value, str):
+        return isinstance(subject, str) and isinstance(value, str) and subject == value
+    if isinstance(subject, np.ndarray) and isinstance(value, np.ndarray):
+        return subject.size == 1 and value.size == 1 and subject.item() == value.item()
+    return False
+
+
 def _root(node: Node) -> str | None:
     while node.kind in ("call", "brace", "field"):
         node = node.args[0]
@@ -763,6 +800,12 @@ def _assigned(body: Any) -> list[tuple[str, bool]]:
             for _, b in node.args[0]:
                 stack.extend(b)
             stack.extend(node.args[1])
+        elif node.kind == "while":
+            stack.extend(node.args[1])
+        elif node.kind == "switch":
+            for _, b in node.args[1]:
+                stack.extend(b)
+            stack.extend(node.args[2])
         elif node.kind == "call" and node.args[0].kind == "name":
             out.append((node.args[0].args[0], True))
             stack.extend(node.args[1])

@@ -19,13 +19,19 @@ from sandbox.errors import MatlabError
 __all__ = ["Token", "tokenize"]
 
 
-_KEYWORDS = {"for", "if", "elseif", "else", "end"}
+_KEYWORDS = {
+    "for",
+    "if",
+    "elseif",
+    "else",
+    "end",
+    "while",
+    "switch",
+    "case",
+    "otherwise",
+}
 _REFUSED_KEYWORDS = {
     "function": "function definitions",
-    "while": "while loops",
-    "switch": "switch blocks",
-    "case": "switch blocks",
-    "otherwise": "switch blocks",
     "try": "try/catch blocks",
     "catch": "try/catch blocks",
     "global": "global variables",

@@ -224,18 +224,24 @@ class _Parser:
             word = tok.value
             if word in _REFUSED_KEYWORDS:
                 raise self.describe_refused(word)
-            if word in ("for", "if"):
+            if word in ("for", "if", "while", "switch"):
                 self.depth += 1
                 if self.depth > MAX_DEPTH:
                     raise self.fail(f"blocks nested more than {MAX_DEPTH} levels deep")
                 try:
                     if word == "for":
                         return self.for_statement()
+                    if word == "while":
+                        return self.while_statement()
+                    if word == "switch":
+                        return self.switch_statement()
                     return self.if_statement()
                 finally:
                     self.depth -= 1
             if word in ("end", "elseif", "else"):
                 raise self.fail(f"{word!r} without a matching 'for' or 'if'")
+            if word in ("case", "otherwise"):
+                raise self.fail(f"{word!r} without a matching 'switch'")
             if word == "syms" and self.is_command():
                 raise self.fail(
                     "symbolic models are not supported ('syms'): the reader "
@@ -306,6 +312,44 @@ class _Parser:
         self.next()
         self.end_of_statement()
         return Node("for", line, (var, rng, tuple(body)))
+
+    def while_statement(self) -> Node:
+        line = self.next().line
+        cond = self.expression()
+        body = self.block(("end",))
+        if self.tok.kind == "EOF":
+            raise _fail(self.where, line, "'while' without a matching 'end'")
+        self.next()
+        self.end_of_statement()
+        return Node("while", line, (cond, tuple(body)))
+
+    def switch_statement(self) -> Node:
+        line = self.next().line
+        subject = self.expression()
+        self.end_of_statement()
+        while self.tok.kind == "NL" or self.is_op(";", ","):
+            self.next()
+        cases: list[tuple[Node, tuple[Node, ...]]] = []
+        orelse: tuple[Node, ...] = ()
+        while True:
+            tok = self.tok
+            if tok.kind == "EOF":
+                raise _fail(self.where, line, "'switch' without a matching 'end'")
+            if tok.kind != "ID" or tok.value not in ("case", "otherwise", "end"):
+                raise self.fail(
+                    f"expected 'case', 'otherwise' or 'end' in a switch, got {_show(tok)}"
+                )
+            self.next()
+            if tok.value == "end":
+                break
+            if tok.value == "case":
+                value = self.expression()
+                body = self.block(("case", "otherwise", "end"))
+                cases.append((value, tuple(body)))
+            else:
+                orelse = tuple(self.block(("case", "otherwise", "end")))
+        self.end_of_statement()
+        return Node("switch", line, (subject, tuple(cases), orelse))
 
     def if_statement(self) -> Node:
         line = self.next().line

@@ -148,6 +148,18 @@ def test_cell_and_se3_constructs(text, a2):
     assert arm.links[1].a == pytest.approx(a2)
 
 
+def test_while_and_switch_run_as_matlab_runs_them():
+    arm = load(
+        "i = 1;\nwhile i <= 3\n  L(i) = Link('a', i);\n  i = i + 1;\nend\n"
+        "kind = upper('b');\nswitch kind\n  case {'A', 'X'}\n    z = 1;\n"
+        "  case 'B'\n    z = 2;\n  otherwise\n    z = 3;\nend\n"
+        "switch 2\n  case 1\n    w = 0;\n  otherwise\n    w = 5;\nend\n"
+        "L(1).a = z + w;\narm = SerialLink(L, 'name', strcat('a', num2str(pi, 3)));"
+    )
+    assert [lk.a for lk in arm.links] == [7.0, 2.0, 3.0]
+    assert arm.name == "a3.14"
+
+
 def test_links_in_a_cell_keep_handle_semantics():
     text = (
         "L = {Link('a', 1), Link('a', 1)};\nK = L{2};\nK.a = 4;\n"

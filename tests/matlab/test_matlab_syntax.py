@@ -336,10 +336,8 @@ REFUSALS = [
     ("x = frobnicate(3);", r"line 1: unknown function or variable 'frobnicate'"),
     ("x = y + 1;", r"line 1: unknown function or variable 'y'"),
     ("mdl_puma560", r"line 1: this file calls another model file, mdl_puma560"),
-    (
-        "while 1\nend",
-        r"line 1: while loops \('while'\) are outside the supported MATLAB subset",
-    ),
+    ("while 1\nend", r"line 1: the file runs more than 20000 steps"),
+    ("x = 1;\nerror('bad %d', 3);", r"line 2: the file calls error\(\.\.\.\): bad 3"),
     ("x = 1;\nfunction r = f()\nend", r"line 3: no robot defined"),
     (
         "function r = f(a)\nx = a + 1;\nend",
@@ -360,7 +358,9 @@ REFUSALS = [
         "assignin('base', 'x y', 1);",
         r"assignin\(\.\.\.\): the text 'x y' is not a variable name",
     ),
-    ("switch x\nend", r"switch blocks \('switch'\)"),
+    ("switch x\nend", r"line 1: unknown function or variable 'x'"),
+    ("x = 1;\nswitch x\n  y = 2;\nend", r"line 3: expected 'case', 'otherwise' or"),
+    ("case 1", r"line 1: 'case' without a matching 'switch'"),
     ("c = {1, 2}; x = c + 1;", r"line 1: cannot apply '\+' to a 1x2 cell array"),
     (
         "[a, b] = size(1);",
