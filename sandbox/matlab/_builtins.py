@@ -178,10 +178,10 @@ def _num2str_fn(ip: Interpreter, args: list[Any], line: int) -> str:
     _args(ip, args, line, "num2str", 1, 2)
     if len(args) == 2:
         digits = scalar(args[1], ip, line, "num2str(..., precision)")
-        v = scalar(_numeric(ip, args[0], line, "num2str"), ip, line, "num2str")
+        x = scalar(_numeric(ip, args[0], line, "num2str"), ip, line, "num2str")
         if not 1 <= digits <= 17 or digits != int(digits):
             raise ip.fail(line, f"num2str(..., {digits!r}): precision 1 to 17")
-        return f"{v:.{int(digits)}g}"
+        return f"{x:.{int(digits)}g}"
     if isinstance(args[0], str):
         return str(args[0])
     v = _numeric(ip, args[0], line, "num2str")

@@ -337,7 +337,8 @@ class _Parser:
                 raise _fail(self.where, line, "'switch' without a matching 'end'")
             if tok.kind != "ID" or tok.value not in ("case", "otherwise", "end"):
                 raise self.fail(
-                    f"expected 'case', 'otherwise' or 'end' in a switch, got {_show(tok)}"
+                    "expected 'case', 'otherwise' or 'end' in a switch, got "
+                    f"{_show(tok)}"
                 )
             self.next()
             if tok.value == "end":
