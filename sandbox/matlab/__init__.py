@@ -265,7 +265,9 @@ def _configs(ip: Interpreter, obj: MObject, n: int) -> dict[str, tuple[float, ..
     found: dict[str, tuple[float, ...]] = {}
     given = obj.configs if isinstance(obj, CorkeRobot) else {}
     named = [(name, value, True) for name, value in given.items()]
-    named += [(name, value, False) for name, value in ip.vars.items()]
+    # A function file hands its caller only what it exports (assignin, outputs).
+    visible = [n for n in ip.exported if n in ip.vars] if ip.is_function else ip.vars
+    named += [(name, ip.vars[name], False) for name in visible]
     for name, value, option in named:
         if name in found or not (option or re.fullmatch(r"q\w*", name)):
             continue

@@ -104,6 +104,8 @@ class Interpreter:
         self.inputs: dict[str, str] = {}
         #: Local functions of the file, never run.
         self.local: set[str] = set()
+        #: Is the file a function (its workspace is private but for exports)?
+        self.is_function = False
         self.vars: dict[str, Any] = {}
         self.steps = 0
         self.work = 0.0
@@ -218,6 +220,7 @@ class Interpreter:
                 "runs the file by name: no inputs (nargin = nargout = 0)",
             )
             self.exported.extend(outputs)
+            self.is_function = True
             self.inputs = {n: name for n in inputs if n != "~"}
             self.local = set(local)
         elif kind == "local":
