@@ -58,7 +58,7 @@ from sandbox.matlab._corke import (
     _link_fn,
     _serial_link,
 )
-from sandbox.matlab._eval import Interpreter, MObject, num
+from sandbox.matlab._eval import Interpreter, MObject, MStruct, num
 from sandbox.matlab._parse import parse
 from sandbox.matlab._rst import (
     RBTree,
@@ -216,7 +216,10 @@ AFTERWARDS = frozenset(
         *("animate", "teach", "plotbotopt", "isequal", "norm", "inv"),
         *("addVisual", "addCollision", "clearVisual", "clearCollision"),
         *("interactiveRigidBodyTree", "gravityTorque", "massMatrix"),
-        *("camlight", "light", "lighting", "shading", "colorbar"),
+        *("camlight", "light", "lighting", "shading", "colorbar", "patch"),
+        *("surf", "mesh", "scatter", "scatter3", "quiver", "quiver3", "fill"),
+        *("fill3", "line", "text", "grid", "box", "sgtitle", "saveas", "print"),
+        *("perturb", "trchain", "jtraj", "qplot", "plot2", "plotp", "trplot2"),
     }
 )
 
@@ -302,9 +305,16 @@ def _pick_and_build(
             )
         found = [(robot, value)]
     if not found:
+        structs = [n for n, v in ip.vars.items() if isinstance(v, MStruct)]
+        hint = (
+            f" (the file defines the struct {', '.join(repr(n) for n in structs[:4])},"
+            " which is not an arm)"
+            if structs
+            else ""
+        )
         raise MatlabError(
             f"{where}, line {last_line}: no robot defined; expected SerialLink(...) or "
-            "rigidBodyTree assigned to a variable"
+            f"rigidBodyTree assigned to a variable{hint}"
         )
     if len(found) > 1:
         listed = ", ".join(repr(n) for n, _ in found)

@@ -20,6 +20,7 @@ from sandbox.matlab._eval import (
     Interpreter,
     MCell,
     MObject,
+    MStruct,
     _check_size,
     _num2str,
     describe,
@@ -105,7 +106,7 @@ def _size(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     v = args[0]
     shape = (
         v.cells.shape
-        if isinstance(v, MCell)
+        if isinstance(v, (MCell, MStruct))
         else (1, v.length())
         if isinstance(v, MObject)
         else ((1, len(v)) if isinstance(v, str) else v.shape)
@@ -131,7 +132,7 @@ def _length(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
 def _numel(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     _args(ip, args, line, "numel", 1, 1)
     v = args[0]
-    if isinstance(v, MCell):
+    if isinstance(v, (MCell, MStruct)):
         return num(v.cells.size)
     if isinstance(v, MObject):
         return num(v.length())
@@ -141,7 +142,7 @@ def _numel(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
 def _isempty(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     _args(ip, args, line, "isempty", 1, 1)
     v = args[0]
-    if isinstance(v, MCell):
+    if isinstance(v, (MCell, MStruct)):
         return num(float(v.cells.size == 0))
     if isinstance(v, MObject):
         return num(float(v.length() == 0))
@@ -365,7 +366,47 @@ def _anyall(name: str) -> Callable[..., Any]:
     return f
 
 
+def _struct(ip: Interpreter, args: list[Any], line: int) -> MStruct:
+    """``struct('f', v, ...)``; a cell value makes a struct array of its shape."""
+    if len(args) % 2:
+        raise ip.fail(line, "struct(...) takes field/value pairs")
+    names, values = args[::2], args[1::2]
+    for n in names:
+        if not isinstance(n, str) or not re.fullmatch(r"[A-Za-z]\w*", str(n)):
+            raise ip.fail(line, f"struct(...): {describe(n)} is not a field name")
+    shapes = {v.cells.shape for v in values if isinstance(v, MCell)}
+    if len(shapes) > 1:
+        raise ip.fail(line, "struct(...): the cell values differ in size")
+    shape = shapes.pop() if shapes else (1, 1)
+    _check_size(ip, line, shape[0] * shape[1])
+    out = MStruct.new(shape[0], shape[1], [str(n) for n in names])
+    for k, element in enumerate(out.cells.ravel(order="F")):
+        for n, v in zip(names, values, strict=True):
+            element[str(n)] = v.cells.ravel(order="F")[k] if isinstance(v, MCell) else v
+    return out
+
+
+def _isfield(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "isfield", 2, 2)
+    s, name = args
+    return num(
+        float(isinstance(s, MStruct) and isinstance(name, str) and name in s.fields)
+    )
+
+
+def _diag(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "diag", 1, 1)
+    v = _numeric(ip, args[0], line, "diag")
+    if min(v.shape) == 1 or v.size == 0:
+        _check_size(ip, line, v.size * v.size)
+        return num(np.diag(v.ravel()))
+    return num(np.diag(v).reshape(-1, 1))
+
+
 BUILTINS: dict[str, Callable[..., Any]] = {
+    "struct": _struct,
+    "isfield": _isfield,
+    "diag": _diag,
     "error": _error,
     "strcat": _strcat,
     "upper": _case("upper"),

@@ -419,6 +419,11 @@ class CorkeRobot(MObject):
         if name in ("base", "tool"):
             if isinstance(value, np.ndarray) and value.size == 0:
                 setattr(self, name, np.eye(4))
+            elif isinstance(value, np.ndarray) and value.size == 3:
+                # the toolbox makes SE3(v) of a 3-vector: a translation
+                T = np.eye(4)
+                T[:3, 3] = value.ravel()
+                setattr(self, name, _pose(T, ip, line, f"SerialLink.{name}"))
             else:
                 setattr(self, name, _pose(value, ip, line, f"SerialLink.{name}"))
         elif name == "name":
@@ -461,13 +466,22 @@ class CorkeRobot(MObject):
             )
 
     def method(self, name: str, args: list[Any], ip: Interpreter, line: int) -> Any:
-        if name in _ROBOT_IGNORED_METHODS or name in _ROBOT_IGNORED_PROPS:
+        if name not in _ROBOT_PROPERTIES:
+            # Any other method only uses the arm (plots, kinematics, dynamics,
+            # perturb, ...): its result is opaque.
             ip.note(
                 line,
                 f"{name}(...) on the arm ignored: the reader only reads the definition",
             )
             return Opaque(f"{name}(...) of the arm, line {line}")
         return NotImplemented
+
+
+#: What ``robot.NAME`` reads as a property (anything else is a method).
+_ROBOT_PROPERTIES = frozenset(
+    {"n", "links", "name", "base", "tool", "qlim", "offset", "a", "d", "alpha"}
+    | {"theta", "mdh", *_ROBOT_IGNORED_PROPS}
+)
 
 
 def _configs(value: Any, ip: Interpreter, line: int) -> dict[str, np.ndarray]:

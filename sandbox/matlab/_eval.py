@@ -31,6 +31,7 @@ from sandbox.matlab._values import (
     MCell,
     MObject,
     MString,
+    MStruct,
     Opaque,
     _check_size,
     describe,
@@ -42,6 +43,7 @@ __all__ = [
     "COLON",
     "CSList",
     "MCell",
+    "MStruct",
     "Opaque",
     "MAX_ELEMENTS",
     "MAX_STEPS",
@@ -67,7 +69,6 @@ REFUSED = {
     "inputname": "inputname(...) is not supported",
     "cellfun": "cellfun(...) is not supported",
     "arrayfun": "arrayfun(...) is not supported",
-    "struct": "struct(...) is not supported",
     "syms": "symbolic models are not supported ('syms'): the reader needs "
     "numbers; give each symbolic length or angle a value",
     "sym": "symbolic models are not supported ('sym'): the reader needs numbers",
@@ -158,6 +159,8 @@ class Interpreter:
             self.assign(target, self.evaluate(expr), node.line)
         elif kind == "expr":
             self.evaluate(node.args[0], statement=True)
+        elif kind == "massign":
+            self.multiple_assign(node)
         elif kind == "for":
             var, rng, body = node.args
             values = self.evaluate(rng)
@@ -239,6 +242,37 @@ class Interpreter:
         else:  # pragma: no cover - the parser makes no other kinds
             raise self.fail(node.line, f"unsupported statement {kind!r}")
 
+    def multiple_assign(self, node: Node) -> None:
+        """``[a, b] = f(...)``: ``size`` gives its dimensions; a call the reader
+        does not run gives opaque values; anything else is refused."""
+        targets, expr = node.args
+        line = node.line
+        is_size = (
+            expr.kind == "call"
+            and expr.args[0].kind == "name"
+            and expr.args[0].args[0] == "size"
+            and "size" not in self.vars
+        )
+        value = self.evaluate(expr)
+        if isinstance(value, Opaque):
+            values: list[Any] = [value] * len(targets)
+        elif is_size and isinstance(value, np.ndarray) and value.size >= 1:
+            dims = [float(v) for v in value.ravel()]
+            if len(dims) < len(targets):
+                dims += [1.0] * (len(targets) - len(dims))
+            elif len(dims) > len(targets) and targets:
+                dims[len(targets) - 1] = float(np.prod(dims[len(targets) - 1 :]))
+            values = [num(v) for v in dims[: len(targets)]]
+        else:
+            raise self.fail(
+                line,
+                "multiple outputs '[a, b] = ...' are only read from size(...) and "
+                "from calls the reader does not run; assign one value per statement",
+            )
+        for target, v in zip(targets, values, strict=True):
+            if target is not None:
+                self.assign(target, v, line)
+
     def switch(self, node: Node) -> None:
         subject_node, cases, orelse = node.args
         subject = self.evaluate(subject_node)
@@ -294,13 +328,35 @@ class Interpreter:
             self.inputs.pop(target.args[0], None)
         elif target.kind == "field":
             base_node, fname = target.args
-            if base_node.kind == "name" and base_node.args[0] not in self.vars:
-                raise self.fail(
-                    line,
-                    f"cannot set field {fname!r} of {base_node.args[0]!r}: structs "
-                    "are not supported (a struct is not a robot arm)",
+            if base_node.kind == "name" and not isinstance(
+                self.vars.get(base_node.args[0], MStruct.new(1, 1, [])), MObject
+            ):
+                pass  # a number or text: refused below
+            elif base_node.kind == "name" and base_node.args[0] not in self.vars:
+                self.inputs.pop(base_node.args[0], None)
+                self.vars[base_node.args[0]] = MStruct.new(1, 1, [])
+            elif (
+                base_node.kind == "call"
+                and base_node.args[0].kind == "name"
+                and isinstance(
+                    self.vars.get(base_node.args[0].args[0], MStruct.new(0, 0, [])),
+                    MStruct,
                 )
-            base = self.evaluate(base_node)
+            ):
+                name = base_node.args[0].args[0]
+                current = self.vars.get(name, MStruct.new(0, 0, []))
+                s = current.copy()
+                s.set_field_at(
+                    _flat(self.indices(current, base_node.args[1])),
+                    fname,
+                    value,
+                    self,
+                    line,
+                )
+                self.vars[name] = s
+                self.inputs.pop(name, None)
+                return
+            base = self.field_base(base_node)
             if not isinstance(base, MObject):
                 raise self.fail(
                     line,
@@ -346,6 +402,22 @@ class Interpreter:
             self.assign(holder, new, line)
         else:  # pragma: no cover - the parser only allows these kinds
             raise self.fail(line, "cannot assign to this expression")
+
+    def field_base(self, node: Node) -> Any:
+        """The value whose field is set; ``s.a.b = v`` makes ``s.a`` a struct."""
+        if node.kind == "field":
+            parent = (
+                self.field_base(node.args[0])
+                if node.args[0].kind == "field"
+                else (self.evaluate(node.args[0]))
+            )
+            if (
+                isinstance(parent, MStruct)
+                and parent.cells.size == 1
+                and node.args[1] not in parent.fields
+            ):
+                return MStruct.new(1, 1, [])
+        return self.evaluate(node)
 
     def lookup_target(self, node: Node) -> Any:
         if node.kind == "name":
@@ -496,7 +568,7 @@ class Interpreter:
             holder, k, count = self._end[-1]
             if holder is None:
                 return num(0)
-            if isinstance(holder, MCell):
+            if isinstance(holder, (MCell, MStruct)):
                 holder = holder.cells
             if isinstance(holder, MObject):
                 return num(holder.length())
@@ -795,6 +867,12 @@ def _assigned(body: Any) -> list[tuple[str, bool]]:
             root = _root(node.args[0])
             if root is not None:
                 out.append((root, False))
+            stack.append(node.args[1])
+        elif node.kind == "massign":
+            for target in node.args[0]:
+                root = None if target is None else _root(target)
+                if root is not None:
+                    out.append((root, False))
             stack.append(node.args[1])
         elif node.kind == "for":
             out.append((node.args[0], False))

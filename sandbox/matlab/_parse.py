@@ -267,10 +267,12 @@ class _Parser:
                         break
                 if t.kind == "EOF":
                     break
-            is_multi = self.is_op("=")
+            is_multi = self.is_op("=") and not (
+                self.peek().kind == "OP" and self.peek().value == "="
+            )
             self.pos = save
             if is_multi:
-                raise self.fail("multiple assignment '[a, b] = ...' is not supported")
+                return self.multiple_assignment()
         expr = self.expression()
         if self.is_op("="):
             eq = self.next()
@@ -285,6 +287,31 @@ class _Parser:
             return Node("assign", tok.line, (expr, value))
         self.end_of_statement()
         return Node("expr", tok.line, (expr,))
+
+    def multiple_assignment(self) -> Node:
+        """``[a, ~, c] = f(...)``: targets (None for ``~``) and the call."""
+        line = self.next().line
+        targets: list[Node | None] = []
+        while not self.is_op("]"):
+            if self.is_op(","):
+                self.next()
+                continue
+            if self.is_op("~"):
+                self.next()
+                targets.append(None)
+                continue
+            target = self.postfix(True)
+            if not _assignable(target):
+                raise self.fail(
+                    "each target of '[a, b] = ...' must be a name, an indexed name "
+                    "or a field"
+                )
+            targets.append(target)
+        self.next()
+        self.expect("=", "after the targets")
+        value = self.expression()
+        self.end_of_statement()
+        return Node("massign", line, (tuple(targets), value))
 
     def is_command(self) -> bool:
         nxt = self.peek()

@@ -200,6 +200,78 @@ class MCell(MObject):
         return self.set_brace(idx, value.cells.flat[0], ip, line)
 
 
+class MStruct(MObject):
+    """A struct or struct array: a 2-D object array of field dicts (a value)."""
+
+    kind = "struct"
+    value_type = True
+
+    def __init__(self, cells: np.ndarray, fields: list[str]) -> None:
+        self.cells = cells
+        self.fields = fields
+
+    @staticmethod
+    def new(rows: int, cols: int, fields: list[str]) -> MStruct:
+        cells = np.empty((rows, cols), dtype=object)
+        for k in range(cells.size):
+            cells.flat[k] = {f: num(np.zeros((0, 0))) for f in fields}
+        return MStruct(cells, list(fields))
+
+    def copy(self) -> MStruct:
+        cells = np.empty(self.cells.shape, dtype=object)
+        for k in range(cells.size):
+            cells.flat[k] = dict(self.cells.flat[k])
+        return MStruct(cells, list(self.fields))
+
+    def length(self) -> int:
+        return 0 if self.cells.size == 0 else max(self.cells.shape)
+
+    def get(self, name: str, ip: Interpreter, line: int) -> Any:
+        if name not in self.fields:
+            raise ip.fail(line, f"the struct has no field {name!r}")
+        values = [d[name] for d in self.cells.ravel(order="F")]
+        return values[0] if len(values) == 1 else CSList(values)
+
+    def set(self, name: str, value: Any, ip: Interpreter, line: int) -> None:
+        if self.cells.size != 1:
+            raise ip.fail(line, f"set a field of one element, as in s(1).{name} = ...")
+        self.add_field(name)
+        self.cells.flat[0][name] = value
+
+    def add_field(self, name: str) -> None:
+        if name not in self.fields:
+            self.fields.append(name)
+            for d in self.cells.ravel():
+                d.setdefault(name, num(np.zeros((0, 0))))
+
+    def index(self, idx: list[Any], ip: Interpreter, line: int) -> Any:
+        picked = np.atleast_2d(ip.index_value(self.cells, idx, line))
+        out = MStruct(picked, list(self.fields))
+        return out.copy()
+
+    def set_field_at(
+        self, idx: list[Any], name: str, value: Any, ip: Interpreter, line: int
+    ) -> None:
+        """``s(idx).name = value`` (on a copy), growing the array as MATLAB does."""
+        # The cell machinery places a marker where the element goes (and grows).
+        marked = MCell(self.cells.copy()).set_brace(idx, _MARK, ip, line).cells
+        old = self.cells
+        for i in range(marked.shape[0]):
+            for j in range(marked.shape[1]):
+                inside = i < old.shape[0] and j < old.shape[1]
+                element = dict(old[i, j]) if inside else {}
+                for f in self.fields:
+                    element.setdefault(f, num(np.zeros((0, 0))))
+                if marked[i, j] is _MARK:
+                    element[name] = value
+                marked[i, j] = element
+        self.cells = marked
+        self.add_field(name)
+
+
+_MARK = object()
+
+
 def num(value: float | list[Any] | np.ndarray) -> np.ndarray:
     """A MATLAB numeric value: a 2-D float64 array."""
     arr = np.array(value, dtype=np.float64)
@@ -232,6 +304,8 @@ def describe(value: Any) -> str:
         return f"a value the reader cannot compute ({value.origin})"
     if isinstance(value, MCell):
         return f"a {value.cells.shape[0]}x{value.cells.shape[1]} cell array"
+    if isinstance(value, MStruct):
+        return f"a {value.cells.shape[0]}x{value.cells.shape[1]} struct"
     if isinstance(value, CSList):
         return f"a list of {len(value)} values from c{{...}}"
     if isinstance(value, MObject):

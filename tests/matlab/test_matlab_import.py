@@ -161,6 +161,12 @@ CASES = {
         None,
     ),
     "kinova_flip.m": (None, JACO, None, None),
+    "rr_struct_lab.m": (
+        None,
+        [R(d=0.1, mdh=True), R(a=0.7, mdh=True)],
+        SE3.Tz(0.2),
+        SE3.Tx(0.45),
+    ),
     "puma560_rtb10.m": ("puma560", PUMA, None, None),
     "puma560_legacy.m": ("puma560", PUMA, None, None),
     "puma560_rst.m": (

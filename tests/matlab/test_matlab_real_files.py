@@ -250,7 +250,13 @@ REFUSALS = [
         "r0 = SerialLink(Link('a', 1));\nq = r0.ikine(eye(4));\nx = q && 1;",
         r"line 3: a condition on a value the reader cannot compute \(ikine",
     ),
-    ("s.nrotors = 4;", r"line 1: cannot set field 'nrotors' of 's': structs"),
+    (
+        "s.nrotors = 4;\ns.g = 9.81;",
+        r"line 2: no robot defined; .*\(the file defines the struct 's', which is "
+        r"not an arm\)",
+    ),
+    ("s.a = 1; x = s.b;", r"line 1: the struct has no field 'b'"),
+    ("[a, b] = max([1 2]);", r"line 1: multiple outputs '\[a, b\] = \.\.\.' are only"),
     (
         "function r = mdl_x(N)\nfor i = 1:N\nend\nend",
         r"line 2: input 'N' of function 'mdl_x' is used before it is assigned",

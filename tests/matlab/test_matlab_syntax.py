@@ -363,10 +363,10 @@ REFUSALS = [
     ("case 1", r"line 1: 'case' without a matching 'switch'"),
     ("c = {1, 2}; x = c + 1;", r"line 1: cannot apply '\+' to a 1x2 cell array"),
     (
-        "[a, b] = size(1);",
-        r"line 1: multiple assignment '\[a, b\] = \.\.\.' is not supported",
+        "[a, b] = min(1);",
+        r"line 1: multiple outputs '\[a, b\] = \.\.\.' are only read from size",
     ),
-    ("s.a = 1;", r"line 1: cannot set field 'a' of 's': structs are not supported"),
+    ("s.a = 1;", r"line 1: no robot defined; .*the struct 's'"),
     (
         "x = 3; x.a = 1;",
         r"cannot set field 'a' of the number 3.0 \(structs are not supported\)",
