@@ -216,6 +216,8 @@ AFTERWARDS = frozenset(
         *("animate", "teach", "plotbotopt", "isequal", "norm", "inv"),
         *("addVisual", "addCollision", "clearVisual", "clearCollision"),
         *("interactiveRigidBodyTree", "gravityTorque", "massMatrix"),
+        *("collisionCylinder", "collisionBox", "collisionSphere", "collisionMesh"),
+        *("checkCollision", "exampleHelperAddGripper", "openExample"),
         *("camlight", "light", "lighting", "shading", "colorbar", "patch"),
         *("surf", "mesh", "scatter", "scatter3", "quiver", "quiver3", "fill"),
         *("fill3", "line", "text", "grid", "box", "sgtitle", "saveas", "print"),

@@ -30,6 +30,7 @@ from sandbox.matlab._values import (
     CSList,
     MCell,
     MObject,
+    MStrArray,
     MString,
     MStruct,
     Opaque,
@@ -747,6 +748,8 @@ class Interpreter:
             if not all(isinstance(v, MObject) for v in flat):
                 raise self.fail(line, "cannot mix robot objects and numbers in '[...]'")
             return flat[0].concat(flat, self, line)
+        if any(isinstance(v, (MString, MStrArray)) for v in flat) and len(flat) > 1:
+            return self.string_array(rows, line)
         if any(isinstance(v, str) for v in flat):
             if len(rows) == 1 and all(isinstance(v, str) for v in flat):
                 text = "".join(flat)
@@ -779,6 +782,27 @@ class Interpreter:
         out = np.vstack(out_rows)
         _check_size(self, line, out.size)
         return out
+
+    def string_array(self, rows: list[list[Any]], line: int) -> MStrArray:
+        """``["a", "b"]`` (or ``[s1; s2]``): a string array, as MATLAB makes."""
+        items: list[Any] = []
+        for row in rows:
+            for v in row:
+                if isinstance(v, MStrArray):
+                    items.extend(v.cells.ravel(order="F"))
+                elif isinstance(v, str):
+                    items.append(MString(v))
+                else:
+                    raise self.fail(
+                        line, f"a string array '[...]' cannot hold {describe(v)}"
+                    )
+        _check_size(self, line, len(items))
+        cells = np.empty((1, len(items)), dtype=object)
+        for k, v in enumerate(items):
+            cells[0, k] = v
+        if len(rows) > 1 and all(len(r) == 1 for r in rows):
+            cells = cells.T.copy()
+        return MStrArray(cells)
 
     def cell(self, node: Node) -> MCell:
         """``{a, b; c, d}``: each element in its own cell (``c{:}`` expands)."""
@@ -937,6 +961,14 @@ def unary(ip: Interpreter, op: str, value: Any, line: int) -> Any:
 
 
 def binary(ip: Interpreter, op: str, left: Any, right: Any, line: int) -> Any:
+    if (
+        op in ("==", "~=")
+        and isinstance(left, str)
+        and isinstance(right, str)
+        and (isinstance(left, MString) or isinstance(right, MString))
+    ):  # strings (double quotes) compare as a whole, as MATLAB's do
+        same = str(left) == str(right)
+        return num(float(same if op == "==" else not same))
     if op == "+" and (isinstance(left, MString) or isinstance(right, MString)):
         joined = _text(ip, left, line) + _text(ip, right, line)
         _check_size(ip, line, len(joined))

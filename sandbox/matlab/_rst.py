@@ -14,7 +14,15 @@ from typing import Any
 import numpy as np
 
 from sandbox.dh import DHLink, DHRobot
-from sandbox.matlab._eval import Interpreter, MObject, Opaque, describe, num, scalar
+from sandbox.matlab._eval import (
+    Interpreter,
+    MCell,
+    MObject,
+    Opaque,
+    describe,
+    num,
+    scalar,
+)
 from sandbox.matlab._tools import (
     _dhlink,
     _dhrobot,
@@ -163,6 +171,16 @@ class RBTree(MObject):
             return num(len(self.bodies))
         if name == "BaseName":
             return self.base_name
+        if name == "Bodies":
+            cells = np.empty((1, len(self.bodies)), dtype=object)
+            for k, (body, _, _) in enumerate(self.bodies):
+                cells[0, k] = body
+            return MCell(cells)
+        if name == "BodyNames":
+            cells = np.empty((1, len(self.bodies)), dtype=object)
+            for k, (body, _, _) in enumerate(self.bodies):
+                cells[0, k] = body.name
+            return MCell(cells)
         return super().get(name, ip, line)
 
     def set(self, name: str, value: Any, ip: Interpreter, line: int) -> None:
@@ -179,6 +197,11 @@ class RBTree(MObject):
         if name == "addBody":
             _add_body(ip, [self, *args], line)
             return num(np.zeros((0, 0)))
+        if name == "getBody" and len(args) == 1 and isinstance(args[0], str):
+            for body, _, _ in self.bodies:
+                if body.name == str(args[0]):
+                    return body
+            raise ip.fail(line, f"getBody(...): no body named {str(args[0])!r}")
         if name in (
             "show",
             "showdetails",

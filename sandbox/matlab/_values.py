@@ -200,6 +200,18 @@ class MCell(MObject):
         return self.set_brace(idx, value.cells.flat[0], ip, line)
 
 
+class MStrArray(MCell):
+    """A MATLAB string array ``["a", "b"]``: ``s(i)`` is one string."""
+
+    kind = "string array"
+
+    def index(self, idx: list[Any], ip: Interpreter, line: int) -> Any:
+        picked = np.atleast_2d(ip.index_value(self.cells, idx, line))
+        if picked.size == 1:
+            return picked.flat[0]
+        return MStrArray(picked)
+
+
 class MStruct(MObject):
     """A struct or struct array: a 2-D object array of field dicts (a value)."""
 
@@ -302,6 +314,8 @@ def describe(value: Any) -> str:
         return f"the text {str(value)!r}"
     if isinstance(value, Opaque):
         return f"a value the reader cannot compute ({value.origin})"
+    if isinstance(value, MStrArray):
+        return f"a 1x{value.cells.size} string array"
     if isinstance(value, MCell):
         return f"a {value.cells.shape[0]}x{value.cells.shape[1]} cell array"
     if isinstance(value, MStruct):

@@ -161,6 +161,12 @@ CASES = {
         None,
     ),
     "kinova_flip.m": (None, JACO, None, None),
+    "rst_string_types.m": (
+        None,
+        [R(d=0.1, alpha=PI / 2), R(a=0.3), P(qlim=[0, 0.5]), R()],
+        None,
+        SE3.Tz(0.05),
+    ),
     "rr_struct_lab.m": (
         None,
         [R(d=0.1, mdh=True), R(a=0.7, mdh=True)],
