@@ -177,6 +177,8 @@ def binary_minmax(
 
 def _num2str_fn(ip: Interpreter, args: list[Any], line: int) -> str:
     _args(ip, args, line, "num2str", 1, 2)
+    if len(args) == 2 and isinstance(args[1], str):
+        return _sprintf(ip, [args[1], args[0]], line)
     if len(args) == 2:
         digits = scalar(args[1], ip, line, "num2str(..., precision)")
         x = scalar(_numeric(ip, args[0], line, "num2str"), ip, line, "num2str")
@@ -403,7 +405,44 @@ def _diag(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     return num(np.diag(v).reshape(-1, 1))
 
 
+def _norm(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "norm", 1, 1)
+    v = _numeric(ip, args[0], line, "norm")
+    ip.charge(line, v.size * max(v.shape, default=1))
+    return num(float(np.linalg.norm(v.ravel() if min(v.shape) == 1 else v, 2)))
+
+
+def _vector_op(name: str) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        _args(ip, args, line, name, 2, 2)
+        a, b = (_numeric(ip, x, line, name) for x in args)
+        if a.size != b.size or (name == "cross" and a.size != 3):
+            raise ip.fail(line, f"{name}(...): the vectors differ in size")
+        if name == "dot":
+            return num(float(a.ravel() @ b.ravel()))
+        out = np.cross(a.ravel(), b.ravel())
+        return num(out).reshape(a.shape)
+
+    return f
+
+
+def _inv(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "inv", 1, 1)
+    m = _numeric(ip, args[0], line, "inv")
+    if m.shape[0] != m.shape[1] or m.shape[0] > 12:
+        raise ip.fail(
+            line, f"inv(...) needs a square matrix (up to 12x12), got {describe(m)}"
+        )
+    if not np.all(np.isfinite(m)) or abs(np.linalg.det(m)) < 1e-300:
+        raise ip.fail(line, "inv(...): the matrix is singular")
+    return num(np.linalg.inv(m))
+
+
 BUILTINS: dict[str, Callable[..., Any]] = {
+    "norm": _norm,
+    "dot": _vector_op("dot"),
+    "cross": _vector_op("cross"),
+    "inv": _inv,
     "struct": _struct,
     "isfield": _isfield,
     "diag": _diag,

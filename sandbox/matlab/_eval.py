@@ -231,10 +231,12 @@ class Interpreter:
             self.local = set(node.args)
         elif kind == "command":
             word, words = node.args
+            if word == "clearvars":
+                word = "clear"
             if (
                 word == "clear"
                 and words
-                and not any(w in ("all", "variables") for w in words)
+                and not any(w in ("all", "variables", "-all") for w in words)
             ):
                 for name in words:
                     self.vars.pop(name, None)

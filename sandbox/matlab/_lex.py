@@ -46,7 +46,18 @@ _REFUSED_KEYWORDS = {
 }
 #: Words used in command syntax (``clear all``, ``format long``) that the
 #: reader skips: they do not change the arm.
-COMMAND_WORDS = {"clear", "clc", "close", "format", "hold", "clf", "more", "warning"}
+COMMAND_WORDS = {
+    "clear",
+    "clearvars",
+    "clc",
+    "close",
+    "format",
+    "hold",
+    "clf",
+    "more",
+    "warning",
+    "startup_rvc",
+}
 
 _NUMBER = re.compile(r"(\d+\.?\d*|\.\d+)([eEdD][+-]?\d+)?", re.ASCII)
 _IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]*", re.ASCII)

@@ -141,9 +141,27 @@ def test_rst_loop_keeps_position_limits():
             2,
         ),
         ("c = {Link('a', 1), Link('a', 2)}; c{2}.a = 7; L = [c{:}];", 7),
+        ("L = [Link('a', 1) Link('a', norm([3 4]))];", 5),
+        ("L = [Link('a', 1) Link('a', dot([1 2], [3 4]))];", 11),
+        ("c = cross([1 0 0], [0 1 0]); L = [Link('a', 1) Link('a', c(3))];", 1),
+        ("T = inv(transl(1, 2, 3)); L = [Link('a', 1) Link('a', -T(2, 4))];", 2),
+        ("s.d = 0.5; s.e.f = 2; L = [Link('a', 1) Link('a', s.d * s.e.f)];", 1),
+        ("p(3).x = 4; L = [Link('a', 1) Link('a', numel(p) + isempty(p(1).x))];", 4),
+        (
+            "DH = struct('a', {0.1, 0.2});\n"
+            "L = [Link('a', DH(1).a) Link('a', DH(2).a)];",
+            0.2,
+        ),
+        ("[m, n] = size(zeros(2, 3)); L = [Link('a', 1) Link('a', m * n)];", 6),
+        ('t = ["x", "y"]; L = [Link(\'a\', 1) Link(\'a\', t(2) == "y")];', 1),
+        ("clearvars\nL = [Link('a', 1) Link('a', str2double_free(1))];", None),
     ],
 )
 def test_cell_and_se3_constructs(text, a2):
+    if a2 is None:  # an unknown function is still refused by name
+        with pytest.raises(MatlabError, match="unknown function or variable"):
+            load(text + "\narm = SerialLink(L);")
+        return
     arm = load(text + "\narm = SerialLink(L);")
     assert arm.links[1].a == pytest.approx(a2)
 
