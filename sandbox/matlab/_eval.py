@@ -108,6 +108,8 @@ class Interpreter:
         self.local: set[str] = set()
         #: Is the file a function (its workspace is private but for exports)?
         self.is_function = False
+        #: Variables removed by 'clear' -> its line (for the message).
+        self.cleared: dict[str, int] = {}
         self.vars: dict[str, Any] = {}
         self.steps = 0
         self.work = 0.0
@@ -239,8 +241,10 @@ class Interpreter:
                 and not any(w in ("all", "variables", "-all") for w in words)
             ):
                 for name in words:
-                    self.vars.pop(name, None)
+                    if self.vars.pop(name, None) is not None:
+                        self.cleared[name] = node.line
             elif word == "clear":
+                self.cleared.update({n: node.line for n in self.vars})
                 self.vars.clear()
         else:  # pragma: no cover - the parser makes no other kinds
             raise self.fail(node.line, f"unsupported statement {kind!r}")
@@ -696,6 +700,12 @@ class Interpreter:
                 "its result is opaque",
             )
             return Opaque(f"{name}(...), line {line}")
+        if name in self.cleared:
+            raise self.fail(
+                line,
+                f"unknown variable {name!r}: 'clear' at line {self.cleared[name]} "
+                "removed it (MATLAB stops here too); define it again after the clear",
+            )
         raise self.fail(line, _unknown(name))
 
     def call(self, node: Node, statement: bool) -> Any:

@@ -283,6 +283,10 @@ REFUSALS = [
     ("c = {1, 2}; x = c{5};", r"line 1: index 5 exceeds the 2 elements"),
     ("T = SE3(); T.t = [1 2];", r"line 1: SE3.t: expected \[x; y; z\], got a 1x2"),
     ("T = SE3() + 1;", r"line 1: '\+' of an SE3 pose is not supported"),
+    (
+        "L = Link('a', 1);\nclear L\nr = SerialLink(L);",
+        r"line 3: unknown variable 'L': 'clear' at line 2 removed it",
+    ),
 ]
 
 
