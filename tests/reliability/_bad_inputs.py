@@ -115,6 +115,17 @@ def make_files(folder: Path) -> dict[str, Path]:
         "m_empty": ("empty.m", ""),
         "m_garbage": ("garbage.m", "L(1) = Link([0 0 0 pi/2]\nrobot = SerialLink(\n"),
         "m_noarm": ("noarm.m", "x = 1;\ny = 2;\n"),
+        "m_syms": ("syms.m", "syms a1 real\nr = SerialLink(Link('a', a1));\n"),
+        "m_calls": ("p8.m", "mdl_puma560;\np8 = SerialLink(p560);\n"),
+        "m_opaque": (
+            "opaque.m",
+            "r0 = SerialLink(Link('a', 1));\nT = r0.fkine(0);\n"
+            "r = SerialLink(Link('d', T.t(3)));\n",
+        ),
+        "m_two": (
+            "two.m",
+            "a = SerialLink(Link('a', 1));\nb = SerialLink(Link('a', 2));\n",
+        ),
     }
     files = {key: folder / name for key, (name, _) in texts.items()}
     for key, (_, text) in texts.items():
@@ -386,6 +397,15 @@ CLI_CASES: list[CliCase] = [
     _c("matlab-png", "import-matlab {png_m}", 2, r"picture\.m"),
     _c("matlab-garbage", "import-matlab {m_garbage}", 2, r"garbage\.m, line \d+"),
     _c("matlab-no-arm", "import-matlab {m_noarm}", 2, r"noarm\.m"),
+    _c("matlab-syms", "import-matlab {m_syms}", 2, r"syms\.m, line 1: symbolic models"),
+    _c("matlab-calls-model", "import-matlab {m_calls}", 2, r"calls .*mdl_puma560"),
+    _c(
+        "matlab-opaque-in-arm",
+        "import-matlab {m_opaque}",
+        2,
+        r"opaque\.m, line 3: .*cannot compute \(fkine\(\.\.\.\) of the arm, line 2\)",
+    ),
+    _c("matlab-several-arms", "import-matlab {m_two}", 2, r"several robots .*'a', 'b'"),
     # -- one file kind given for another, odd encodings -----------------------------
     _c("show-csv-as-table", "show {wp_good}", 2, r"good\.csv"),
     _c("show-latin1", "show {latin1_toml}", 2, r"latin1\.toml.*(text|UTF)"),
