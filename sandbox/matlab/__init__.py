@@ -35,6 +35,19 @@ Semantics, as the toolboxes define them:
   imported arm has theta = 0 (or d = 0) as MATLAB's does; a nonzero discarded
   value warns.  Fixed bodies before the first joint become ``base``, after
   the last joint ``tool``.
+
+What real files carry is read as MATLAB runs it: cell arrays, structs, string
+arrays, ``while``/``switch``, ``SE3`` poses, function files run by name (no
+inputs: ``nargin = nargout = 0``; an input used before it is assigned is an
+error naming it; local functions are not run).  A value the reader cannot
+compute (``robot.fkine(q)``, a plot, ``jtraj``, a local function) is
+*opaque*: it may be displayed, combined, looped over or ignored, and the
+import fails only if one reaches the arm's definition, naming where it came
+from.  Cosmetic options (``'configs'``, ``plotopt``, ``model3d``,
+``ikineType``, comments) are accepted and noted; named configurations
+(``qz``, ``qr`` and the ``'configs'`` option) are returned in
+:attr:`MatlabImport.configs`.  Corke's ``'flip'`` option maps to
+``DHLink(flip=True)``.
 """
 
 from __future__ import annotations

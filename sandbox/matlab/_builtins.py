@@ -22,11 +22,11 @@ from sandbox.matlab._eval import (
     MObject,
     MStruct,
     _check_size,
-    _num2str,
     describe,
     num,
     scalar,
 )
+from sandbox.matlab._ops import _num2str
 
 __all__ = ["BUILTINS"]
 
