@@ -288,7 +288,7 @@ def _configs(ip: Interpreter, obj: MObject, n: int) -> dict[str, tuple[float, ..
     visible = [n for n in ip.exported if n in ip.vars] if ip.is_function else ip.vars
     named += [(name, ip.vars[name], False) for name in visible]
     for name, value, option in named:
-        if name in found or not (option or re.fullmatch(r"q\w*", name)):
+        if name in found or not (option or re.fullmatch(r"q(?!lim)\w*", name)):
             continue
         if isinstance(value, np.ndarray) and value.size == n and min(value.shape) == 1:
             if np.all(np.isfinite(value)):

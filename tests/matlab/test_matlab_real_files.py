@@ -103,6 +103,14 @@ def test_configs_are_kept_and_cosmetics_noted():
     assert read(FIXTURES / "kinova_flip.m").configs["qr"][0] == pytest.approx(1.5 * PI)
 
 
+def test_workspace_rows_named_q_are_configs_but_not_limits():
+    r = read(
+        "qlim = [-1 1];\nqz = [0 0];\nqhome = [0.1 0.2];\nqbad = [1 2 3];\n"
+        "arm = SerialLink([Link('a', 1) Link('a', 1)]);"
+    )
+    assert r.configs == {"qz": (0.0, 0.0), "qhome": (0.1, 0.2)}
+
+
 def test_function_file_notes_local_functions_and_skipped_loops():
     r = read(FIXTURES / "snake_function.m")
     assert r.variable == "snake"
