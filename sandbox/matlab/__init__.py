@@ -35,14 +35,28 @@ Semantics, as the toolboxes define them:
   imported arm has theta = 0 (or d = 0) as MATLAB's does; a nonzero discarded
   value warns.  Fixed bodies before the first joint become ``base``, after
   the last joint ``tool``.
+
+What real files carry is read as MATLAB runs it: cell arrays, structs, string
+arrays, ``while``/``switch``, ``SE3`` poses, function files run by name (no
+inputs: ``nargin = nargout = 0``; an input used before it is assigned is an
+error naming it; local functions are not run).  A value the reader cannot
+compute (``robot.fkine(q)``, a plot, ``jtraj``, a local function) is
+*opaque*: it may be displayed, combined, looped over or ignored, and the
+import fails only if one reaches the arm's definition, naming where it came
+from.  Cosmetic options (``'configs'``, ``plotopt``, ``model3d``,
+``ikineType``, comments) are accepted and noted; named configurations
+(``qz``, ``qr`` and the ``'configs'`` option) are returned in
+:attr:`MatlabImport.configs`.  Corke's ``'flip'`` option maps to
+``DHLink(flip=True)``.
 """
 
 from __future__ import annotations
 
 import os
+import re
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -57,7 +71,7 @@ from sandbox.matlab._corke import (
     _link_fn,
     _serial_link,
 )
-from sandbox.matlab._eval import Interpreter, MObject, num
+from sandbox.matlab._eval import Interpreter, MObject, MStruct, num
 from sandbox.matlab._parse import parse
 from sandbox.matlab._rst import (
     RBTree,
@@ -101,12 +115,17 @@ class MatlabImport:
         What was accepted and ignored (dynamics, display calls), by line.
     warnings : tuple of str
         Values the toolbox discards (also issued as warnings).
+    configs : dict of str to tuple of float
+        Named joint configurations of the arm (the ``'configs'`` option, then
+        workspace rows ``qz``, ``qr``, ... with one value per joint), in the
+        file's joint units.
     """
 
     robot: DHRobot
     variable: str
     notes: tuple[str, ...]
     warnings: tuple[str, ...]
+    configs: dict[str, tuple[float, ...]] = field(default_factory=dict)
 
 
 # -- refused with a reason -------------------------------------------------------
@@ -122,6 +141,7 @@ def _ignored(name: str) -> Callable[..., Any]:
         ip.note(line, f"{name}(...) ignored: the reader only reads the definition")
         return num(np.zeros((0, 0)))
 
+    f.ignores_args = True  # type: ignore[attr-defined]
     return f
 
 
@@ -175,6 +195,51 @@ FUNCTIONS: dict[str, Callable[..., Any]] = {
 }
 
 
+#: The functions that build the arm: an opaque argument is an error there.
+STRICT = frozenset(
+    {
+        "Link",
+        "Revolute",
+        "Prismatic",
+        "RevoluteMDH",
+        "PrismaticMDH",
+        "SerialLink",
+        "rigidBodyTree",
+        "rigidBody",
+        "rigidBodyJoint",
+        "robotics.RigidBodyTree",
+        "robotics.RigidBody",
+        "robotics.Joint",
+        "setFixedTransform",
+        "addBody",
+    }
+)
+
+#: Functions that only use the robot or its results (trajectories, plots,
+#: timing): not run, their result is an opaque value.
+AFTERWARDS = frozenset(
+    {
+        *("jtraj", "ctraj", "mtraj", "tpoly", "lspb", "trinterp", "mstraj"),
+        *("plot", "plot3", "xlabel", "ylabel", "zlabel", "title", "legend"),
+        *("subplot", "pause", "drawnow", "tic", "toc", "rand", "randn"),
+        *("trplot", "tranimate", "trprint", "tr2rpy", "tr2eul", "tr2angvec"),
+        *("tform2trvec", "tform2rotm", "rotm2eul", "tform2eul", "inverseKinematics"),
+        *("generalizedInverseKinematics", "homeConfiguration", "getTransform"),
+        *("randomConfiguration", "geometricJacobian", "ikine", "fkine", "jacob0"),
+        *("animate", "teach", "plotbotopt", "isequal", "mat2str"),
+        *("startup_rvc", "addpath", "rmpath", "genpath", "savepath", "rng"),
+        *("addVisual", "addCollision", "clearVisual", "clearCollision"),
+        *("interactiveRigidBodyTree", "gravityTorque", "massMatrix"),
+        *("collisionCylinder", "collisionBox", "collisionSphere", "collisionMesh"),
+        *("checkCollision", "exampleHelperAddGripper", "openExample"),
+        *("camlight", "light", "lighting", "shading", "colorbar", "patch"),
+        *("surf", "mesh", "scatter", "scatter3", "quiver", "quiver3", "fill"),
+        *("fill3", "line", "text", "grid", "box", "sgtitle", "saveas", "print"),
+        *("perturb", "trchain", "jtraj", "qplot", "plot2", "plotp", "trplot2"),
+    }
+)
+
+
 # -- entry points ----------------------------------------------------------------
 def _names_a_file(text: object) -> bool:
     """Is this string a path (a ``.m`` name or an existing file), not code?"""
@@ -214,9 +279,29 @@ def _source_text(path_or_text: str | os.PathLike[str]) -> tuple[str, str, str]:
     return path_or_text, "<text>", "MATLAB text"
 
 
+def _configs(ip: Interpreter, obj: MObject, n: int) -> dict[str, tuple[float, ...]]:
+    """Named configurations: the 'configs' option, then q* rows of n numbers."""
+    found: dict[str, tuple[float, ...]] = {}
+    given = obj.configs if isinstance(obj, CorkeRobot) else {}
+    named = [(name, value, True) for name, value in given.items()]
+    # A function file hands its caller only what it exports (assignin, outputs).
+    visible = [n for n in ip.exported if n in ip.vars] if ip.is_function else ip.vars
+    named += [(name, ip.vars[name], False) for name in visible]
+    for name, value, option in named:
+        if name in found or not (option or re.fullmatch(r"q(?!lim)\w*", name)):
+            continue
+        if isinstance(value, np.ndarray) and value.size == n and min(value.shape) == 1:
+            if np.all(np.isfinite(value)):
+                found[name] = tuple(float(v) for v in value.ravel())
+        elif option:
+            where = getattr(obj, "line", 0)
+            ip.note(where, f"configuration {name!r} ignored: not {n} numbers")
+    return found
+
+
 def _pick_and_build(
     ip: Interpreter, robot: str | None, where: str, source: str, last_line: int
-) -> tuple[str, DHRobot]:
+) -> tuple[str, DHRobot, dict[str, tuple[float, ...]]]:
     """The robot variable of the workspace, built into a DHRobot."""
     found: list[tuple[str, MObject]] = []
     # Names a function file hands to its caller come first.
@@ -236,9 +321,16 @@ def _pick_and_build(
             )
         found = [(robot, value)]
     if not found:
+        structs = [n for n, v in ip.vars.items() if isinstance(v, MStruct)]
+        hint = (
+            f" (the file defines the struct {', '.join(repr(n) for n in structs[:4])},"
+            " which is not an arm)"
+            if structs
+            else ""
+        )
         raise MatlabError(
             f"{where}, line {last_line}: no robot defined; expected SerialLink(...) or "
-            "rigidBodyTree assigned to a variable"
+            f"rigidBodyTree assigned to a variable{hint}"
         )
     if len(found) > 1:
         listed = ", ".join(repr(n) for n, _ in found)
@@ -251,17 +343,19 @@ def _pick_and_build(
         arm = _build_corke(ip, obj, variable, source)
     else:
         arm = _build_tree(ip, obj, variable, source)  # type: ignore[arg-type]
-    return variable, arm
+    return variable, arm, _configs(ip, obj, arm.n)
 
 
 def _read(
     path_or_text: str | os.PathLike[str], robot: str | None, stacklevel: int
 ) -> MatlabImport:
     text, where, source = _source_text(path_or_text)
-    ip = Interpreter(where, FUNCTIONS)
+    ip = Interpreter(where, FUNCTIONS, STRICT, AFTERWARDS)
     try:
         ip.run(parse(text, where))
-        variable, arm = _pick_and_build(ip, robot, where, source, text.count("\n") + 1)
+        variable, arm, configs = _pick_and_build(
+            ip, robot, where, source, text.count("\n") + 1
+        )
     except MatlabError:
         raise
     except (
@@ -280,7 +374,7 @@ def _read(
         ) from exc
     for message in ip.warnings:
         warnings.warn(message, MatlabImportWarning, stacklevel=stacklevel + 1)
-    return MatlabImport(arm, variable, tuple(ip.notes), tuple(ip.warnings))
+    return MatlabImport(arm, variable, tuple(ip.notes), tuple(ip.warnings), configs)
 
 
 def read(

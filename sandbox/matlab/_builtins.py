@@ -18,13 +18,15 @@ import numpy as np
 
 from sandbox.matlab._eval import (
     Interpreter,
+    MCell,
     MObject,
+    MStruct,
     _check_size,
-    _num2str,
     describe,
     num,
     scalar,
 )
+from sandbox.matlab._ops import _num2str
 
 __all__ = ["BUILTINS"]
 
@@ -103,7 +105,9 @@ def _size(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     _args(ip, args, line, "size", 1, 2)
     v = args[0]
     shape = (
-        (1, v.length())
+        v.cells.shape
+        if isinstance(v, (MCell, MStruct))
+        else (1, v.length())
         if isinstance(v, MObject)
         else ((1, len(v)) if isinstance(v, str) else v.shape)
     )
@@ -128,6 +132,8 @@ def _length(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
 def _numel(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     _args(ip, args, line, "numel", 1, 1)
     v = args[0]
+    if isinstance(v, (MCell, MStruct)):
+        return num(v.cells.size)
     if isinstance(v, MObject):
         return num(v.length())
     return num(len(v) if isinstance(v, str) else v.size)
@@ -136,6 +142,8 @@ def _numel(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
 def _isempty(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     _args(ip, args, line, "isempty", 1, 1)
     v = args[0]
+    if isinstance(v, (MCell, MStruct)):
+        return num(float(v.cells.size == 0))
     if isinstance(v, MObject):
         return num(float(v.length() == 0))
     return num(float(len(v) == 0 if isinstance(v, str) else v.size == 0))
@@ -168,7 +176,15 @@ def binary_minmax(
 
 
 def _num2str_fn(ip: Interpreter, args: list[Any], line: int) -> str:
-    _args(ip, args, line, "num2str", 1, 1)
+    _args(ip, args, line, "num2str", 1, 2)
+    if len(args) == 2 and isinstance(args[1], str):
+        return _sprintf(ip, [args[1], args[0]], line)
+    if len(args) == 2:
+        digits = scalar(args[1], ip, line, "num2str(..., precision)")
+        x = scalar(_numeric(ip, args[0], line, "num2str"), ip, line, "num2str")
+        if not 1 <= digits <= 17 or digits != int(digits):
+            raise ip.fail(line, f"num2str(..., {digits!r}): precision 1 to 17")
+        return f"{x:.{int(digits)}g}"
     if isinstance(args[0], str):
         return str(args[0])
     v = _numeric(ip, args[0], line, "num2str")
@@ -248,6 +264,7 @@ def _ignored(name: str) -> Callable[..., Any]:
         ip.note(line, f"{name}(...) ignored: it does not change the arm")
         return num(np.zeros((0, 0)))
 
+    f.ignores_args = True  # type: ignore[attr-defined]
     return f
 
 
@@ -274,7 +291,171 @@ def _assignin(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
     return num(np.zeros((0, 0)))
 
 
+def _cell(ip: Interpreter, args: list[Any], line: int) -> MCell:
+    """``cell(n)``, ``cell(m, n)``: empty matrices in an m x n cell array."""
+    shape = _filled(ip, args or [num(0)], line, "cell", 0.0).shape
+    return MCell.empty(*shape)
+
+
+def _iscell(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "iscell", 1, 1)
+    return num(float(isinstance(args[0], MCell)))
+
+
+def _exist(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    """``exist(name)``, ``exist(name, 'var')``: 1 for a variable, as MATLAB."""
+    _args(ip, args, line, "exist", 1, 2)
+    name = args[0]
+    if not isinstance(name, str):
+        raise ip.fail(line, f"exist(...) needs a name, got {describe(name)}")
+    kind = str(args[1]) if len(args) == 2 and isinstance(args[1], str) else None
+    if len(args) == 2 and kind not in ("var", "builtin", "file"):
+        raise ip.fail(line, f"exist(..., {describe(args[1])}): expected 'var'")
+    if str(name) in ip.vars:
+        return num(1)
+    if kind != "var" and str(name) in ip.functions:
+        return num(5)
+    return num(0)
+
+
+def _linspace(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "linspace", 2, 3)
+    a = scalar(args[0], ip, line, "linspace start")
+    b = scalar(args[1], ip, line, "linspace end")
+    n = scalar(args[2], ip, line, "linspace count") if len(args) == 3 else 100.0
+    if n < 0 or n != int(n):
+        raise ip.fail(line, f"linspace(...): count must be a whole number, got {n!r}")
+    _check_size(ip, line, n)
+    return num(np.linspace(a, b, int(n)).reshape(1, -1))
+
+
+_assignin.ignores_args = True  # type: ignore[attr-defined]
+
+
+def _error(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    """``error(msg, ...)``: MATLAB stops here, so the import does too."""
+    text = _sprintf(ip, args, line) if args and isinstance(args[0], str) else ""
+    raise ip.fail(line, f"the file calls error(...): {text or 'no message'}")
+
+
+def _strcat(ip: Interpreter, args: list[Any], line: int) -> str:
+    parts = []
+    for a in args:
+        if not isinstance(a, str):
+            raise ip.fail(line, f"strcat(...) joins text, got {describe(a)}")
+        parts.append(str(a))
+    text = "".join(parts)
+    _check_size(ip, line, len(text))
+    return text
+
+
+def _case(name: str) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> str:
+        _args(ip, args, line, name, 1, 1)
+        if not isinstance(args[0], str):
+            raise ip.fail(line, f"{name}(...) needs text, got {describe(args[0])}")
+        return str(args[0]).upper() if name == "upper" else str(args[0]).lower()
+
+    return f
+
+
+def _anyall(name: str) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        _args(ip, args, line, name, 1, 1)
+        a = _numeric(ip, args[0], line, name) != 0
+        return num(float(a.any() if name == "any" else a.all()))
+
+    return f
+
+
+def _struct(ip: Interpreter, args: list[Any], line: int) -> MStruct:
+    """``struct('f', v, ...)``; a cell value makes a struct array of its shape."""
+    if len(args) % 2:
+        raise ip.fail(line, "struct(...) takes field/value pairs")
+    names, values = args[::2], args[1::2]
+    for n in names:
+        if not isinstance(n, str) or not re.fullmatch(r"[A-Za-z]\w*", str(n)):
+            raise ip.fail(line, f"struct(...): {describe(n)} is not a field name")
+    shapes = {v.cells.shape for v in values if isinstance(v, MCell)}
+    if len(shapes) > 1:
+        raise ip.fail(line, "struct(...): the cell values differ in size")
+    shape = shapes.pop() if shapes else (1, 1)
+    _check_size(ip, line, shape[0] * shape[1])
+    out = MStruct.new(shape[0], shape[1], [str(n) for n in names])
+    for k, element in enumerate(out.cells.ravel(order="F")):
+        for n, v in zip(names, values, strict=True):
+            element[str(n)] = v.cells.ravel(order="F")[k] if isinstance(v, MCell) else v
+    return out
+
+
+def _isfield(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "isfield", 2, 2)
+    s, name = args
+    return num(
+        float(isinstance(s, MStruct) and isinstance(name, str) and name in s.fields)
+    )
+
+
+def _diag(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "diag", 1, 1)
+    v = _numeric(ip, args[0], line, "diag")
+    if min(v.shape) == 1 or v.size == 0:
+        _check_size(ip, line, v.size * v.size)
+        return num(np.diag(v.ravel()))
+    return num(np.diag(v).reshape(-1, 1))
+
+
+def _norm(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "norm", 1, 1)
+    v = _numeric(ip, args[0], line, "norm")
+    ip.charge(line, v.size * max(v.shape, default=1))
+    return num(float(np.linalg.norm(v.ravel() if min(v.shape) == 1 else v, 2)))
+
+
+def _vector_op(name: str) -> Callable[..., Any]:
+    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+        _args(ip, args, line, name, 2, 2)
+        a, b = (_numeric(ip, x, line, name) for x in args)
+        if a.size != b.size or (name == "cross" and a.size != 3):
+            raise ip.fail(line, f"{name}(...): the vectors differ in size")
+        if name == "dot":
+            return num(float(a.ravel() @ b.ravel()))
+        out = np.cross(a.ravel(), b.ravel())
+        return num(out).reshape(a.shape)
+
+    return f
+
+
+def _inv(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
+    _args(ip, args, line, "inv", 1, 1)
+    m = _numeric(ip, args[0], line, "inv")
+    if m.shape[0] != m.shape[1] or m.shape[0] > 12:
+        raise ip.fail(
+            line, f"inv(...) needs a square matrix (up to 12x12), got {describe(m)}"
+        )
+    if not np.all(np.isfinite(m)) or abs(np.linalg.det(m)) < 1e-300:
+        raise ip.fail(line, "inv(...): the matrix is singular")
+    return num(np.linalg.inv(m))
+
+
 BUILTINS: dict[str, Callable[..., Any]] = {
+    "norm": _norm,
+    "dot": _vector_op("dot"),
+    "cross": _vector_op("cross"),
+    "inv": _inv,
+    "struct": _struct,
+    "isfield": _isfield,
+    "diag": _diag,
+    "error": _error,
+    "strcat": _strcat,
+    "upper": _case("upper"),
+    "lower": _case("lower"),
+    "any": _anyall("any"),
+    "all": _anyall("all"),
+    "cell": _cell,
+    "iscell": _iscell,
+    "exist": _exist,
+    "linspace": _linspace,
     "nargin": _const(0.0),
     "nargout": _const(0.0),
     "assignin": _assignin,

@@ -15,9 +15,19 @@ from typing import Any
 import numpy as np
 
 from sandbox.dh import DHRobot
-from sandbox.matlab._eval import COLON, Interpreter, MObject, describe, num, scalar
+from sandbox.matlab._eval import (
+    COLON,
+    Interpreter,
+    MCell,
+    MObject,
+    Opaque,
+    describe,
+    num,
+    scalar,
+)
 from sandbox.matlab._tools import (
     _DYNAMICS,
+    SE3,
     _dhlink,
     _dhrobot,
     _options,
@@ -51,6 +61,8 @@ class CorkeLink(MObject):
             return num(getattr(self, name))
         if name in ("sigma", "mdh"):
             return num(getattr(self, name))
+        if name == "flip":
+            return num(float(self.flip))
         if name == "qlim":
             return num(np.zeros((0, 0))) if self.qlim is None else num(list(self.qlim))
         if name == "isrevolute":
@@ -76,8 +88,10 @@ class CorkeLink(MObject):
                 line, f"Link.{name} (dynamics) ignored: the sandbox models kinematics"
             )
         elif name == "flip":
-            if scalar(value, ip, line, "Link.flip"):
-                raise ip.fail(line, _FLIP)
+            v = scalar(value, ip, line, "Link.flip")
+            if v not in (0.0, 1.0):
+                raise ip.fail(line, f"Link.flip: expected true or false, got {v!r}")
+            self.flip = bool(v)
         elif name == "name":
             _text(value, ip, line, "Link.name")
         else:
@@ -108,12 +122,6 @@ def _concat_links(items: list[Any], ip: Interpreter, line: int) -> LinkArray:
         else:
             raise ip.fail(line, f"cannot put {describe(item)} in a Link array")
     return LinkArray(links, line)
-
-
-_FLIP = (
-    "the 'flip' option (joint moving in the opposite direction) has no DH-table "
-    "equivalent here; remove it and negate the joint values instead"
-)
 
 
 class LinkArray(MObject):
@@ -236,12 +244,10 @@ def _corke_link(
         link.mdh = int("modified" in flags or modified)
         explicit = {"revolute": 0.0, "r": 0.0, "prismatic": 1.0, "p": 1.0}
         wanted = [explicit[f] for f in flags if f in explicit]
-        for bad in ("fixed", "sym", "flip"):
+        for bad in ("fixed", "sym"):
             if bad in flags:
-                raise ip.fail(
-                    line,
-                    _FLIP if bad == "flip" else f"Link option {bad!r} is not supported",
-                )
+                raise ip.fail(line, f"Link option {bad!r} is not supported")
+        link.flip = "flip" in flags
         if wanted and sigma is not None and wanted[0] != sigma:
             raise ip.fail(
                 line,
@@ -253,12 +259,10 @@ def _corke_link(
     keys = ("theta", "d", "a", "alpha", "offset", "qlim", *_DYNAMICS)
     kw_flags = ("revolute", "prismatic", "fixed", "sym", "flip", "nofriction")
     values, flags = _options(ip, args, line, fn, keys, conventions + kw_flags)
-    for bad in ("fixed", "sym", "flip"):
+    for bad in ("fixed", "sym"):
         if bad in flags:
-            raise ip.fail(
-                line,
-                _FLIP if bad == "flip" else f"{fn} option {bad!r} is not supported",
-            )
+            raise ip.fail(line, f"{fn} option {bad!r} is not supported")
+    link.flip = "flip" in flags
     if "theta" in values and "d" in values:
         raise ip.fail(
             line,
@@ -326,6 +330,9 @@ def _link_fn(fn: str, kind: str | None, modified: bool) -> Callable[..., Any]:
 
 _ROBOT_IGNORED_PROPS = (
     "manufacturer",
+    "configs",
+    "ikineType",
+    "ikine_type",
     "comment",
     "model3d",
     "plotopt",
@@ -372,11 +379,14 @@ class CorkeRobot(MObject):
     """A toolbox ``SerialLink`` arm."""
 
     kind = "SerialLink"
+    is_robot = True
 
     def __init__(self, links: LinkArray, line: int) -> None:
         self.links = links
         self.line = line
         self.name = ""
+        #: Named configurations of the 'configs' option, name -> row.
+        self.configs: dict[str, np.ndarray] = {}
         self.base = np.eye(4)
         self.tool = np.eye(4)
 
@@ -388,7 +398,7 @@ class CorkeRobot(MObject):
         if name == "name":
             return self.name
         if name in ("base", "tool"):
-            return getattr(self, name).copy()
+            return SE3(getattr(self, name).copy())
         if name == "qlim":
             rows = [
                 lk.qlim
@@ -399,12 +409,21 @@ class CorkeRobot(MObject):
             return num(rows) if rows else num(np.zeros((0, 2)))
         if name in ("offset", "a", "d", "alpha", "theta"):
             return num([getattr(lk, name) for lk in self.links.links])
+        if name in ("mdh",):
+            return num(self.links.links[0].mdh if self.links.links else 0)
+        if name in _ROBOT_IGNORED_PROPS:
+            return Opaque(f"{name} of the arm, line {line}")
         return super().get(name, ip, line)
 
     def set(self, name: str, value: Any, ip: Interpreter, line: int) -> None:
         if name in ("base", "tool"):
             if isinstance(value, np.ndarray) and value.size == 0:
                 setattr(self, name, np.eye(4))
+            elif isinstance(value, np.ndarray) and value.size == 3:
+                # the toolbox makes SE3(v) of a 3-vector: a translation
+                T = np.eye(4)
+                T[:3, 3] = value.ravel()
+                setattr(self, name, _pose(T, ip, line, f"SerialLink.{name}"))
             else:
                 setattr(self, name, _pose(value, ip, line, f"SerialLink.{name}"))
         elif name == "name":
@@ -435,21 +454,54 @@ class CorkeRobot(MObject):
                     line, f"SerialLink.links: expected Links, got {describe(value)}"
                 )
             self.links = value
-        elif name in _ROBOT_IGNORED_PROPS:
+        elif name == "configs":
+            self.configs.update(_configs(value, ip, line))
+        elif name in ("n", "mdh", "links"):
+            super().set(name, value, ip, line)
+        else:
+            # Every other SerialLink property (plot options, ikine choice,
+            # comments, dynamics) leaves the kinematics as they are.
             ip.note(
                 line, f"SerialLink.{name} ignored: it does not change the kinematics"
             )
-        else:
-            super().set(name, value, ip, line)
 
     def method(self, name: str, args: list[Any], ip: Interpreter, line: int) -> Any:
-        if name in _ROBOT_IGNORED_METHODS:
+        if name not in _ROBOT_PROPERTIES:
+            # Any other method only uses the arm (plots, kinematics, dynamics,
+            # perturb, ...): its result is opaque.
             ip.note(
                 line,
                 f"{name}(...) on the arm ignored: the reader only reads the definition",
             )
-            return num(np.zeros((0, 0)))
+            return Opaque(f"{name}(...) of the arm, line {line}")
         return NotImplemented
+
+
+#: What ``robot.NAME`` reads as a property (anything else is a method).
+_ROBOT_PROPERTIES = frozenset(
+    {"n", "links", "name", "base", "tool", "qlim", "offset", "a", "d", "alpha"}
+    | {"theta", "mdh", *_ROBOT_IGNORED_PROPS}
+)
+
+
+def _configs(value: Any, ip: Interpreter, line: int) -> dict[str, np.ndarray]:
+    """The 'configs' option, a cell {'qz', qz, 'qr', qr, ...}: name -> row."""
+    if not isinstance(value, MCell) or value.cells.size % 2:
+        ip.note(
+            line,
+            f"'configs' ignored: expected {{'name', q, ...}}, got {describe(value)}",
+        )
+        return {}
+    flat = list(value.cells.ravel(order="F"))
+    out = {}
+    for name, q in zip(flat[::2], flat[1::2], strict=True):
+        if isinstance(name, str) and isinstance(q, np.ndarray) and q.size:
+            out[str(name)] = num(q.ravel())
+        else:
+            ip.note(
+                line, f"configuration {describe(name)} ignored: not a name and numbers"
+            )
+    return out
 
 
 def _serial_link(ip: Interpreter, args: list[Any], line: int) -> CorkeRobot:
@@ -467,8 +519,11 @@ def _serial_link(ip: Interpreter, args: list[Any], line: int) -> CorkeRobot:
         "offset",
         "qlim",
         "plotopt",
+        "plotopt3d",
+        "model3d",
         "ikine",
         "gravity",
+        "configs",
     )
     values, flags = _options(
         ip, rest, line, "SerialLink", keys, ("modified", "fast", "nofast")
@@ -517,6 +572,8 @@ def _serial_link(ip: Interpreter, args: list[Any], line: int) -> CorkeRobot:
     for key, value in values.items():
         if key in ("base", "tool", "name", "offset", "qlim"):
             robot.set(key, value, ip, line)
+        elif key == "configs":
+            robot.configs.update(_configs(value, ip, line))
         else:
             ip.note(
                 line,
@@ -548,6 +605,7 @@ def _build_corke(
             fields = dict(
                 a=lk.a, alpha=lk.alpha, d=lk.d, theta=lk.offset, kind="revolute"
             )
+            fields["flip"] = lk.flip
         else:
             if lk.d != 0.0:
                 ip.warn(
@@ -559,6 +617,7 @@ def _build_corke(
             fields = dict(
                 a=lk.a, alpha=lk.alpha, d=lk.offset, theta=lk.theta, kind="prismatic"
             )
+            fields["flip"] = lk.flip
         links.append(_dhlink(ip, lk.line, k, fields, lk.qlim))
     return _dhrobot(
         ip,

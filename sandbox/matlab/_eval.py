@@ -21,10 +21,40 @@ from typing import Any
 import numpy as np
 
 from sandbox.errors import MatlabError
+from sandbox.matlab._ops import (
+    _assigned,
+    _flat,
+    _matches,
+    _qualified,
+    _unknown,
+    binary,
+    unary,
+)
 from sandbox.matlab._parse import Node
+from sandbox.matlab._values import (
+    COLON,
+    MAX_ELEMENTS,
+    MAX_STEPS,
+    MAX_WORK,
+    CSList,
+    MCell,
+    MObject,
+    MStrArray,
+    MString,
+    MStruct,
+    Opaque,
+    _check_size,
+    describe,
+    num,
+    scalar,
+)
 
 __all__ = [
     "COLON",
+    "CSList",
+    "MCell",
+    "MStruct",
+    "Opaque",
     "MAX_ELEMENTS",
     "MAX_STEPS",
     "Interpreter",
@@ -33,115 +63,6 @@ __all__ = [
     "num",
     "scalar",
 ]
-
-#: Statements and loop iterations one file may run.
-MAX_STEPS = 20_000
-#: Largest matrix (elements) a file may build.
-MAX_ELEMENTS = 10_000
-#: Total elements (and multiply-adds of matrix products) a file may compute:
-#: with the step budget, this bounds the time any input can take.
-MAX_WORK = 2_000_000
-
-
-class MString(str):
-    """A double-quoted MATLAB ``string`` (``+`` concatenates)."""
-
-
-class _Colon:
-    def __repr__(self) -> str:
-        return "':'"
-
-
-#: A bare ``:`` in an index.
-COLON = _Colon()
-
-
-class MObject:
-    """Base of the robot objects: fields, methods and (for arrays) indexing."""
-
-    #: Name shown in messages.
-    kind = "object"
-
-    def get(self, name: str, ip: Interpreter, line: int) -> Any:
-        raise ip.fail(line, f"{self.kind} has no property {name!r}")
-
-    def set(self, name: str, value: Any, ip: Interpreter, line: int) -> None:
-        raise ip.fail(line, f"cannot set property {name!r} of a {self.kind}")
-
-    def method(self, name: str, args: list[Any], ip: Interpreter, line: int) -> Any:
-        """Call ``obj.name(args)``; return NotImplemented if no such method."""
-        return NotImplemented
-
-    def length(self) -> int:
-        return 1
-
-    def index(self, idx: list[Any], ip: Interpreter, line: int) -> Any:
-        if all(_is_one(i) for i in idx):
-            return self
-        raise ip.fail(line, f"a {self.kind} cannot be indexed")
-
-    def set_index(self, idx: list[Any], value: Any, ip: Interpreter, line: int) -> Any:
-        raise ip.fail(line, f"a {self.kind} cannot be assigned by index")
-
-    def set_index_new(self, idx: list[Any], ip: Interpreter, line: int) -> Any:
-        """``X(idx) = self`` where X is new: the array to store in X."""
-        if all(_is_one(i) for i in idx):
-            return self
-        raise ip.fail(line, f"a {self.kind} cannot be stored in an array")
-
-    def concat(self, items: list[Any], ip: Interpreter, line: int) -> Any:
-        """``[self, ...]``: the concatenation of ``items`` (self is first)."""
-        if len(items) == 1:
-            return self
-        raise ip.fail(line, f"a {self.kind} cannot be put in '[...]' with other values")
-
-
-def _is_one(i: Any) -> bool:
-    return isinstance(i, np.ndarray) and i.size == 1 and i.item() == 1.0
-
-
-def num(value: float | list[Any] | np.ndarray) -> np.ndarray:
-    """A MATLAB numeric value: a 2-D float64 array."""
-    arr = np.array(value, dtype=np.float64)
-    if arr.ndim == 0:
-        arr = arr.reshape(1, 1)
-    elif arr.ndim == 1:
-        arr = arr.reshape(1, -1)
-    return arr
-
-
-def scalar(value: Any, ip: Interpreter, line: int, what: str) -> float:
-    """A real finite scalar, or a MatlabError naming ``what``."""
-    if not isinstance(value, np.ndarray) or value.size != 1:
-        raise ip.fail(line, f"{what}: expected a number, got {describe(value)}")
-    out = float(value.item())
-    if not math.isfinite(out):
-        raise ip.fail(line, f"{what}: expected a finite number, got {out!r}")
-    return out
-
-
-def describe(value: Any) -> str:
-    """A short description of a value for messages."""
-    if isinstance(value, np.ndarray):
-        if value.size == 1:
-            return f"the number {float(value.item())!r}"
-        return f"a {value.shape[0]}x{value.shape[1]} matrix"
-    if isinstance(value, str):
-        return f"the text {str(value)!r}"
-    if isinstance(value, MObject):
-        return f"a {value.kind}"
-    return type(value).__name__
-
-
-def _check_size(ip: Interpreter, line: int, count: float) -> None:
-    if count <= MAX_ELEMENTS:
-        ip.charge(line, count)
-    else:
-        raise ip.fail(
-            line,
-            f"a matrix of {int(count)} elements is larger than this reader "
-            f"allows ({MAX_ELEMENTS})",
-        )
 
 
 #: Functions the reader refuses by name, with the reason.
@@ -156,13 +77,11 @@ REFUSED = {
     "load": "load(...) reads data files; write the values in the file",
     "input": "input(...) asks for input; write the values in the file",
     "inputname": "inputname(...) is not supported",
-    "exist": "exist(...) is not supported",
     "cellfun": "cellfun(...) is not supported",
     "arrayfun": "arrayfun(...) is not supported",
-    "struct": "struct(...) is not supported",
-    "cell": "cell arrays are not supported",
-    "syms": "symbolic variables are not supported",
-    "sym": "symbolic variables are not supported",
+    "syms": "symbolic models are not supported ('syms'): the reader needs "
+    "numbers; give each symbolic length or angle a value",
+    "sym": "symbolic models are not supported ('sym'): the reader needs numbers",
 }
 
 
@@ -178,9 +97,28 @@ class Interpreter:
         names may be dotted (``"robotics.RigidBody"``).
     """
 
-    def __init__(self, where: str, functions: dict[str, Callable[..., Any]]) -> None:
+    def __init__(
+        self,
+        where: str,
+        functions: dict[str, Callable[..., Any]],
+        strict: frozenset[str] = frozenset(),
+        afterwards: frozenset[str] = frozenset(),
+    ) -> None:
         self.where = where
         self.functions = functions
+        #: Functions that build the arm: an opaque argument is an error.
+        self.strict = strict
+        #: Functions not in the table that only use results (``jtraj``,
+        #: ``plot``): a call gives an opaque value.
+        self.afterwards = afterwards
+        #: Inputs of a function file not yet assigned -> the function's name.
+        self.inputs: dict[str, str] = {}
+        #: Local functions of the file, never run.
+        self.local: set[str] = set()
+        #: Is the file a function (its workspace is private but for exports)?
+        self.is_function = False
+        #: Variables removed by 'clear' -> its line (for the message).
+        self.cleared: dict[str, int] = {}
         self.vars: dict[str, Any] = {}
         self.steps = 0
         self.work = 0.0
@@ -233,10 +171,20 @@ class Interpreter:
             self.assign(target, self.evaluate(expr), node.line)
         elif kind == "expr":
             self.evaluate(node.args[0], statement=True)
+        elif kind == "massign":
+            self.multiple_assign(node)
         elif kind == "for":
             var, rng, body = node.args
             values = self.evaluate(rng)
-            if isinstance(values, np.ndarray):
+            if isinstance(values, Opaque):
+                self.skip(body, values, node.line, "loop over")
+                return
+            columns: list[Any]
+            if isinstance(values, MCell):
+                columns = [
+                    MCell(values.cells[:, [k]]) for k in range(values.cells.shape[1])
+                ]
+            elif isinstance(values, np.ndarray):
                 columns = [num(values[:, [k]]) for k in range(values.shape[1])]
                 if values.shape[0] == 1:
                     columns = [num(values[0, k]) for k in range(values.shape[1])]
@@ -253,54 +201,205 @@ class Interpreter:
                 self.tick(node.line)
                 self.vars[var] = value
                 self.run(body)
+        elif kind == "while":
+            cond, body = node.args
+            while True:
+                value = self.evaluate(cond)
+                if isinstance(value, Opaque):
+                    self.skip(body, value, cond.line, "'while' on")
+                    break
+                if not self.truth(value, cond.line):
+                    break
+                self.tick(node.line)
+                self.run(body)
+        elif kind == "switch":
+            self.switch(node)
         elif kind == "if":
             clauses, orelse = node.args
             for cond, body in clauses:
-                if self.truth(self.evaluate(cond), cond.line):
+                value = self.evaluate(cond)
+                if isinstance(value, Opaque):
+                    rest = [b for _, b in clauses] + [orelse]
+                    self.skip([s for b in rest for s in b], value, cond.line, "'if' on")
+                    break
+                if self.truth(value, cond.line):
                     self.run(body)
                     break
             else:
                 self.run(orelse)
         elif kind == "function":
-            name, outputs = node.args
+            name, outputs, inputs, local = node.args
             self.note(
                 node.line,
-                f"the body of function {name!r} is read as a script, as when the "
-                "file is run by name (nargin = nargout = 0)",
+                f"the body of function {name!r} is read as a script, as MATLAB "
+                "runs the file by name: no inputs (nargin = nargout = 0)",
             )
             self.exported.extend(outputs)
+            self.is_function = True
+            self.inputs = {n: name for n in inputs if n != "~"}
+            self.local = set(local)
+        elif kind == "local":
+            self.local = set(node.args)
         elif kind == "command":
             word, words = node.args
+            if word == "clearvars":
+                word = "clear"
             if (
                 word == "clear"
                 and words
-                and not any(w in ("all", "variables") for w in words)
+                and not any(w in ("all", "variables", "-all") for w in words)
             ):
                 for name in words:
-                    self.vars.pop(name, None)
+                    if self.vars.pop(name, None) is not None:
+                        self.cleared[name] = node.line
             elif word == "clear":
+                self.cleared.update({n: node.line for n in self.vars})
                 self.vars.clear()
         else:  # pragma: no cover - the parser makes no other kinds
             raise self.fail(node.line, f"unsupported statement {kind!r}")
 
+    def multiple_assign(self, node: Node) -> None:
+        """``[a, b] = f(...)``: ``size`` gives its dimensions; a call the reader
+        does not run gives opaque values; anything else is refused."""
+        targets, expr = node.args
+        line = node.line
+        is_size = (
+            expr.kind == "call"
+            and expr.args[0].kind == "name"
+            and expr.args[0].args[0] == "size"
+            and "size" not in self.vars
+        )
+        value = self.evaluate(expr)
+        if isinstance(value, Opaque):
+            values: list[Any] = [value] * len(targets)
+        elif is_size and isinstance(value, np.ndarray) and value.size >= 1:
+            dims = [float(v) for v in value.ravel()]
+            if len(dims) < len(targets):
+                dims += [1.0] * (len(targets) - len(dims))
+            elif len(dims) > len(targets) and targets:
+                dims[len(targets) - 1] = float(np.prod(dims[len(targets) - 1 :]))
+            values = [num(v) for v in dims[: len(targets)]]
+        else:
+            raise self.fail(
+                line,
+                "multiple outputs '[a, b] = ...' are only read from size(...) and "
+                "from calls the reader does not run; assign one value per statement",
+            )
+        for target, v in zip(targets, values, strict=True):
+            if target is not None:
+                self.assign(target, v, line)
+
+    def switch(self, node: Node) -> None:
+        subject_node, cases, orelse = node.args
+        subject = self.evaluate(subject_node)
+        if isinstance(subject, Opaque):
+            every = [s for _, b in cases for s in b] + list(orelse)
+            self.skip(every, subject, node.line, "'switch' on")
+            return
+        for value_node, body in cases:
+            value = self.evaluate(value_node)
+            options = list(value.cells.ravel()) if isinstance(value, MCell) else [value]
+            if any(_matches(subject, v) for v in options):
+                self.run(body)
+                return
+        self.run(orelse)
+
+    def skip(self, body: Any, value: Opaque, line: int, what: str) -> None:
+        """Skip a block the reader cannot decide; what it assigns is opaque.
+
+        A block that builds the arm (``addBody``, ``setFixedTransform``)
+        cannot be skipped: that is an error naming where the value came from.
+        """
+        reason = f"{what} {describe(value)} skipped, line {line}"
+        for name, builds in _assigned(body):
+            if builds and name in self.strict:
+                raise self.fail(
+                    line,
+                    f"{what} {describe(value)}: the block calls {name}(...), which "
+                    "builds the arm; the reader cannot decide it",
+                )
+            if not builds:
+                self.vars[name] = Opaque(
+                    f"set in a block the reader skipped, line {line}"
+                )
+        self.note(line, f"{reason}: it only uses results")
+
     def truth(self, value: Any, line: int) -> bool:
+        if isinstance(value, Opaque):
+            raise self.fail(
+                line, f"a condition on {describe(value)}: the reader cannot decide it"
+            )
         if isinstance(value, np.ndarray):
             return bool(value.size) and bool(np.all(value != 0))
         raise self.fail(line, f"a condition must be a number, got {describe(value)}")
 
     # -- assignment ----------------------------------------------------------
     def assign(self, target: Node, value: Any, line: int) -> None:
+        if isinstance(value, CSList):
+            if not value:
+                raise self.fail(line, "nothing to assign: c{...} selects no cell")
+            value = value[0]  # as MATLAB: the first of a comma-separated list
         if target.kind == "name":
             self.vars[target.args[0]] = value
+            self.inputs.pop(target.args[0], None)
         elif target.kind == "field":
-            base = self.evaluate(target.args[0])
+            base_node, fname = target.args
+            if base_node.kind == "name" and not isinstance(
+                self.vars.get(base_node.args[0], MStruct.new(1, 1, [])), MObject
+            ):
+                pass  # a number or text: refused below
+            elif base_node.kind == "name" and base_node.args[0] not in self.vars:
+                self.inputs.pop(base_node.args[0], None)
+                self.vars[base_node.args[0]] = MStruct.new(1, 1, [])
+            elif (
+                base_node.kind == "call"
+                and base_node.args[0].kind == "name"
+                and isinstance(
+                    self.vars.get(base_node.args[0].args[0], MStruct.new(0, 0, [])),
+                    MStruct,
+                )
+            ):
+                name = base_node.args[0].args[0]
+                current = self.vars.get(name, MStruct.new(0, 0, []))
+                s = current.copy()
+                s.set_field_at(
+                    _flat(self.indices(current, base_node.args[1])),
+                    fname,
+                    value,
+                    self,
+                    line,
+                )
+                self.vars[name] = s
+                self.inputs.pop(name, None)
+                return
+            base = self.field_base(base_node)
             if not isinstance(base, MObject):
                 raise self.fail(
                     line,
-                    f"cannot set field {target.args[1]!r} of {describe(base)} "
+                    f"cannot set field {fname!r} of {describe(base)} "
                     "(structs are not supported)",
                 )
-            base.set(target.args[1], value, self, line)
+            if getattr(base, "value_type", False):
+                base = base.copy()  # type: ignore[attr-defined]
+                base.set(fname, value, self, line)
+                self.assign(base_node, base, line)
+            else:
+                base.set(fname, value, self, line)
+        elif target.kind == "brace":
+            holder, arg_nodes = target.args
+            current = self.lookup_target(holder)
+            if current is None or (
+                isinstance(current, np.ndarray) and current.size == 0
+            ):
+                current = MCell.empty()
+            if isinstance(current, Opaque):
+                return
+            if not isinstance(current, MCell):
+                raise self.fail(
+                    line, f"brace indexing '{{...}}' into {describe(current)}"
+                )
+            idx = self.indices(current, arg_nodes)
+            self.assign(holder, current.set_brace(idx, value, self, line), line)
         elif target.kind == "call":
             holder, arg_nodes = target.args
             current = self.lookup_target(holder)
@@ -312,11 +411,29 @@ class Interpreter:
                 or (isinstance(current, np.ndarray) and current.size == 0)
             ):
                 new = value.set_index_new(idx, self, line)
+            elif isinstance(value, Opaque):
+                new = value
             else:
                 new = self.set_numeric(current, idx, value, line)
             self.assign(holder, new, line)
-        else:  # pragma: no cover - the parser only allows the three kinds
+        else:  # pragma: no cover - the parser only allows these kinds
             raise self.fail(line, "cannot assign to this expression")
+
+    def field_base(self, node: Node) -> Any:
+        """The value whose field is set; ``s.a.b = v`` makes ``s.a`` a struct."""
+        if node.kind == "field":
+            parent = (
+                self.field_base(node.args[0])
+                if node.args[0].kind == "field"
+                else (self.evaluate(node.args[0]))
+            )
+            if (
+                isinstance(parent, MStruct)
+                and parent.cells.size == 1
+                and node.args[1] not in parent.fields
+            ):
+                return MStruct.new(1, 1, [])
+        return self.evaluate(node)
 
     def lookup_target(self, node: Node) -> Any:
         if node.kind == "name":
@@ -424,6 +541,7 @@ class Interpreter:
         return out
 
     def index_value(self, value: Any, idx: list[Any], line: int) -> Any:
+        idx = _flat(idx)
         if isinstance(value, MObject):
             return value.index(idx, self, line)
         if isinstance(value, str):
@@ -466,6 +584,8 @@ class Interpreter:
             holder, k, count = self._end[-1]
             if holder is None:
                 return num(0)
+            if isinstance(holder, (MCell, MStruct)):
+                holder = holder.cells
             if isinstance(holder, MObject):
                 return num(holder.length())
             if isinstance(holder, np.ndarray):
@@ -475,9 +595,26 @@ class Interpreter:
             raise self.fail(line, f"'end' inside an index of {describe(holder)}")
         if kind == "matrix":
             return self.matrix(node)
+        if kind == "cell":
+            return self.cell(node)
+        if kind == "brace":
+            holder_node, arg_nodes = node.args
+            holder = self.evaluate(holder_node)
+            if isinstance(holder, Opaque):
+                return holder
+            if not isinstance(holder, MCell):
+                raise self.fail(
+                    line,
+                    f"brace indexing '{{...}}' needs a cell array, got "
+                    f"{describe(holder)}",
+                )
+            return holder.brace(self.indices(holder, arg_nodes), self, line)
         if kind == "unop":
             op, operand = node.args
-            return unary(self, op, self.evaluate(operand), line)
+            value = self.evaluate(operand)
+            if isinstance(value, Opaque):
+                return value
+            return unary(self, op, value, line)
         if kind == "binop":
             op, left, right = node.args
             if op in ("&&", "||"):
@@ -487,11 +624,24 @@ class Interpreter:
                 if op == "||" and lhs:
                     return num(1)
                 return num(float(self.truth(self.evaluate(right), line)))
-            return binary(self, op, self.evaluate(left), self.evaluate(right), line)
+            lhs, rhs = self.evaluate(left), self.evaluate(right)
+            for side in (lhs, rhs):
+                if isinstance(side, Opaque):
+                    return side
+            for side in (lhs, rhs):
+                if isinstance(side, MObject):
+                    result = side.binop(op, lhs, rhs, self, line)
+                    if result is not NotImplemented:
+                        return result
+            return binary(self, op, lhs, rhs, line)
         if kind == "range":
             return self.range_(node)
         if kind == "transpose":
             value = self.evaluate(node.args[0])
+            if isinstance(value, Opaque):
+                return value
+            if isinstance(value, MCell):
+                return MCell(value.cells.T.copy())
             if not isinstance(value, np.ndarray):
                 raise self.fail(line, f"cannot transpose {describe(value)}")
             return value.T.copy()
@@ -522,10 +672,49 @@ class Interpreter:
     ) -> Any:
         if name in self.vars:
             return self.vars[name]
-        if name in self.functions:
-            return self.functions[name](self, args, line)
+        return self.call_function(name, args, line)
+
+    def call_function(self, name: str, args: list[Any], line: int) -> Any:
+        """Call a function by name with evaluated arguments."""
+        if name in self.inputs:
+            raise self.fail(
+                line,
+                f"input {name!r} of function {self.inputs[name]!r} is used before "
+                "it is assigned: the file is run by name, with no inputs "
+                "(nargin = 0); give it a value in the file",
+            )
+        if name in self.local:
+            self.note(line, f"local function {name!r} is not run: its result is opaque")
+            return Opaque(f"local function {name}(...), line {line}")
+        flat: list[Any] = []
+        for a in args:
+            flat.extend(a) if isinstance(a, CSList) else flat.append(a)
+        args = flat
+        fn = self.functions.get(name)
+        if fn is not None:
+            opaque = next((a for a in args if isinstance(a, Opaque)), None)
+            if (
+                opaque is not None
+                and name not in self.strict
+                and not getattr(fn, "ignores_args", False)
+            ):
+                return opaque
+            return fn(self, args, line)
         if name in REFUSED:
             raise self.fail(line, REFUSED[name])
+        if name in self.afterwards or any(getattr(a, "is_robot", False) for a in args):
+            self.note(
+                line,
+                f"{name}(...) is not run: it only uses the robot or results; "
+                "its result is opaque",
+            )
+            return Opaque(f"{name}(...), line {line}")
+        if name in self.cleared:
+            raise self.fail(
+                line,
+                f"unknown variable {name!r}: 'clear' at line {self.cleared[name]} "
+                "removed it (MATLAB stops here too); define it again after the clear",
+            )
         raise self.fail(line, _unknown(name))
 
     def call(self, node: Node, statement: bool) -> Any:
@@ -538,10 +727,8 @@ class Interpreter:
                 return self.index_value(holder, self.indices(holder, arg_nodes), line)
             if name in REFUSED:
                 raise self.fail(line, REFUSED[name])
-            if name not in self.functions:
-                raise self.fail(line, _unknown(name))
             args = [self.evaluate(a) if a.kind != "colon" else COLON for a in arg_nodes]
-            return self.functions[name](self, args, line)
+            return self.call_function(name, args, line)
         if target.kind == "field":
             base_node, fname = target.args
             qualified = _qualified(base_node, fname)
@@ -551,10 +738,10 @@ class Interpreter:
                 and (base_node.args[0] not in self.vars)
             ):
                 args = [self.evaluate(a) for a in arg_nodes if a.kind != "colon"]
-                return self.functions[qualified](self, args, line)
+                return self.call_function(qualified, args, line)
             base = self.evaluate(base_node)
             if isinstance(base, MObject):
-                args = [self.evaluate(a) for a in arg_nodes if a.kind != "colon"]
+                args = _flat([self.evaluate(a) for a in arg_nodes if a.kind != "colon"])
                 result = base.method(fname, args, self, line)
                 if result is not NotImplemented:
                     return result
@@ -568,15 +755,22 @@ class Interpreter:
         line = node.line
         rows = []
         for row_nodes in node.args[0]:
-            items = [self.evaluate(n) for n in row_nodes]
+            items = _flat([self.evaluate(n) for n in row_nodes])
             rows.append(items)
         flat = [v for row in rows for v in row]
         if not flat:
             return num(np.zeros((0, 0)))
+        for v in flat:
+            if isinstance(v, Opaque):
+                return v
+        if any(isinstance(v, MCell) for v in flat):
+            return self.join_cells(rows, line)
         if any(isinstance(v, MObject) for v in flat):
             if not all(isinstance(v, MObject) for v in flat):
                 raise self.fail(line, "cannot mix robot objects and numbers in '[...]'")
             return flat[0].concat(flat, self, line)
+        if any(isinstance(v, (MString, MStrArray)) for v in flat) and len(flat) > 1:
+            return self.string_array(rows, line)
         if any(isinstance(v, str) for v in flat):
             if len(rows) == 1 and all(isinstance(v, str) for v in flat):
                 text = "".join(flat)
@@ -610,9 +804,73 @@ class Interpreter:
         _check_size(self, line, out.size)
         return out
 
-    def range_(self, node: Node) -> np.ndarray:
+    def string_array(self, rows: list[list[Any]], line: int) -> MStrArray:
+        """``["a", "b"]`` (or ``[s1; s2]``): a string array, as MATLAB makes."""
+        items: list[Any] = []
+        for row in rows:
+            for v in row:
+                if isinstance(v, MStrArray):
+                    items.extend(v.cells.ravel(order="F"))
+                elif isinstance(v, str):
+                    items.append(MString(v))
+                else:
+                    raise self.fail(
+                        line, f"a string array '[...]' cannot hold {describe(v)}"
+                    )
+        _check_size(self, line, len(items))
+        cells = np.empty((1, len(items)), dtype=object)
+        for k, v in enumerate(items):
+            cells[0, k] = v
+        if len(rows) > 1 and all(len(r) == 1 for r in rows):
+            cells = cells.T.copy()
+        return MStrArray(cells)
+
+    def cell(self, node: Node) -> MCell:
+        """``{a, b; c, d}``: each element in its own cell (``c{:}`` expands)."""
+        rows = [
+            _flat([self.evaluate(n) for n in row_nodes]) for row_nodes in node.args[0]
+        ]
+        rows = [r for r in rows if r]
+        if not rows:
+            return MCell.empty()
+        widths = {len(r) for r in rows}
+        if len(widths) != 1:
+            raise self.fail(node.line, "the rows of '{...}' have different lengths")
+        _check_size(self, node.line, len(rows) * len(rows[0]))
+        cells = np.empty((len(rows), len(rows[0])), dtype=object)
+        for i, r in enumerate(rows):
+            for j, v in enumerate(r):
+                cells[i, j] = v
+        return MCell(cells)
+
+    def join_cells(self, rows: list[list[Any]], line: int) -> MCell:
+        """``[c1, c2]`` of cell arrays: one cell array (as MATLAB joins them)."""
+        out_rows = []
+        for items in rows:
+            if not all(isinstance(v, MCell) for v in items):
+                raise self.fail(
+                    line, "cannot join cell arrays and other values in '[...]'"
+                )
+            parts = [v.cells for v in items if v.cells.size]
+            if parts:
+                if len({p.shape[0] for p in parts}) != 1:
+                    raise self.fail(
+                        line, "cell arrays in a row of '[...]' differ in height"
+                    )
+                out_rows.append(np.hstack(parts))
+        if not out_rows:
+            return MCell.empty()
+        if len({r.shape[1] for r in out_rows}) != 1:
+            raise self.fail(line, "cell arrays in '[...]' differ in width")
+        return MCell(np.vstack(out_rows))
+
+    def range_(self, node: Node) -> Any:
         first, step, last = node.args
         line = node.line
+        ends = [self.evaluate(n) for n in (first, step, last) if n is not None]
+        for v in ends:
+            if isinstance(v, Opaque):
+                return v
         a = scalar(self.evaluate(first), self, line, "range start")
         s = (
             1.0
@@ -625,111 +883,3 @@ class Interpreter:
         count = math.floor((b - a) / s + 1e-10) + 1
         _check_size(self, line, count)
         return num(a + s * np.arange(count))
-
-
-def _qualified(base: Node, fname: str) -> str | None:
-    if base.kind == "name":
-        return f"{base.args[0]}.{fname}"
-    return None
-
-
-def _unknown(name: str) -> str:
-    if name.startswith("mdl_"):
-        return (
-            f"{name} loads one of the toolbox's own models, which this reader "
-            "cannot run; use sandbox.load_robot with a built-in name, or write "
-            "the DH table in this file"
-        )
-    return f"unknown function or variable {name!r}"
-
-
-# -- operators -------------------------------------------------------------------
-def unary(ip: Interpreter, op: str, value: Any, line: int) -> Any:
-    if not isinstance(value, np.ndarray):
-        raise ip.fail(line, f"cannot apply unary {op!r} to {describe(value)}")
-    if op == "-":
-        return -value
-    if op == "+":
-        return value.copy()
-    return (value == 0).astype(np.float64)
-
-
-def binary(ip: Interpreter, op: str, left: Any, right: Any, line: int) -> Any:
-    if op == "+" and (isinstance(left, MString) or isinstance(right, MString)):
-        joined = _text(ip, left, line) + _text(ip, right, line)
-        _check_size(ip, line, len(joined))
-        return MString(joined)
-    for value in (left, right):
-        if not isinstance(value, np.ndarray):
-            hint = " (use strcmp to compare text)" if isinstance(value, str) else ""
-            raise ip.fail(line, f"cannot apply {op!r} to {describe(value)}{hint}")
-    scalar_side = left.size == 1 or right.size == 1
-    with np.errstate(all="ignore"):
-        if op == "*" and not scalar_side:
-            if left.shape[1] != right.shape[0]:
-                raise ip.fail(
-                    line,
-                    f"matrix product of {left.shape[0]}x{left.shape[1]} and "
-                    f"{right.shape[0]}x{right.shape[1]}: inner dimensions differ",
-                )
-            _check_size(ip, line, left.shape[0] * right.shape[1])
-            ip.charge(line, left.shape[0] * left.shape[1] * right.shape[1])
-            return left @ right
-        if op in ("/",) and right.size != 1:
-            raise ip.fail(line, "matrix right division '/' is not supported")
-        if op in ("\\",) and left.size != 1:
-            raise ip.fail(line, "matrix left division '\\' is not supported")
-        if op == "^" and not (left.size == 1 and right.size == 1):
-            raise ip.fail(line, "matrix power '^' is not supported; use '.^'")
-        try:
-            shape = np.broadcast_shapes(left.shape, right.shape)
-        except ValueError:
-            raise ip.fail(
-                line,
-                f"{op!r} of {left.shape[0]}x{left.shape[1]} and "
-                f"{right.shape[0]}x{right.shape[1]}: sizes do not agree",
-            ) from None
-        _check_size(ip, line, shape[0] * shape[1])
-        if op in ("+",):
-            return left + right
-        if op == "-":
-            return left - right
-        if op in ("*", ".*"):
-            return left * right
-        if op in ("/", "./"):
-            return left / right
-        if op in ("\\", ".\\"):
-            return right / left
-        if op in ("^", ".^"):
-            return np.power(left, right)
-        compare = {
-            "==": np.equal,
-            "~=": np.not_equal,
-            "<": np.less,
-            "<=": np.less_equal,
-            ">": np.greater,
-            ">=": np.greater_equal,
-        }
-        if op in compare:
-            return compare[op](left, right).astype(np.float64)
-        if op == "&":
-            return ((left != 0) & (right != 0)).astype(np.float64)
-        if op == "|":
-            return ((left != 0) | (right != 0)).astype(np.float64)
-    raise ip.fail(line, f"operator {op!r} is not supported")  # pragma: no cover
-
-
-def _text(ip: Interpreter, value: Any, line: int) -> str:
-    if isinstance(value, str):
-        return str(value)
-    if isinstance(value, np.ndarray) and value.size == 1:
-        return _num2str(float(value.item()))
-    raise ip.fail(line, f"cannot join {describe(value)} to a string")
-
-
-def _num2str(v: float) -> str:
-    if not math.isfinite(v):  # as MATLAB's num2str: NaN, Inf, -Inf
-        return "NaN" if math.isnan(v) else ("Inf" if v > 0 else "-Inf")
-    if v == int(v) and abs(v) < 1e15:
-        return str(int(v))
-    return f"{v:.5g}"

@@ -19,13 +19,19 @@ from sandbox.errors import MatlabError
 __all__ = ["Token", "tokenize"]
 
 
-_KEYWORDS = {"for", "if", "elseif", "else", "end"}
+_KEYWORDS = {
+    "for",
+    "if",
+    "elseif",
+    "else",
+    "end",
+    "while",
+    "switch",
+    "case",
+    "otherwise",
+}
 _REFUSED_KEYWORDS = {
     "function": "function definitions",
-    "while": "while loops",
-    "switch": "switch blocks",
-    "case": "switch blocks",
-    "otherwise": "switch blocks",
     "try": "try/catch blocks",
     "catch": "try/catch blocks",
     "global": "global variables",
@@ -40,7 +46,18 @@ _REFUSED_KEYWORDS = {
 }
 #: Words used in command syntax (``clear all``, ``format long``) that the
 #: reader skips: they do not change the arm.
-COMMAND_WORDS = {"clear", "clc", "close", "format", "hold", "clf", "more", "warning"}
+COMMAND_WORDS = {
+    "clear",
+    "clearvars",
+    "clc",
+    "close",
+    "format",
+    "hold",
+    "clf",
+    "more",
+    "warning",
+    "startup_rvc",
+}
 
 _NUMBER = re.compile(r"(\d+\.?\d*|\.\d+)([eEdD][+-]?\d+)?", re.ASCII)
 _IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]*", re.ASCII)

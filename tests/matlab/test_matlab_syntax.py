@@ -150,7 +150,8 @@ def test_transforms_match_spatialmath(call, want):
     ],
 )
 def test_se3_constructors_match_spatialmath(call, want):
-    np.testing.assert_allclose(value(f"x = {call};"), want.A, rtol=0, atol=1e-15)
+    got = value(f"x = {call}; y = x.T;", "y")
+    np.testing.assert_allclose(got, want.A, rtol=0, atol=1e-15)
 
 
 def test_rpy2tr_default_is_rz_yaw_ry_pitch_rx_roll():
@@ -334,19 +335,19 @@ REFUSALS = [
     ("x = 1;\nf = @(q) q + 1;", r"line 2: function handles \('@'\) are not supported"),
     ("x = frobnicate(3);", r"line 1: unknown function or variable 'frobnicate'"),
     ("x = y + 1;", r"line 1: unknown function or variable 'y'"),
-    ("mdl_puma560", r"line 1: mdl_puma560 loads one of the toolbox's own models"),
+    ("mdl_puma560", r"line 1: this file calls another model file, mdl_puma560"),
+    ("while 1\nend", r"line 1: the file runs more than 20000 steps"),
+    ("x = 1;\nerror('bad %d', 3);", r"line 2: the file calls error\(\.\.\.\): bad 3"),
+    ("x = 1;\nfunction r = f()\nend", r"line 3: no robot defined"),
     (
-        "while 1\nend",
-        r"line 1: while loops \('while'\) are outside the supported MATLAB subset",
-    ),
-    ("x = 1;\nfunction r = f()\nend", r"line 2: function definitions \('function'\)"),
-    (
-        "function r = f(a)\nend",
-        r"line 1: function 'f' takes inputs; only a function without inputs",
+        "function r = f(a)\nx = a + 1;\nend",
+        r"line 2: input 'a' of function 'f' is used before it is assigned",
     ),
     (
-        "function f()\nx = 1;\nend\nfunction g()\nend",
-        r"line 4: local functions \(a second 'function'\)",
+        "function f()\nx = g(1);\nL = Link('a', x);\nend\n"
+        "function y = g(a)\ny = a;\nend",
+        r"line 3: Link option 'a': expected a number, got a value the reader "
+        r"cannot compute \(local function g\(\.\.\.\), line 2\)",
     ),
     ("function f()\nx = 1;\nend\nx = 2;", r"line 4: unexpected 'x' after the function"),
     (
@@ -357,13 +358,15 @@ REFUSALS = [
         "assignin('base', 'x y', 1);",
         r"assignin\(\.\.\.\): the text 'x y' is not a variable name",
     ),
-    ("switch x\nend", r"switch blocks \('switch'\)"),
-    ("c = {1, 2};", r"line 1: cell arrays '\{\.\.\.\}' are not supported"),
+    ("switch x\nend", r"line 1: unknown function or variable 'x'"),
+    ("x = 1;\nswitch x\n  y = 2;\nend", r"line 3: expected 'case', 'otherwise' or"),
+    ("case 1", r"line 1: 'case' without a matching 'switch'"),
+    ("c = {1, 2}; x = c + 1;", r"line 1: cannot apply '\+' to a 1x2 cell array"),
     (
-        "[a, b] = size(1);",
-        r"line 1: multiple assignment '\[a, b\] = \.\.\.' is not supported",
+        "[a, b] = min(1);",
+        r"line 1: multiple outputs '\[a, b\] = \.\.\.' are only read from size",
     ),
-    ("s.a = 1;", r"line 1: unknown function or variable 's'"),
+    ("s.a = 1;", r"line 1: no robot defined; .*the struct 's'"),
     (
         "x = 3; x.a = 1;",
         r"cannot set field 'a' of the number 3.0 \(structs are not supported\)",
@@ -451,10 +454,6 @@ REFUSALS = [
     ("L = Link('d');", r"option 'd' needs a value"),
     ("L = Link('d', 1, 3);", r"expected an option name, got the number 3.0"),
     (
-        "L = Link('d', 1, 'flip');",
-        r"the 'flip' option \(joint moving in the opposite direction\)",
-    ),
-    (
         "L = Link('d', 1, 'prismatic');",
         r"'d' fixes the extension, which makes the link revolute, but 'prismatic' was given",  # noqa: E501
     ),
@@ -513,7 +512,7 @@ REFUSALS = [
     ),
     ("r = SerialLink([Link('d', 1) 2]);", r"cannot mix robot objects and numbers"),
     ("L = Link('d', 1); x = L.a(1, 2);", r"index 2 exceeds the 1 elements"),
-    ("x = SE3.angvec(1, [1 0 0]);", r"line 1: a 4x4 matrix has no field 'angvec'"),
+    ("x = SE3.angvec(1, [1 0 0]);", r"line 1: SE3 pose has no property 'angvec'"),
     ("x = SE3(1, 2);", r"transl\(\.\.\.\) takes x, y, z or \[x y z\]"),
     ("x = rpy2tr(1, 2);", r"rpy2tr\(\.\.\.\) takes 3 angle\(s\), got 2"),
     ("x = rpy2tr(1, 2, 3, 'zyz');", r"rpy2tr\(\.\.\.\): unknown option 'zyz'"),
@@ -615,7 +614,7 @@ REFUSALS += [
         "for (k = 1:2\nend",
         r"line 1: '\(' is never closed",
     ),
-    ("x = y{1};", r"line 1: cell indexing '\{\.\.\.\}' is not supported"),
+    ("y = 1; x = y{1};", r"brace indexing '\{\.\.\.\}' needs a cell array, got the"),
     ("x = y.(n);", r"line 1: dynamic field names '\.\(name\)' are not supported"),
     ("x = 1 + else;", r"line 1: unexpected keyword 'else' in an expression"),
     (
@@ -726,9 +725,8 @@ REFUSALS += [
     ),
     ("L = Link('d', 1, 'sym');", r"Link option 'sym' is not supported"),
     ("L = Link([0 0 1 0], 'fixed');", r"Link option 'fixed' is not supported"),
-    ("L = Link([0 0 1 0], 'flip');", r"the 'flip' option"),
     ("L = Link([0 Inf 1 0]);", r"the DH vector must be finite numbers"),
-    ("L = Link('d', 1); L.flip = 1;", r"the 'flip' option"),
+    ("L = Link('d', 1); L.flip = 2;", r"Link.flip: expected true or false, got 2.0"),
     ("L = Link('d', 1, 'qlim', [-Inf 0]);", r"option 'qlim': expected finite limits"),
     (
         "L = Link('d', 1); r = SerialLink(L); M = Link('d', 1); M.mdh = 1;\n"

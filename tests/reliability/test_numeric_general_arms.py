@@ -1,6 +1,6 @@
 """Numeric IK finds what is there on arms a user brings (issue 24).
 
-Hypothesis-generated 6- and 7-joint arms (``tests/strategies.general_arm``:
+Hypothesis-generated 6- and 7-joint arms (``general_arm`` of ``tests/strategies.py``:
 random geometry, limits of +-3.1 rad or asymmetric sub-ranges), every target
 the FK of a joint vector inside the limits, so every one is reachable.
 Oracle: our public FK and the limits, through :func:`sandbox.ik.judge` (not
