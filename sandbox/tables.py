@@ -52,7 +52,7 @@ __all__ = [
 ]
 
 _TOP_KEYS = ("name", "convention", "source", "units", "links", "tool", "base")
-_LINK_KEYS = ("a", "alpha", "d", "theta", "type", "qlim", "vmax", "amax")
+_LINK_KEYS = ("a", "alpha", "d", "theta", "type", "qlim", "vmax", "amax", "jmax")
 _UNIT_KEYS = ("length", "angle")
 _POSE_KEYS = ("xyz", "rpy")
 
@@ -291,7 +291,7 @@ def loads(text: str, where: str = "<table>") -> DHRobot:
                 )
             qlim = (low, high)
         limits = {}
-        for key in ("vmax", "amax"):
+        for key in ("vmax", "amax", "jmax"):
             if key in row:
                 value = rd.number(row[key], f"{field}.{key}", junit, jangle)
                 if value <= 0:
@@ -408,7 +408,7 @@ def dumps(robot: DHRobot) -> str:
             lines.append(
                 f"qlim = [{joint_text(link.qlim[0])}, {joint_text(link.qlim[1])}]"
             )
-        for key in ("vmax", "amax"):
+        for key in ("vmax", "amax", "jmax"):
             value = getattr(link, key)
             if value is not None:
                 lines.append(f"{key} = {_num(value)}")

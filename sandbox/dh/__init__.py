@@ -84,6 +84,8 @@ class DHLink:
         ``(low, high)`` joint limits [rad or m]; default :data:`DEFAULT_QLIM`.
     vmax, amax : float, optional
         Velocity [rad/s or m/s] and acceleration [rad/s^2 or m/s^2] limits.
+    jmax : float, optional
+        Jerk limit [rad/s^3 or m/s^3].
 
     In a ``"modified"`` table ``a`` and ``alpha`` are Craig's ``a_{i-1}`` and
     ``alpha_{i-1}``: they describe the link *before* joint i.
@@ -97,6 +99,7 @@ class DHLink:
     qlim: tuple[float, float] | None = None
     vmax: float | None = None
     amax: float | None = None
+    jmax: float | None = None
 
     def __post_init__(self) -> None:
         for name in ("a", "alpha", "d", "theta"):
@@ -131,7 +134,7 @@ class DHLink:
                     " Are the limits reversed?"
                 )
             object.__setattr__(self, "qlim", (low, high))
-        for name in ("vmax", "amax"):
+        for name in ("vmax", "amax", "jmax"):
             value = getattr(self, name)
             if value is None:
                 continue
@@ -273,6 +276,11 @@ class DHRobot:
     def amax(self) -> npt.NDArray[np.float64]:
         """Acceleration limits, shape (n,), rad/s^2 or m/s^2; ``inf`` if none."""
         return np.array([math.inf if lk.amax is None else lk.amax for lk in self.links])
+
+    @property
+    def jmax(self) -> npt.NDArray[np.float64]:
+        """Jerk limits, shape (n,), rad/s^3 or m/s^3; ``inf`` where none given."""
+        return np.array([math.inf if lk.jmax is None else lk.jmax for lk in self.links])
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, DHRobot):
@@ -615,6 +623,7 @@ def convert(robot: DHRobot, convention: Convention) -> DHRobot:
             qlim=lk.qlim,
             vmax=lk.vmax,
             amax=lk.amax,
+            jmax=lk.jmax,
         )
         for lk, (a, alpha) in zip(links, shifted, strict=True)
     ]

@@ -21,12 +21,17 @@ from sandbox._checks import check_robot
 from sandbox.errors import TrajectoryError
 from sandbox.trajectory._common import (
     ACC_TOL,
+    ANALYTIC_JERK,
+    JERK_TOL,
     QLIM_TOL,
     VEL_TOL,
+    LimitReport,
+    check_jerk_limit,
     check_limits,
     check_waypoints,
     limit_usage,
 )
+from sandbox.trajectory._jerk import smooth
 from sandbox.trajectory._toppra import import_toppra
 from sandbox.trajectory._value import Trajectory, _Piece
 
@@ -48,6 +53,10 @@ MARGIN_A = 1e-3
 #: [fraction] added to the observed excess when a re-plan widens the margin.
 REPLAN_MARGIN_V = 5e-4
 REPLAN_MARGIN_A = 2e-3
+#: [fraction] first velocity margin of a jerk-limited plan: the moving
+#: average lets |qd| rise up to about 1.001 x vmax where the path bends
+#: (measured on random Panda sets); 0.05% costs at most 0.05% of duration.
+MARGIN_V_JERK = 5e-4
 #: [fraction] shape points of the spline, on each chord at this fraction from
 #: both ends (chosen by measurement: 0.1 to 0.5 tried, see the report).
 AUX_FRACTION = 0.45
@@ -271,6 +280,7 @@ def plan(
     vmax: npt.ArrayLike | None = None,
     amax: npt.ArrayLike | None = None,
     *,
+    jmax: npt.ArrayLike | str | None = None,
     grid_per_segment: int = GRID_PER_SEGMENT,
     margin_v: float = MARGIN_V,
     margin_a: float = MARGIN_A,
@@ -293,6 +303,12 @@ def plan(
         rad or m, ``m >= 2``, within ``robot.qlim``.
     vmax, amax : array_like, shape () or (n,), optional
         rad/s and rad/s^2 (m/s, m/s^2); default the table's.
+    jmax : array_like, shape () or (n,), ``"table"`` or None
+        Jerk limits, rad/s^3 (m/s^3); ``"table"``: the table's; None (the
+        default): no jerk limit, toppra's bang-bang timing as it is.  With a
+        limit, each rest-to-rest piece of toppra's timing is smoothed by a
+        moving average of the path position (``_jerk``) and the jerk is
+        checked with velocity and acceleration at the dense samples.
     grid_per_segment : int
         toppra grid intervals per waypoint segment.
     margin_v, margin_a : float
@@ -329,6 +345,9 @@ def plan(
     robot = check_robot(robot)
     wp = check_waypoints(robot, waypoints)
     vlim, alim = check_limits(robot, vmax, amax)
+    jlim = check_jerk_limit(robot, jmax)
+    if jlim is not None:
+        margin_v = max(margin_v, MARGIN_V_JERK)
     if not (isinstance(grid_per_segment, int) and grid_per_segment >= 1):
         raise TrajectoryError(
             f"grid_per_segment must be a positive integer, got {grid_per_segment!r}"
@@ -345,7 +364,7 @@ def plan(
     attempt_log: list[tuple[int, float, float, float, float]] = []
     frac = np.linspace(0.0, 1.0, CHECK_PER_INTERVAL)
     for attempt in range(1, MAX_ATTEMPTS + 1):
-        pieces: list[_Piece] = []
+        pieces: list[Any] = []
         checked = []
         t0 = 0.0
         for first, s_wp, spline in paths:
@@ -360,51 +379,50 @@ def plan(
             dt = (np.diff(piece.ts)[:, None] * frac[None, :]).reshape(-1)
             q, qd, qdd = piece.evaluate(idx, dt)
             t_check = piece.ts[idx] + dt
-            if check_qlim:
+            if check_qlim:  # the smoothed timing keeps this path
                 _check_spline_qlim(robot, q, t_check, piece, s_wp, first)
-            checked.append((t_check + t0, qd, qdd))
+            if jlim is None:
+                checked.append((t_check + t0, qd, qdd))
+            else:
+                piece, dense = smooth(piece, jlim, t0, CHECK_PER_INTERVAL)
+                checked.append((dense[0], dense[2], dense[3], dense[4]))
             pieces.append(piece)
-            t0 += float(piece.ts[-1])
-        optimality = min(1 - margin_v, math.sqrt(1 - margin_a))
-        t_all, qd_all, qdd_all = (
-            checked[0]
-            if len(checked) == 1  # one piece: no copy
-            else (np.concatenate([c[i] for c in checked]) for i in range(3))
-        )
-        report = limit_usage(
-            t_all, qd_all, qdd_all, vlim, alim,
-            margin_v=margin_v, margin_a=margin_a, optimality=optimality,
-        )  # fmt: skip
+            t0 += piece.duration
+        report = _report(checked, vlim, alim, jlim, margin_v, margin_a)
         attempt_log.append(
             (per_seg, margin_v, margin_a, report.max_vel_ratio, report.max_acc_ratio)
         )
         if report.within():
             break
         # Widen each margin to the observed excess (plus a little) and refine
-        # the grid.
+        # the grid; a jerk the window could not remove (the path's curvature)
+        # slows the timing down: jerk scales with speed^3.
         rv, ra = report.max_vel_ratio, report.max_acc_ratio
         logger.debug("attempt %d: vel %.5f acc %.5f; re-planning", attempt, rv, ra)
         if rv > 1 + VEL_TOL:
             margin_v = min(0.4, 1 - (1 - margin_v) / rv + REPLAN_MARGIN_V)
         if ra > 1 + ACC_TOL:
             margin_a = min(0.4, 1 - (1 - margin_a) / ra + REPLAN_MARGIN_A)
+        rj = report.max_jerk_ratio
+        if rj > 1 + JERK_TOL:
+            margin_v = min(0.4, 1 - (1 - margin_v) / rj ** (1 / 3) + REPLAN_MARGIN_V)
+            margin_a = min(0.4, 1 - (1 - margin_a) / rj ** (2 / 3) + REPLAN_MARGIN_A)
         per_seg *= 2
     else:
         raise TrajectoryError(
             f"limits still exceeded after {MAX_ATTEMPTS} plans (max |qd|/vmax "
             f"= {report.max_vel_ratio:.4f}, max |qdd|/amax = "
-            f"{report.max_acc_ratio:.4f}); "
-            "add waypoints where the path bends sharply"
+            f"{report.max_acc_ratio:.4f}"
+            + ("" if jlim is None else f", max |jerk|/jmax = {rj:.4f}")
+            + "); add waypoints where the path bends sharply"
         )
     wp_times = np.concatenate(
         [
-            (np.interp(s_wp, p.grid, p.ts) + p.t0)[
-                : -1 if k < len(pieces) - 1 else None
-            ]
+            (_times_at(p, s_wp) + p.t0)[: -1 if k < len(pieces) - 1 else None]
             for k, ((_, s_wp, _), p) in enumerate(zip(paths, pieces, strict=True))
         ]
     )
-    for arr in (wp, vlim, alim, wp_times):
+    for arr in (wp, vlim, alim, wp_times, *(() if jlim is None else (jlim,))):
         arr.setflags(write=False)  # a frozen value: its arrays are read-only
     return Trajectory(
         waypoints=wp,
@@ -420,7 +438,40 @@ def plan(
         toppra_seconds=toppra_seconds,
         _pieces=tuple(pieces),
         _attempt_log=tuple(attempt_log),
+        jmax=jlim,
+        windows=() if jlim is None else tuple(p.tau for p in pieces),
     )
+
+
+def _times_at(piece: Any, s: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """[s] local times at which a piece passes the path positions s."""
+    if isinstance(piece, _Piece):
+        return np.interp(s, piece.grid, piece.ts)
+    return piece.time_at(s)
+
+
+def _report(
+    checked: list[tuple[npt.NDArray[np.float64], ...]],
+    vlim: npt.NDArray[np.float64],
+    alim: npt.NDArray[np.float64],
+    jlim: npt.NDArray[np.float64] | None,
+    margin_v: float,
+    margin_a: float,
+) -> LimitReport:
+    """The limit report of the dense checks of all pieces."""
+    cols = (
+        checked[0]
+        if len(checked) == 1  # one piece: no copy
+        else tuple(np.concatenate(col) for col in zip(*checked, strict=True))
+    )
+    jerk = {} if jlim is None else {
+        "jerk": (cols[0], cols[3]), "jmax": jlim, "jerk_definition": ANALYTIC_JERK,
+    }  # fmt: skip
+    optimality = min(1 - margin_v, math.sqrt(1 - margin_a))
+    return limit_usage(
+        cols[0], cols[1], cols[2], vlim, alim, **jerk,
+        margin_v=margin_v, margin_a=margin_a, optimality=optimality,
+    )  # fmt: skip
 
 
 def _check_spline_qlim(

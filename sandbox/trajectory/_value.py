@@ -7,12 +7,24 @@ built by :func:`sandbox.trajectory.plan`.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
 from scipy.interpolate import CubicSpline
 
-from sandbox.trajectory._common import LimitReport, finite_times, sample_times
+from sandbox.trajectory._common import (
+    JERK_RATE,
+    SAMPLED_JERK,
+    LimitReport,
+    finite_times,
+    limit_usage,
+    sample_times,
+    sampled_jerk,
+)
+
+if TYPE_CHECKING:
+    from sandbox.trajectory._jerk import _Smoothed
 
 __all__ = ["Trajectory"]
 
@@ -27,6 +39,15 @@ class _Piece:
     us: npt.NDArray[np.float64]  # (N-1,) path acceleration per interval
     ts: npt.NDArray[np.float64]  # (N,) local times of the grid points
     t0: float  # [s] start time in the whole trajectory
+
+    @property
+    def duration(self) -> float:
+        return float(self.ts[-1])
+
+    @property
+    def breaks(self) -> npt.NDArray[np.float64]:
+        """[s] local times where qdd jumps (toppra's grid times)."""
+        return self.ts
 
     def evaluate(
         self, idx: npt.NDArray[np.intp], dt: npt.NDArray[np.float64]
@@ -79,6 +100,11 @@ class Trajectory:
         Wall time of planning, post-check included.
     toppra_seconds : float
         Wall time inside toppra (``compute_parameterization``), summed.
+    jmax : ndarray, shape (n,), or None
+        The jerk limits it was planned for (SI), None if none.
+    windows : tuple of float
+        [s] per rest-to-rest piece, the moving-average window that smoothed
+        toppra's timing to respect ``jmax`` (empty without jmax).
     """
 
     waypoints: npt.NDArray[np.float64]
@@ -92,13 +118,15 @@ class Trajectory:
     grid_size: int
     plan_seconds: float
     toppra_seconds: float
-    _pieces: tuple[_Piece, ...] = field(repr=False)
+    _pieces: tuple[_Piece | _Smoothed, ...] = field(repr=False)
     # One row per plan made: (grid intervals per segment asked, margin_v,
     # margin_a, max |qd|/vmax, max |qdd|/amax found by the post-check); what
     # the benchmark replays to time toppra alone on the same grids and limits.
     _attempt_log: tuple[tuple[int, float, float, float, float], ...] = field(
         default=(), repr=False
     )
+    jmax: npt.NDArray[np.float64] | None = None
+    windows: tuple[float, ...] = ()
 
     @property
     def n(self) -> int:
@@ -109,9 +137,10 @@ class Trajectory:
     def grid_times(self) -> npt.NDArray[np.float64]:
         """[s] times of toppra's grid points, all pieces, shape (N,).
 
-        Accelerations jump there (constant path acceleration in between).
+        Accelerations jump there (constant path acceleration in between);
+        with ``jmax``, the jerk jumps there and one window later.
         """
-        return np.concatenate([p.ts + p.t0 for p in self._pieces])
+        return np.concatenate([p.breaks + p.t0 for p in self._pieces])
 
     def at(self, times: npt.ArrayLike) -> tuple[npt.NDArray[np.float64], ...]:
         """Evaluate at given times.
@@ -154,3 +183,26 @@ class Trajectory:
         q, qd, qdd : ndarray, shape (k, n)
         """
         return self.at(sample_times(self.duration, rate))
+
+    def sampled_report(self, rate: float = JERK_RATE) -> LimitReport:
+        """Limit usage of the samples at ``rate`` Hz, jerk included.
+
+        The jerk is :func:`sampled_jerk` of the sampled accelerations (what a
+        controller at that rate sees); ratios against :attr:`jmax` when the
+        plan had one.
+
+        Parameters
+        ----------
+        rate : float
+            [Hz], default 1 kHz.
+
+        Returns
+        -------
+        LimitReport
+        """
+        t, _, qd, qdd = self.sample(rate)
+        return limit_usage(
+            t, qd, qdd, self.vmax, self.amax,
+            jerk=sampled_jerk(t, qdd), jmax=self.jmax,
+            jerk_definition=SAMPLED_JERK.format(rate=rate),
+        )  # fmt: skip
