@@ -37,6 +37,8 @@ ERROR_FLOOR = 1e-17
 #: 0.1%), so a trajectory the planner accepts is not painted as a violation
 #: while toppra's raw defaults (0.3% and 6.6% over, lesson 9) still are.
 PEAK_RTOL = 1e-3
+#: The same for jerk: the planner's jerk tolerance (sandbox.trajectory.JERK_TOL).
+JERK_PEAK_RTOL = 1e-2
 
 
 def _array(value: npt.ArrayLike, shape: tuple[int, ...], name: str) -> np.ndarray:
@@ -66,8 +68,10 @@ def trajectory(
     prismatic: npt.ArrayLike | None = None,
     title: str = "joint trajectory",
     path: str | os.PathLike[str] | None = None,
+    jerk: npt.ArrayLike | None = None,
+    jmax: npt.ArrayLike | None = None,
 ) -> Figure | Path:
-    """Draw q, qd and qdd against time, one column per joint, limits dashed.
+    """Draw q, qd, qdd (and jerk) against time, one column per joint.
 
     Takes plain arrays, so any trajectory (toppra, a baseline, a CSV read
     back) can be drawn.  Limits are dashed red lines (gids
@@ -93,12 +97,17 @@ def trajectory(
         Figure title.
     path : str or os.PathLike, optional
         PNG file to write; by default the Figure is returned.
+    jerk : array_like, shape (m - 1, n) or (m, n), optional
+        Jerk [rad/s^3 or m/s^3], drawn in a fourth row; (m - 1, n) is
+        ``sandbox.trajectory.sampled_jerk(t, qdd)``, drawn at ``t[1:]``.
+    jmax : array_like, shape (n,), optional
+        Jerk limits, drawn like the others.
 
     Returns
     -------
     Figure or Path
-        The figure (width 2.7 in per joint, at least 10 in; height 8 in), or
-        the path written.
+        The figure (width 2.7 in per joint, at least 10 in; height 8 in, 10.5
+        in with jerk), or the path written.
     """
     q = np.asarray(q, dtype=np.float64)
     if q.ndim != 2 or q.shape[0] < 2:
@@ -118,18 +127,26 @@ def trajectory(
         if prismatic is None
         else np.asarray(prismatic, dtype=bool).reshape(n)
     )
-    fig = new_figure(max(10.0, 2.7 * n), 8.0)
-    axes = fig.subplots(3, n, sharex=True, squeeze=False)
-    rows = (
-        ("q", q, "", None),
-        ("qd", qd, "/s", v),
-        ("qdd", qdd, "/s^2", a),
-    )
+    rows: list[tuple[str, np.ndarray, np.ndarray, str, np.ndarray | None, float]] = [
+        ("q", t, q, "", None, PEAK_RTOL),
+        ("qd", t, qd, "/s", v, PEAK_RTOL),
+        ("qdd", t, qdd, "/s^2", a, PEAK_RTOL),
+    ]
+    if jerk is not None:
+        jk = np.asarray(jerk, dtype=np.float64)
+        tj = t[1:] if jk.shape == (m - 1, n) else t
+        jk = _array(jk, (tj.size, n), "jerk")
+        if not np.all(np.isfinite(jk)):
+            raise ShapeError("jerk must be finite, got NaN or inf")
+        jl = np.full(n, np.inf) if jmax is None else _array(jmax, (n,), "jmax")
+        rows.append(("jerk", tj, jk, "/s^3", jl, JERK_PEAK_RTOL))
+    fig = new_figure(max(10.0, 2.7 * n), 8.0 if len(rows) == 3 else 10.5)
+    axes = fig.subplots(len(rows), n, sharex=True, squeeze=False)
     for j in range(n):
         unit = "m" if pri[j] else "rad"
-        for r, (name, data, per, bound) in enumerate(rows):
+        for r, (name, tt, data, per, bound, rtol) in enumerate(rows):
             ax = axes[r, j]
-            (line,) = ax.plot(t, data[:, j], color=SERIES_COLOURS[0], linewidth=1.8)
+            (line,) = ax.plot(tt, data[:, j], color=SERIES_COLOURS[0], linewidth=1.8)
             line.set_gid(f"{name}:{j + 1}")
             if bound is None:
                 _limit_line(ax, lim[j, 0], f"limit:q:{j + 1}:low")
@@ -147,14 +164,14 @@ def trajectory(
                         ha="right",
                         va="bottom",
                         fontsize=FONT["tick"],
-                        color=LIMIT_COLOUR if peak > 1 + PEAK_RTOL else "#444444",
+                        color=LIMIT_COLOUR if peak > 1 + rtol else "#444444",
                         gid=f"peak:{name}:{j + 1}",
                     )
             ax.set_ylabel(f"{name}{j + 1} [{unit}{per}]", fontsize=FONT["tick"] + 1)
             ax.tick_params(labelsize=FONT["tick"] - 1)
             ax.grid(True, alpha=0.3)
         axes[0, j].set_title(f"joint {j + 1}", fontsize=FONT["label"])
-        axes[2, j].set_xlabel("t [s]", fontsize=FONT["label"])
+        axes[-1, j].set_xlabel("t [s]", fontsize=FONT["label"])
     fig.suptitle(
         f"{title}  (dashed red: limits; duration {t[-1] - t[0]:.2f} s)",
         fontsize=FONT["title"],

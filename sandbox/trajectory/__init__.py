@@ -73,12 +73,16 @@ from sandbox.trajectory._baselines import Baseline, quintic, trapezoid
 from sandbox.trajectory._cartesian import CartesianPath, cartesian_line
 from sandbox.trajectory._common import (
     ACC_TOL,
+    JERK_RATE,
+    JERK_TOL,
     VEL_TOL,
     LimitReport,
+    check_jerk_limit,
     check_limits,
     check_waypoints,
     limit_usage,
     sample_times,
+    sampled_jerk,
 )
 from sandbox.trajectory._io import read_waypoints, write_csv
 from sandbox.trajectory._plan import (
@@ -91,6 +95,8 @@ from sandbox.trajectory._plan import (
     _solve,
     plan,
 )
+from sandbox.trajectory._ruckig import RuckigBaseline, import_ruckig, ruckig_stops
+from sandbox.trajectory._sidebyside import Timed, jerk_baselines
 from sandbox.trajectory._toppra import import_toppra
 from sandbox.trajectory._value import Trajectory
 
@@ -102,12 +108,19 @@ __all__ = [
     "LimitReport",
     "check_waypoints",
     "check_limits",
+    "check_jerk_limit",
     "plan",
     "limit_usage",
     "sample_times",
+    "sampled_jerk",
     "Baseline",
     "quintic",
     "trapezoid",
+    "RuckigBaseline",
+    "ruckig_stops",
+    "import_ruckig",
+    "Timed",
+    "jerk_baselines",
     "read_waypoints",
     "write_csv",
     "cartesian_line",
@@ -118,6 +131,8 @@ __all__ = [
     "import_toppra",
     "VEL_TOL",
     "ACC_TOL",
+    "JERK_TOL",
+    "JERK_RATE",
     "MARGIN_V",
     "MARGIN_A",
     "AUX_FRACTION",

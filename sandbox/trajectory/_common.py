@@ -358,7 +358,9 @@ def limit_usage(
     jerk: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
     jmax: npt.ArrayLike | None = None,
     jerk_definition: str = "",
-    **extra: float,
+    margin_v: float = 0.0,
+    margin_a: float = 0.0,
+    optimality: float = 1.0,
 ) -> LimitReport:
     """Limit usage of sampled velocities, accelerations and (optionally) jerk.
 
@@ -376,8 +378,8 @@ def limit_usage(
         Jerk limits (SI) for the ratios.
     jerk_definition : str
         How the jerk was obtained, for the report.
-    **extra
-        ``margin_v``, ``margin_a``, ``optimality`` for the report.
+    margin_v, margin_a, optimality : float
+        For the report (see :class:`LimitReport`).
 
     Returns
     -------
@@ -388,26 +390,25 @@ def limit_usage(
     ar = np.abs(np.asarray(qdd, dtype=np.float64)) / _positive("amax", amax)
     iv, ia = vr.argmax(axis=0), ar.argmax(axis=0)
     cols = np.arange(vr.shape[1])
-    jerk_fields: dict[str, object] = {}
+    peak = when = None
     if jerk is not None:
         tj = np.asarray(jerk[0], dtype=np.float64)
         jabs = np.abs(np.asarray(jerk[1], dtype=np.float64))
         ij = jabs.argmax(axis=0)
-        jerk_fields = {
-            "jerk_peak": jabs[ij, cols],
-            "jerk_time": tj[ij],
-            "jerk_definition": jerk_definition,
-        }
-    if jmax is not None:
-        jerk_fields["jmax"] = _positive("jmax", jmax)
+        peak, when = jabs[ij, cols], tj[ij]
     return LimitReport(
         vel_ratio=vr[iv, cols],
         vel_time=t[iv],
         acc_ratio=ar[ia, cols],
         acc_time=t[ia],
         samples=int(t.size),
-        **jerk_fields,  # type: ignore[arg-type]
-        **extra,
+        margin_v=margin_v,
+        margin_a=margin_a,
+        optimality=optimality,
+        jerk_peak=peak,
+        jerk_time=when,
+        jmax=None if jmax is None else _positive("jmax", jmax),
+        jerk_definition=jerk_definition if jerk is not None else "",
     )
 
 

@@ -10,7 +10,7 @@ import contextlib
 import logging
 import math
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -31,7 +31,7 @@ from sandbox.trajectory._common import (
     check_waypoints,
     limit_usage,
 )
-from sandbox.trajectory._jerk import smooth
+from sandbox.trajectory._jerk import _Smoothed, smooth
 from sandbox.trajectory._toppra import import_toppra
 from sandbox.trajectory._value import Trajectory, _Piece
 
@@ -364,8 +364,8 @@ def plan(
     attempt_log: list[tuple[int, float, float, float, float]] = []
     frac = np.linspace(0.0, 1.0, CHECK_PER_INTERVAL)
     for attempt in range(1, MAX_ATTEMPTS + 1):
-        pieces: list[Any] = []
-        checked = []
+        pieces: list[_Piece | _Smoothed] = []
+        checked: list[tuple[npt.NDArray[np.float64], ...]] = []
         t0 = 0.0
         for first, s_wp, spline in paths:
             piece, toc = _plan_piece(
@@ -383,11 +383,12 @@ def plan(
                 _check_spline_qlim(robot, q, t_check, piece, s_wp, first)
             if jlim is None:
                 checked.append((t_check + t0, qd, qdd))
+                pieces.append(piece)
             else:
-                piece, dense = smooth(piece, jlim, t0, CHECK_PER_INTERVAL)
+                smoothed, dense = smooth(piece, jlim, t0, CHECK_PER_INTERVAL)
                 checked.append((dense[0], dense[2], dense[3], dense[4]))
-            pieces.append(piece)
-            t0 += piece.duration
+                pieces.append(smoothed)
+            t0 += pieces[-1].duration
         report = _report(checked, vlim, alim, jlim, margin_v, margin_a)
         attempt_log.append(
             (per_seg, margin_v, margin_a, report.max_vel_ratio, report.max_acc_ratio)
@@ -439,7 +440,7 @@ def plan(
         _pieces=tuple(pieces),
         _attempt_log=tuple(attempt_log),
         jmax=jlim,
-        windows=() if jlim is None else tuple(p.tau for p in pieces),
+        windows=tuple(p.tau for p in pieces if isinstance(p, _Smoothed)),
     )
 
 
@@ -451,7 +452,7 @@ def _times_at(piece: Any, s: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]
 
 
 def _report(
-    checked: list[tuple[npt.NDArray[np.float64], ...]],
+    checked: Sequence[tuple[npt.NDArray[np.float64], ...]],
     vlim: npt.NDArray[np.float64],
     alim: npt.NDArray[np.float64],
     jlim: npt.NDArray[np.float64] | None,
@@ -464,12 +465,11 @@ def _report(
         if len(checked) == 1  # one piece: no copy
         else tuple(np.concatenate(col) for col in zip(*checked, strict=True))
     )
-    jerk = {} if jlim is None else {
-        "jerk": (cols[0], cols[3]), "jmax": jlim, "jerk_definition": ANALYTIC_JERK,
-    }  # fmt: skip
     optimality = min(1 - margin_v, math.sqrt(1 - margin_a))
     return limit_usage(
-        cols[0], cols[1], cols[2], vlim, alim, **jerk,
+        cols[0], cols[1], cols[2], vlim, alim,
+        jerk=None if jlim is None else (cols[0], cols[3]), jmax=jlim,
+        jerk_definition=ANALYTIC_JERK,
         margin_v=margin_v, margin_a=margin_a, optimality=optimality,
     )  # fmt: skip
 
