@@ -19,11 +19,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Read waypoints (CSV with a header q1..qn; radians and metres, "
         "or degrees for revolute joints with --deg), plan a rest-to-rest "
         "trajectory through every one of them with toppra under per-joint "
-        "velocity and acceleration limits, check the limits at dense samples, "
+        "velocity and acceleration limits (and jerk limits: --jmax, or the "
+        "table's jmax), check the limits at dense samples, "
         "compare with stopping at every waypoint (quintic and trapezoidal "
-        "baselines), and optionally write the samples as CSV (columns "
-        "t,q1..qn,qd1..qdn,qdd1..qddn, SI units) and a plot.",
-        epilog="Exit codes: 0 success, 1 the written samples exceed the limits, "
+        "baselines; with jerk limits also toppra without them and Ruckig "
+        "stopping at every waypoint), and optionally write the samples as CSV "
+        "(columns t,q1..qn,qd1..qdn,qdd1..qddn, SI units) and a plot.",
+        epilog="Exit codes: 0 success, 1 the written samples exceed the limits "
+        "(jerk: at the check rate), "
         "2 bad input (unreadable CSV, waypoints outside the joint limits, missing "
         "or bad limits, a path toppra cannot parameterize).",
     )
@@ -49,7 +52,19 @@ def register(sub: argparse._SubParsersAction) -> None:
         "the table's",
     )
     p.add_argument(
-        "--rate", type=float, default=100.0, metavar="HZ", help="sample rate (100)"
+        "--jmax",
+        type=float,
+        nargs="+",
+        metavar="J",
+        help="jerk limits: one or n values (rad/s^3, m/s^3); default the "
+        "table's jmax if it has one for every joint, else no jerk limit",
+    )
+    p.add_argument(
+        "--rate",
+        type=float,
+        metavar="HZ",
+        help="sample rate of the written samples (100) and of the jerk check "
+        "(1000 when not given: a 1 kHz controller)",
     )
     p.add_argument("-o", "--output", metavar="traj.csv", help="write the samples")
     p.add_argument(
@@ -79,8 +94,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="plot q, qd, qdd to a PNG")
     p.add_argument(
         "--baseline",
-        choices=("quintic", "trapezoid"),
-        help="compare with this baseline only (default: both)",
+        choices=("quintic", "trapezoid", "ruckig"),
+        help="compare with this baseline only (default: all; ruckig needs "
+        'jerk limits and pip install "dh-sandbox[jerk]")',
     )
     p.add_argument(
         "--no-rests",
@@ -130,23 +146,27 @@ def _fmt_limits(robot, values: np.ndarray, unit: str) -> str:
     return "[" + ", ".join(shown) + "]"
 
 
-def run(args: argparse.Namespace) -> int:
-    from sandbox import trajectory as tr
+def _jerk_limit(args: argparse.Namespace, robot) -> float | list[float] | None:
+    """--jmax, else the table's jmax if every joint has one, else None."""
+    if args.jmax is not None:
+        return _limits(args.jmax)
+    return list(robot.jmax) if np.all(np.isfinite(robot.jmax)) else None
 
-    robot = robot_from(args)
-    if not (math.isfinite(args.rate) and args.rate > 0):
-        raise SandboxError(f"--rate must be a positive number of Hz, got {args.rate}")
-    encoder = _encoder(args, robot.is_prismatic)
-    wp = tr.read_waypoints(args.waypoints, robot, deg=args.deg)
-    vmax, amax = _limits(args.vmax), _limits(args.amax)
-    traj = tr.plan(robot, wp, vmax, amax, rest_at_reversals=not args.no_rests)
+
+def _print_plan(robot, traj, wp: np.ndarray, source: str) -> None:
     rep = traj.report
-    print(f"{robot.name}: {wp.shape[0]} waypoints from {args.waypoints}")
+    print(f"{robot.name}: {wp.shape[0]} waypoints from {source}")
     print(f"  vmax = {_fmt_limits(robot, traj.vmax, 's')}")
     print(f"  amax = {_fmt_limits(robot, traj.amax, 's^2')}")
+    if traj.jmax is not None:
+        print(f"  jmax = {_fmt_limits(robot, traj.jmax, 's^3')}")
+    how = f"toppra, ConstAccel, {traj.grid_size} grid points"
+    if traj.jmax is not None:
+        windows = ", ".join(f"{1000 * w:.2f}" for w in traj.windows)
+        how += f", smoothed for jerk: window(s) {windows} ms"
     print(
-        f"duration {traj.duration:.4f} s  (toppra, ConstAccel, {traj.grid_size} grid "
-        f"points, {traj.attempts} plan(s), {1000 * traj.plan_seconds:.1f} ms)"
+        f"duration {traj.duration:.4f} s  ({how}, {traj.attempts} plan(s), "
+        f"{1000 * traj.plan_seconds:.1f} ms)"
     )
     times = " ".join(f"{v:.3f}" for v in traj.waypoint_times)
     print(f"waypoint times [s]: {times}")
@@ -158,11 +178,73 @@ def run(args: argparse.Namespace) -> int:
     print(f"limit usage at {rep.samples} checked samples:")
     for line in rep.lines():
         print("  " + line)
+    if rep.jerk_definition:
+        print(f"  ({rep.jerk_definition})")
     print(
         f"margins {100 * rep.margin_v:.2f}% (v) / {100 * rep.margin_a:.2f}% (a): at "
         f"least {100 * rep.optimality:.2f}% of toppra's optimum on this path"
     )
-    kinds = (args.baseline,) if args.baseline else ("quintic", "trapezoid")
+
+
+def _print_jerk_baselines(
+    robot, wp, traj, rate: float, only: str | None, rests: bool
+) -> None:
+    """toppra unlimited, this plan and Ruckig stopping, at the check rate."""
+    from sandbox import trajectory as tr
+
+    if only == "ruckig":
+        tr.import_ruckig()  # missing extra: exit 2, naming it
+    rows = tr.jerk_baselines(
+        robot, wp, traj.vmax, traj.amax, traj.jmax, rate=rate,
+        rest_at_reversals=rests, planned=traj,
+    )  # fmt: skip
+    if only == "ruckig":
+        rows = [rows[0], rows[2]]
+    print(f"side by side at {rate:g} Hz (peak usage of each limit, all joints):")
+    print(
+        f"  {'timing':<31}{'duration [s]':>13}{'|qd|/vmax':>11}{'|qdd|/amax':>12}"
+        f"{'|jerk|/jmax':>13}{'compute [ms]':>14}"
+    )
+    for row in rows:
+        if row.report is None:
+            print(f"  {row.name:<31} skipped: {row.note}")
+            continue
+        r = row.report
+        print(
+            f"  {row.name:<31}{row.duration:>13.4f}{r.max_vel_ratio:>11.4f}"
+            f"{r.max_acc_ratio:>12.4f}{r.max_jerk_ratio:>13.4f}"
+            f"{1000 * row.compute_seconds:>14.2f}"
+        )
+
+
+def run(args: argparse.Namespace) -> int:
+    from sandbox import trajectory as tr
+
+    robot = robot_from(args)
+    rate = 100.0 if args.rate is None else args.rate
+    check_rate = tr.JERK_RATE if args.rate is None else args.rate
+    if not (math.isfinite(rate) and rate > 0):
+        raise SandboxError(f"--rate must be a positive number of Hz, got {rate}")
+    encoder = _encoder(args, robot.is_prismatic)
+    wp = tr.read_waypoints(args.waypoints, robot, deg=args.deg)
+    vmax, amax = _limits(args.vmax), _limits(args.amax)
+    jmax = _jerk_limit(args, robot)
+    if args.baseline == "ruckig" and jmax is None:
+        raise SandboxError(
+            f"--baseline ruckig needs jerk limits: give --jmax ({robot.name!r} "
+            "has no jmax in its table)"
+        )
+    traj = tr.plan(
+        robot, wp, vmax, amax, jmax=jmax, rest_at_reversals=not args.no_rests
+    )
+    _print_plan(robot, traj, wp, args.waypoints)
+    kinds = (
+        (args.baseline,)
+        if args.baseline in ("quintic", "trapezoid")
+        else ("quintic", "trapezoid")
+        if args.baseline is None
+        else ()
+    )
     for kind in kinds:
         base = getattr(tr, kind)(robot, wp, traj.vmax, traj.amax)
         ratio = traj.duration / base.duration
@@ -171,14 +253,19 @@ def run(args: argparse.Namespace) -> int:
             f"baseline {kind} (stop at every waypoint): {base.duration:.4f} s; "
             f"toppra / {kind} = {ratio:.3f} ({verdict})"
         )
-    t, q, qd, qdd = traj.sample(args.rate)
+    if traj.jmax is not None and args.baseline in (None, "ruckig"):
+        _print_jerk_baselines(
+            robot, wp, traj, check_rate, args.baseline, not args.no_rests
+        )
+    t, q, qd, qdd = traj.sample(rate)
     written = tr.limit_usage(t, qd, qdd, traj.vmax, traj.amax)
-    ok = written.within()
+    checked = traj.sampled_report(check_rate)
+    ok = written.within() and checked.within()
     if args.output:
         path = tr.write_csv(
             args.output, robot, t, q, qd, qdd, deg=args.out_deg, encoder=encoder
         )
-        print(f"wrote {path} ({t.size} samples at {args.rate:g} Hz)")
+        print(f"wrote {path} ({t.size} samples at {rate:g} Hz)")
     if args.plot:
         from sandbox import plot
 
@@ -193,8 +280,19 @@ def run(args: argparse.Namespace) -> int:
             prismatic=robot.is_prismatic,
             title=f"{robot.name}: toppra through {wp.shape[0]} waypoints",
             path=args.plot,
+            jerk=tr.sampled_jerk(t, qdd)[1],
+            jmax=traj.jmax,
         )
         print(f"wrote {written_plot}")
+    jerk_line = (
+        f"max |jerk|/jmax = {checked.max_jerk_ratio:.4f}"
+        if traj.jmax is not None
+        else "peak |jerk| = "
+        + ", ".join(f"{v:.4g}" for v in np.asarray(checked.jerk_peak))
+        + " (no jerk limit)"
+    )
+    print(f"jerk at {check_rate:g} Hz samples: {jerk_line}")
+    print(f"  ({checked.jerk_definition})")
     print(
         f"written samples: max |qd|/vmax = {written.max_vel_ratio:.4f}, max "
         f"|qdd|/amax = {written.max_acc_ratio:.4f} "

@@ -26,6 +26,7 @@ from sandbox.trajectory._ruckig import ruckig_stops
 
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot
+    from sandbox.trajectory._value import Trajectory
 
 __all__ = ["Timed", "jerk_baselines"]
 
@@ -62,6 +63,7 @@ def jerk_baselines(
     jmax: npt.ArrayLike | str = "table",
     rate: float = JERK_RATE,
     rest_at_reversals: bool = True,
+    planned: Trajectory | None = None,
 ) -> list[Timed]:
     """toppra unlimited, toppra jerk-limited and Ruckig stopping, side by side.
 
@@ -80,6 +82,9 @@ def jerk_baselines(
         [Hz] the sample rate of the check (a 1 kHz controller by default).
     rest_at_reversals : bool
         Passed to :func:`plan`.
+    planned : Trajectory, optional
+        The jerk-limited plan of these waypoints and limits, if already made
+        (not planned again).
 
     Returns
     -------
@@ -93,9 +98,13 @@ def jerk_baselines(
         raise TrajectoryError("jerk_baselines needs jerk limits, got jmax=None")
     rows = []
     for name, limit in (("toppra", None), ("toppra + jerk limit", jlim)):
-        traj = plan(
-            robot, waypoints, vmax, amax, jmax=limit,
-            rest_at_reversals=rest_at_reversals,
+        traj = (
+            planned
+            if planned is not None and limit is not None
+            else plan(
+                robot, waypoints, vmax, amax, jmax=limit,
+                rest_at_reversals=rest_at_reversals,
+            )
         )  # fmt: skip
         t, _, qd, qdd = traj.sample(rate)
         report = limit_usage(
