@@ -43,6 +43,15 @@ TRAJ_WAYPOINT_ATOL = 1e-9
 TRAJ_FD_ATOL = 5e-5
 #: [s] time step of those central differences.
 TRAJ_FD_STEP = 1e-6
+#: [fraction of the limit] qd, qdd and jerk of a jerk-limited plan against
+#: central differences (step 1e-4 s) of q, qd and qdd, inside the intervals
+#: where the jerk is smooth: the stencil's error h^2/6 * (next derivative)
+#: is ~1e-8 * 1e6 / 6 / 7500 ~ 2e-7 of jmax; a spline knot crossed inside the
+#: stencil jumps d3q/ds3, which the median ignores.
+TRAJ_JERK_FD_RTOL = 1e-4
+#: [s] Ruckig's duration of a one-joint rest-to-rest move against the closed
+#: form d/v + v/a + a/j: Ruckig solves its profile to about 1e-12 s.
+TRAJ_RUCKIG_TIME_ATOL = 1e-9
 #: [rad] a closed-form solution "is" a given configuration when every joint
 #: agrees modulo 2 pi to this: far above the solver's rounding (~1e-14) and
 #: the wrist's near-singular conditioning (eps / sin(theta5)), far below any

@@ -160,7 +160,9 @@ class _Smoothed:
             m = 0.5 * (a + b)
             below = self.path_state(m)[0] < s
             a, b = np.where(below, m, a), np.where(below, b, m)
-        return np.where(s <= self.base.grid[0], 0.0, 0.5 * (a + b))
+        # At the ends s_f is flat (rest), so bisection is poor there: exact ends.
+        out = np.where(s <= self.base.grid[0], 0.0, 0.5 * (a + b))
+        return np.where(s >= self.base.grid[-1], self.duration, out)
 
 
 def first_window(piece: _Piece, jlim: npt.NDArray[np.float64]) -> float:
