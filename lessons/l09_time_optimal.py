@@ -12,14 +12,19 @@ Learning goals
    limits it was given, because it re-fits a spline through toppra's
    solution; the sandbox's planner stays within 0.1 % (velocity) and 1 %
    (acceleration) at every sample.
-3. Replay the trajectory in PyBullet: resetting the joints reproduces our FK
+3. Read the jerk the way a 1 kHz controller does (the difference of two
+   acceleration samples over 1 ms): toppra's bang-bang timing exceeds
+   Franka's jerk limits; smoothing its timing respects them for a few
+   milliseconds, where Ruckig stopping at every waypoint costs far more.
+4. Replay the trajectory in PyBullet: resetting the joints reproduces our FK
    exactly, while position-control replay lags behind by centimetres.
 
 MATLAB habit being unlearned
 ----------------------------
 Chaining ``jtraj`` (or ``trapveltraj``) segments that stop at every waypoint,
 picking the segment times by hand, and checking the limits only at the
-plotted samples, if at all.
+plotted samples, if at all; and never looking at jerk until the controller
+faults.
 
 Run
 ---
@@ -39,7 +44,7 @@ from sandbox import plot, trajectory
 from sandbox.bullet import BulletArm
 from sandbox.lesson import Narrator
 
-#: The arm; its table carries Franka's velocity and acceleration limits.
+#: The arm; its table carries Franka's velocity, acceleration and jerk limits.
 ROBOT = "panda"
 #: Waypoints sampled along one smooth joint-space curve (a teach-pendant or
 #: planner output): q_j(s) = mid_j + AMPLITUDE * half-range_j * sin(...).
@@ -63,6 +68,12 @@ ROUND_TOL = 1e-9
 REPLAY_RATE = 100.0
 #: How exactly a kinematic replay must reproduce our FK [m].
 REPLAY_ATOL_M = 1e-9
+#: [Hz] the controller's rate at which jerk is read (Franka's FCI: 1 kHz).
+CONTROL_RATE = 1000.0
+#: The sandbox's jerk tolerance (fraction): 1 %.
+JERK_TOL = trajectory.JERK_TOL
+#: [fraction of duration] what respecting the jerk limit may cost at most.
+JERK_COST_MAX = 0.01
 
 
 def _waypoints(robot) -> np.ndarray:
@@ -88,6 +99,7 @@ def _plans(quick: bool) -> dict:
         "quintic": trajectory.quintic(robot, wp),
         "trapezoid": trajectory.trapezoid(robot, wp),
         "toppra": trajectory.plan(robot, wp),
+        "jerk": trajectory.plan(robot, wp, jmax="table"),
         "n_check": N_CHECK // (4 if quick else 1),
     }
 
@@ -111,6 +123,7 @@ def step_1_the_arm_and_its_limits(nr) -> None:
     )
     nr.show_value("vmax", robot.vmax, "rad/s")
     nr.show_value("amax", robot.amax, "rad/s^2")
+    nr.show_value("jmax", robot.jmax, "rad/s^3")
     nr.say(
         f"""The waypoints: {len(wp)} samples of one smooth joint-space curve
         (each joint sweeps {AMPLITUDE:.0%} of its half range on a sine), as a
@@ -120,8 +133,8 @@ def step_1_the_arm_and_its_limits(nr) -> None:
     inside = (wp >= robot.qlim[:, 0]) & (wp <= robot.qlim[:, 1])
     nr.check(inside, "every waypoint is within the joint limits")
     nr.check(
-        np.all(np.isfinite(robot.vmax)) and np.all(np.isfinite(robot.amax)),
-        "the table gives a velocity and an acceleration limit for every joint",
+        np.all(np.isfinite(np.c_[robot.vmax, robot.amax, robot.jmax])),
+        "the table gives a velocity, an acceleration and a jerk limit for every joint",
     )
 
 
@@ -231,6 +244,13 @@ def step_3_time_optimal_with_toppra(nr) -> None:
             np.all(speed[np.asarray(rests) - 1] < 1e-6),
             "and is at rest at the reversal waypoints",
         )
+    _toppra_within_limits(nr, p)
+    _sharp_corners(nr, robot, durations)
+
+
+def _toppra_within_limits(nr, p: dict) -> None:
+    """Step 3, continued: the planner's limits checked twice, and a figure."""
+    robot, traj = p["robot"], p["toppra"]
     rep = traj.report
     sampled = traj.at(np.linspace(0, traj.duration, p["n_check"]))
     rv, ra = _ratios(sampled, robot)
@@ -267,6 +287,9 @@ def step_3_time_optimal_with_toppra(nr) -> None:
     )  # fmt: skip
     nr.save(fig, "toppra.png", caption="toppra's time-optimal trajectory, limits drawn")
 
+
+def _sharp_corners(nr, robot, durations: dict) -> None:
+    """Step 3, continued: the same comparison on random, sharp corners."""
     corners = _corner_waypoints(robot)
     sharp = {
         "toppra": trajectory.plan(robot, corners).duration,
@@ -385,6 +408,11 @@ def step_4_toppra_defaults_overshoot(nr) -> None:
         margins {ours.report.margin_v:g} and {ours.report.margin_a:g})."""
     )
 
+    _overshoot_figures(nr, robot, jnt, grid.size, sampled, t_grid, qdd_solved)
+
+
+def _overshoot_figures(nr, robot, jnt, n_grid, sampled, t_grid, qdd_solved) -> None:
+    """Step 4, continued: the worst overshoot up close, and the whole plan."""
     # Picture: |qdd| / amax of the worst joint around the worst instant, the
     # returned trajectory against what toppra solved at its grid points.
     t, _, _, qdd = sampled
@@ -393,7 +421,6 @@ def step_4_toppra_defaults_overshoot(nr) -> None:
     window = 0.05 * jnt.duration
     sel = np.abs(t - t[k]) < window
     gsel = np.abs(t_grid - t[k]) < window
-    n_grid = grid.size
     solved = np.abs(qdd_solved[:, j]).reshape(2, n_grid) / robot.amax[j]
     fig = Figure(figsize=(10, 5.5), dpi=plot.DPI)
     ax = fig.add_subplot(1, 1, 1)
@@ -432,7 +459,127 @@ def step_4_toppra_defaults_overshoot(nr) -> None:
     nr.save(fig, "toppra_defaults.png", caption="toppra's defaults: peaks over 100 %")
 
 
-def step_5_replay_in_pybullet(nr) -> None:
+def _profiles_at_rate(p: dict, rows: list) -> dict:
+    """t, q, qd, qdd, sampled jerk at CONTROL_RATE of each timing that ran."""
+    robot, wp = p["robot"], p["wp"]
+    timings = {"toppra": p["toppra"], "toppra + jerk limit": p["jerk"]}
+    if rows[2].report is not None:
+        timings["ruckig, stop at each waypoint"] = trajectory.ruckig_stops(robot, wp)
+    out = {}
+    for name, timing in timings.items():
+        t, q, qd, qdd = timing.sample(CONTROL_RATE)
+        out[name] = (t, q, qd, qdd, trajectory.sampled_jerk(t, qdd)[1])
+    return out
+
+
+def step_5_jerk_at_the_controllers_rate(nr) -> None:
+    nr.step("Jerk at the controller's rate: toppra's jumps, smoothed away")
+    p = _plans(nr.quick)
+    robot, wp, fast, smooth = p["robot"], p["wp"], p["toppra"], p["jerk"]
+    nr.say(
+        f"""toppra's timing is bang-bang: the path acceleration is constant
+        between grid points and jumps at each, so qdd jumps too. A controller
+        sampling at {CONTROL_RATE:g} Hz (Franka's FCI) reads a jump as jump /
+        1 ms of jerk, and libfranka stops on "acceleration discontinuity".
+        Here jerk is what such a controller sees: (qdd[k] - qdd[k-1]) / (t[k]
+        - t[k-1]) between consecutive samples. plan(..., jmax="table")
+        keeps toppra's path and averages its timing s(t) over a window of a
+        few milliseconds (window {1000 * max(smooth.windows):.2f} ms here):
+        the jumps become ramps at most jmax steep."""
+    )
+    rows = trajectory.jerk_baselines(
+        robot, wp, rate=CONTROL_RATE, unlimited=fast, limited=smooth
+    )
+    lines = [f"{'':<31}{'duration':>9}{'qd/vmax':>9}{'qdd/amax':>10}{'jerk/jmax':>11}"]
+    for row in rows:
+        if row.report is None:
+            lines.append(f"{row.name:<31} not run: {row.note}")
+            continue
+        r = row.report
+        lines.append(
+            f"{row.name:<31}{row.duration:>8.3f}s{r.max_vel_ratio:>9.4f}"
+            f"{r.max_acc_ratio:>10.4f}{r.max_jerk_ratio:>11.3f}"
+        )
+    nr.block("\n".join(lines))
+    raw, lim = rows[0].report, rows[1].report
+    nr.check(
+        raw.max_jerk_ratio > 1 + JERK_TOL,
+        f"toppra's time-optimal plan exceeds Franka's jerk limit at "
+        f"{CONTROL_RATE:g} Hz ({raw.max_jerk_ratio:.2f} x jmax)",
+    )
+    nr.check(
+        lim.within(VEL_TOL, ACC_TOL, JERK_TOL),
+        f"the jerk-limited plan is within 0.1 % (qd), 1 % (qdd) and 1 % (jerk) "
+        f"at every {CONTROL_RATE:g} Hz sample",
+    )
+    _, q_wp, _, _ = smooth.at(smooth.waypoint_times)
+    nr.check(
+        np.allclose(q_wp, wp, rtol=0, atol=1e-9),
+        "the jerk-limited plan passes through every waypoint",
+    )
+    cost = smooth.duration - fast.duration
+    nr.show_value("time it costs to respect jmax", cost, "s")
+    nr.check(
+        0 < cost < JERK_COST_MAX * fast.duration,
+        f"respecting the jerk limit costs {cost * 1000:.1f} ms "
+        f"({cost / fast.duration:.2%} of the time-optimal duration)",
+    )
+    profiles = _profiles_at_rate(p, rows)
+    inside = all(
+        np.all((v[1] >= robot.qlim[:, 0]) & (v[1] <= robot.qlim[:, 1]))
+        for v in profiles.values()
+    )
+    nr.check(inside, "every profile stays inside the joint limits (checked here)")
+    if len(profiles) == 3:
+        nr.say(
+            """Ruckig (the jerk-limited classic) times one rest-to-rest move at
+            a time; chained through the waypoints it stops at each, as jtraj
+            does, and that is where its time goes. (It ignores position limits
+            and its waypoint feature is a cloud service: neither is used.)"""
+        )
+        nr.check(
+            rows[2].duration > smooth.duration,
+            f"Ruckig stopping at every waypoint is slower "
+            f"({rows[2].duration / smooth.duration:.2f} x the jerk-limited plan)",
+        )
+    else:
+        nr.say(f"""(Ruckig is not installed: {rows[2].note}.)""")
+    _jerk_figure(nr, robot, profiles)
+
+
+def _jerk_figure(nr, robot, profiles: dict) -> None:
+    """q, qd, qdd and sampled jerk of each timing, for the joint toppra hurts most."""
+    t, _, _, _, jerk = profiles["toppra"]
+    j = int(np.argmax(np.abs(jerk).max(axis=0) / robot.jmax))
+    fig = Figure(figsize=(4.2 * len(profiles), 9.0), dpi=plot.DPI)
+    axes = fig.subplots(4, len(profiles), sharex="col", squeeze=False)
+    units = ("rad", "rad/s", "rad/s^2", "rad/s^3")
+    limits = (robot.qlim[j], robot.vmax[j], robot.amax[j], robot.jmax[j])
+    for c, (name, (t, q, qd, qdd, jk)) in enumerate(profiles.items()):
+        for r, (data, tt) in enumerate(((q, t), (qd, t), (qdd, t), (jk, t[1:]))):
+            ax = axes[r, c]
+            ax.plot(tt, data[:, j], color="#1f77b4", lw=1.4)
+            bound = limits[r]
+            for y in bound if r == 0 else (-bound, bound):
+                ax.axhline(y, color="#d62728", ls="--", lw=1.2)
+            ax.set_ylabel(f"{('q', 'qd', 'qdd', 'jerk')[r]}{j + 1} [{units[r]}]")
+            ax.grid(True, alpha=0.3)
+        peak = np.abs(jk[:, j]).max() / robot.jmax[j]
+        axes[0, c].set_title(f"{name}\npeak jerk {peak:.2f} x jmax")
+        axes[-1, c].set_xlabel("t [s]")
+    fig.subplots_adjust(wspace=0.4, hspace=0.25)
+    fig.suptitle(
+        f"{robot.name}, joint {j + 1}, sampled at {CONTROL_RATE:g} Hz "
+        "(dashed red: limits)"
+    )
+    nr.save(
+        fig,
+        "jerk_profiles.png",
+        caption="q, qd, qdd and jerk: toppra, toppra smoothed for jerk, Ruckig",
+    )
+
+
+def step_6_replay_in_pybullet(nr) -> None:
     nr.step("Replay in PyBullet: reset joints vs position control")
     p = _plans(nr.quick)
     robot, traj = p["robot"], p["toppra"]
@@ -487,7 +634,8 @@ def main(argv: list[str] | None = None) -> int:
     step_2_stop_at_every_waypoint(nr)
     step_3_time_optimal_with_toppra(nr)
     step_4_toppra_defaults_overshoot(nr)
-    step_5_replay_in_pybullet(nr)
+    step_5_jerk_at_the_controllers_rate(nr)
+    step_6_replay_in_pybullet(nr)
     return nr.finish()
 
 

@@ -196,7 +196,7 @@ def _print_jerk_baselines(
         tr.import_ruckig()  # missing extra: exit 2, naming it
     rows = tr.jerk_baselines(
         robot, wp, traj.vmax, traj.amax, traj.jmax, rate=rate,
-        rest_at_reversals=rests, planned=traj,
+        rest_at_reversals=rests, limited=traj,
     )  # fmt: skip
     if only == "ruckig":
         rows = [rows[0], rows[2]]

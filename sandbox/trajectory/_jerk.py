@@ -152,11 +152,12 @@ class _Smoothed:
 
     def time_at(self, s: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         """[s] local times at which s_f reaches the path positions s."""
-        t = np.linspace(0.0, self.duration, 64 * self.base.ts.size)
+        t = self.breaks  # brackets for the bisection
+        t = np.append(t[t < self.duration], self.duration)
         sf = np.maximum.accumulate(self.path_state(t)[0])
         lo = np.clip(np.searchsorted(sf, s, side="left") - 1, 0, t.size - 2)
         a, b = t[lo], t[lo + 1]
-        for _ in range(40):  # bisection on the monotone s_f
+        for _ in range(48):  # bisection on the monotone s_f
             m = 0.5 * (a + b)
             below = self.path_state(m)[0] < s
             a, b = np.where(below, m, a), np.where(below, b, m)

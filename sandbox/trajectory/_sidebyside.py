@@ -63,7 +63,8 @@ def jerk_baselines(
     jmax: npt.ArrayLike | str = "table",
     rate: float = JERK_RATE,
     rest_at_reversals: bool = True,
-    planned: Trajectory | None = None,
+    unlimited: Trajectory | None = None,
+    limited: Trajectory | None = None,
 ) -> list[Timed]:
     """toppra unlimited, toppra jerk-limited and Ruckig stopping, side by side.
 
@@ -82,9 +83,9 @@ def jerk_baselines(
         [Hz] the sample rate of the check (a 1 kHz controller by default).
     rest_at_reversals : bool
         Passed to :func:`plan`.
-    planned : Trajectory, optional
-        The jerk-limited plan of these waypoints and limits, if already made
-        (not planned again).
+    unlimited, limited : Trajectory, optional
+        The plans without and with ``jmax`` of these waypoints and limits, if
+        already made (then not planned again).
 
     Returns
     -------
@@ -97,15 +98,13 @@ def jerk_baselines(
     if jlim is None:
         raise TrajectoryError("jerk_baselines needs jerk limits, got jmax=None")
     rows = []
-    for name, limit in (("toppra", None), ("toppra + jerk limit", jlim)):
-        traj = (
-            planned
-            if planned is not None and limit is not None
-            else plan(
+    made = (("toppra", None, unlimited), ("toppra + jerk limit", jlim, limited))
+    for name, limit, traj in made:
+        if traj is None:
+            traj = plan(
                 robot, waypoints, vmax, amax, jmax=limit,
                 rest_at_reversals=rest_at_reversals,
-            )
-        )  # fmt: skip
+            )  # fmt: skip
         t, _, qd, qdd = traj.sample(rate)
         report = limit_usage(
             t, qd, qdd, traj.vmax, traj.amax, jerk=sampled_jerk(t, qdd),

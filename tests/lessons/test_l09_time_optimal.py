@@ -31,6 +31,7 @@ IMAGES = {
     "toppra.png",
     "toppra_defaults_overshoot.png",
     "toppra_defaults.png",
+    "jerk_profiles.png",
     "replay_error.png",
 }
 
@@ -43,7 +44,7 @@ def run(tmp_path_factory) -> dict:
 
 
 def test_every_claim_holds(run) -> None:
-    assert_every_claim_holds(run, at_least=15)
+    assert_every_claim_holds(run, at_least=22)
 
 
 def test_no_pyplot_and_no_noise(run) -> None:
@@ -63,8 +64,14 @@ def test_the_lesson_claims_what_its_goals_say(run) -> None:
         "the trajectory it returns exceeds a limit by more than the tolerance",
         "kinematic replay reproduces our FK at every sample",
         "position-control replay lags behind",
+        "toppra's time-optimal plan exceeds Franka's jerk limit at 1000 Hz",
+        "the jerk-limited plan is within 0.1 % (qd), 1 % (qdd) and 1 % (jerk)",
+        "the jerk-limited plan passes through every waypoint",
+        "respecting the jerk limit costs",
+        "every profile stays inside the joint limits",
+        "Ruckig stopping at every waypoint is slower",
     )
     for text in expected:
         assert any(text in claim for claim in claimed), (text, claimed)
     transcript = (run["out"] / "transcript.txt").read_text()
-    assert transcript.count("Step ") >= 5
+    assert transcript.count("Step ") >= 6

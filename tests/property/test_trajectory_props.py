@@ -5,7 +5,9 @@
 * every written sample (100 Hz and 1 kHz) and 20 001 uniform samples within
   1.001 x vmax and 1.01 x amax, and within the joint limits;
 * qd equal to central differences of q, qdd to central differences of qd;
-* faster than the stop-at-every-waypoint baselines on the same limits.
+* faster than the stop-at-every-waypoint baselines on the same limits;
+* with a jerk limit, also the sampled jerk at 1 kHz within 1.01 x jmax, and
+  (100 Panda sets) the duration against toppra and Ruckig stopping.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from hypothesis import strategies as st
 import sandbox
 from sandbox import trajectory as tr
 from sandbox.errors import TrajectoryError
-from sandbox.trajectory._common import ACC_TOL, VEL_TOL
+from sandbox.trajectory._common import ACC_TOL, JERK_TOL, VEL_TOL
 from tests.tolerances import (
     TRAJ_FD_ATOL,
     TRAJ_FD_STEP,
@@ -58,13 +60,14 @@ def cases(draw: st.DrawFn) -> tuple[sandbox.DHRobot, np.ndarray, dict]:
     wp = lo + np.array(unit) * (hi - lo)
     assume(np.all(np.abs(np.diff(wp, axis=0)).max(axis=1) > 1e-3))
     if robot is PANDA:
-        limits: dict = {}
+        limits: dict = {"jmax": draw(st.sampled_from([None, "table"]))}
     else:
         per_joint = draw(st.booleans())
         size = 6 if per_joint else 1
         limits = {
             "vmax": draw(st.lists(st.floats(0.3, 4.0), min_size=size, max_size=size)),
             "amax": draw(st.lists(st.floats(0.5, 15.0), min_size=size, max_size=size)),
+            "jmax": draw(st.one_of(st.none(), st.floats(20.0, 2000.0))),
         }
     limits["rest_at_reversals"] = draw(st.booleans())
     return robot, wp, limits
@@ -85,6 +88,7 @@ def test_trajectory_properties(case) -> None:
     robot, wp, limits = case
     traj = _plan(robot, wp, limits)
     vmax, amax = tr.check_limits(robot, limits.get("vmax"), limits.get("amax"))
+    jmax = tr.check_jerk_limit(robot, limits.get("jmax"))
     msg = f"robot={robot.name} wp={wp.tolist()} limits={limits}"
 
     # rest at both ends, on the first and last waypoint
@@ -110,6 +114,9 @@ def test_trajectory_properties(case) -> None:
         assert ar <= 1 + ACC_TOL, f"{msg} rate={rate}: |qdd|/amax = {ar}"
         assert np.all(qs >= robot.qlim[:, 0] - 1e-9), msg
         assert np.all(qs <= robot.qlim[:, 1] + 1e-9), msg
+        if jmax is not None and rate != "uniform":
+            jr = np.abs(tr.sampled_jerk(_ts, qdds)[1] / jmax).max()
+            assert jr <= 1 + JERK_TOL, f"{msg} rate={rate}: |jerk|/jmax = {jr}"
     # the report agrees with what we measured (it saw at least as much)
     assert traj.report.max_vel_ratio >= np.abs(dense[2] / vmax).max() - 1e-6
 
@@ -224,3 +231,60 @@ def test_measured_grid_cost() -> None:
         ratios.append(coarse.duration / fine.duration)
     print(f"duration at grid {tr.GRID_PER_SEGMENT} / at 4x: {np.round(ratios, 5)}")
     assert 0.999 < min(ratios) and max(ratios) < 1.002
+
+
+# -- jerk-limited plans: 100 Panda sets at 1 kHz -----------------------------------
+def _jerk_study(count: int, seed: int) -> dict:
+    """The jerk-limited plan on random Panda sets, against its two baselines.
+
+    Sets of 5 waypoints uniform in the middle 80% of each joint's range (as
+    the README's numbers).  Every 1 kHz sample of the jerk-limited plan is
+    checked against 1.001 x vmax, 1.01 x amax, 1.01 x jmax and the joint
+    limits; returns the worst ratios and the duration ratios.
+    """
+    rng = np.random.default_rng(seed)
+    lo, hi = _box(PANDA)
+    worst = np.zeros(3)
+    vs_toppra, vs_ruckig, vs_trap = [], [], []
+    for _ in range(count):
+        wp = rng.uniform(lo, hi, (5, PANDA.n))
+        raw = tr.plan(PANDA, wp)
+        traj = tr.plan(PANDA, wp, jmax="table")
+        t, q, qd, qdd = traj.sample(1000.0)
+        _, jerk = tr.sampled_jerk(t, qdd)
+        ratios = [
+            np.abs(qd / PANDA.vmax).max(),
+            np.abs(qdd / PANDA.amax).max(),
+            np.abs(jerk / PANDA.jmax).max(),
+        ]
+        worst = np.maximum(worst, ratios)
+        assert np.all((q >= PANDA.qlim[:, 0]) & (q <= PANDA.qlim[:, 1])), wp
+        _, q_wp, _, _ = traj.at(traj.waypoint_times)
+        np.testing.assert_allclose(q_wp, wp, rtol=0, atol=TRAJ_WAYPOINT_ATOL)
+        vs_toppra.append(traj.duration / raw.duration)
+        vs_ruckig.append(traj.duration / tr.ruckig_stops(PANDA, wp).duration)
+        vs_trap.append(traj.duration / tr.trapezoid(PANDA, wp).duration)
+    print(
+        f"{count} Panda sets: worst at 1 kHz |qd|/vmax {worst[0]:.5f}, |qdd|/amax "
+        f"{worst[1]:.5f}, |jerk|/jmax {worst[2]:.5f}; duration / toppra median "
+        f"{np.median(vs_toppra):.5f} (max {max(vs_toppra):.5f}), / Ruckig "
+        f"stopping median {np.median(vs_ruckig):.4f} (max {max(vs_ruckig):.4f}), "
+        f"/ trapezoid median {np.median(vs_trap):.4f}"
+    )
+    assert worst[0] <= 1 + VEL_TOL and worst[1] <= 1 + ACC_TOL
+    assert worst[2] <= 1 + JERK_TOL
+    return {"toppra": np.array(vs_toppra), "ruckig": np.array(vs_ruckig)}
+
+
+def test_jerk_limited_panda_quick() -> None:
+    r = _jerk_study(3, seed=2026)
+    # Within 1% of toppra's unlimited plan; it may even be a little shorter
+    # where toppra's own plan needed a re-plan with a wider margin.
+    assert np.all((r["toppra"] > 0.998) & (r["toppra"] < 1.01)), r
+
+
+@pytest.mark.slow
+def test_jerk_limited_panda_100() -> None:
+    r = _jerk_study(100, seed=2026)
+    assert np.all(r["toppra"] > 0.998) and np.median(r["toppra"]) < 1.005
+    assert np.median(r["ruckig"]) < 1

@@ -8,6 +8,7 @@ one-joint jerk-limited rest-to-rest move (Ruckig), Franka's published limits
 
 from __future__ import annotations
 
+import importlib.util
 import math
 
 import numpy as np
@@ -26,6 +27,11 @@ from tests.tolerances import (
     TRAJ_WAYPOINT_ATOL,
 )
 
+#: Ruckig is the optional extra "jerk" (in the "test" extra too).
+needs_ruckig = pytest.mark.skipif(
+    importlib.util.find_spec("ruckig") is None,
+    reason='ruckig missing: pip install "dh-sandbox[jerk]"',
+)
 PANDA = sandbox.load_robot("panda")
 UR5 = sandbox.load_robot("ur5")
 #: Franka Emika, "Robot and interface specifications", joint-space limits
@@ -209,6 +215,7 @@ def test_reports_carry_jerk_and_its_definition(limited) -> None:
 
 
 # -- Ruckig ----------------------------------------------------------------------
+@needs_ruckig
 def test_ruckig_one_joint_move_takes_the_closed_form_time() -> None:
     """Rest to rest over d with cruise: T = d/v + v/a + a/j (jerk-limited)."""
     d = 2.0
@@ -224,6 +231,7 @@ def test_ruckig_one_joint_move_takes_the_closed_form_time() -> None:
     assert rep.max_jerk_ratio <= 1 + 1e-9 and rep.within()
 
 
+@needs_ruckig
 def test_ruckig_rests_at_every_waypoint_and_names_the_extra() -> None:
     wp = panda_waypoints(1, m=4)
     b = tr.ruckig_stops(PANDA, wp)
@@ -235,9 +243,10 @@ def test_ruckig_rests_at_every_waypoint_and_names_the_extra() -> None:
         tr.ruckig_stops(UR5, [[0.0] * 6, [1.0] * 6], 1.0, 1.0, None)
 
 
+@needs_ruckig
 def test_side_by_side_rows(limited) -> None:
     wp, traj, raw = limited
-    rows = tr.jerk_baselines(PANDA, wp, planned=traj)
+    rows = tr.jerk_baselines(PANDA, wp, limited=traj)
     assert [r.name for r in rows] == [
         "toppra", "toppra + jerk limit", "ruckig, stop at each waypoint",
     ]  # fmt: skip
