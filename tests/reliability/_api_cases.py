@@ -516,6 +516,24 @@ RAISES: list[Raises] = [
         "vmax|limit",
     ),
     Raises(
+        "plan-jmax-negative",
+        lambda f: _tr().plan(panda(), WP, jmax=-1.0),
+        E.TrajectoryError,
+        "jmax",
+    ),
+    Raises(
+        "plan-jmax-table-missing",
+        lambda f: _tr().plan(ur5(), WP[:, :6], 1.0, 1.0, jmax="table"),
+        E.TrajectoryError,
+        "no jmax in its table",
+    ),
+    Raises(
+        "ruckig-no-jmax",
+        lambda f: _tr().ruckig_stops(ur5(), WP[:, :6], 1.0, 1.0, None),
+        E.TrajectoryError,
+        "needs jerk limits",
+    ),
+    Raises(
         "quintic-one",
         lambda f: _tr().quintic(panda(), WP[:1], 1.0, 1.0),
         E.TrajectoryError,

@@ -336,6 +336,19 @@ CLI_CASES: list[CliCase] = [
         "traj-vmax-count", "traj ur5 {wp_good} --vmax 1 2 3 --amax 2", 2, r"vmax.*(6|3)"
     ),
     _c("traj-rate-zero", "traj ur5 {wp_good} --vmax 1 --amax 2 --rate 0", 2, r"--rate"),
+    _c("traj-jmax-zero", "traj ur5 {wp_good} --vmax 1 --amax 2 --jmax 0", 2, r"jmax"),
+    _c(
+        "traj-jmax-count",
+        "traj ur5 {wp_good} --vmax 1 --amax 2 --jmax 10 20",
+        2,
+        r"jmax needs 1 or 6",
+    ),
+    _c(
+        "traj-ruckig-no-jmax",
+        "traj ur5 {wp_good} --vmax 1 --amax 2 --baseline ruckig",
+        2,
+        r"--baseline ruckig needs jerk limits",
+    ),
     _c(
         "traj-counts-negative",
         "traj ur5 {wp_good} --vmax 1 --amax 2 --counts-per-rev -4096",

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pytest
 
@@ -52,6 +54,51 @@ def test_traj_panda_defaults_to_table_limits_and_plots(tmp_path, capsys) -> None
     assert png.stat().st_size > 1000
 
 
+PANDA_WP = "q1,q2,q3,q4,q5,q6,q7\n0,0,0,-1.5,0,1.5,0\n0.5,0.3,0,-2,0.2,1.8,0.3\n"
+
+
+def test_traj_panda_uses_the_tables_jerk_limits(tmp_path, capsys) -> None:
+    """Franka's jmax by default, checked at 1 kHz; the file read back agrees."""
+    wp = tmp_path / "p.csv"
+    wp.write_text(PANDA_WP)
+    out = tmp_path / "t.csv"
+    rc = main(["traj", "panda", str(wp), "--rate", "1000", "-o", str(out)])
+    text = capsys.readouterr().out
+    assert rc == 0, text
+    assert "jmax = [7500 rad/s^3, 3750 rad/s^3" in text
+    assert "smoothed for jerk: window(s) " in text
+    assert "max|jerk|/jmax" in text  # the jerk column of the usage table
+    assert "side by side at 1000 Hz" in text
+    for row in ("toppra  ", "toppra + jerk limit", "ruckig, stop at each waypoint"):
+        assert f"  {row}" in text, row
+    assert "jerk at 1000 Hz samples: max |jerk|/jmax = " in text
+    assert "(qdd[k] - qdd[k-1]) / (t[k] - t[k-1])" in text
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    t, qdd = data[:, 0], data[:, 15:22]
+    jerk = np.diff(qdd, axis=0) / np.diff(t)[:, None]
+    jmax = np.array([7500, 3750, 5000, 6250, 7500, 10000, 10000.0])
+    assert np.abs(jerk / jmax).max() <= 1.01
+    vmax = np.array([2.175] * 4 + [2.61] * 3)
+    assert np.abs(data[:, 8:15] / vmax).max() <= 1.001
+
+
+def test_traj_jmax_flag_and_ruckig_missing(wp_csv, capsys, monkeypatch) -> None:
+    args = ["traj", "ur5", str(wp_csv), "--deg", "--vmax", "1", "--amax", "2"]
+    rc = main([*args, "--jmax", "40"])
+    text = capsys.readouterr().out
+    assert rc == 0, text
+    assert "jmax = 40 rad/s^3" in text and "max |jerk|/jmax = " in text
+    monkeypatch.setitem(sys.modules, "ruckig", None)  # as if not installed
+    rc = main([*args, "--jmax", "40"])
+    assert rc == 0
+    hint = 'needs the optional package ruckig: pip install "dh-sandbox[jerk]"'
+    assert f"skipped: the Ruckig baseline {hint}" in capsys.readouterr().out
+    rc = main([*args, "--jmax", "40", "--baseline", "ruckig"])
+    err = capsys.readouterr().err
+    assert rc == 2 and 'pip install "dh-sandbox[jerk]"' in err
+    assert err.count("\n") == 1
+
+
 def test_traj_encoder_columns(wp_csv, tmp_path) -> None:
     out = tmp_path / "t.csv"
     rc = main(
@@ -76,6 +123,12 @@ def test_traj_encoder_columns(wp_csv, tmp_path) -> None:
         (["--vmax", "1", "2", "--amax", "3"], "vmax needs 1 or 6 values"),
         (["--vmax", "1", "--amax", "3", "--rate", "0"], "--rate must be a positive"),
         (["--vmax", "1", "--amax", "3", "--counts-per-rev", "-5"], "--counts-per-rev"),
+        (["--vmax", "1", "--amax", "3", "--jmax", "0"], "jmax of joint 1 must be"),
+        (["--vmax", "1", "--amax", "3", "--jmax", "1", "2"], "jmax needs 1 or 6"),
+        (
+            ["--vmax", "1", "--amax", "3", "--baseline", "ruckig"],
+            "--baseline ruckig needs jerk limits: give --jmax",
+        ),
     ],
 )
 def test_traj_bad_input_exits_2(wp_csv, capsys, args, message) -> None:
