@@ -28,7 +28,7 @@ import numpy.typing as npt
 
 from sandbox.trajectory._value import _Piece
 
-__all__ = ["smooth"]
+__all__ = ["smooth", "times_at"]
 
 #: tau iterations (window widened to the observed jerk excess) per piece.
 MAX_TAU_STEPS = 8
@@ -213,3 +213,12 @@ def smooth(
     if best is None:  # pragma: no cover - the loop runs at least once
         raise RuntimeError("smooth: no window tried")
     return best[1], best[2]
+
+
+def times_at(
+    piece: _Piece | _Smoothed, s: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """[s] local times at which a piece passes the path positions s."""
+    if isinstance(piece, _Piece):
+        return np.interp(s, piece.grid, piece.ts)
+    return piece.time_at(s)

@@ -10,7 +10,7 @@ import contextlib
 import logging
 import math
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -21,17 +21,15 @@ from sandbox._checks import check_robot
 from sandbox.errors import TrajectoryError
 from sandbox.trajectory._common import (
     ACC_TOL,
-    ANALYTIC_JERK,
     JERK_TOL,
     QLIM_TOL,
     VEL_TOL,
-    LimitReport,
     check_jerk_limit,
     check_limits,
     check_waypoints,
-    limit_usage,
 )
-from sandbox.trajectory._jerk import _Smoothed, smooth
+from sandbox.trajectory._jerk import _Smoothed, smooth, times_at
+from sandbox.trajectory._report import dense_report
 from sandbox.trajectory._toppra import import_toppra
 from sandbox.trajectory._value import Trajectory, _Piece
 
@@ -389,7 +387,7 @@ def plan(
                 checked.append((dense[0], dense[2], dense[3], dense[4]))
                 pieces.append(smoothed)
             t0 += pieces[-1].duration
-        report = _report(checked, vlim, alim, jlim, margin_v, margin_a)
+        report = dense_report(checked, vlim, alim, jlim, margin_v, margin_a)
         attempt_log.append(
             (per_seg, margin_v, margin_a, report.max_vel_ratio, report.max_acc_ratio)
         )
@@ -419,7 +417,7 @@ def plan(
         )
     wp_times = np.concatenate(
         [
-            (_times_at(p, s_wp) + p.t0)[: -1 if k < len(pieces) - 1 else None]
+            (times_at(p, s_wp) + p.t0)[: -1 if k < len(pieces) - 1 else None]
             for k, ((_, s_wp, _), p) in enumerate(zip(paths, pieces, strict=True))
         ]
     )
@@ -442,36 +440,6 @@ def plan(
         jmax=jlim,
         windows=tuple(p.tau for p in pieces if isinstance(p, _Smoothed)),
     )
-
-
-def _times_at(piece: Any, s: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """[s] local times at which a piece passes the path positions s."""
-    if isinstance(piece, _Piece):
-        return np.interp(s, piece.grid, piece.ts)
-    return piece.time_at(s)
-
-
-def _report(
-    checked: Sequence[tuple[npt.NDArray[np.float64], ...]],
-    vlim: npt.NDArray[np.float64],
-    alim: npt.NDArray[np.float64],
-    jlim: npt.NDArray[np.float64] | None,
-    margin_v: float,
-    margin_a: float,
-) -> LimitReport:
-    """The limit report of the dense checks of all pieces."""
-    cols = (
-        checked[0]
-        if len(checked) == 1  # one piece: no copy
-        else tuple(np.concatenate(col) for col in zip(*checked, strict=True))
-    )
-    optimality = min(1 - margin_v, math.sqrt(1 - margin_a))
-    return limit_usage(
-        cols[0], cols[1], cols[2], vlim, alim,
-        jerk=None if jlim is None else (cols[0], cols[3]), jmax=jlim,
-        jerk_definition=ANALYTIC_JERK,
-        margin_v=margin_v, margin_a=margin_a, optimality=optimality,
-    )  # fmt: skip
 
 
 def _check_spline_qlim(

@@ -288,3 +288,44 @@ def test_jerk_limited_panda_100() -> None:
     r = _jerk_study(100, seed=2026)
     assert np.all(r["toppra"] > 0.998) and np.median(r["toppra"]) < 1.005
     assert np.median(r["ruckig"]) < 1
+
+
+@pytest.mark.slow
+def test_measured_jerk_alternatives() -> None:
+    """The two simpler ways to meet jmax at 1 kHz, against the smoothing.
+
+    * "lowered amax" (MoveIt's Panda configuration): toppra with amax cut to
+      jmax * 1 ms / 2, so a jump from -amax to +amax between two 1 kHz
+      samples reads as at most jmax (true jerk still unbounded);
+    * "slowed down": toppra's plan stretched uniformly in time by the
+      smallest factor (found by iteration) that brings its 1 kHz sampled
+      jerk within jmax (accelerations scale by 1 / factor^2).
+    """
+    rng = np.random.default_rng(2026)
+    lo, hi = _box(PANDA)
+    rate = 1000.0
+    lowered, slowed, smoothed = [], [], []
+    for _ in range(20):
+        wp = rng.uniform(lo, hi, (5, PANDA.n))
+        raw = tr.plan(PANDA, wp)
+        smoothed.append(tr.plan(PANDA, wp, jmax="table").duration / raw.duration)
+        low = tr.plan(PANDA, wp, amax=np.minimum(PANDA.amax, PANDA.jmax / rate / 2))
+        assert low.sampled_report(rate).jerk_peak.max() > 0
+        jr = (low.sampled_report(rate).jerk_peak / PANDA.jmax).max()
+        assert jr <= 1 + JERK_TOL, jr
+        lowered.append(low.duration / raw.duration)
+        lam = 1.0
+        for _ in range(40):
+            ts = tr.sample_times(raw.duration * lam, rate)
+            qdd = raw.at(ts / lam)[3] / lam**2
+            ratio = np.abs(tr.sampled_jerk(ts, qdd)[1] / PANDA.jmax).max()
+            if ratio <= 1:
+                break
+            lam *= max(1.001, math.sqrt(ratio))
+        slowed.append(lam)
+    print(
+        f"20 Panda sets, duration / toppra's unlimited plan, median: smoothed "
+        f"{np.median(smoothed):.4f}, lowered amax {np.median(lowered):.3f}, "
+        f"slowed down {np.median(slowed):.3f}"
+    )
+    assert np.median(smoothed) < min(np.median(lowered), np.median(slowed))
