@@ -3,12 +3,14 @@
 Owns: checking waypoints and limits, the geometric path (a cubic spline
 through every waypoint, parameterized by chord length), its time-optimal
 parameterization with toppra under per-joint velocity and acceleration limits
-(rest at both ends), the :class:`Trajectory` value (sampling, limit report),
+(rest at both ends), with jerk limits a smoothing of that timing, the
+:class:`Trajectory` value (sampling, limit report),
 the verification of the limits at dense samples after planning, and replay
 in PyBullet.  Baselines (quintic and trapezoidal, stopping at every
-waypoint), CSV input/output and Cartesian lines live in
-the private modules ``_baselines``, ``_io`` and ``_cartesian`` of this
-package and are re-exported here.
+waypoint; Ruckig's jerk-limited version in ``_ruckig``, all side by side in
+``_sidebyside``), CSV input/output and Cartesian lines live in the private
+modules ``_baselines``, ``_io`` and ``_cartesian`` of this package and are
+re-exported here.
 
 The path
 --------
@@ -53,6 +55,37 @@ duration (scaling the limits scales the time-optimal timing), which
 about 0.1% more: durations at 160 intervals per segment were 0.06-0.11%
 longer than at 640 (10 random 5-waypoint sets), and on a straight joint line
 the result is within 0.05% of the exact optimum (the trapezoid).
+
+Jerk limits (``plan(..., jmax=...)``)
+-------------------------------------
+toppra's ``ParametrizeConstAccel`` timing is bang-bang: the path
+acceleration is constant on each grid interval and jumps between them, so
+joint accelerations jump and a controller sampling at 1 kHz reads each jump
+as jump / 1 ms of jerk (measured on 100 random Panda sets: a median 1.9 x
+Franka's jmax).  With ``jmax``, each rest-to-rest piece of toppra's timing
+s(t) is averaged over a window of ``tau`` seconds (``_jerk``, a box FIR
+filter); the path, hence every waypoint and the joint-limit check, is
+toppra's, the duration grows by ``tau`` per piece, and the jerk becomes
+``q_sss sd^3 + 3 q_ss sd sdd + q_s (sdd(t) - sdd(t - tau)) / tau``
+(``q_s = dq/ds``), bounded.  ``tau`` starts at the largest qdd jump over
+jmax (about 2 ms for Franka's limits: amax / jmax is 2 ms on every joint)
+and is widened by the observed peak ratio; velocity, acceleration and the
+analytic jerk are checked at the dense samples (both sides of every jump)
+and the plan is redone with wider margins as before.  A sampled jerk
+(:func:`sampled_jerk`, the finite difference of qdd between samples) never
+exceeds the analytic peak, at any rate.
+
+Compared (random Panda sets of 5 waypoints, Franka's limits, sampled at
+1 kHz; ``python -m pytest -m slow -s -k jerk
+tests/property/test_trajectory_props.py``): the smoothing costs a median
+0.11% (at most 0.18%, 100 sets) of toppra's unlimited duration, its worst
+samples at 1.0006 x vmax, 0.9992 x amax and 1.0000 x jmax; lowering amax to
+jmax x 1 ms / 2 (as MoveIt's Panda configuration does; it bounds only the
+1 kHz reading, not the jerk) costs a median 39% (20 sets), and so does
+slowing toppra's plan down uniformly until its 1 kHz jerk fits (39%).
+Ruckig stopping at every waypoint (:func:`ruckig_stops`) takes a median
+2.3% longer than the smoothed plan (up to 3% less on some sets with sharp
+corners, where its straight-ish segments beat the spline).
 
 toppra is imported inside the planning function through
 ``sandbox.trajectory._toppra``: a plain ``import toppra`` imports ``matplotlib.pyplot``

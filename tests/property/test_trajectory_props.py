@@ -245,7 +245,7 @@ def _jerk_study(count: int, seed: int) -> dict:
     rng = np.random.default_rng(seed)
     lo, hi = _box(PANDA)
     worst = np.zeros(3)
-    vs_toppra, vs_ruckig, vs_trap = [], [], []
+    vs_toppra, vs_ruckig, vs_trap, raw_jerk = [], [], [], []
     for _ in range(count):
         wp = rng.uniform(lo, hi, (5, PANDA.n))
         raw = tr.plan(PANDA, wp)
@@ -262,6 +262,7 @@ def _jerk_study(count: int, seed: int) -> dict:
         _, q_wp, _, _ = traj.at(traj.waypoint_times)
         np.testing.assert_allclose(q_wp, wp, rtol=0, atol=TRAJ_WAYPOINT_ATOL)
         vs_toppra.append(traj.duration / raw.duration)
+        raw_jerk.append((raw.sampled_report(1000.0).jerk_peak / PANDA.jmax).max())
         vs_ruckig.append(traj.duration / tr.ruckig_stops(PANDA, wp).duration)
         vs_trap.append(traj.duration / tr.trapezoid(PANDA, wp).duration)
     print(
@@ -269,7 +270,8 @@ def _jerk_study(count: int, seed: int) -> dict:
         f"{worst[1]:.5f}, |jerk|/jmax {worst[2]:.5f}; duration / toppra median "
         f"{np.median(vs_toppra):.5f} (max {max(vs_toppra):.5f}), / Ruckig "
         f"stopping median {np.median(vs_ruckig):.4f} (max {max(vs_ruckig):.4f}), "
-        f"/ trapezoid median {np.median(vs_trap):.4f}"
+        f"/ trapezoid median {np.median(vs_trap):.4f}; toppra alone: 1 kHz "
+        f"|jerk|/jmax median {np.median(raw_jerk):.2f} (min {min(raw_jerk):.2f})"
     )
     assert worst[0] <= 1 + VEL_TOL and worst[1] <= 1 + ACC_TOL
     assert worst[2] <= 1 + JERK_TOL
