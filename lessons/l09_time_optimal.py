@@ -7,16 +7,15 @@ Learning goals
    segment (``jtraj``-style, stopping at every waypoint), a trapezoidal
    velocity profile per segment (``trapveltraj``-style) and toppra's
    time-optimal parameterization of one smooth path, and compare durations.
-2. Check the limits at every sample, not only where the planner looked:
-   toppra's default (spline) parametrizer, sampled densely, exceeds the
-   limits it was given, because it re-fits a spline through toppra's
-   solution; the sandbox's planner stays within 0.1 % (velocity) and 1 %
-   (acceleration) at every sample.
-3. Read the jerk the way a 1 kHz controller does (the difference of two
-   acceleration samples over 1 ms): toppra's bang-bang timing exceeds
-   Franka's jerk limits; smoothing its timing respects them for a few
-   milliseconds, where Ruckig stopping at every waypoint costs far more.
-4. Replay the trajectory in PyBullet: resetting the joints reproduces our FK
+2. Check the limits at every sample, not only where the planner looked, and
+   read jerk the way a 1 kHz controller does (the difference of two
+   acceleration samples over 1 ms): toppra's default (spline) parametrizer
+   exceeds the limits it was given, and its bang-bang timing exceeds
+   Franka's jerk limits; the sandbox's planner stays within 0.1 % (velocity)
+   and 1 % (acceleration, jerk) at every sample, and smoothing the timing for
+   jerk costs milliseconds, where Ruckig stopping at every waypoint costs far
+   more.
+3. Replay the trajectory in PyBullet: resetting the joints reproduces our FK
    exactly, while position-control replay lags behind by centimetres.
 
 MATLAB habit being unlearned
