@@ -32,12 +32,14 @@ import numpy as np
 import numpy.typing as npt
 
 from sandbox.trajectory._common import (
+    SAMPLED_JERK,
     LimitReport,
     check_limits,
     check_waypoints,
     finite_times,
     limit_usage,
     sample_times,
+    sampled_jerk,
 )
 
 if TYPE_CHECKING:
@@ -111,11 +113,24 @@ class Baseline:
         """Sample at ``rate`` Hz, the final sample at ``duration`` included."""
         return self.at(sample_times(self.duration, rate))
 
-    def report(self, rate: float = 1000.0) -> LimitReport:
-        """Limit usage at ``rate`` Hz samples plus the analytic peak instants."""
-        t = np.concatenate([sample_times(self.duration, rate), self._peak_times()])
-        t, _, qd, qdd = self.at(np.sort(t))
-        return limit_usage(t, qd, qdd, self.vmax, self.amax)
+    def report(
+        self, rate: float = 1000.0, jmax: npt.ArrayLike | None = None
+    ) -> LimitReport:
+        """Limit usage at ``rate`` Hz samples plus the analytic peak instants.
+
+        The jerk is :func:`sampled_jerk` of the ``rate`` Hz samples alone (a
+        trapezoid's acceleration jumps, so its true jerk is unbounded); its
+        ratios are taken against ``jmax`` when given.
+        """
+        uniform = sample_times(self.duration, rate)
+        t = np.sort(np.concatenate([uniform, self._peak_times()]))
+        t, _, qd, qdd = self.at(t)
+        qdd_uniform = self.at(uniform)[3]
+        return limit_usage(
+            t, qd, qdd, self.vmax, self.amax,
+            jerk=sampled_jerk(uniform, qdd_uniform), jmax=jmax,
+            jerk_definition=SAMPLED_JERK.format(rate=rate),
+        )  # fmt: skip
 
     def _peak_times(self) -> npt.NDArray[np.float64]:
         starts, T = self.waypoint_times[:-1], self.segment_durations

@@ -254,3 +254,15 @@ def test_side_by_side_rows(limited) -> None:
     assert rows[0].report.max_jerk_ratio > 1.5
     assert rows[1].report.within() and rows[2].report.within()
     assert all(r.compute_seconds > 0 for r in rows)
+
+
+def test_trapezoid_report_reads_its_jumps_as_jump_over_one_sample() -> None:
+    """A jump of qdd between two 1 kHz samples reads as jump / 1 ms."""
+    wp = [[0, 0, 0, -1.5, 0, 1.5, 0], [1, 0, 0, -1.5, 0, 1.5, 0]]
+    cruise = tr.trapezoid(PANDA, wp)  # +a, 0 (cruise), -a: jumps of amax
+    rep = cruise.report(1000.0, jmax=PANDA.jmax)
+    assert rep.jerk_peak[0] == pytest.approx(PANDA.amax[0] / 1e-3, rel=1e-9)
+    assert rep.max_jerk_ratio == pytest.approx(2.0, rel=1e-9)
+    wp[1][0] = 0.1  # a triangle: +a straight to -a, twice the jump
+    tri = tr.trapezoid(PANDA, wp).report(1000.0)
+    assert tri.jerk_peak[0] == pytest.approx(2 * PANDA.amax[0] / 1e-3, rel=1e-9)

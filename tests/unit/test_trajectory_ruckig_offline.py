@@ -6,8 +6,8 @@ Pro feature) over plain HTTP to a cloud service.  Two proofs:
 * a scan of the syntax trees of every module in ``sandbox/``: no attribute,
   keyword or string naming a waypoint or per-section field of Ruckig's input,
   and no import of a networking module (the scanner is shown to catch both);
-* the Ruckig baseline, the side-by-side comparison and ``sandbox traj
-  --baseline ruckig`` run in a child process whose Python socket calls raise
+* the Ruckig baseline and ``sandbox traj --baseline ruckig`` (which runs the
+  side-by-side comparison) run in a child process whose Python socket calls raise
   (an audit hook) and, where the machine allows, under ``strace`` (no
   ``AF_INET``/``AF_INET6`` socket is created, in Ruckig's C++ code either)
   or in a fresh network namespace with no network at all.
@@ -113,14 +113,12 @@ panda = sandbox.load_robot("panda")
 wp = np.array([[0, 0, 0, -1.5, 0, 1.5, 0], [0.8, -0.4, 0.3, -2.0, 0.5, 2.0, 0.4],
                [-0.5, 0.3, -0.2, -1.0, -0.4, 1.2, -0.3]])
 b = tr.ruckig_stops(panda, wp)
-rows = tr.jerk_baselines(panda, wp)
-assert rows[2].report is not None, rows[2].note
 path = sys.argv[1]
 with open(path, "w") as fh:
     fh.write("q1,q2,q3,q4,q5,q6,q7\\n")
     fh.writelines(",".join(map(repr, map(float, row))) + "\\n" for row in wp)
 rc = main(["traj", "panda", path, "--baseline", "ruckig"])
-print(f"OK {b.duration:.6f} {rows[2].duration:.6f} rc={rc}")
+print(f"OK {b.duration:.6f} rc={rc}")
 """
 
 
