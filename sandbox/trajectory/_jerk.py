@@ -44,7 +44,11 @@ class _Smoothed:
 
     base: _Piece
     tau: float  # [s] window of the moving average
-    integral: npt.NDArray[np.float64]  # (N,) integral of s(t) up to each ts
+    # (N,) integral of s(t) up to each ts, as hi + lo (compensated): the
+    # window's integral is a difference of two such sums, and a plain cumsum
+    # would lose eps * integral / tau (1e-9 rad on a long plan) to rounding.
+    hi: npt.NDArray[np.float64]
+    lo: npt.NDArray[np.float64]
     t0: float  # [s] start time in the whole trajectory
 
     @classmethod
@@ -52,8 +56,8 @@ class _Smoothed:
         dt = np.diff(base.ts)
         s, sd, u = base.grid[:-1], base.sd[:-1], base.us
         part = s * dt + sd * dt**2 / 2 + u * dt**3 / 6
-        integral = np.concatenate([[0.0], np.cumsum(part)])
-        return cls(base, float(tau), integral, float(t0))
+        hi, lo = _compensated_cumsum(part)
+        return cls(base, float(tau), hi, lo, float(t0))
 
     @property
     def grid(self) -> npt.NDArray[np.float64]:
@@ -72,9 +76,11 @@ class _Smoothed:
     def _raw(
         self, x: npt.NDArray[np.float64], idx: npt.NDArray[np.intp] | None = None
     ) -> tuple[npt.NDArray[np.float64], ...]:
-        """Integral, s, sd, sdd of toppra's timing at local times x (extended).
+        """Grid index, partial integral, s, sd, sdd at local times x (extended).
 
-        ``idx`` forces the grid interval (for one-sided values at a break).
+        The integral of toppra's s(t) from 0 to x is ``hi[i] + lo[i] +
+        partial``.  ``idx`` forces the grid interval (one-sided values at a
+        break).
         """
         b = self.base
         ts, T = b.ts, float(b.ts[-1])
@@ -85,19 +91,14 @@ class _Smoothed:
         u = b.us[idx]
         s = b.grid[idx] + b.sd[idx] * dt + 0.5 * u * dt**2
         sd = b.sd[idx] + u * dt
-        area = (
-            self.integral[idx]
-            + b.grid[idx] * dt
-            + b.sd[idx] * dt**2 / 2
-            + u * dt**3 / 6
-        )
+        partial = b.grid[idx] * dt + b.sd[idx] * dt**2 / 2 + u * dt**3 / 6
         before, after = x < 0.0, x > T
         S = float(b.grid[-1])
-        area = np.where(before, 0.0, np.where(after, area + S * (x - T), area))
+        partial = np.where(before, 0.0, np.where(after, partial + S * (x - T), partial))
         s = np.where(before, 0.0, s)
         sd = np.where(before | after, 0.0, sd)
         u = np.where(before | after, 0.0, u)
-        return area, s, sd, u
+        return np.where(before, 0, idx), partial, s, sd, u
 
     def path_state(
         self,
@@ -105,8 +106,10 @@ class _Smoothed:
         sides: tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]] | None = None,
     ) -> tuple[npt.NDArray[np.float64], ...]:
         """s_f, sd_f, sdd_f, sddd_f at local times t (s, 1/s, 1/s^2, 1/s^3)."""
-        now = self._raw(t, None if sides is None else sides[0])
-        then = self._raw(t - self.tau, None if sides is None else sides[1])
+        i_now, *now = self._raw(t, None if sides is None else sides[0])
+        i_then, *then = self._raw(t - self.tau, None if sides is None else sides[1])
+        window = (self.hi[i_now] - self.hi[i_then]) + (self.lo[i_now] - self.lo[i_then])
+        now[0] = now[0] + window  # integral over the window, less the partials
         pairs = zip(now, then, strict=True)
         s_f, sd_f, sdd_f, sddd_f = ((a - b) / self.tau for a, b in pairs)
         S = float(self.base.grid[-1])
@@ -164,6 +167,20 @@ class _Smoothed:
         # At the ends s_f is flat (rest), so bisection is poor there: exact ends.
         out = np.where(s <= self.base.grid[0], 0.0, 0.5 * (a + b))
         return np.where(s >= self.base.grid[-1], self.duration, out)
+
+
+def _compensated_cumsum(
+    part: npt.NDArray[np.float64],
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Prefix sums ``[0, p0, p0 + p1, ...]`` as hi + lo (Neumaier's summation)."""
+    hi, lo = np.zeros(part.size + 1), np.zeros(part.size + 1)
+    total = comp = 0.0
+    for k, x in enumerate(part.tolist(), start=1):
+        t = total + x
+        comp += (total - t) + x if abs(total) >= abs(x) else (x - t) + total
+        total = t
+        hi[k], lo[k] = total, comp
+    return hi, lo
 
 
 def first_window(piece: _Piece, jlim: npt.NDArray[np.float64]) -> float:
