@@ -266,3 +266,27 @@ def test_trapezoid_report_reads_its_jumps_as_jump_over_one_sample() -> None:
     wp[1][0] = 0.1  # a triangle: +a straight to -a, twice the jump
     tri = tr.trapezoid(PANDA, wp).report(1000.0)
     assert tri.jerk_peak[0] == pytest.approx(2 * PANDA.amax[0] / 1e-3, rel=1e-9)
+
+
+@needs_ruckig
+def test_ruckig_segment_outside_the_joint_limits_is_refused(monkeypatch) -> None:
+    """Ruckig ignores position limits: its extrema are checked here."""
+    from types import SimpleNamespace
+
+    from sandbox.trajectory import _ruckig
+
+    real = _ruckig._segment
+
+    def overshooting(*args):
+        traj = real(*args)
+        extrema = [SimpleNamespace(min=b.min, max=b.max) for b in traj.position_extrema]
+        extrema[1].max = 1.9  # joint 2's upper limit is 1.7628 rad
+        return SimpleNamespace(duration=traj.duration, position_extrema=extrema)
+
+    monkeypatch.setattr(_ruckig, "_segment", overshooting)
+    with pytest.raises(
+        TrajectoryError,
+        match=r"segment from waypoint 0 to 1 takes joint 2 to \[.*, 1\.9\], outside "
+        r"its limits \[-1\.7628, 1\.7628\] \(Ruckig ignores position limits\)",
+    ):
+        tr.ruckig_stops(PANDA, panda_waypoints(2, m=3))
