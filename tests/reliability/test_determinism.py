@@ -110,10 +110,11 @@ def test_compare_and_plan_same_seed_same_numbers():
     a = compare.fk_vs_bullet(UR5, samples=20, rng=5).to_dict()
     b = compare.fk_vs_bullet(UR5, samples=20, rng=5).to_dict()
     assert a == b
-    ta, tb = trajectory.plan(PANDA, WP), trajectory.plan(PANDA, WP)
-    assert ta.duration == tb.duration
-    for x, y in zip(ta.sample(100.0), tb.sample(100.0), strict=True):
-        np.testing.assert_array_equal(x, y)
+    for jmax in (None, "table"):
+        ta, tb = (trajectory.plan(PANDA, WP, jmax=jmax) for _ in range(2))
+        assert ta.duration == tb.duration
+        for x, y in zip(ta.sample(100.0), tb.sample(100.0), strict=True):
+            np.testing.assert_array_equal(x, y)
 
 
 def test_plot_same_bytes_in_a_fresh_process(tmp_path, capsys):
