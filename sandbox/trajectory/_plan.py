@@ -68,6 +68,17 @@ GRID_MAX = 6000
 CHECK_PER_INTERVAL = 9
 #: plans tried (margin widened, grid doubled) before giving up.
 MAX_ATTEMPTS = 4
+#: [fraction] largest margin a re-plan may reach.
+MAX_MARGIN = 0.4
+#: the same with a jerk limit, which a path bending sharply at speed can only
+#: meet by slowing down a lot (jerk scales with speed^3).
+MAX_MARGIN_JERK = 0.9
+#: the same with a jerk limit: a jerk the window cannot remove (the path's
+#: curvature) slows the timing down step by step.
+MAX_ATTEMPTS_JERK = 8
+#: [fraction] with a jerk limit, the grid is refined only for an excess this
+#: small (toppra's discretization); a larger one comes from the smoothing.
+REFINE_BELOW = 1e-2
 
 
 def _path(
@@ -361,7 +372,8 @@ def plan(
     per_seg = grid_per_segment
     attempt_log: list[tuple[int, float, float, float, float]] = []
     frac = np.linspace(0.0, 1.0, CHECK_PER_INTERVAL)
-    for attempt in range(1, MAX_ATTEMPTS + 1):
+    attempts = MAX_ATTEMPTS if jlim is None else MAX_ATTEMPTS_JERK
+    for attempt in range(1, attempts + 1):
         pieces: list[_Piece | _Smoothed] = []
         checked: list[tuple[npt.NDArray[np.float64], ...]] = []
         t0 = 0.0
@@ -398,18 +410,20 @@ def plan(
         # slows the timing down: jerk scales with speed^3.
         rv, ra = report.max_vel_ratio, report.max_acc_ratio
         logger.debug("attempt %d: vel %.5f acc %.5f; re-planning", attempt, rv, ra)
+        cap = MAX_MARGIN if jlim is None else MAX_MARGIN_JERK
         if rv > 1 + VEL_TOL:
-            margin_v = min(0.4, 1 - (1 - margin_v) / rv + REPLAN_MARGIN_V)
+            margin_v = min(cap, 1 - (1 - margin_v) / rv + REPLAN_MARGIN_V)
         if ra > 1 + ACC_TOL:
-            margin_a = min(0.4, 1 - (1 - margin_a) / ra + REPLAN_MARGIN_A)
+            margin_a = min(cap, 1 - (1 - margin_a) / ra + REPLAN_MARGIN_A)
         rj = report.max_jerk_ratio
         if rj > 1 + JERK_TOL:
-            margin_v = min(0.4, 1 - (1 - margin_v) / rj ** (1 / 3) + REPLAN_MARGIN_V)
-            margin_a = min(0.4, 1 - (1 - margin_a) / rj ** (2 / 3) + REPLAN_MARGIN_A)
-        per_seg *= 2
+            margin_v = min(cap, 1 - (1 - margin_v) / rj ** (1 / 3) + REPLAN_MARGIN_V)
+            margin_a = min(cap, 1 - (1 - margin_a) / rj ** (2 / 3) + REPLAN_MARGIN_A)
+        if jlim is None or max(rv, ra, rj) <= 1 + REFINE_BELOW:
+            per_seg *= 2
     else:
         raise TrajectoryError(
-            f"limits still exceeded after {MAX_ATTEMPTS} plans (max |qd|/vmax "
+            f"limits still exceeded after {attempts} plans (max |qd|/vmax "
             f"= {report.max_vel_ratio:.4f}, max |qdd|/amax = "
             f"{report.max_acc_ratio:.4f}"
             + ("" if jlim is None else f", max |jerk|/jmax = {rj:.4f}")
