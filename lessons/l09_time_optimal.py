@@ -329,12 +329,8 @@ def _raw_toppra(robot, wp, n_check):
     return inst, jnt, (t, jnt(t), jnt(t, 1), jnt(t, 2))
 
 
-def step_4_toppra_defaults_overshoot(nr) -> None:
-    nr.step("toppra's defaults, sampled: over the limits it was given")
-    p = _plans(nr.quick)
-    robot, wp = p["robot"], p["wp"]
-    inst, jnt, sampled = _raw_toppra(robot, wp, p["n_check"])
-    nr.check(jnt is not None, "toppra's default call returned a trajectory")
+def _what_toppra_solved(inst) -> tuple[np.ndarray, ...]:
+    """toppra's grid, and qd, qdd at its grid points as it constrained them."""
     data = inst.problem_data
     grid, sd, sdd = (
         np.asarray(v) for v in (data.gridpoints, data.sd_vec, data.sdd_vec)
@@ -348,6 +344,16 @@ def step_4_toppra_defaults_overshoot(nr) -> None:
     qdd_solved = np.concatenate(
         [ddq * (sd**2)[:, None] + dq * u[:, None] for u in sdd_ends]
     )
+    return grid, qd_solved, qdd_solved
+
+
+def step_4_toppra_defaults_overshoot(nr) -> None:
+    nr.step("toppra's defaults, sampled: over the limits it was given")
+    p = _plans(nr.quick)
+    robot, wp = p["robot"], p["wp"]
+    inst, jnt, sampled = _raw_toppra(robot, wp, p["n_check"])
+    nr.check(jnt is not None, "toppra's default call returned a trajectory")
+    grid, qd_solved, qdd_solved = _what_toppra_solved(inst)
     rv_solved, ra_solved = _ratios((None, None, qd_solved, qdd_solved), robot)
     t_grid = np.asarray(jnt.ss_waypoints)  # the time of each grid point
     rv_grid, ra_grid = _ratios((t_grid, None, jnt(t_grid, 1), jnt(t_grid, 2)), robot)

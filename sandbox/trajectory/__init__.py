@@ -87,9 +87,9 @@ Ruckig stopping at every waypoint (:func:`ruckig_stops`) takes a median
 2.3% longer than the smoothed plan (up to 3% less on some sets with sharp
 corners, where its straight-ish segments beat the spline).  The method
 suits jerk limits high against the accelerations: with a low one (amax /
-jmax long against the motion) the window grows, the path's curvature binds
-(the window is then not widened further) and the plan slows down until it
-fits, which can cost more than stopping at every waypoint with Ruckig.
+jmax long against the motion) the window grows, the path's curvature at
+speed binds, and the plan slows down until it fits, which can cost more
+than stopping at every waypoint with Ruckig.
 
 toppra is imported inside the planning function through
 ``sandbox.trajectory._toppra``: a plain ``import toppra`` imports ``matplotlib.pyplot``

@@ -34,11 +34,6 @@ __all__ = ["smooth", "times_at"]
 MAX_TAU_STEPS = 8
 #: [fraction] added to the observed jerk excess when the window is widened.
 REPLAN_MARGIN_J = 2e-3
-#: The window is widened only while the window's term q_s * sddd_f makes at
-#: least this share of the peak jerk; the rest (q_sss sd^3 + 3 q_ss sd sdd,
-#: the path's curvature) needs a slower timing, not a wider window, and a
-#: window long against the motion breaks the v/a limits (measured).
-WINDOW_SHARE = 0.5
 #: [s] smallest window (a path with no jump at all still gets one).
 MIN_WINDOW = 1e-6
 
@@ -134,15 +129,6 @@ class _Smoothed:
         jerk = d3 * (sd**3)[:, None] + 3 * d2 * (sd * sdd)[:, None] + d1 * sddd[:, None]
         return sp(s), qd, qdd, jerk
 
-    def window_share(self, t: float, j: int) -> float:
-        """|q_s sddd_f| / |jerk| of joint j at local time t (1 if no jerk)."""
-        s, sd, sdd, sddd = (v[0] for v in self.path_state(np.array([t])))
-        sp = self.base.spline
-        d1, d2, d3 = (float(sp(s, k)[j]) for k in (1, 2, 3))
-        window = abs(d1 * sddd)
-        total = abs(d3 * sd**3 + 3 * d2 * sd * sdd + d1 * sddd)
-        return 1.0 if total == 0 else window / max(total, window)
-
     def at_local(
         self, t: npt.NDArray[np.float64]
     ) -> tuple[npt.NDArray[np.float64], ...]:
@@ -234,14 +220,14 @@ def smooth(
     for _ in range(MAX_TAU_STEPS):
         sm = _Smoothed.of(piece, tau, t0)
         t, q, qd, qdd, jerk = sm.dense(per_interval)
-        usage = np.abs(jerk) / jlim
-        k, j = np.unravel_index(int(usage.argmax()), usage.shape)
-        ratio = float(usage[k, j])
+        ratio = float((np.abs(jerk) / jlim).max())
         if best is not None and ratio >= best[0] * (1 - 1e-3):
-            break  # a wider window no longer helps
+            break  # a wider window no longer helps: the caller slows down
         best = (ratio, sm, (t + t0, q, qd, qdd, jerk))
-        if ratio <= 1.0 or sm.window_share(float(t[k]), int(j)) < WINDOW_SHARE:
-            break  # within, or the path's curvature binds: the caller slows down
+        if ratio <= 1.0:
+            break
+        # A wider window lowers the window's term q_s * sddd_f and, by
+        # averaging sd where the path bends, the curvature terms too.
         tau *= ratio * (1 + REPLAN_MARGIN_J)
     if best is None:  # pragma: no cover - the loop runs at least once
         raise RuntimeError("smooth: no window tried")
