@@ -290,3 +290,19 @@ def test_ruckig_segment_outside_the_joint_limits_is_refused(monkeypatch) -> None
         r"its limits \[-1\.7628, 1\.7628\] \(Ruckig ignores position limits\)",
     ):
         tr.ruckig_stops(PANDA, panda_waypoints(2, m=3))
+
+
+def test_a_low_jerk_limit_slows_the_plan_down_until_it_fits() -> None:
+    """amax / jmax = 67 ms: the window alone cannot do it (prismatic joint 3)."""
+    robot = sandbox.load_robot("stanford")
+    wp = [
+        [0, 0, 0.4, 0, 0, 0],
+        [0.5, 0.3, 0.9, 0.2, 0.1, 0],
+        [1, -0.2, 0.5, 0.5, -0.4, 0.3],
+    ]
+    kw = {"vmax": 1.0, "amax": 2.0, "rest_at_reversals": False}
+    traj = tr.plan(robot, wp, **kw, jmax=30.0)
+    rep = traj.sampled_report(1000.0)
+    assert rep.within(), rep.lines()
+    assert traj.attempts > 1 and traj.report.margin_a > 0.1  # it slowed down
+    assert traj.duration > 1.2 * tr.plan(robot, wp, **kw).duration
