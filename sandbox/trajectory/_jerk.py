@@ -34,6 +34,8 @@ __all__ = ["smooth", "times_at"]
 MAX_TAU_STEPS = 8
 #: [fraction] added to the observed jerk excess when the window is widened.
 REPLAN_MARGIN_J = 2e-3
+#: The dense check splits the duration into at least this many intervals.
+MIN_INTERVALS = 2000
 #: [s] smallest window (a path with no jump at all still gets one).
 MIN_WINDOW = 1e-6
 
@@ -139,9 +141,12 @@ class _Smoothed:
         """t, q, qd, qdd, jerk on every interval between breaks, both ends.
 
         Each interval is evaluated with its own grid intervals (one-sided at
-        the ends), so both sides of every jump in the jerk are seen.
+        the ends), so both sides of every jump in the jerk are seen.  A
+        window longer than toppra's grid steps leaves long stretches between
+        breaks: they are split to :data:`MIN_INTERVALS` over the duration.
         """
-        br = self.breaks
+        even = np.linspace(0.0, self.duration, MIN_INTERVALS + 1)
+        br = np.unique(np.concatenate([self.breaks, even]))
         br = br[br <= self.duration]
         mid = 0.5 * (br[:-1] + br[1:])
         ts, last = self.base.ts, self.base.us.size - 1
