@@ -67,7 +67,18 @@ _TOP_KEYS = (
     "base",
     "configs",
 )
-_LINK_KEYS = ("a", "alpha", "d", "theta", "type", "qlim", "vmax", "amax", "flip")
+_LINK_KEYS = (
+    "a",
+    "alpha",
+    "d",
+    "theta",
+    "type",
+    "qlim",
+    "vmax",
+    "amax",
+    "jmax",
+    "flip",
+)
 _UNIT_KEYS = ("length", "angle")
 _POSE_KEYS = ("xyz", "rpy")
 #: Per-link rates: not held to the units policy (a rate may exceed a turn).
@@ -355,7 +366,7 @@ def _loads(text: str, where: str) -> DHRobot:
                 )
             qlim = (low, high)
         limits = {}
-        for key in ("vmax", "amax"):
+        for key in ("vmax", "amax", "jmax"):
             if key in row:
                 value = rd.number(row[key], f"{field}.{key}", junit, jangle)
                 if value <= 0:
@@ -537,7 +548,7 @@ def dumps(robot: DHRobot, configs: dict[str, Any] | None = None) -> str:
             lines.append(
                 f"qlim = [{joint_text(link.qlim[0])}, {joint_text(link.qlim[1])}]"
             )
-        for key in ("vmax", "amax"):
+        for key in ("vmax", "amax", "jmax"):
             value = getattr(link, key)
             if value is not None:
                 lines.append(f"{key} = {_num(value)}")

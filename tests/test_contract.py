@@ -61,7 +61,14 @@ PUBLIC = {
     "sandbox.urdf": ["to_urdf", "from_urdf"],
     "sandbox.matlab": ["load"],
     "sandbox.bullet": ["BulletArm"],
-    "sandbox.trajectory": ["plan", "quintic", "trapezoid", "cartesian_line", "replay"],
+    "sandbox.trajectory": [
+        "plan",
+        "quintic",
+        "trapezoid",
+        "cartesian_line",
+        "replay",
+        "sampled_jerk",
+    ],
     "sandbox.plot": [
         "DPI",
         "along_path",

@@ -323,6 +323,7 @@ def convert(robot: DHRobot, convention: Convention) -> DHRobot:
             vmax=lk.vmax,
             amax=lk.amax,
             flip=lk.flip,
+            jmax=lk.jmax,
         )
         for lk, (a, alpha) in zip(links, shifted, strict=True)
     ]

@@ -62,6 +62,8 @@ class DHLink:
         The joint moves the other way: q is negated before the offset is
         added (angle ``-q + theta``, or offset ``-q + d``), as ``flip`` in
         Corke's toolboxes.  ``qlim`` stays in terms of q.
+    jmax : float, optional
+        Jerk limit [rad/s^3 or m/s^3].
 
     In a ``"modified"`` table ``a`` and ``alpha`` are Craig's ``a_{i-1}`` and
     ``alpha_{i-1}``: they describe the link *before* joint i.
@@ -76,6 +78,7 @@ class DHLink:
     vmax: float | None = None
     amax: float | None = None
     flip: bool = False
+    jmax: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.flip, (bool, np.bool_)):
@@ -113,7 +116,7 @@ class DHLink:
                     " Are the limits reversed?"
                 )
             object.__setattr__(self, "qlim", (low, high))
-        for name in ("vmax", "amax"):
+        for name in ("vmax", "amax", "jmax"):
             value = getattr(self, name)
             if value is None:
                 continue
@@ -235,6 +238,11 @@ class DHRobot:
     def amax(self) -> npt.NDArray[np.float64]:
         """Acceleration limits, shape (n,), rad/s^2 or m/s^2; ``inf`` if none."""
         return np.array([math.inf if lk.amax is None else lk.amax for lk in self.links])
+
+    @property
+    def jmax(self) -> npt.NDArray[np.float64]:
+        """Jerk limits, shape (n,), rad/s^3 or m/s^3; ``inf`` where none given."""
+        return np.array([math.inf if lk.jmax is None else lk.jmax for lk in self.links])
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, DHRobot):

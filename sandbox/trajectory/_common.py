@@ -1,4 +1,6 @@
-"""Shared pieces of the trajectory modules: input gates and the limit report.
+"""Shared pieces of the trajectory modules: input gates and sample times.
+
+The limit report and the tolerances live in ``_report`` (re-exported here).
 
 Private: the public names are re-exported by :mod:`sandbox.trajectory`.
 """
@@ -6,7 +8,6 @@ Private: the public names are re-exported by :mod:`sandbox.trajectory`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -14,14 +15,40 @@ import numpy.typing as npt
 
 from sandbox.errors import TrajectoryError
 from sandbox.limits import outside_limits
+from sandbox.trajectory._report import (
+    ACC_TOL,
+    ANALYTIC_JERK,
+    JERK_RATE,
+    JERK_TOL,
+    SAMPLED_JERK,
+    VEL_TOL,
+    LimitReport,
+    limit_usage,
+    sampled_jerk,
+)
 
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot
 
-#: [fraction] allowed excess of |qd| over vmax at any sample (the brief: 0.1%).
-VEL_TOL = 1e-3
-#: [fraction] allowed excess of |qdd| over amax at any sample (the brief: 1%).
-ACC_TOL = 1e-2
+# The report lives in _report; these names are re-exported for the package.
+__all__ = [
+    "ACC_TOL",
+    "ANALYTIC_JERK",
+    "DUPLICATE_TOL",
+    "JERK_RATE",
+    "JERK_TOL",
+    "SAMPLED_JERK",
+    "VEL_TOL",
+    "LimitReport",
+    "check_jerk_limit",
+    "check_limits",
+    "check_waypoints",
+    "finite_times",
+    "limit_usage",
+    "sample_times",
+    "sampled_jerk",
+]
+
 #: [rad or m] consecutive waypoints closer than this are duplicates.
 DUPLICATE_TOL = 1e-9
 
@@ -94,11 +121,18 @@ def check_waypoints(
     return wp
 
 
+_UNITS = {
+    "vmax": "rad/s or m/s",
+    "amax": "rad/s^2 or m/s^2",
+    "jmax": "rad/s^3 or m/s^3",
+}
+
+
 def _limit_vector(
     robot: DHRobot, value: npt.ArrayLike | None, which: str
 ) -> npt.NDArray[np.float64]:
-    default = robot.vmax if which == "vmax" else robot.amax
-    unit = "rad/s or m/s" if which == "vmax" else "rad/s^2 or m/s^2"
+    default = getattr(robot, which)
+    unit = _UNITS[which]
     if value is None:
         if not np.all(np.isfinite(default)):
             missing = [int(j) + 1 for j in np.flatnonzero(~np.isfinite(default))]
@@ -151,107 +185,32 @@ def check_limits(
     return _limit_vector(robot, vmax, "vmax"), _limit_vector(robot, amax, "amax")
 
 
-# -- the limit report ------------------------------------------------------------
-@dataclass(frozen=True)
-class LimitReport:
-    """How much of each limit a trajectory uses, and where.
-
-    Attributes
-    ----------
-    vel_ratio, acc_ratio : ndarray, shape (n,)
-        max |qd| / vmax and max |qdd| / amax per joint over the checked samples.
-    vel_time, acc_time : ndarray, shape (n,)
-        Time [s] at which each maximum happens.
-    samples : int
-        Number of samples checked.
-    margin_v, margin_a : float
-        Safety margins the planner used (0 for a baseline).
-    optimality : float
-        Lower bound on (time-optimal duration on this path, with the exact
-        limits) / (this duration); 1 for a baseline, which is not compared
-        with its own optimum.
-    """
-
-    vel_ratio: npt.NDArray[np.float64]
-    vel_time: npt.NDArray[np.float64]
-    acc_ratio: npt.NDArray[np.float64]
-    acc_time: npt.NDArray[np.float64]
-    samples: int
-    margin_v: float = 0.0
-    margin_a: float = 0.0
-    optimality: float = 1.0
-
-    @property
-    def max_vel_ratio(self) -> float:
-        """Largest max |qd| / vmax over the joints."""
-        return float(self.vel_ratio.max())
-
-    @property
-    def max_acc_ratio(self) -> float:
-        """Largest max |qdd| / amax over the joints."""
-        return float(self.acc_ratio.max())
-
-    def within(self, vel_tol: float = VEL_TOL, acc_tol: float = ACC_TOL) -> bool:
-        """True when every ratio is at most ``1 + tol``."""
-        return self.max_vel_ratio <= 1 + vel_tol and self.max_acc_ratio <= 1 + acc_tol
-
-    def lines(self) -> list[str]:
-        """Human-readable rows, one per joint."""
-        rows = ["joint  max|qd|/vmax  at t [s]   max|qdd|/amax  at t [s]"]
-        for j in range(self.vel_ratio.size):
-            rows.append(
-                f"q{j + 1:<5d}{self.vel_ratio[j]:>12.4f}{self.vel_time[j]:>10.3f}"
-                f"{self.acc_ratio[j]:>15.4f}{self.acc_time[j]:>10.3f}"
-            )
-        return rows
-
-
-def limit_usage(
-    t: npt.ArrayLike,
-    qd: npt.ArrayLike,
-    qdd: npt.ArrayLike,
-    vmax: npt.ArrayLike,
-    amax: npt.ArrayLike,
-    **extra: float,
-) -> LimitReport:
-    """Limit usage of sampled velocities and accelerations.
+def check_jerk_limit(
+    robot: DHRobot, jmax: npt.ArrayLike | str | None
+) -> npt.NDArray[np.float64] | None:
+    """Return per-joint jerk limits, shape (n,), or None for no jerk limit.
 
     Parameters
     ----------
-    t : array_like, shape (k,)
-        Sample times [s].
-    qd, qdd : array_like, shape (k, n)
-        Joint velocities and accelerations (SI).
-    vmax, amax : array_like, shape (n,)
-        Limits (SI).
-    **extra
-        ``margin_v``, ``margin_a``, ``optimality`` for the report.
+    robot : DHRobot
+    jmax : array_like, shape () or (n,), ``"table"`` or None
+        rad/s^3 (m/s^3); ``"table"``: the table's ``jmax``; None: no limit.
 
-    Returns
-    -------
-    LimitReport
+    Raises
+    ------
+    TrajectoryError
+        ``"table"`` for a table without jmax on every joint, a wrong length,
+        or a value not positive and finite.
     """
-    t = np.asarray(t, dtype=np.float64)
-    limits = {}
-    for name, value in (("vmax", vmax), ("amax", amax)):
-        arr = np.asarray(value, dtype=np.float64)
-        if not np.all(arr > 0):  # also catches NaN
+    if jmax is None:
+        return None
+    if isinstance(jmax, str):
+        if jmax != "table":
             raise TrajectoryError(
-                f"limit_usage {name}: expected positive limits, got {arr.tolist()!r}"
+                f"jmax must be numbers, 'table' or None, got {jmax!r}"
             )
-        limits[name] = arr
-    vr = np.abs(np.asarray(qd, dtype=np.float64)) / limits["vmax"]
-    ar = np.abs(np.asarray(qdd, dtype=np.float64)) / limits["amax"]
-    iv, ia = vr.argmax(axis=0), ar.argmax(axis=0)
-    cols = np.arange(vr.shape[1])
-    return LimitReport(
-        vel_ratio=vr[iv, cols],
-        vel_time=t[iv],
-        acc_ratio=ar[ia, cols],
-        acc_time=t[ia],
-        samples=int(t.size),
-        **extra,
-    )
+        return _limit_vector(robot, None, "jmax")
+    return _limit_vector(robot, jmax, "jmax")
 
 
 def finite_times(times: npt.ArrayLike) -> npt.NDArray[np.float64]:
