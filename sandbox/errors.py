@@ -21,6 +21,8 @@ __all__ = [
     "GradingError",
     "OutputError",
     "UnitError",
+    "NoDisplay",
+    "MissingExtra",
 ]
 
 
@@ -62,3 +64,11 @@ class OutputError(SandboxError, OSError):
 
 class UnitError(SandboxError, ValueError):
     """A unit name, a pi expression or an encoder setting is not valid."""
+
+
+class NoDisplay(SandboxError, RuntimeError):
+    """PyBullet's GUI cannot open a window (no X display to connect to)."""
+
+
+class MissingExtra(SandboxError, ImportError):
+    """An optional extra (``pip install "dh-sandbox[extra]"``) is not installed."""

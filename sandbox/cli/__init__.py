@@ -28,6 +28,7 @@ COMMANDS = (
     "urdf",
     "compare",
     "plot",
+    "teach",
     "traj",
     "lesson",
     "grade",
