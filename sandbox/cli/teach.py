@@ -93,6 +93,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     robot = robot_from(args)
     q0 = joint_values(robot, args.q, args.deg) if args.q else None
+    if q0 is not None and np.any((q0 < robot.qlim[:, 0]) | (q0 > robot.qlim[:, 1])):
+        raise SandboxError(
+            f"{args.robot!r}: expected start values within the joint limits "
+            f"{np.round(robot.qlim, 4).tolist()} (rad, m), got {q0.round(4).tolist()}"
+        )
     check_gui_options(args)
     target = None
     if args.rpy is not None and args.target is None:

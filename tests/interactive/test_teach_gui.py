@@ -1,0 +1,163 @@
+"""``sandbox teach`` in a real PyBullet GUI window, under a private Xvfb.
+
+Skipped only where Xvfb is not installed (``.ci/run`` installs it).  The
+window is drawn by Mesa's software OpenGL (llvmpipe), so no GPU is needed.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from PIL import Image
+
+import sandbox
+from sandbox.cli import main
+from tests.interactive._helpers import ROOT, run_sandbox, sandbox_env
+from tests.tolerances import BULLET_F32_ATOL_RAD, FK_ATOL_M
+
+#: A UR5 pose with the arm spread out in the view [rad].
+Q_SHOWN = [0.3, -1.2, 1.4, -0.6, 1.57, 0.0]
+
+#: Fewest orange link pixels (URDF colour 0.95 0.55 0.1, shaded) that make
+#: "the arm is in the picture"; measured about 2000 at 1024x768.
+MIN_ARM_PIXELS = 300
+
+
+def _orange(pixels: np.ndarray) -> np.ndarray:
+    r, g, b = (pixels[..., k].astype(int) for k in range(3))
+    return (r > 90) & (r > 1.3 * g) & (g > 1.5 * b)
+
+
+def test_screenshot_shows_the_arm(xvfb, tmp_path):
+    png = tmp_path / "teach.png"
+    proc = run_sandbox(
+        [
+            "teach",
+            "ur5",
+            *map(str, Q_SHOWN),
+            "--screenshot",
+            str(png),
+            "--frames",
+            "30",
+        ],
+        xvfb,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == "", proc.stderr  # no GUI chatter, no banner
+    pixels = np.asarray(Image.open(png).convert("RGB"))
+    assert pixels.shape == (768, 1024, 3)
+    assert pixels.std() > 20, "the window looks blank"
+    arm = _orange(pixels)
+    assert arm.sum() >= MIN_ARM_PIXELS, f"{arm.sum()} arm pixels"
+    # The last line printed is a 'sandbox fk' command: paste it back.
+    fk_line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("sandbox fk"))
+    argv = fk_line.split("#")[0].split()[1:]
+    assert argv[:2] == ["fk", "ur5"]
+    np.testing.assert_allclose([float(v) for v in argv[2:]], Q_SHOWN, atol=1e-6)
+    assert main(argv) == 0
+
+
+_SLIDER_SCRIPT = """
+import json, sys
+import numpy as np
+import sandbox
+from sandbox.bullet import pb
+from sandbox.interactive import TeachSession
+
+robot = sandbox.load_robot("ur5")
+with TeachSession(robot, np.zeros(6), out=sys.stderr) as s:
+    s.run(frames=3)
+    arm = s.arm
+    def link_state():
+        st = pb.getLinkState(arm.body, arm.ee_index, computeForwardKinematics=True,
+                             physicsClientId=arm.client)
+        return list(st[0]), list(st[1])
+    before = link_state()
+    s.set_sliders(json.loads(sys.argv[1]))
+    s.run(frames=3)
+    q = s.read_q().tolist()
+    after = link_state()
+print(json.dumps({"before": before, "after": after, "q": q}))
+"""
+
+
+def test_a_slider_moves_the_arm(xvfb):
+    """Sliders set programmatically; the arm follows (FK vs the GUI's links)."""
+    robot = sandbox.load_robot("ur5")
+    proc = subprocess.run(
+        [sys.executable, "-c", _SLIDER_SCRIPT, json.dumps(Q_SHOWN)],
+        capture_output=True, text=True, timeout=240, cwd=ROOT, env=xvfb, check=False,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    got = json.loads(proc.stdout.strip().splitlines()[-1])
+    # PyBullet keeps a slider's value in single precision.
+    np.testing.assert_allclose(got["q"], Q_SHOWN, atol=BULLET_F32_ATOL_RAD)
+    for name, q in (("before", np.zeros(6)), ("after", got["q"])):
+        pos, quat_xyzw = got[name]
+        T = robot.fkine(q)
+        # COM fields 0/1 are double precision; the inertial origin is the
+        # link origin in our URDF, so they are the link frame.
+        np.testing.assert_allclose(
+            pos, T[:3, 3], rtol=0, atol=FK_ATOL_M, err_msg=f"{name}: q={q}"
+        )
+        want = sandbox.spatial.quat_xyzw_from_matrix(T[:3, :3])
+        assert (
+            min(
+                np.abs(np.subtract(quat_xyzw, want)).max(),
+                np.abs(np.add(quat_xyzw, want)).max(),
+            )
+            < 1e-12
+        ), f"{name}: {quat_xyzw} vs {want}"
+    moved = np.linalg.norm(np.subtract(got["after"][0], got["before"][0]))
+    assert moved > 0.1, f"the tool moved only {moved} m"
+
+
+def test_no_display_exits_2_with_one_line():
+    env = sandbox_env()
+    env.pop("DISPLAY", None)
+    proc = run_sandbox(["teach", "ur5"], env, timeout=120)
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith("sandbox teach: error: PyBullet's GUI needs a display")
+    assert "xvfb-run" in lines[0] and "sandbox plot" in lines[0]
+
+
+@pytest.mark.parametrize(
+    ("argv", "match"),
+    [
+        (["teach", "ur5", "0", "0"], "has 6 joints, got 2 values"),
+        (["teach", "ur5", "--frames", "0"], "--frames must be a positive"),
+        (["teach", "ur5", "--screenshot", "a.jpg"], "expected a .png file name"),
+        (["teach", "ur5", "--rpy", "0", "0", "0"], "add --target"),
+        (["teach", "panda", *["0"] * 7], "within the joint limits"),
+    ],
+)
+def test_bad_input_is_refused_before_any_window(argv, match, capsys, monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert match in err and len(err.splitlines()) == 1, err
+
+
+def test_importing_the_sandbox_opens_no_gui_and_no_plotly():
+    code = (
+        "import sys, sandbox, sandbox.plot, sandbox.bullet, sandbox.cli\n"
+        "import pybullet\n"
+        "bad = [m for m in sys.modules if m.split('.')[0] == 'plotly'\n"
+        "       or m.startswith('sandbox.interactive')]\n"
+        "print(bad, pybullet.isConnected(0))\n"
+    )
+    env = sandbox_env()
+    env.pop("DISPLAY", None)
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+        cwd=ROOT, env=env, check=False,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "[] 0"
