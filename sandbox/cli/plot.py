@@ -36,8 +36,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         nargs="*",
         help="joint values, base to tip (rad, or deg with --deg; prismatic in m)",
     )
+    p.add_argument("-o", "--output", metavar="FILE.png", help="PNG file to write")
     p.add_argument(
-        "-o", "--output", required=True, metavar="FILE.png", help="PNG file to write"
+        "--html",
+        metavar="FILE.html",
+        help="also (or instead) write an interactive 3D page (plotly, works "
+        "offline: rotate, zoom, hover values, a slider over IK solutions); "
+        'needs pip install "dh-sandbox[interactive]"',
     )
     p.add_argument(
         "--deg",
@@ -77,9 +82,13 @@ def run(args: argparse.Namespace) -> int:
     from sandbox.ik import analytic
 
     robot = robot_from(args)
-    out = Path(args.output)
-    if out.suffix.lower() != ".png":
+    if args.output is None and args.html is None:
+        raise SandboxError("give -o FILE.png (a picture) and/or --html FILE.html")
+    out = Path(args.output) if args.output is not None else None
+    if out is not None and out.suffix.lower() != ".png":
         raise SandboxError(f"-o {args.output!r}: expected a .png file name")
+    if args.html is not None:
+        _check_html(args)
     if args.solutions:
         if args.q:
             raise SandboxError(
@@ -96,8 +105,14 @@ def run(args: argparse.Namespace) -> int:
         T = pose_from_xyz_rpy(args.xyz, rpy)
         solutions = np.asarray(analytic(robot, T), dtype=np.float64)
         shown = robot if args.frames is None else convert(robot, _FRAMES[args.frames])
-        written = plot.ik_solutions(shown, T, solutions, path=out)
-        print(written)
+        if out is not None:
+            print(plot.ik_solutions(shown, T, solutions, path=out))
+        if args.html is not None and len(solutions):
+            labels = [
+                f"{k + 1}: {name}"
+                for k, name in enumerate(plot.branch_labels(robot, solutions))
+            ]
+            _page(shown, solutions, args.html, labels, "IK solutions of one target")
         if len(solutions) == 0:
             print(
                 "sandbox plot: the target is unreachable (no solution drawn)",
@@ -108,10 +123,35 @@ def run(args: argparse.Namespace) -> int:
     if args.xyz is not None or args.rpy is not None:
         raise SandboxError("--xyz/--rpy are for --solutions; add --solutions")
     q = joint_values(robot, args.q, args.deg)
-    if args.frames == "both":
-        written = plot.conventions(robot, q, path=out)
-    else:
-        shown = robot if args.frames is None else convert(robot, _FRAMES[args.frames])
-        written = plot.robot(shown, q, path=out)
-    print(written)
+    shown = (
+        robot if args.frames in (None, "both") else convert(robot, _FRAMES[args.frames])
+    )
+    if out is not None:
+        if args.frames == "both":
+            print(plot.conventions(robot, q, path=out))
+        else:
+            print(plot.robot(shown, q, path=out))
+    if args.html is not None:
+        _page(shown, q[None], args.html, ["q"], None)
     return 0
+
+
+def _check_html(args: argparse.Namespace) -> None:
+    """Refuse a bad --html before any work (and without plotly, say so)."""
+    from sandbox.interactive import require_plotly
+
+    if not args.html.lower().endswith(".html"):
+        raise SandboxError(f"--html {args.html!r}: expected a .html file name")
+    if args.frames == "both":
+        raise SandboxError("--html draws one convention: use --frames sdh or mdh")
+    require_plotly("sandbox plot --html")
+
+
+def _page(robot, qs, path: str, labels: list[str], title: str | None) -> None:
+    from sandbox.interactive import arm_page
+
+    name = f"{robot.name or 'robot'} ({robot.convention} DH)"
+    written = arm_page(
+        robot, qs, path, labels=labels, title=f"{name}: {title}" if title else None
+    )
+    print(written)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 import numpy as np
 
@@ -87,7 +88,71 @@ def register(sub: argparse._SubParsersAction) -> None:
         action="store_true",
         help="one spline through all waypoints, no rest where a joint reverses",
     )
+    _add_view_options(p)
     p.set_defaults(func=run)
+
+
+def _add_view_options(p: argparse.ArgumentParser) -> None:
+    """--html, --gui (with --screenshot/--frames) and --video: watch it move."""
+    from sandbox.cli.teach import add_gui_options
+
+    p.add_argument(
+        "--html",
+        metavar="FILE.html",
+        help="write an interactive 3D page of the motion (plotly, works offline: "
+        'time slider, play/pause); needs pip install "dh-sandbox[interactive]"',
+    )
+    p.add_argument(
+        "--gui",
+        action="store_true",
+        help="play the trajectory at real time in PyBullet's GUI (needs a display)",
+    )
+    p.add_argument(
+        "--video",
+        metavar="FILE.gif",
+        help="write a GIF of the motion at real time (PyBullet's TinyRenderer, "
+        "no display needed)",
+    )
+    add_gui_options(p)
+
+
+def _check_views(args: argparse.Namespace) -> None:
+    """Refuse bad view options before planning (no plotly, no display)."""
+    from sandbox.cli.teach import check_gui_options
+
+    if (args.screenshot is not None or args.frames is not None) and not args.gui:
+        raise SandboxError("--screenshot/--frames are for the GUI: add --gui")
+    check_gui_options(args)
+    if args.video is not None and not args.video.lower().endswith(".gif"):
+        raise SandboxError(f"--video {args.video!r}: expected a .gif file name")
+    if args.html is not None:
+        from sandbox.interactive import require_plotly
+
+        if not args.html.lower().endswith(".html"):
+            raise SandboxError(f"--html {args.html!r}: expected a .html file name")
+        require_plotly("sandbox traj --html")
+    if args.gui:
+        from sandbox.interactive import require_display
+
+        require_display("traj")
+
+
+def _views(args: argparse.Namespace, robot, t: np.ndarray, q: np.ndarray) -> None:
+    """Write the page and the GIF, then play in the GUI, as asked."""
+    if args.html is None and args.video is None and not args.gui:
+        return
+    import sandbox.interactive as view
+
+    if args.html is not None:
+        print(f"wrote {view.trajectory_page(robot, t, q, args.html)}")
+    if args.video is not None:
+        print(f"wrote {view.video(robot, t, q, args.video)}")
+    if args.gui:
+        print("playing in PyBullet's GUI (looping); close the window to quit")
+        sys.stdout.flush()
+        shot = view.play(robot, t, q, frames=args.frames, screenshot=args.screenshot)
+        if shot is not None:
+            print(f"wrote {shot}")
 
 
 def _limits(values: list[float] | None) -> float | list[float] | None:
@@ -134,6 +199,7 @@ def run(args: argparse.Namespace) -> int:
     from sandbox import trajectory as tr
 
     robot = robot_from(args)
+    _check_views(args)
     if not (math.isfinite(args.rate) and args.rate > 0):
         raise SandboxError(f"--rate must be a positive number of Hz, got {args.rate}")
     encoder = _encoder(args, robot.is_prismatic)
@@ -201,4 +267,5 @@ def run(args: argparse.Namespace) -> int:
         + ("(within limits)" if ok else "(LIMITS EXCEEDED)")
     )
     print(f"end q = {format_q(robot, q[-1])}")
+    _views(args, robot, t, q)
     return 0 if ok else 1

@@ -217,11 +217,11 @@ def test_bad_input_exits_2_with_one_line(capsys, tmp_path, monkeypatch, argv, me
     assert not list(tmp_path.iterdir())
 
 
-def test_missing_output_is_an_argparse_error(capsys):
-    with pytest.raises(SystemExit) as exc:
-        main(["plot", "ur5", *Q_DEG])
-    assert exc.value.code == 2
-    assert "-o/--output" in capsys.readouterr().err
+def test_missing_output_says_what_to_give(capsys):
+    # -o is optional since --html FILE.html can stand instead; one of them.
+    assert main(["plot", "ur5", *Q_DEG]) == 2
+    err = capsys.readouterr().err
+    assert "give -o FILE.png (a picture) and/or --html FILE.html" in err
 
 
 def test_solutions_with_the_real_closed_form(capsys, tmp_path):
