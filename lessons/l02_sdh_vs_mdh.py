@@ -219,8 +219,8 @@ def step_2_same_arm_two_tables(nr: Narrator) -> None:
     nr.check(axis_gap < AGREE_ATOL, "every joint axis is the same line direction")
 
     q_pic = units.rad_from_deg(Q_PICTURE_DEG)
-    path = plot.conventions(sdh, q_pic, path=nr.path("sdh_vs_mdh_frames.png"))
-    nr.save(path, "sdh_vs_mdh_frames.png", caption="Puma 560 frames: SDH vs MDH")
+    fig = plot.conventions(sdh, q_pic)  # a Figure: the index adds a 3D view
+    nr.save(fig, "sdh_vs_mdh_frames.png", caption="Puma 560 frames: SDH vs MDH")
 
 
 def step_3_mixing_them(nr: Narrator) -> None:

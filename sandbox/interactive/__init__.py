@@ -24,6 +24,8 @@ The catalogue:
                              configurations, with a slider over them
 :func:`trajectory_page`      the same over trajectory time, with play/pause
 :func:`figure_page`          a page from a 3D ``sandbox.plot`` figure
+:func:`lesson_page`          the view beside a lesson's 3D picture (a
+                             shared ``plotly.min.js`` one folder up)
 :func:`write_plotly_js`      one shared ``plotly.min.js`` for a folder
 :func:`require_plotly`       import plotly or raise
                              :class:`~sandbox.errors.MissingExtra`
@@ -43,6 +45,7 @@ __all__ = [
     "TeachSession",
     "arm_page",
     "figure_page",
+    "lesson_page",
     "play",
     "plotly_available",
     "require_display",
@@ -62,6 +65,7 @@ _WHERE = {
     "arm_page": "_page",
     "trajectory_page": "_page",
     "figure_page": "_figure",
+    "lesson_page": "_figure",
     "write_plotly_js": "_page",
     "require_plotly": "_page",
     "plotly_available": "_page",

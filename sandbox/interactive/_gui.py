@@ -118,6 +118,9 @@ class GuiArm(BulletArm):
                 self.close()
                 raise
 
+    def __enter__(self) -> GuiArm:
+        return self
+
     def close(self) -> None:
         with _quiet_stdout():
             super().close()

@@ -250,9 +250,14 @@ class Narrator:
             # software version: the same figure gives the same bytes.
             fig.savefig(buffer, format="png", dpi="figure", metadata={"Software": None})
             atomic_write_bytes(target, buffer.getvalue())
-        self.images.append(
-            {"file": name, "caption": caption or self._step_title, "step": self._step}
-        )
+        image: dict[str, Any] = {
+            "file": name,
+            "caption": caption or self._step_title,
+            "step": self._step,
+        }
+        if not isinstance(fig, (str, Path)):
+            image.update(_interactive_view(fig, target))
+        self.images.append(image)
         self._record_file(name)
         self._emit(f"  [image] {target}")
         return target
@@ -500,6 +505,15 @@ class LessonRun:
     error: str = ""
 
 
+def _interactive_view(fig: Any, png: Path) -> dict[str, str]:
+    """``{"interactive": "name.html"}`` for a 3D arm picture when plotly is
+    installed (an offline page beside the PNG; see sandbox.interactive)."""
+    from sandbox.interactive import lesson_page
+
+    page = lesson_page(fig, png)
+    return {"interactive": page} if page else {}
+
+
 def _read_summary(folder: Path) -> dict[str, Any] | None:
     try:
         return json.loads((folder / SUMMARY_FILE).read_text(encoding="utf-8"))
@@ -636,10 +650,18 @@ def write_index(
         for image in summary["images"]:
             rel = f"{info.slug}/{image['file']}"
             md += ["", f"![{image['caption']}]({rel})", f"*{image['caption']}*"]
+            view = ""
+            if image.get("interactive"):
+                page = html.escape(f"{info.slug}/{image['interactive']}")
+                md[-1] += (
+                    f" ([interactive 3D view]({info.slug}/{image['interactive']}))"
+                )
+                view = f' (<a href="{page}">interactive 3D view</a>)'
             body.append(
                 f'<figure><img src="{html.escape(rel)}" '
                 f'alt="{html.escape(image["caption"])}">'
-                f"<figcaption>{html.escape(image['caption'])}</figcaption></figure>"
+                f"<figcaption>{html.escape(image['caption'])}{view}</figcaption>"
+                "</figure>"
             )
         md += ["", "Claims checked:", ""]
         claim_items = []
