@@ -108,10 +108,7 @@ def run(args: argparse.Namespace) -> int:
         if out is not None:
             print(plot.ik_solutions(shown, T, solutions, path=out))
         if args.html is not None and len(solutions):
-            labels = [
-                f"{k + 1}: {name}"
-                for k, name in enumerate(plot.branch_labels(robot, solutions))
-            ]
+            labels = plot.branch_labels(robot, solutions)
             _page(shown, solutions, args.html, labels, "IK solutions of one target")
         if len(solutions) == 0:
             print(

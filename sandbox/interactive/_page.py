@@ -13,7 +13,6 @@ raise :class:`~sandbox.errors.MissingExtra` naming the extra to install.
 
 from __future__ import annotations
 
-import importlib.util
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -49,7 +48,11 @@ CONFIG = {"displaylogo": False, "responsive": True}
 
 def plotly_available() -> bool:
     """True when plotly (the ``interactive`` extra) can be imported."""
-    return importlib.util.find_spec("plotly") is not None
+    try:
+        import plotly  # noqa: F401
+    except ImportError:
+        return False
+    return True
 
 
 def require_plotly(what: str = "an interactive page") -> ModuleType:

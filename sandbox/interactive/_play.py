@@ -8,6 +8,7 @@ rendered with TinyRenderer, so a GIF needs no display).
 from __future__ import annotations
 
 import io
+import math
 import os
 import time
 from pathlib import Path
@@ -22,8 +23,11 @@ from sandbox.dh import DHRobot
 from sandbox.errors import ShapeError
 
 #: GIF frame rate [1/s] and the most frames one GIF holds.
-VIDEO_FPS = 15
+VIDEO_FPS = 10
 VIDEO_MAX_FRAMES = 150
+
+#: A GIF's frame delay is counted in hundredths of a second [ms].
+GIF_TICK_MS = 10
 
 #: Segments of the tool path drawn in the GUI (debug lines cost a round trip).
 PATH_SEGMENTS = 60
@@ -112,7 +116,13 @@ def video(
 
     t, q = _checked(robot, t, q)
     duration = float(t[-1] - t[0])
-    count = int(min(max(2, round(duration * fps) + 1), VIDEO_MAX_FRAMES))
+    # GIF delays are whole centiseconds: pick one, then the frames that fit.
+    ms = max(GIF_TICK_MS, GIF_TICK_MS * round(1000.0 / fps / GIF_TICK_MS))
+    ms = max(
+        ms,
+        GIF_TICK_MS * math.ceil(1000 * duration / (VIDEO_MAX_FRAMES - 1) / GIF_TICK_MS),
+    )
+    count = max(2, int(round(1000 * duration / ms)) + 1)
     times = np.linspace(t[0], t[-1], count)
     picks = np.minimum(np.searchsorted(t, times), len(t) - 1)
     with BulletArm(robot) as arm:
@@ -135,10 +145,9 @@ def video(
             )  # fmt: skip
             pixels = np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)
             images.append(Image.fromarray(pixels[..., :3]).quantize(colors=64))
-    ms = 1000.0 * duration / max(count - 1, 1)
     buffer = io.BytesIO()
     images[0].save(
         buffer, format="GIF", save_all=True, append_images=images[1:],
-        duration=max(int(round(ms)), 20), loop=0, optimize=True,
+        duration=ms, loop=0, optimize=True,
     )  # fmt: skip
     return atomic_write_bytes(path, buffer.getvalue())
