@@ -286,6 +286,20 @@ CLI_CASES: list[CliCase] = [
         r"unreachable",
     ),
     _c("plot-png-robot", "plot {png} 0 -o {out}/arm.png", 2, r"robot\.png"),
+    _c("plot-html-not-html", "plot ur5 0 0 0 0 0 0 --html {out}/a.htm", 2, r"\.html"),
+    _c(
+        "plot-html-both",
+        "plot ur5 0 0 0 0 0 0 --frames both --html {out}/a.html",
+        2,
+        r"one convention",
+    ),  # fmt: skip
+    # -- teach (refused before any window opens, so no display is needed) ---------
+    _c("teach-count", "teach ur5 0 0", 2, r"6 joints, got 2"),
+    _c("teach-frames-zero", "teach ur5 --frames 0", 2, r"--frames must be a positive"),
+    _c("teach-shot-not-png", "teach ur5 --screenshot {out}/a.jpg", 2, r"\.png"),
+    _c("teach-rpy-alone", "teach ur5 --rpy 0 0 0", 2, r"--target"),
+    _c("teach-outside-limits", "teach panda 0 0 0 0 0 0 0", 2, r"joint limits"),
+    _c("teach-robot-missing", "teach nosuch", 2, r"nosuch"),
     # -- traj ----------------------------------------------------------------------
     _c(
         "traj-missing-csv",
@@ -328,6 +342,13 @@ CLI_CASES: list[CliCase] = [
     _c("traj-outside-limits", "traj panda {wp_panda_outside}", 2, r"limit"),
     _c("traj-wrong-robot", "traj panda {wp_good}", 2, r"header"),
     _c("traj-no-limits", "traj ur5 {wp_good}", 2, r"vmax|limit"),
+    _c(
+        "traj-video-not-gif",
+        "traj ur5 {wp_good} --vmax 1 --video {out}/v.mp4",
+        2,
+        r"\.gif",
+    ),  # fmt: skip
+    _c("traj-shot-without-gui", "traj ur5 {wp_good} --vmax 1 --frames 3", 2, r"--gui"),
     _c("traj-vmax-zero", "traj ur5 {wp_good} --vmax 0 --amax 2", 2, r"vmax"),
     _c("traj-vmax-negative", "traj ur5 {wp_good} --vmax -1 --amax 2", 2, r"vmax"),
     _c("traj-vmax-nan", "traj ur5 {wp_good} --vmax nan --amax 2", 2, r"vmax"),
