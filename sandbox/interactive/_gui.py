@@ -147,8 +147,8 @@ class GuiArm(BulletArm):
         right, up = np.array(camera[6]), np.array(camera[7])
         right, up = right / np.linalg.norm(right), up / np.linalg.norm(up)
         # Text lines start at the upper left of the view, one below the other.
-        self._text_origin = target - 0.4 * distance * right + 0.36 * distance * up
-        self._text_step = -0.035 * distance * up
+        self._text_origin = target - 0.52 * distance * right + 0.36 * distance * up
+        self._text_step = -0.045 * distance * up
 
     def draw_triad(self, key: int, T: npt.ArrayLike, length: float) -> None:
         """Draw (or move) the x/y/z axes of pose ``T`` as three debug lines."""

@@ -178,7 +178,7 @@ class TeachSession:
         xyz, rpy = xyz_rpy_from_pose(self.robot.fkine(q))
         return (
             f"tool xyz = [{', '.join(f'{v:.4f}' for v in xyz)}] m   rpy = ["
-            + ", ".join(f"{v:.1f}" for v in deg_from_rad(rpy))
+            + ", ".join(f"{round(v, 1) + 0.0:.1f}" for v in deg_from_rad(rpy))
             + "] deg"
         )
 
@@ -193,8 +193,10 @@ class TeachSession:
         self.arm.draw_frames(frames)
         unit = "deg" if self.deg else "rad"
         shown = ", ".join(f"{v:.3f}" for v in self._shown(q))
-        self.arm.text("pose", self.pose_text(q), 0)
-        self.arm.text("q", f"q = [{shown}] ({unit}; prismatic m)", 1)
+        xyz_text, rpy_text = self.pose_text(q).split("   ")
+        self.arm.text("xyz", xyz_text, 0)
+        self.arm.text("rpy", f"     {rpy_text}", 1)
+        self.arm.text("q", f"q = [{shown}] {unit}", 2)
         return q
 
     # -- keys and buttons -----------------------------------------------------------
@@ -224,7 +226,7 @@ class TeachSession:
         self.set_sliders(q)
         err = float(np.max(np.abs(self.robot.fkine(q) - self.target)))
         label = f"IK solution {self.choice + 1}/{k}"
-        self.arm.text("ik", f"{label} (press n for the next)", 2, rgb=(0.7, 0.3, 0))
+        self.arm.text("ik", f"{label} (press n for the next)", 3, rgb=(0.7, 0.3, 0))
         return f"{label}: {self.fk_line(q)}   (max |T - target| = {err:.1e})"
 
     def handle_input(self) -> None:
