@@ -22,7 +22,6 @@ from sandbox.interactive._page import (
     PLOTLY_JS,
     plotly_available,
     require_plotly,
-    write_plotly_js,
 )
 
 
@@ -177,10 +176,11 @@ def lesson_page(fig: Any, png: str | os.PathLike[str]) -> str | None:
     """The interactive view beside a lesson's 3D arm picture, if possible.
 
     Writes ``<png stem>.html`` next to ``png``, loading the one shared
-    ``plotly.min.js`` of the folder above (the ``sandbox lesson all`` output
-    folder, which the index lives in), and returns the page's file name.
-    Returns None, writing nothing, when plotly is not installed or the figure
-    shows no arm (no skeleton line).
+    ``plotly.min.js`` of the folder above (the ``sandbox lesson`` output
+    folder, where the index writer puts it with :func:`write_plotly_js`;
+    nothing is written outside the lesson's own folder here), and returns
+    the page's file name.  Returns None, writing nothing, when plotly is not
+    installed or the figure shows no arm (no skeleton line).
     """
     if not plotly_available() or not any(
         (line.get_gid() or "").endswith(":skeleton")
@@ -189,6 +189,5 @@ def lesson_page(fig: Any, png: str | os.PathLike[str]) -> str | None:
     ):
         return None
     png = Path(png)
-    write_plotly_js(png.parent.parent)
     page = figure_page(fig, png.with_suffix(".html"), plotly_js=f"../{PLOTLY_JS}")
     return None if page is None else page.name

@@ -687,6 +687,10 @@ def write_index(
         + "\n".join(body)
         + "\n</body></html>\n"
     )
+    if "interactive 3D view" in page:  # the views beside the PNGs share one
+        from sandbox.interactive import write_plotly_js
+
+        write_plotly_js(out_root)
     md_path = atomic_write_text(out_root / "index.md", "\n".join(md) + "\n")
     html_path = atomic_write_text(out_root / "index.html", page)
     return md_path, html_path

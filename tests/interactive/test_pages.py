@@ -11,7 +11,7 @@ import pytest
 import sandbox
 import sandbox.plot
 from sandbox.cli import main
-from sandbox.lesson import Narrator
+from sandbox.lesson import LessonInfo, Narrator, write_index
 from tests.interactive._pages import external, figure_of, loaded_urls
 
 #: [m] pages round coordinates to 10 um (sandbox/interactive/_page.py).
@@ -107,6 +107,11 @@ def test_lesson_index_links_an_interactive_view(tmp_path):
     frames, curves = nr.images
     assert frames["interactive"] == "frames.html" and "interactive" not in curves
     assert (tmp_path / "l99_demo" / "frames.png").is_file()  # the PNG stays
+    assert not (tmp_path / "plotly.min.js").exists()  # the index writes it
+    nr.finish()
+    info = LessonInfo(99, "l99_demo", "lessons.l99_demo", "Demo", (), "")
+    _, index = write_index(tmp_path, [info])
+    assert 'href="l99_demo/frames.html">interactive 3D view</a>' in index.read_text()
     assert (tmp_path / "plotly.min.js").stat().st_size > 3_000_000
     fig = figure_of(tmp_path / "l99_demo" / "frames.html")
     assert len(fig["layout"]["sliders"][0]["steps"]) == 2  # SDH, MDH panels
