@@ -7,8 +7,10 @@ window is drawn by Mesa's software OpenGL (llvmpipe), so no GPU is needed.
 from __future__ import annotations
 
 import json
+import shutil
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -116,6 +118,60 @@ def test_a_slider_moves_the_arm(xvfb):
     assert moved > 0.1, f"the tool moved only {moved} m"
 
 
+_DRAG_SCRIPT = """
+import json, sys
+import numpy as np
+import sandbox
+from sandbox.bullet import pb
+from sandbox.interactive import TeachSession
+
+robot = sandbox.load_robot("ur5")
+with TeachSession(robot, np.zeros(6), out=sys.stderr) as s:
+    s.run(frames=3)
+    print("READY", flush=True)
+    sys.stdin.readline()
+    s.run(frames=5)
+    arm = s.arm
+    st = pb.getLinkState(arm.body, arm.ee_index, computeForwardKinematics=True,
+                         physicsClientId=arm.client)
+    print(json.dumps({"q": s.read_q().tolist(), "pos": list(st[0])}), flush=True)
+"""
+
+#: Where PyBullet 3.2.7 puts the q1 slider in a 1024x768 window at (0, 0):
+#: its track runs from about x = 790 to 990 at y = 105 [pixels].
+Q1_SLIDER = ((890, 105), (960, 105))
+
+
+@pytest.mark.slow
+def test_dragging_a_slider_with_xdotool_moves_the_arm(xvfb):
+    """A real mouse drag on the q1 slider: q1 grows, the arm follows."""
+    if shutil.which("xdotool") is None:
+        pytest.skip("xdotool is not installed (apt-get install xdotool; .ci/run does)")
+    with subprocess.Popen(
+        [sys.executable, "-c", _DRAG_SCRIPT], stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, cwd=ROOT,
+        env=xvfb,
+    ) as child:  # fmt: skip
+        assert child.stdout is not None and child.stdin is not None
+        assert child.stdout.readline().strip() == "READY"
+        (x0, y0), (x1, y1) = Q1_SLIDER
+        for argv in (["mousemove", str(x0), str(y0)], ["mousedown", "1"],
+                     ["mousemove", str((x0 + x1) // 2), str(y1)],
+                     ["mousemove", str(x1), str(y1)], ["mouseup", "1"]):  # fmt: skip
+            subprocess.run(["xdotool", *argv], env=xvfb, check=True, timeout=30)
+            time.sleep(0.3)
+        child.stdin.write("go\n")
+        child.stdin.flush()
+        got = json.loads(child.stdout.readline())
+        child.wait(timeout=120)
+    q = np.array(got["q"])
+    assert q[0] > 1.0 and np.all(q[1:] == 0.0), f"after the drag q = {q}"
+    robot = sandbox.load_robot("ur5")
+    np.testing.assert_allclose(
+        got["pos"], robot.fkine(q)[:3, 3], rtol=0, atol=FK_ATOL_M, err_msg=f"q={q}"
+    )
+
+
 def test_no_display_exits_2_with_one_line():
     env = sandbox_env()
     env.pop("DISPLAY", None)
@@ -161,3 +217,19 @@ def test_importing_the_sandbox_opens_no_gui_and_no_plotly():
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == "[] 0"
+
+
+@pytest.mark.slow
+def test_traj_gui_plays_and_saves_the_window(xvfb, tmp_path):
+    wp = tmp_path / "wp.csv"
+    wp.write_text("q1,q2,q3,q4,q5,q6\n0,-1,1,0,1,0\n1,-1.5,1.5,0,1,0\n")
+    png = tmp_path / "play.png"
+    proc = run_sandbox(
+        ["traj", "ur5", str(wp), "--vmax", "1", "--amax", "2", "--gui",
+         "--screenshot", str(png), "--frames", "20"],
+        xvfb,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == ""
+    pixels = np.asarray(Image.open(png).convert("RGB"))
+    assert _orange(pixels).sum() >= MIN_ARM_PIXELS
