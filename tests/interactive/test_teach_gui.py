@@ -71,7 +71,8 @@ from sandbox.bullet import pb
 from sandbox.interactive import TeachSession
 
 robot = sandbox.load_robot("ur5")
-with TeachSession(robot, np.zeros(6), out=sys.stderr) as s:
+target = np.array(json.loads(sys.argv[2]))
+with TeachSession(robot, np.zeros(6), target=target, out=sys.stderr) as s:
     s.run(frames=3)
     arm = s.arm
     def link_state():
@@ -83,15 +84,23 @@ with TeachSession(robot, np.zeros(6), out=sys.stderr) as s:
     s.run(frames=3)
     q = s.read_q().tolist()
     after = link_state()
-print(json.dumps({"before": before, "after": after, "q": q}))
+    branches = []
+    for _ in range(len(s.solutions)):  # what the n key does
+        s.next_solution()
+        s.run(frames=1)
+        branches.append({"q": s.read_q().tolist(), "pos": link_state()[0]})
+print(json.dumps({"before": before, "after": after, "q": q, "branches": branches}))
 """
 
 
 def test_a_slider_moves_the_arm(xvfb):
-    """Sliders set programmatically; the arm follows (FK vs the GUI's links)."""
+    """Sliders set programmatically, and by the IK key; the arm follows (FK
+    of the read-back values vs the GUI's link state)."""
     robot = sandbox.load_robot("ur5")
+    target = robot.fkine([0.7, -1.5, -2.0, -1.2, 1.6, -0.9])
     proc = subprocess.run(
-        [sys.executable, "-c", _SLIDER_SCRIPT, json.dumps(Q_SHOWN)],
+        [sys.executable, "-c", _SLIDER_SCRIPT, json.dumps(Q_SHOWN),
+         json.dumps(target.tolist())],
         capture_output=True, text=True, timeout=240, cwd=ROOT, env=xvfb, check=False,
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr
@@ -116,6 +125,16 @@ def test_a_slider_moves_the_arm(xvfb):
         ), f"{name}: {quat_xyzw} vs {want}"
     moved = np.linalg.norm(np.subtract(got["after"][0], got["before"][0]))
     assert moved > 0.1, f"the tool moved only {moved} m"
+    # n cycles through every closed-form branch; each reaches the target.
+    want = sandbox.ik.analytic(robot, target)
+    assert len(got["branches"]) == len(want) == 8
+    for k, branch in enumerate(got["branches"]):
+        np.testing.assert_allclose(
+            branch["q"], want[k], rtol=0, atol=BULLET_F32_ATOL_RAD, err_msg=f"{k}"
+        )
+        np.testing.assert_allclose(
+            branch["pos"], robot.fkine(branch["q"])[:3, 3], rtol=0, atol=FK_ATOL_M
+        )
 
 
 _DRAG_SCRIPT = """
