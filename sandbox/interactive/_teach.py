@@ -43,15 +43,21 @@ def ik_solutions(
 
     The closed form (:func:`sandbox.ik.analytic`) where the arm has one;
     otherwise numeric IK (:func:`sandbox.ik.numeric`) from ``q_start`` and
-    from :data:`NUMERIC_STARTS` seeded starts, duplicates dropped.
+    from :data:`NUMERIC_STARTS` seeded starts spread over the limits,
+    duplicates dropped.
     """
     from sandbox import ik
 
     try:
         found = np.asarray(ik.analytic(robot, T), dtype=np.float64)
     except NoClosedForm:
-        results = [ik.numeric(robot, T, q0=q_start, rng=0)]
-        results += [ik.numeric(robot, T, rng=seed) for seed in range(NUMERIC_STARTS)]
+        # Seeded starts spread over the limits: a redundant arm (7 joints)
+        # reaches one pose along a whole family of configurations.
+        rng = np.random.default_rng(0)
+        starts = rng.uniform(
+            robot.qlim[:, 0], robot.qlim[:, 1], (NUMERIC_STARTS, robot.n)
+        )
+        results = [ik.numeric(robot, T, q0=q0, rng=0) for q0 in (q_start, *starts)]
         found = np.array([r.q for r in results if r.success]).reshape(-1, robot.n)
     lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
     found = found[np.all((found >= lo) & (found <= hi), axis=1)]

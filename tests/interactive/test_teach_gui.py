@@ -203,6 +203,16 @@ def test_no_display_exits_2_with_one_line():
     assert "xvfb-run" in lines[0] and "sandbox plot" in lines[0]
 
 
+def test_a_display_that_is_not_there_exits_2_with_one_line():
+    """DISPLAY names no X server: the child probe fails, this process lives."""
+    proc = run_sandbox(["teach", "ur5"], sandbox_env(DISPLAY=":987"), timeout=120)
+    assert proc.returncode == 2 and proc.stdout == ""
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert "cannot open a window on DISPLAY=':987'" in lines[0]
+    assert "xvfb-run" in lines[0]
+
+
 @pytest.mark.parametrize(
     ("argv", "match"),
     [
