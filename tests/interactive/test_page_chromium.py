@@ -60,8 +60,8 @@ def render(page: Path, out: Path) -> tuple[np.ndarray, list[str], list[str]]:
     """Screenshot, console lines, and the http(s) URLs the page requested."""
     shot, netlog = out / "shot.png", out / "net.json"
     proc = subprocess.run(
-        [_chromium(), *_FLAGS, f"--log-net-log={netlog}", f"--screenshot={shot}",
-         page.as_uri()],
+        [_chromium(), *_FLAGS, f"--user-data-dir={out / 'profile'}",
+         f"--log-net-log={netlog}", f"--screenshot={shot}", page.as_uri()],
         capture_output=True, text=True, timeout=240, check=False,
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr[-2000:]
