@@ -23,6 +23,8 @@ __all__ = [
     "UnitError",
     "UnitWarning",
     "UrdfError",
+    "NoDisplay",
+    "MissingExtra",
 ]
 
 
@@ -79,3 +81,11 @@ class UnitWarning(SandboxError, UserWarning):
 
 class UrdfError(SandboxError, ValueError):
     """A URDF cannot be read as a serial chain: names file, joint or link."""
+
+
+class NoDisplay(SandboxError, RuntimeError):
+    """PyBullet's GUI cannot open a window (no X display to connect to)."""
+
+
+class MissingExtra(SandboxError, ImportError):
+    """An optional extra (``pip install "dh-sandbox[extra]"``) is not installed."""

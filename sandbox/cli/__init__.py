@@ -31,6 +31,7 @@ COMMANDS = (
     "urdf",
     "compare",
     "plot",
+    "teach",
     "traj",
     "lesson",
     "grade",

@@ -269,10 +269,18 @@ def write_index(
         for image in summary["images"]:
             rel = f"{info.slug}/{image['file']}"
             md += ["", f"![{image['caption']}]({rel})", f"*{image['caption']}*"]
+            view = ""
+            if image.get("interactive"):
+                page = html.escape(f"{info.slug}/{image['interactive']}")
+                md[-1] += (
+                    f" ([interactive 3D view]({info.slug}/{image['interactive']}))"
+                )
+                view = f' (<a href="{page}">interactive 3D view</a>)'
             body.append(
                 f'<figure><img src="{html.escape(rel)}" '
                 f'alt="{html.escape(image["caption"])}">'
-                f"<figcaption>{html.escape(image['caption'])}</figcaption></figure>"
+                f"<figcaption>{html.escape(image['caption'])}{view}</figcaption>"
+                "</figure>"
             )
         md += ["", "Claims checked:", ""]
         claim_items = []
@@ -298,6 +306,10 @@ def write_index(
         + "\n".join(body)
         + "\n</body></html>\n"
     )
+    if "interactive 3D view" in page:  # the views beside the PNGs share one
+        from sandbox.interactive import write_plotly_js
+
+        write_plotly_js(out_root)
     md_path = atomic_write_text(out_root / "index.md", "\n".join(md) + "\n")
     html_path = atomic_write_text(out_root / "index.html", page)
     return md_path, html_path
