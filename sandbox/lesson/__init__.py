@@ -5,8 +5,9 @@ take a :class:`Narrator` (private module ``_narrator``): the sandbox does the
 maths, the lesson explains it through the narrator, and every claim is
 checked.  The runner (``_runner``) finds the lesson modules (``lessons.lNN_*``,
 in number order, without importing them), runs one or all through their own
-``main``, prints a summary table and writes ``index.md`` and ``index.html``.
-``_docstring`` reads a lesson's title, goals and MATLAB habit.
+``main`` and prints a summary table; ``_handout`` writes ``index.md`` and
+``index.html`` (the handout).  ``_docstring`` reads a lesson's title, goals
+and MATLAB habit.
 
 This package and ``sandbox.cli`` are the only places in ``sandbox`` that print.
 """
@@ -14,6 +15,7 @@ This package and ``sandbox.cli`` are the only places in ``sandbox`` that print.
 from __future__ import annotations
 
 from sandbox.lesson._docstring import parse_docstring
+from sandbox.lesson._handout import write_index
 from sandbox.lesson._narrator import (
     DEFAULT_SEED,
     Narrator,
@@ -27,9 +29,9 @@ from sandbox.lesson._runner import (
     LessonInfo,
     LessonRun,
     discover,
+    iter_lessons,
     run_lessons,
     select,
-    write_index,
 )
 from sandbox.lesson._runner import format_table as format_table
 
@@ -41,6 +43,7 @@ __all__ = [
     "discover",
     "select",
     "run_lessons",
+    "iter_lessons",
     "write_index",
     "parse_docstring",
 ]

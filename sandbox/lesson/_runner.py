@@ -5,32 +5,29 @@ finds the lesson modules (``lessons.lNN_*``, in number order) without
 importing them or their package: the package is located with
 :func:`importlib.util.find_spec` and each lesson's docstring is read from its
 source with :mod:`ast`.  It runs one or all through their own ``main``,
-prints a progress line and a summary table, and writes ``index.md`` and a
-static ``index.html`` (images inline, relative paths) into the output folder.
+prints a progress line and a summary table; ``_handout`` writes the index.
 """
 
 from __future__ import annotations
 
 import ast
-import html
 import importlib
 import importlib.util
-import json
 import pkgutil
 import re
 import sys
 import time
 import traceback
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TextIO
 
 from sandbox._checks import check_out_dir
-from sandbox._io import atomic_write_text
 from sandbox.errors import SandboxError
 from sandbox.lesson._docstring import parse_docstring
-from sandbox.lesson._narrator import DEFAULT_SEED, SUMMARY_FILE, TRANSCRIPT_FILE
+from sandbox.lesson._handout import read_summary
+from sandbox.lesson._narrator import DEFAULT_SEED, SUMMARY_FILE
 
 #: The package the lessons are modules of (``python -m lessons.l01_units``).
 LESSONS_PACKAGE = "lessons"
@@ -133,13 +130,6 @@ class LessonRun:
     error: str = ""
 
 
-def _read_summary(folder: Path) -> dict[str, Any] | None:
-    try:
-        return json.loads((folder / SUMMARY_FILE).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
-
-
 def run_lessons(
     lessons: Sequence[LessonInfo],
     out_root: str | Path,
@@ -152,11 +142,32 @@ def run_lessons(
     """Run lessons in order through their ``main``, each into ``out_root/<slug>``.
 
     A lesson that raises is reported (traceback on stderr) and counted as
-    failed; the others still run.
+    failed; the others still run.  :func:`iter_lessons` yields each run as
+    it finishes (so an interrupted run still knows what finished).
+    """
+    return list(
+        iter_lessons(
+            lessons, out_root, seed=seed, quiet=quiet, quick=quick, stream=stream
+        )
+    )
+
+
+def iter_lessons(
+    lessons: Sequence[LessonInfo],
+    out_root: str | Path,
+    *,
+    seed: int = DEFAULT_SEED,
+    quiet: bool = False,
+    quick: bool = False,
+    stream: TextIO | None = None,
+) -> Iterator[LessonRun]:
+    """:func:`run_lessons`, one :class:`LessonRun` at a time as each finishes.
+
+    ``KeyboardInterrupt`` is not caught: the caller sees it after the runs
+    already yielded.
     """
     out_root = check_out_dir(out_root)
     stream = stream or sys.stdout
-    runs = []
     for k, info in enumerate(lessons, start=1):
         stream.write(
             f"[{k}/{len(lessons)}] lesson {info.number}: {info.title} ({info.slug})\n"
@@ -174,19 +185,16 @@ def run_lessons(
             traceback.print_exc(file=sys.stderr)
             code, error = 1, f"{type(exc).__name__}: {exc}"
         seconds = time.perf_counter() - t0
-        summary = _read_summary(folder) or {}
-        runs.append(
-            LessonRun(
-                info=info,
-                exit_code=code if summary or code else 1,
-                checks_passed=int(summary.get("checks_passed", 0)),
-                checks_total=int(summary.get("checks_total", 0)),
-                images=len(summary.get("images", [])),
-                seconds=seconds,
-                error=error or ("" if summary else "no summary written"),
-            )
+        summary = read_summary(folder) or {}
+        yield LessonRun(
+            info=info,
+            exit_code=code if summary or code else 1,
+            checks_passed=int(summary.get("checks_passed", 0)),
+            checks_total=int(summary.get("checks_total", 0)),
+            images=len(summary.get("images", [])),
+            seconds=seconds,
+            error=error or ("" if summary else "no summary written"),
         )
-    return runs
 
 
 def format_table(runs: Sequence[LessonRun]) -> str:
@@ -208,108 +216,3 @@ def format_table(runs: Sequence[LessonRun]) -> str:
         + ("ok" if failed == 0 else f"{failed} lesson(s) failed")
     )
     return "\n".join(rows)
-
-
-# -- the index --------------------------------------------------------------------
-_LITERAL_RE = re.compile(r"``(.+?)``")
-
-
-def _md(text: str) -> str:
-    """Docstring text for Markdown: RST ``literals`` become `code`."""
-    return _LITERAL_RE.sub(r"`\1`", text)
-
-
-def _html(text: str) -> str:
-    """Docstring text for HTML: escaped, RST ``literals`` become <code>."""
-    return _LITERAL_RE.sub(r"<code>\1</code>", html.escape(text))
-
-
-def write_index(
-    out_root: str | Path, lessons: Sequence[LessonInfo]
-) -> tuple[Path, Path]:
-    """Write ``index.md`` and ``index.html`` for every lesson that has run there.
-
-    Lessons are listed in order with their goals, the MATLAB habit, the checks
-    and the images (inline in the HTML, relative paths), read back from each
-    lesson's ``summary.json``; a lesson not run yet is listed as such.
-    """
-    out_root = check_out_dir(out_root)
-    md = ["# dh-sandbox lessons", ""]
-    md.append("Run them all with `sandbox lesson all --out DIR`; one with ")
-    md.append("`sandbox lesson N`. Every number below was computed during the run.")
-    body = []
-    for info in lessons:
-        summary = _read_summary(out_root / info.slug)
-        heading = f"Lesson {info.number}: {info.title}"
-        md += ["", f"## {heading}", ""]
-        body.append(f'<section id="{info.slug}"><h2>{html.escape(heading)}</h2>')
-        if info.goals:
-            md += [f"- {_md(g)}" for g in info.goals] + [""]
-            items = "".join(f"<li>{_html(g)}</li>" for g in info.goals)
-            body.append(f"<p>Learning goals:</p><ul>{items}</ul>")
-        if info.habit:
-            md += [f"*MATLAB habit unlearned:* {_md(info.habit)}", ""]
-            body.append(f"<p><em>MATLAB habit unlearned:</em> {_html(info.habit)}</p>")
-        command = f"sandbox lesson {info.number}"
-        if summary is None:
-            md.append(f"Not run yet: `{command}`.")
-            body.append(f"<p>Not run yet: <code>{command}</code>.</p></section>")
-            continue
-        verdict = (
-            f"{summary['checks_passed']}/{summary['checks_total']} checks passed, "
-            f"{len(summary['images'])} image(s), {summary['seconds']:.1f} s, "
-            f"seed {summary['seed']}{' (quick)' if summary.get('quick') else ''}"
-        )
-        transcript = f"{info.slug}/{TRANSCRIPT_FILE}"
-        md.append(f"{verdict}. Narrative: [{TRANSCRIPT_FILE}]({transcript}).")
-        body.append(
-            f"<p>{html.escape(verdict)}. Narrative: "
-            f'<a href="{html.escape(transcript)}">{TRANSCRIPT_FILE}</a>.</p>'
-        )
-        for image in summary["images"]:
-            rel = f"{info.slug}/{image['file']}"
-            md += ["", f"![{image['caption']}]({rel})", f"*{image['caption']}*"]
-            view = ""
-            if image.get("interactive"):
-                page = html.escape(f"{info.slug}/{image['interactive']}")
-                md[-1] += (
-                    f" ([interactive 3D view]({info.slug}/{image['interactive']}))"
-                )
-                view = f' (<a href="{page}">interactive 3D view</a>)'
-            body.append(
-                f'<figure><img src="{html.escape(rel)}" '
-                f'alt="{html.escape(image["caption"])}">'
-                f"<figcaption>{html.escape(image['caption'])}{view}</figcaption>"
-                "</figure>"
-            )
-        md += ["", "Claims checked:", ""]
-        claim_items = []
-        for c in summary["checks"]:
-            mark = "pass" if c["passed"] else "FAIL"
-            md.append(f"- [{mark}] {c['claim']}")
-            claim_items.append(
-                f'<li class="{mark.lower()}">[{mark}] {html.escape(c["claim"])}</li>'
-            )
-        body.append(
-            "<details><summary>Claims checked</summary><ul>" + "".join(claim_items)
-        )
-        body.append("</ul></details></section>")
-    page = (
-        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-        "<title>dh-sandbox lessons</title><style>"
-        "body{font-family:sans-serif;max-width:60em;margin:auto;padding:1em}"
-        "img{max-width:100%;border:1px solid #ccc}figure{margin:1em 0}"
-        "figcaption{font-style:italic}.fail{color:#b00}"
-        "</style></head><body><h1>dh-sandbox lessons</h1>"
-        "<p>Run them all with <code>sandbox lesson all --out DIR</code>. Every "
-        "number was computed during the run.</p>\n"
-        + "\n".join(body)
-        + "\n</body></html>\n"
-    )
-    if "interactive 3D view" in page:  # the views beside the PNGs share one
-        from sandbox.interactive import write_plotly_js
-
-        write_plotly_js(out_root)
-    md_path = atomic_write_text(out_root / "index.md", "\n".join(md) + "\n")
-    html_path = atomic_write_text(out_root / "index.html", page)
-    return md_path, html_path

@@ -183,8 +183,8 @@ def test_cli_lesson_runs_and_writes_the_index(tmp_path: Path, capsys) -> None:
         assert (out / "l01_units" / image["file"]).is_file()
     md = (out / "index.md").read_text()
     assert "## Lesson 1: Radians everywhere" in md
-    if len(lesson.discover()) > 1:
-        assert "Not run yet" in md  # the others are listed, not hidden
+    # the handout of the lessons asked for: no stubs for the others
+    assert "Not run yet" not in md and "## Lesson 2" not in md
 
 
 def test_cli_lesson_bad_input_exits_2(tmp_path: Path, capsys) -> None:
