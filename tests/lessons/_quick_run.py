@@ -1,7 +1,9 @@
 """Run one lesson in quick mode in a fresh interpreter (shared by the lesson tests).
 
 A fresh interpreter with ``-W error``: a lesson that warns, imports
-``matplotlib.pyplot`` or crashes is seen as it would be by a student.
+``matplotlib.pyplot`` or crashes is seen as it would be by a student.  The
+same interpreter records the text layout of every figure saved (``_layout``:
+overlapping or clipped labels).
 """
 
 from __future__ import annotations
@@ -14,9 +16,15 @@ from typing import Any
 
 _RUNNER = """
 import json, sys, importlib
-module = importlib.import_module(sys.argv[1])
-code = module.main(["--out", sys.argv[2], "--quick", "--quiet", "--seed", "3"])
-print(json.dumps({"code": code, "pyplot": "matplotlib.pyplot" in sys.modules}))
+sys.path.insert(0, sys.argv[3])
+import _layout
+with _layout.recording() as saves:
+    _layout.name_lesson_images(saves)
+    module = importlib.import_module(sys.argv[1])
+    code = module.main(["--out", sys.argv[2], "--quick", "--quiet", "--seed", "3"])
+layout = [[name or "(unnamed)", found] for name, found in saves if found]
+print(json.dumps({"code": code, "pyplot": "matplotlib.pyplot" in sys.modules,
+                  "layout": layout, "figures": len(saves)}))
 """
 
 
@@ -25,11 +33,22 @@ def run_quick(module: str, out: Path, timeout: float) -> dict[str, Any]:
 
     Returns a dict with ``proc`` (the CompletedProcess), ``code`` (what
     ``main`` returned), ``pyplot`` (whether pyplot got imported),
-    ``summary`` (its summary.json), ``out`` and ``noise`` (stderr lines;
-    PyBullet's build-time banner counts: the sandbox imports it silenced).
+    ``summary`` (its summary.json), ``out``, ``noise`` (stderr lines;
+    PyBullet's build-time banner counts: the sandbox imports it silenced),
+    ``layout`` (``[image, problems]`` per figure with overlapping or clipped
+    text, see ``_layout``) and ``figures`` (how many were saved).
     """
     proc = subprocess.run(
-        [sys.executable, "-W", "error", "-c", _RUNNER, module, str(out)],
+        [
+            sys.executable,
+            "-W",
+            "error",
+            "-c",
+            _RUNNER,
+            module,
+            str(out),
+            str(Path(__file__).parent),
+        ],  # fmt: skip
         capture_output=True,
         text=True,
         timeout=timeout,
@@ -41,6 +60,8 @@ def run_quick(module: str, out: Path, timeout: float) -> dict[str, Any]:
         "proc": proc,
         "code": result["code"],
         "pyplot": result["pyplot"],
+        "layout": result["layout"],
+        "figures": result["figures"],
         "summary": json.loads((out / "summary.json").read_text()),
         "out": out,
         "noise": proc.stderr.splitlines(),
@@ -77,3 +98,11 @@ def assert_real_pngs(run: dict[str, Any], expected: set[str] | None = None) -> N
     for name in files:
         data = (run["out"] / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name
+
+
+def assert_no_text_overlaps(run: dict[str, Any]) -> None:
+    """No figure has two texts overlapping by more than ``_layout.OVERLAP_PX``
+    in x and y, or a text beyond the canvas (see ``_layout``)."""
+    assert run["figures"] >= 1, "no figure was saved"
+    report = "\n".join(f"{name}: " + "; ".join(found) for name, found in run["layout"])
+    assert not run["layout"], "text overlaps or is clipped:\n" + report

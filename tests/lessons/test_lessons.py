@@ -2,11 +2,15 @@
 
 Each lesson runs in a fresh interpreter with ``-W error``, so a lesson that
 warns, imports ``matplotlib.pyplot`` or fails a claim fails here; a library
-change that breaks a lesson's claim fails CI.
+change that breaks a lesson's claim fails CI.  In the same run every saved
+figure's text is checked: no two drawn texts (labels, ticks, titles, legend
+entries) overlap by more than 1 px in both x and y, and none reaches beyond the
+canvas (``tests/lessons/_layout.py`` states the rule).
 """
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import pytest
@@ -15,6 +19,7 @@ from sandbox.lesson import discover
 from tests.lessons._quick_run import (
     assert_every_claim_holds,
     assert_no_pyplot_and_no_noise,
+    assert_no_text_overlaps,
     assert_real_pngs,
     run_quick,
 )
@@ -52,4 +57,26 @@ def test_lesson_runs_and_every_claim_holds(info, tmp_path: Path) -> None:
     assert_every_claim_holds(run, at_least=3)
     assert_no_pyplot_and_no_noise(run)
     assert_real_pngs(run)  # every lesson draws at least one real image
+    assert_no_text_overlaps(run)  # labels readable: none overlaps or is clipped
     assert (run["out"] / "transcript.txt").read_text().count("Step ") >= 3
+
+
+def test_the_layout_check_sees_overlaps_and_clipping() -> None:
+    """Control: two labels on top of each other and one off the canvas."""
+    from matplotlib.figure import Figure
+
+    from tests.lessons._layout import problems_of, recording
+
+    fig = Figure(figsize=(3, 2), dpi=100)
+    ax = fig.add_subplot()
+    ax.text(0.5, 0.5, "four")
+    ax.text(0.52, 0.5, "five")  # a few pixels right of "four": overlaps
+    fig.text(0.98, 0.5, "clipped on the right")
+    with recording() as saves:
+        fig.savefig(io.BytesIO(), format="png")
+    found = saves[0][1]
+    assert any("overlap: 'four' x 'five'" in p for p in found), found
+    assert any("outside: 'clipped on the right'" in p for p in found), found
+    assert (
+        problems_of([("a", (0, 0, 10, 10)), ("b", (10.5, 0, 20, 10))], (30, 30)) == []
+    )
