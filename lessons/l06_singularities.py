@@ -131,11 +131,13 @@ def step_3_pinv_vs_damped(nr: Narrator) -> None:
     )
     h = numerical.pinv_newton_steps(robot, T, q0, N_STEPS)
     q, dls_step, dls_rot = q0.copy(), [], [spatial.pose_error(robot.fkine(q0), T)[1]]
+    dls_q = [q0]
     for _ in range(N_STEPS):
         e = spatial.pose_error_vector(robot.fkine(q), T)
         J = robot.jacobian(q)
         dq = J.T @ np.linalg.solve(J @ J.T + DLS_LAMBDA**2 * np.eye(6), e)
         q = q + dq
+        dls_q.append(q)
         dls_step.append(np.abs(dq).max())
         dls_rot.append(spatial.pose_error(robot.fkine(q), T)[1])
     dls_step, dls_rot = np.array(dls_step), np.array(dls_rot)
@@ -167,8 +169,8 @@ def step_3_pinv_vs_damped(nr: Narrator) -> None:
         "adaptive damping reaches the target without spinning the wrist",
     )
 
-    fig = Figure(figsize=(10, 4.5))
-    ax1, ax2 = fig.subplots(1, 2)
+    fig = Figure(figsize=(15, 4.8))
+    ax1, ax2, ax3 = fig.subplots(1, 3)
     k = np.arange(1, N_STEPS + 1)
     ax1.semilogy(k, h.step, "o-", color="#d62728", label="pinv(J) e")
     ax1.semilogy(
@@ -184,10 +186,29 @@ def step_3_pinv_vs_damped(nr: Narrator) -> None:
     )
     ax2.semilogy(np.arange(N_STEPS + 1), dls_rot, "s-", color="#1f77b4", label="DLS")
     ax2.set(xlabel="iteration", ylabel="rotation error [rad]", title="error")
-    for ax in (ax1, ax2):
+    # The price of pinv's tiny error: how far the joints travel to get there.
+    travel = np.abs(np.asarray(h.q) - q0).max(axis=1)
+    ax3.plot(np.arange(len(travel)), travel, "o-", color="#d62728", label="pinv(J) e")
+    dls_travel = np.abs(np.array(dls_q) - q0).max(axis=1)
+    ax3.plot(
+        np.arange(len(dls_travel)), dls_travel, "s--", color="#1f77b4", label="DLS"
+    )
+    ax3.annotate(
+        f"pinv ends {spin:.0f} rad ({spin / (2 * np.pi):.1f} turns) away",
+        (len(travel) - 1, travel[-1]), xytext=(0.3, 0.55),
+        textcoords="axes fraction", arrowprops={"arrowstyle": "->"},
+    )  # fmt: skip
+    ax3.set(
+        xlabel="iteration", ylabel="largest |q - q0| [rad]", title="joint travel"
+    )
+    for ax in (ax1, ax2, ax3):
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend()
-    fig.suptitle(f"{robot.name}: Newton steps starting {Q5_START:g} rad from q5 = 0")
+        ax.legend(loc="center right")
+    fig.suptitle(
+        f"{robot.name}: Newton steps starting {Q5_START:g} rad from q5 = 0 "
+        "(pinv's small error costs a wrist spin)"
+    )
+    fig.subplots_adjust(left=0.06, right=0.98, bottom=0.13, top=0.85, wspace=0.3)
     nr.save(fig, "pinv_vs_dls.png", caption="Pseudo-inverse vs damped steps")
 
 

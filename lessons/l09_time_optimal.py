@@ -180,6 +180,7 @@ def step_2_stop_at_every_waypoint(nr) -> None:
     t, q, qd, qdd = b.sample(200.0)
     fig = plot.trajectory(
         t, q, qd, qdd, qlim=robot.qlim, vmax=robot.vmax, amax=robot.amax,
+        waypoints=p["wp"],
         title=f"{robot.name}: trapezoid per segment, rest at every waypoint",
     )  # fmt: skip
     nr.save(fig, "trapezoid.png", caption="Trapezoid segments with the limits drawn")
@@ -265,6 +266,7 @@ def step_3_time_optimal_with_toppra(nr) -> None:
     t, q, qd, qdd = traj.sample(200.0)
     fig = plot.trajectory(
         t, q, qd, qdd, qlim=robot.qlim, vmax=robot.vmax, amax=robot.amax,
+        waypoints=p["wp"],
         title=f"{robot.name}: toppra through {len(p['wp'])} waypoints",
     )  # fmt: skip
     nr.save(fig, "toppra.png", caption="toppra's time-optimal trajectory, limits drawn")
@@ -428,7 +430,7 @@ def step_4_toppra_defaults_overshoot(nr) -> None:
         caption="toppra's defaults: the re-fitted spline exceeds what toppra solved",
     )
     fig = plot.trajectory(
-        *sampled, qlim=robot.qlim, vmax=robot.vmax, amax=robot.amax,
+        *sampled, qlim=robot.qlim, vmax=robot.vmax, amax=robot.amax, waypoints=wp,
         title=f"{robot.name}: toppra with its defaults (peaks in red exceed a limit)",
     )  # fmt: skip
     nr.save(fig, "toppra_defaults.png", caption="toppra's defaults: peaks over 100 %")

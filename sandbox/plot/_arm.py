@@ -156,6 +156,19 @@ def robot(
     return finish(fig, path)
 
 
+def _target(
+    ax: Axes3D, robot: DHRobot, target: npt.NDArray[np.float64], gid: str
+) -> npt.NDArray[np.float64]:
+    """The IK target: a star marker (gid ``gid + ":marker"``) and its own triad."""
+    p = target[:3, 3]
+    (star,) = ax.plot(
+        [p[0]], [p[1]], [p[2]], linestyle="none", marker="*", markersize=16,
+        color="#e6ab02", markeredgecolor="#111111", zorder=5,
+    )  # fmt: skip
+    star.set_gid(f"{gid}:marker")
+    return draw_frame(ax, target, 0.16 * reach(robot), "target", gid, linewidth=2.5)
+
+
 def _grid(k: int) -> tuple[int, int]:
     return (1, k) if k <= 4 else (2, math.ceil(k / 2))
 
@@ -188,17 +201,7 @@ def _panels(
             )
         )
         if target is not None:
-            points.append(
-                draw_frame(
-                    ax,
-                    target,
-                    0.16 * reach(robot),
-                    "target",
-                    f"arm{i}:target",
-                    linewidth=1.5,
-                    alpha=0.6,
-                )
-            )
+            points.append(_target(ax, robot, target, f"arm{i}:target"))
         ax.set_title(text, fontsize=FONT["label"] - (1 if rows > 1 else 0))
         axes.append(ax)
     allpts = np.concatenate(points)
@@ -209,10 +212,10 @@ def _panels(
     fig.subplots_adjust(
         left=0.01,
         right=0.97,
-        bottom=0.02,
+        bottom=0.6 / fig.get_figheight(),  # room for the bottom row's x labels
         top=1 - 0.9 / fig.get_figheight(),
         wspace=0.12,
-        hspace=0.18,
+        hspace=0.3,
     )
     return fig
 

@@ -32,6 +32,7 @@ from sandbox._nopyplot import import_without_pyplot
 from sandbox.dh import DHRobot
 from sandbox.errors import SandboxError, ShapeError
 from sandbox.limits import reach_bound
+from sandbox.plot._labels import merge_close_labels
 from sandbox.units import deg_from_rad
 
 #: Dots per inch of every figure (size in pixels = size in inches * DPI).
@@ -126,7 +127,12 @@ def figure_of(ax: Axes) -> Figure:
 
 
 def finish(fig: Figure, path: str | os.PathLike[str] | None) -> Figure | Path:
-    """Return the figure, or write it and return the path."""
+    """Return the figure, or write it and return the path.
+
+    Frame labels that would overlap on screen are merged first
+    (:func:`sandbox.plot._labels.merge_close_labels`).
+    """
+    merge_close_labels(fig)
     if path is None:
         return fig
     return save(fig, path)
@@ -165,7 +171,8 @@ def axes3d(fig: Figure, *args: int) -> Axes3D:
         (ax.set_ylabel, "y [m]"),
         (ax.set_zlabel, "z [m]"),
     ):
-        set_label(name, fontsize=FONT["label"], labelpad=6)
+        # labelpad clears the tick labels, which 3D axes place at the label
+        set_label(name, fontsize=FONT["label"], labelpad=15)
     ax.tick_params(labelsize=FONT["tick"] - 1)
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
         axis.set_major_locator(MaxNLocator(nbins=5))
@@ -173,14 +180,15 @@ def axes3d(fig: Figure, *args: int) -> Axes3D:
 
 
 def axis_key(fig: Figure) -> None:
-    """A one-line key to the triad colours, top left of the figure."""
+    """A one-line key to the triad colours, top right of the figure (clear
+    of the centred titles and of the axis labels at the bottom)."""
     fig.text(
-        0.01,
-        0.99,
+        0.995,
+        0.995,
         "frame axes: x red, y green, z blue",
         fontsize=FONT["tick"],
         color="#333333",
-        ha="left",
+        ha="right",
         va="top",
     )
 

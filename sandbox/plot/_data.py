@@ -7,6 +7,7 @@ so that they do not depend on the trajectory or comparison modules.
 from __future__ import annotations
 
 import os
+import textwrap
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import cast
@@ -27,8 +28,12 @@ from sandbox.plot._common import (
     new_figure,
     path_q,
 )
+from sandbox.plot._marks import mark_waypoints, waypoint_times
 
 LIMIT_COLOUR = "#d62728"
+#: Line styles of successive histogram outlines: told apart without colour
+#: (printed in grey, or by a colour-blind reader).
+LINE_STYLES = ("-", "--", ":", "-.", (0, (5, 1, 1, 1, 1, 1)), (0, (8, 2)))
 #: Errors at or below this are drawn in the first bin of a log histogram
 #: (an exact 0 has no place on a log axis).
 ERROR_FLOOR = 1e-17
@@ -64,6 +69,7 @@ def trajectory(
     vmax: npt.ArrayLike | None = None,
     amax: npt.ArrayLike | None = None,
     prismatic: npt.ArrayLike | None = None,
+    waypoints: npt.ArrayLike | None = None,
     title: str = "joint trajectory",
     path: str | os.PathLike[str] | None = None,
 ) -> Figure | Path:
@@ -89,6 +95,10 @@ def trajectory(
         drawn.
     prismatic : array_like of bool, shape (n,), optional
         Which joints are prismatic (``robot.is_prismatic``), for the units.
+    waypoints : array_like, shape (k, n), optional
+        Joint waypoints the trajectory passes, in order: a green diamond on
+        the q panels (gids ``"waypoint:<joint>"``) and a dotted line at each
+        one's time (the nearest sample) in every panel.
     title : str
         Figure title.
     path : str or os.PathLike, optional
@@ -155,8 +165,13 @@ def trajectory(
             ax.grid(True, alpha=0.3)
         axes[0, j].set_title(f"joint {j + 1}", fontsize=FONT["label"])
         axes[2, j].set_xlabel("t [s]", fontsize=FONT["label"])
+    key = ""
+    if waypoints is not None:
+        W = np.asarray(waypoints, dtype=np.float64)
+        mark_waypoints(axes, waypoint_times(t, q, W), W)
+        key = f"; green diamonds: {len(W)} waypoints"
     fig.suptitle(
-        f"{title}  (dashed red: limits; duration {t[-1] - t[0]:.2f} s)",
+        f"{title}  (dashed red: limits{key}; duration {t[-1] - t[0]:.2f} s)",
         fontsize=FONT["title"],
     )
     fig.subplots_adjust(
@@ -244,6 +259,7 @@ def error_histograms(
             histtype="step",
             linewidth=2.2,
             color=SERIES_COLOURS[(i + 1) % len(SERIES_COLOURS)],
+            linestyle=LINE_STYLES[i % len(LINE_STYLES)],  # told apart in grey too
             label=(
                 f"{label}: N={arr.size}, median {np.median(arr):.1e}, "
                 f"max {arr.max():.1e}{note}"
@@ -333,7 +349,8 @@ def along_path(
             )
         if name in logy:
             ax.set_yscale("log")
-        ax.set_ylabel(name, fontsize=FONT["label"])
+        # a long name wraps: a stacked panel is shorter than one line of it
+        ax.set_ylabel(textwrap.fill(name, 24), fontsize=FONT["label"])
         ax.tick_params(labelsize=FONT["tick"])
         ax.grid(True, alpha=0.3)
     axes[-1].set_xlabel(xlabel, fontsize=FONT["label"])
