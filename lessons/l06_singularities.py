@@ -195,12 +195,10 @@ def step_3_pinv_vs_damped(nr: Narrator) -> None:
     )
     ax3.annotate(
         f"pinv ends {spin:.0f} rad ({spin / (2 * np.pi):.1f} turns) away",
-        (len(travel) - 1, travel[-1]), xytext=(0.3, 0.55),
+        (len(travel) - 1, travel[-1]), xytext=(0.08, 0.65), ha="left",
         textcoords="axes fraction", arrowprops={"arrowstyle": "->"},
     )  # fmt: skip
-    ax3.set(
-        xlabel="iteration", ylabel="largest |q - q0| [rad]", title="joint travel"
-    )
+    ax3.set(xlabel="iteration", ylabel="largest |q - q0| [rad]", title="joint travel")
     for ax in (ax1, ax2, ax3):
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(loc="center right")
