@@ -24,6 +24,7 @@ import sandbox
 import sandbox.plot as plot
 from sandbox.dh import condition_number, convert, manipulability, random_q
 from sandbox.errors import SandboxError, ShapeError
+from sandbox.plot import _labels
 from sandbox.plot._data import ERROR_FLOOR
 
 #: Coordinates handed to matplotlib are the float64 arrays we computed;
@@ -168,8 +169,32 @@ def test_two_configurations_overlaid_with_labels(ur5):
     assert lines["arm0:skeleton"].get_color() != lines["arm1:skeleton"].get_color()
     # the shared base is labelled once; the second arm's own frames are labelled
     texts = {t.get_gid(): t.get_text() for t in fig.axes[0].texts if t.get_gid()}
-    assert texts["arm0:frame0:label"] == "0 base"
+    # (frame 1 sits 9 cm above the base: on screen the two share one label)
+    assert texts["arm0:frame0:label"] in ("0 base", "0,1 base")
     assert "arm1:frame0:label" not in texts and texts["arm1:frame2:label"] == "2"
+
+
+def _frame_numbers(label: str) -> list[str]:
+    return label.split(" ")[0].split(",")
+
+
+@pytest.mark.parametrize("name", ["ur5", "puma560", "panda"])
+def test_visible_frame_labels_name_every_frame_once_without_overlap(name, rng):
+    robot = sandbox.load_robot(name)
+    fig = plot.robot(robot, random_q(robot, rng))
+    renderer = fig.canvas.get_renderer()
+    ax = fig.axes[0]
+    shown = [
+        t for t in ax.texts
+        if t.get_visible() and str(t.get_gid()).endswith(":label")
+    ]  # fmt: skip
+    numbers = [n for t in shown for n in _frame_numbers(t.get_text()) if n.isdigit()]
+    assert sorted(numbers, key=int) == [str(i) for i in range(robot.n + 1)]
+    boxes = [_labels._box(ax, t, renderer) for t in shown]
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1 :]:
+            apart = a[2] <= b[0] or b[2] <= a[0] or a[3] <= b[1] or b[3] <= a[1]
+            assert apart, (a, b)
 
 
 def test_configurations_side_by_side(ur5):
@@ -643,3 +668,26 @@ def test_ik_gallery_of_the_real_closed_form(ur5):
         )
     labels = [ax.get_title().split("\n")[0] for ax in fig.axes]
     assert len(set(labels)) == len(labels)  # every branch has its own name
+
+
+def test_trajectory_marks_each_waypoint_where_it_is_passed():
+    t = np.linspace(0.0, 2.0, 201)
+    q = np.c_[np.sin(t), t**2]  # passes W[k] at t = 0, 1, 2
+    W = np.array([[0.0, 0.0], [np.sin(1.0), 1.0], [np.sin(2.0), 4.0]])
+    z = np.zeros_like(q)
+    fig = plot.trajectory(t, q, z, z, waypoints=W)
+    lines = lines_by_gid(fig)
+    for j in range(2):
+        dots = lines[f"waypoint:{j + 1}"]
+        np.testing.assert_allclose(dots.get_xdata(), [0.0, 1.0, 2.0], atol=1e-12)
+        np.testing.assert_allclose(dots.get_ydata(), W[:, j], atol=1e-12)
+    assert "3 waypoints" in fig.texts[0].get_text()
+    with pytest.raises(ShapeError, match="waypoints need shape"):
+        plot.trajectory(t, q, z, z, waypoints=W[:, :1])
+
+
+def test_histogram_outlines_differ_in_line_style_too():
+    errors = {f"s{i}": np.full(5, 10.0 ** -(i + 3)) for i in range(6)}
+    ax = plot.error_histograms(errors).axes[0]
+    styles = {str(p.get_linestyle()) for p in ax.patches}
+    assert len(styles) == 6
