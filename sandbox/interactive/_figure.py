@@ -63,7 +63,8 @@ def _panel_traces(ax: Any) -> list[dict[str, Any]]:
                 "y %{y:.4f} m<br>z %{z:.4f} m<extra></extra>",
             }
         )  # fmt: skip
-    texts = [t for t in ax.texts if hasattr(t, "get_position_3d")]
+    # labels merged away on screen (sandbox.plot) stay hidden here too
+    texts = [t for t in ax.texts if hasattr(t, "get_position_3d") and t.get_visible()]
     if texts:
         points = np.array([t.get_position_3d() for t in texts], dtype=np.float64)
         traces.append(
