@@ -168,8 +168,10 @@ def test_interrupted_run_writes_the_index_of_what_finished(tmp_path, monkeypatch
 _COUNT_IMAGES = (
     "<script>addEventListener('load',function(){var i=[].slice.call("
     "document.images);document.body.setAttribute('data-images',i.filter("
-    "function(m){return m.complete&&m.naturalWidth>0}).length+'/'+i.length)})"
-    "</script>"
+    "function(m){return m.complete&&m.naturalWidth>0}).length+'/'+i.length);"
+    "var p=[].slice.call(document.querySelectorAll('details ul, details pre'));"
+    "document.body.setAttribute('data-shown',p.filter(function(e){"
+    "return e.checkVisibility()}).length+'/'+p.length)})</script>"
 )
 _FLAGS = [
     "--headless", "--no-sandbox", "--disable-gpu",
@@ -188,11 +190,13 @@ def _chromium() -> str:
     pytest.skip("Chromium is not installed (apt-get install chromium; .ci/run does)")
 
 
-def _rendered(page: Path, profile: Path) -> tuple[str, str]:
+def _rendered(page: Path, profile: Path, media: str = "print") -> tuple[str, str]:
     """The DOM Chromium builds from a copy of ``page`` (beside it) and the
-    'loaded/total' image count."""
+    'loaded/total' image count; ``media="all"`` applies the print CSS on
+    screen."""
     probe = page.with_name("probe_" + page.name)
-    probe.write_text(page.read_text().replace("</body>", _COUNT_IMAGES + "</body>"))
+    text = page.read_text().replace("@media print", f"@media {media}")
+    probe.write_text(text.replace("</body>", _COUNT_IMAGES + "</body>"))
     proc = subprocess.run(
         [_chromium(), *_FLAGS, f"--user-data-dir={profile}", probe.as_uri()],
         capture_output=True, text=True, timeout=240, check=False,
@@ -229,3 +233,18 @@ def test_chromium_loads_the_linked_page_and_sees_it_lose_images_alone(
     alone.mkdir()
     shutil.copy(out / "index.html", alone / "index.html")
     assert _rendered(alone / "index.html", tmp_path / "profile")[1] == "0/2"
+
+
+@pytest.mark.slow
+def test_chromium_print_css_opens_every_narrative_and_claims_list(
+    tmp_path, monkeypatch
+):
+    _fake_lessons(tmp_path, monkeypatch)
+    out = tmp_path / "site"
+    assert cli_main(["lesson", "1", "--out", str(out), "--quiet"]) == 0
+    # 2 step narratives + 1 claims list, all collapsed on screen ...
+    dom, _ = _rendered(out / "index.html", tmp_path / "profile")
+    assert 'data-shown="0/3"' in dom
+    # ... and all shown with the print rules applied (closed <details> kept)
+    dom, _ = _rendered(out / "index.html", tmp_path / "profile", media="all")
+    assert 'data-shown="3/3"' in dom and "<details open" not in dom
