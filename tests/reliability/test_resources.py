@@ -216,7 +216,8 @@ def test_interrupted_lesson_all_leaves_no_half_written_file(
     code = main(["lesson", "all", "--quick", "--quiet", "--out", str(out)])
     err = capsys.readouterr().err
     assert code == 130 and "interrupted" in err
-    assert calls["n"] == 4
+    # after the interrupted write, only the index of what finished: 2 files
+    assert calls["n"] == 4 + 2 and (out / "index.html").is_file()
     files = [p for p in out.rglob("*") if p.is_file()]
     assert not [p for p in files if p.name.endswith(".tmp")]
     for p in files:  # every file there is whole
