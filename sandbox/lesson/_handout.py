@@ -33,7 +33,7 @@ _LITERAL_RE = re.compile(r"``(.+?)``")
 _CSS = (
     "body{font-family:sans-serif;max-width:60em;margin:auto;padding:1em;"
     "line-height:1.4}"
-    "img{max-width:100%;height:auto;border:1px solid #ccc}"
+    "img{max-width:100%;height:auto;border:1px solid #ccc;box-sizing:border-box}"
     "img.full{max-width:none}figure{margin:1em 0;overflow-x:auto}"
     "figcaption{font-style:italic}.fail{color:#b00}"
     "pre{white-space:pre-wrap;font-size:.85em;background:#f6f6f6;padding:.5em}"
