@@ -189,12 +189,17 @@ class TeachSession:
         )
 
     def update(self) -> npt.NDArray[np.float64]:
-        """Read the sliders; when they moved, move the arm and redraw."""
+        """Read the sliders, put the arm there; redraw when they moved.
+
+        The joints are reset on every step, so a mouse drag on a link in the
+        3D view (PyBullet's picking) cannot leave the arm away from its
+        sliders and its text.
+        """
         q = self.read_q()
+        self.arm.set_q(q)
         if self._last is not None and np.array_equal(q, self._last):
             return q
         self._last = q
-        self.arm.set_q(q)
         frames = np.concatenate([self.robot.fkine_all(q), self.robot.fkine(q)[None]])
         self.arm.draw_frames(frames)
         unit = "deg" if self.deg else "rad"
@@ -210,8 +215,10 @@ class TeachSession:
         cid = self.arm.client_id()
         asked = set()
         keys = pb.getKeyboardEvents(physicsClientId=cid)
+        # On release: a quick press and release between two polls reports
+        # only the release (state 4), and a slow one reports it once too.
         for code, what in ((KEY_PRINT, "print"), (KEY_NEXT, "next")):
-            if keys.get(code, 0) & pb.KEY_WAS_TRIGGERED:
+            if keys.get(code, 0) & pb.KEY_WAS_RELEASED:
                 asked.add(what)
         for what, button in self.buttons.items():
             value = pb.readUserDebugParameter(button, physicsClientId=cid)

@@ -191,6 +191,60 @@ def test_dragging_a_slider_with_xdotool_moves_the_arm(xvfb):
     )
 
 
+_KEYS_SCRIPT = """
+import sys
+import numpy as np
+import sandbox
+from sandbox.interactive import TeachSession
+
+class Tee:
+    printed = False
+    def write(self, text):
+        sys.stdout.write(text)
+        self.printed |= text.startswith("sandbox fk")
+    def flush(self):
+        sys.stdout.flush()
+
+robot = sandbox.load_robot("ur5")
+T = robot.fkine([0.7, -1.5, -2.0, -1.2, 1.6, -0.9])
+out = Tee()
+with TeachSession(robot, np.zeros(6), target=T, name="ur5", out=out) as s:
+    s.run(frames=3)
+    print("READY", flush=True)
+    for _ in range(int(sys.argv[1])):  # until Enter printed the line
+        s.run(frames=1)
+        if out.printed:
+            break
+"""
+
+
+@pytest.mark.slow
+def test_keys_n_and_enter_in_the_window(xvfb):
+    """xdotool presses n (next IK solution) and Enter (print the fk line)."""
+    if shutil.which("xdotool") is None:
+        pytest.skip("xdotool is not installed (apt-get install xdotool; .ci/run does)")
+    with subprocess.Popen(
+        [sys.executable, "-c", _KEYS_SCRIPT, "300"], stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL, text=True, cwd=ROOT, env=xvfb,
+    ) as child:  # fmt: skip
+        assert child.stdout is not None
+        assert child.stdout.readline().strip() == "READY"
+        # No window manager: keys go to the window under the pointer.
+        subprocess.run(["xdotool", "mousemove", "500", "300"], env=xvfb, check=True)
+        for key in ("n", "Return"):
+            time.sleep(1.0)
+            subprocess.run(["xdotool", "key", key], env=xvfb, check=True, timeout=30)
+        out = child.stdout.read()
+        child.wait(timeout=120)
+    lines = out.splitlines()
+    assert any(ln.startswith("IK solution 1/8: sandbox fk ur5 ") for ln in lines), out
+    printed = [ln for ln in lines if ln.startswith("sandbox fk ur5 ")]
+    assert printed, out
+    # The printed line runs, and lands on the target (solution 1).
+    argv = printed[-1].split("#")[0].split()[1:]
+    assert main(argv) == 0
+
+
 def test_no_display_exits_2_with_one_line():
     env = sandbox_env()
     env.pop("DISPLAY", None)
