@@ -84,11 +84,11 @@ def play(
             while frames is None or k < frames:
                 clock = (time.monotonic() - start) % duration if duration > 0 else 0.0
                 i = min(int(np.searchsorted(t, t[0] + clock)), len(t) - 1)
-                arm.set_q(q[i])
-                arm.draw_frames(
-                    np.concatenate([robot.fkine_all(q[i]), robot.fkine(q[i])[None]])
-                )
-                arm.text("t", f"t = {t[i] - t[0]:.2f} s of {duration:.2f} s", 0)
+                with arm.batch():
+                    arm.set_q(q[i])
+                    frames_T = robot.fkine_all(q[i])
+                    arm.draw_frames(np.concatenate([frames_T, robot.fkine(q[i])[None]]))
+                    arm.text("t", f"t = {t[i] - t[0]:.2f} s of {duration:.2f} s", 0)
                 arm.step(period)
                 k += 1
         except pb.error:  # the window was closed

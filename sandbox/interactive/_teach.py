@@ -136,6 +136,11 @@ class TeachSession:
     def set_sliders(self, q: npt.ArrayLike) -> None:
         """Put every slider at ``q`` [rad, m] (PyBullet cannot move a slider,
         so the controls are made again) and move the arm there."""
+        with self.arm.batch():
+            self._make_controls(q)
+            self.update()
+
+    def _make_controls(self, q: npt.ArrayLike) -> None:
         cid = self.arm.client_id()
         pb.removeAllUserParameters(physicsClientId=cid)
         shown, lims = self._shown(q), self._shown(self.robot.qlim.T).T
@@ -161,7 +166,6 @@ class TeachSession:
                 "next IK solution (n)", 1, 0, 0, physicsClientId=cid
             )
         self._pressed = dict.fromkeys(self.buttons, 0.0)
-        self.update()
 
     def read_q(self) -> npt.NDArray[np.float64]:
         """The sliders' values as joint values [rad, m], shape (n,)."""
@@ -262,8 +266,9 @@ class TeachSession:
         k = 0
         try:
             while frames is None or k < frames:
-                self.update()
-                self.handle_input()
+                with self.arm.batch():
+                    self.update()
+                    self.handle_input()
                 self.arm.step(period)
                 k += 1
         except pb.error:  # the window was closed
