@@ -136,6 +136,11 @@ class TeachSession:
     def set_sliders(self, q: npt.ArrayLike) -> None:
         """Put every slider at ``q`` [rad, m] (PyBullet cannot move a slider,
         so the controls are made again) and move the arm there."""
+        with self.arm.batch():
+            self._make_controls(q)
+            self.update()
+
+    def _make_controls(self, q: npt.ArrayLike) -> None:
         cid = self.arm.client_id()
         pb.removeAllUserParameters(physicsClientId=cid)
         shown, lims = self._shown(q), self._shown(self.robot.qlim.T).T
@@ -161,7 +166,6 @@ class TeachSession:
                 "next IK solution (n)", 1, 0, 0, physicsClientId=cid
             )
         self._pressed = dict.fromkeys(self.buttons, 0.0)
-        self.update()
 
     def read_q(self) -> npt.NDArray[np.float64]:
         """The sliders' values as joint values [rad, m], shape (n,)."""
@@ -189,12 +193,17 @@ class TeachSession:
         )
 
     def update(self) -> npt.NDArray[np.float64]:
-        """Read the sliders; when they moved, move the arm and redraw."""
+        """Read the sliders, put the arm there; redraw when they moved.
+
+        The joints are reset on every step, so a mouse drag on a link in the
+        3D view (PyBullet's picking) cannot leave the arm away from its
+        sliders and its text.
+        """
         q = self.read_q()
+        self.arm.set_q(q)
         if self._last is not None and np.array_equal(q, self._last):
             return q
         self._last = q
-        self.arm.set_q(q)
         frames = np.concatenate([self.robot.fkine_all(q), self.robot.fkine(q)[None]])
         self.arm.draw_frames(frames)
         unit = "deg" if self.deg else "rad"
@@ -210,8 +219,10 @@ class TeachSession:
         cid = self.arm.client_id()
         asked = set()
         keys = pb.getKeyboardEvents(physicsClientId=cid)
+        # On release: a quick press and release between two polls reports
+        # only the release (state 4), and a slow one reports it once too.
         for code, what in ((KEY_PRINT, "print"), (KEY_NEXT, "next")):
-            if keys.get(code, 0) & pb.KEY_WAS_TRIGGERED:
+            if keys.get(code, 0) & pb.KEY_WAS_RELEASED:
                 asked.add(what)
         for what, button in self.buttons.items():
             value = pb.readUserDebugParameter(button, physicsClientId=cid)
@@ -255,8 +266,9 @@ class TeachSession:
         k = 0
         try:
             while frames is None or k < frames:
-                self.update()
-                self.handle_input()
+                with self.arm.batch():
+                    self.update()
+                    self.handle_input()
                 self.arm.step(period)
                 k += 1
         except pb.error:  # the window was closed
