@@ -192,6 +192,7 @@ def step_2_stop_at_every_waypoint(nr) -> None:
     t, q, qd, qdd = b.sample(200.0)
     fig = plot.trajectory(
         t, q, qd, qdd, qlim=robot.qlim, vmax=robot.vmax, amax=robot.amax,
+        waypoints=p["wp"],
         title=f"{robot.name}: trapezoid per segment, rest at every waypoint",
     )  # fmt: skip
     nr.save(fig, "trapezoid.png", caption="Trapezoid segments with the limits drawn")
@@ -284,6 +285,7 @@ def _toppra_within_limits(nr, p: dict) -> None:
     t, q, qd, qdd = traj.sample(200.0)
     fig = plot.trajectory(
         t, q, qd, qdd, qlim=robot.qlim, vmax=robot.vmax, amax=robot.amax,
+        waypoints=p["wp"],
         title=f"{robot.name}: toppra through {len(p['wp'])} waypoints",
     )  # fmt: skip
     nr.save(fig, "toppra.png", caption="toppra's time-optimal trajectory, limits drawn")
@@ -415,10 +417,12 @@ def step_4_toppra_defaults_overshoot(nr) -> None:
         margins {ours.report.margin_v:g} and {ours.report.margin_a:g})."""
     )
 
-    _overshoot_figures(nr, robot, jnt, grid.size, sampled, t_grid, qdd_solved)
+    _overshoot_figures(nr, robot, jnt, grid.size, sampled, t_grid, qdd_solved, wp=wp)
 
 
-def _overshoot_figures(nr, robot, jnt, n_grid, sampled, t_grid, qdd_solved) -> None:
+def _overshoot_figures(
+    nr, robot, jnt, n_grid, sampled, t_grid, qdd_solved, *, wp
+) -> None:
     """Step 4, continued: the worst overshoot up close, and the whole plan."""
     # Picture: |qdd| / amax of the worst joint around the worst instant, the
     # returned trajectory against what toppra solved at its grid points.
@@ -460,7 +464,7 @@ def _overshoot_figures(nr, robot, jnt, n_grid, sampled, t_grid, qdd_solved) -> N
         caption="toppra's defaults: the re-fitted spline exceeds what toppra solved",
     )
     fig = plot.trajectory(
-        *sampled, qlim=robot.qlim, vmax=robot.vmax, amax=robot.amax,
+        *sampled, qlim=robot.qlim, vmax=robot.vmax, amax=robot.amax, waypoints=wp,
         title=f"{robot.name}: toppra with its defaults (peaks in red exceed a limit)",
     )  # fmt: skip
     nr.save(fig, "toppra_defaults.png", caption="toppra's defaults: peaks over 100 %")

@@ -9,7 +9,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from hypothesis import assume
 from hypothesis import strategies as st
 
 from sandbox.dh import DHLink, DHRobot
@@ -90,23 +89,30 @@ def general_arm(draw: st.DrawFn, min_joints: int = 6, max_joints: int = 7) -> DH
     turn, or an asymmetric sub-range such as [-2.2, 1.4])."""
     n = draw(st.integers(min_joints, max_joints))
     symmetric = draw(st.booleans())
-    # A real arm: every link at least 5 cm long (a and d are 0 or 5-50 cm), no
-    # two consecutive joints on one axis, and at least two twisted axes, so
-    # that the arm spans space.  Without these
-    # bounds hypothesis shrinks to arms of zero size with every axis parallel,
-    # which nobody brings and whose Jacobian has rank 1 everywhere.
-    size = st.one_of(st.just(0.0), st.floats(0.05, 0.5), st.floats(-0.5, -0.05))
+    # A real arm, by construction (no filtering, so that lists of 20 arms can
+    # be drawn): every link at least 5 cm long (a and d are 0 or 5-50 cm, not
+    # both 0), no two consecutive joints on one axis (a link with a = 0 has a
+    # twisted axis), and the first two axes twisted, so that the arm spans
+    # space.  Without these bounds hypothesis shrinks to arms of zero size
+    # with every axis parallel, which nobody brings.
+    length = st.builds(
+        lambda m, s: s * m, st.floats(0.05, 0.5), st.sampled_from([1.0, -1.0])
+    )
+    twisted = st.one_of(
+        st.sampled_from([math.pi / 2, -math.pi / 2]),
+        st.builds(lambda m, s: s * m, st.floats(0.2, math.pi - 0.2),
+                  st.sampled_from([1.0, -1.0])),
+    )  # fmt: skip
     links = []
-    for _ in range(n):
+    for i in range(n):
         if symmetric:
             lim = (-3.1, 3.1)
         else:
             lim = (draw(st.floats(-3.1, -1.0)), draw(st.floats(1.0, 3.1)))
-        a, d, alpha = draw(size), draw(size), draw(twists)
-        assume(math.hypot(a, d) >= 0.05)
-        # no two consecutive joints on one axis (a = 0, parallel z): they
-        # would act as one joint, and the Jacobian would lose rank everywhere
-        assume(a != 0.0 or abs(math.sin(alpha)) > 0.1 or len(links) == n - 1)
+        layout = draw(st.sampled_from(["a", "d", "both"]))
+        a = draw(length) if layout in ("a", "both") else 0.0
+        d = draw(length) if layout in ("d", "both") else 0.0
+        last = i == n - 1
+        alpha = draw(twisted if (i < 2 or (a == 0.0 and not last)) else twists)
         links.append(DHLink(a=a, alpha=alpha, d=d, theta=draw(angles), qlim=lim))
-    assume(sum(abs(math.sin(link.alpha)) > 0.1 for link in links) >= 2)
     return DHRobot(links, name=f"general{n}")

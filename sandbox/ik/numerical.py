@@ -94,7 +94,7 @@ from sandbox.ik._lm_seeds import _prepare, _Prepared, _start_keys
 from sandbox.ik._naive import NewtonHistory, pinv_newton_steps, position_only_slsqp
 from sandbox.ik.result import IKResult
 from sandbox.limits import nearest_equivalent, reach_bound
-from sandbox.spatial import check_pose, distance, pose_error
+from sandbox.spatial import check_pose, distance, pose_error, pose_error_vector
 
 __all__ = [
     "numeric",
@@ -278,6 +278,7 @@ def numeric_batch(
             restarts,
             parallel,
         )
+    q, iters = _polish_misses(robot, T, q, iters, far, tol_pos, tol_rot)
     q = _tidy(robot, prep, q, q0_arr)
     pos, rot = pose_error(robot.fkine(q), T)
     return [
@@ -296,6 +297,63 @@ def numeric_batch(
         )  # fmt: skip
         for i in range(m)
     ]
+
+
+#: [m, rad] a failed answer this close to its target gets the bounded polish.
+POLISH_FROM = 1e-6
+#: Residual evaluations the polish may spend on one target.
+POLISH_MAX_NFEV = 200
+
+
+def _polish(robot, T, q, tol_pos: float, tol_rot: float):
+    """A bounded trust-region polish of a near miss: ``(q, evaluations)``.
+
+    At an exactly singular target (a wrist or shoulder aligned, joints at
+    simple values such as 0) damped Levenberg-Marquardt gains its last
+    digits too slowly and stops just short (1.06e-10 m on a Stanford arm
+    with q1 = q2 = q4 = 0).  :func:`scipy.optimize.least_squares` (``trf``,
+    bounds = the joint limits, the analytic Jacobian) started from that best
+    point takes Gauss-Newton steps in the directions that are left and
+    finishes in a few dozen evaluations.  Only a failure within
+    :data:`POLISH_FROM` of its target pays for it; the answer is kept only
+    if it is better, so the polish cannot make a result worse.
+    """
+    from scipy.optimize import least_squares
+
+    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
+    if not np.all(lo < hi):
+        return q, 0
+    x0 = np.clip(q, lo, hi)
+
+    def residual(x):
+        return pose_error_vector(robot.fkine(x), T)
+
+    def jacobian(x):
+        return -robot.jacobian(x)  # the error shrinks as fkine moves toward T
+
+    sol = least_squares(
+        residual, x0, jac=jacobian, bounds=(lo, hi), method="trf",
+        xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=POLISH_MAX_NFEV,
+    )  # fmt: skip
+    x = np.clip(sol.x, lo, hi)
+    before = pose_error(robot.fkine(q), T)
+    after = pose_error(robot.fkine(x), T)
+    better = (after[0] <= tol_pos and after[1] <= tol_rot) or (
+        after[0] + after[1] < before[0] + before[1]
+    )
+    return (x if better else q), int(sol.nfev)
+
+
+def _polish_misses(robot, T, q, iters, far, tol_pos, tol_rot):
+    """:func:`_polish` every row of ``q`` (m, n) that missed by little."""
+    pos, rot = pose_error(robot.fkine(q), T)
+    for i in range(len(q)):
+        missed = pos[i] > tol_pos or rot[i] > tol_rot
+        close = pos[i] <= POLISH_FROM and rot[i] <= POLISH_FROM
+        if missed and close and not far[i]:
+            q[i], spent = _polish(robot, T[i], q[i], tol_pos, tol_rot)
+            iters[i] += spent
+    return q, iters
 
 
 def _tidy(robot, prep, q, q0):
@@ -422,6 +480,11 @@ def numeric(
             q, _, iters, starts = _solve_one(
                 prep, T, q0, key[0], tol_pos, tol_rot, max_iter, restarts
             )
+    Q, its = _polish_misses(
+        robot, T[None], np.array(q, dtype=np.float64)[None], np.array([iters]),
+        np.array([far]), tol_pos, tol_rot,
+    )  # fmt: skip
+    q, iters = Q[0], int(its[0])
     q = _tidy(robot, prep, q[None], None if q0 is None else q0[None])[0]
     pos, rot = pose_error(robot.fkine(q), T)
     return _result(robot, prep, q, dist, pos, rot, iters, starts, far, tol_pos, tol_rot)

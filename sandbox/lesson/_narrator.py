@@ -223,9 +223,14 @@ class Narrator:
             # software version: the same figure gives the same bytes.
             fig.savefig(buffer, format="png", dpi="figure", metadata={"Software": None})
             atomic_write_bytes(target, buffer.getvalue())
-        self.images.append(
-            {"file": name, "caption": caption or self._step_title, "step": self._step}
-        )
+        image: dict[str, Any] = {
+            "file": name,
+            "caption": caption or self._step_title,
+            "step": self._step,
+        }
+        if not isinstance(fig, (str, Path)):
+            image.update(_interactive_view(fig, target))
+        self.images.append(image)
         self._record_file(name)
         self._emit(f"  [image] {target}")
         return target
@@ -341,3 +346,12 @@ class Narrator:
             quiet=args.quiet,
             quick=args.quick,
         )
+
+
+def _interactive_view(fig: Any, png: Path) -> dict[str, str]:
+    """``{"interactive": "name.html"}`` for a 3D arm picture when plotly is
+    installed (an offline page beside the PNG; see sandbox.interactive)."""
+    from sandbox.interactive import lesson_page
+
+    page = lesson_page(fig, png)
+    return {"interactive": page} if page else {}

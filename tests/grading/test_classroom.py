@@ -144,7 +144,9 @@ def test_one_feedback_file_per_student(graded) -> None:
 def test_outputs_inside_the_folder_are_not_students(tmp_path, capsys) -> None:
     shutil.copy(RIGHT, tmp_path / "alice.py")
     for _ in range(2):  # the second run meets its own CSV and feedback folder
-        code = main(["grade", "link-sdh", str(tmp_path), "--feedback", "fb"])
+        code = main(
+            ["grade", "link-sdh", str(tmp_path), "--feedback", str(tmp_path / "fb")]
+        )
         assert code == 0
     result = grade_folder("link-sdh", tmp_path, feedback_dir=tmp_path / "fb")
     assert [r.student for r in result.rows] == ["alice"]
