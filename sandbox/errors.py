@@ -23,6 +23,7 @@ __all__ = [
     "UnitError",
     "UnitWarning",
     "UrdfError",
+    "LessonCheckError",
 ]
 
 
@@ -79,3 +80,12 @@ class UnitWarning(SandboxError, UserWarning):
 
 class UrdfError(SandboxError, ValueError):
     """A URDF cannot be read as a serial chain: names file, joint or link."""
+
+
+class LessonCheckError(SandboxError, AssertionError):
+    """A claim a lesson checked did not hold (raised in a lesson notebook).
+
+    The script form of a lesson records failed claims and exits 1; in a
+    notebook :meth:`sandbox.lesson.NotebookNarrator.raise_for_failed` raises
+    this, so the cell that ran the step fails and names the claims.
+    """

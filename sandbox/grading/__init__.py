@@ -6,10 +6,13 @@ sandbox's own on fixed and seeded random cases, and when they differ tries the
 classic mistakes (degrees for radians, SDH/MDH swapped, reversed product, ...)
 to name the one made and the lesson that explains it.
 
+:func:`check` grades a function object in this process instead (a
+notebook's grading cell): the same cases and diagnosis, no time limit.
+
 Modules: ``spec`` (what an exercise is), ``runner`` (the child process),
 ``diagnose`` (comparison and mistakes), ``report`` (the grade and its text),
-``classroom`` (a folder of submissions), ``student`` (the per-exercise pytest
-files), ``exercises`` (the registry).
+``inprocess`` (:func:`check`), ``classroom`` (a folder of submissions),
+``student`` (the per-exercise pytest files), ``exercises`` (the registry).
 
 Exercises (``sandbox grade --list``) and the diagnosis codes each can report:
 
@@ -51,6 +54,7 @@ from __future__ import annotations
 from sandbox.grading.classroom import FolderGrade, grade_folder
 from sandbox.grading.diagnose import DEFAULT_SEED, grade
 from sandbox.grading.exercises import all_exercises, exercise_names, get_exercise
+from sandbox.grading.inprocess import check
 from sandbox.grading.report import GradeReport
 from sandbox.grading.runner import DEFAULT_TIMEOUT_S
 from sandbox.grading.spec import Case, ExerciseSpec, Mistake
@@ -64,6 +68,7 @@ __all__ = [
     "GradeReport",
     "Mistake",
     "all_exercises",
+    "check",
     "exercise_names",
     "get_exercise",
     "grade",

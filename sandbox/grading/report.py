@@ -127,6 +127,13 @@ class GradeReport:
             "notes": list(self.notes),
         }
 
+    def __str__(self) -> str:
+        return self.render()
+
+    def _repr_pretty_(self, printer: Any, cycle: bool) -> None:
+        """IPython and Jupyter show a report as the text a student reads."""
+        printer.text(self.render())
+
     def render(self) -> str:
         """The report as a student reads it (plain text, 79 columns)."""
         total = len(self.checks)

@@ -7,6 +7,8 @@ checked.  The runner (``_runner``) finds the lesson modules (``lessons.lNN_*``,
 in number order, without importing them), runs one or all through their own
 ``main``, prints a summary table and writes ``index.md`` and ``index.html``.
 ``_docstring`` reads a lesson's title, goals and MATLAB habit.
+``_notebook`` holds the :class:`NotebookNarrator` a lesson notebook runs the
+steps with (figures inline, a failed claim fails the cell).
 
 This package and ``sandbox.cli`` are the only places in ``sandbox`` that print.
 """
@@ -22,6 +24,7 @@ from sandbox.lesson._narrator import (
     Narrator,
     format_value,
 )
+from sandbox.lesson._notebook import NotebookNarrator
 from sandbox.lesson._runner import (
     LESSONS_PACKAGE,
     LessonInfo,
@@ -36,6 +39,7 @@ from sandbox.lesson._runner import (
 __all__ = [
     "DEFAULT_SEED",
     "Narrator",
+    "NotebookNarrator",
     "LessonInfo",
     "LessonRun",
     "discover",

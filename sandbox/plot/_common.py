@@ -53,9 +53,22 @@ SERIES_COLOURS = (
 PNG_METADATA = {"Software": None}
 
 
+class NotebookFigure(Figure):
+    """A :class:`~matplotlib.figure.Figure` that shows itself in a notebook.
+
+    Jupyter displays a figure made without ``pyplot`` only as its text repr;
+    IPython calls ``_repr_png_`` when it finds one, so every figure of
+    :mod:`sandbox.plot` shows inline as the same PNG :func:`save` writes.
+    Nothing else differs from a plain Figure.
+    """
+
+    def _repr_png_(self) -> bytes:
+        return png_bytes(self)
+
+
 def new_figure(width_in: float, height_in: float) -> Figure:
     """A Figure of a fixed size with an Agg canvas attached (no pyplot)."""
-    fig = Figure(figsize=(width_in, height_in), dpi=DPI, layout=None)
+    fig = NotebookFigure(figsize=(width_in, height_in), dpi=DPI, layout=None)
     FigureCanvasAgg(fig)
     return fig
 
