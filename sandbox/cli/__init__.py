@@ -33,6 +33,7 @@ COMMANDS = (
     "plot",
     "traj",
     "lesson",
+    "notebooks",
     "grade",
     "import_matlab",
     "import_urdf",
