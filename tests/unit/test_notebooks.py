@@ -235,7 +235,7 @@ def test_they_convert_to_html(tmp_path):
     html = _to_html(tmp_path, ["l01_units.ipynb", "ex03_fkine.ipynb"])
     page = (html / "l01_units.html").read_text(encoding="utf-8")
     assert "Radians everywhere" in page and "step_1_units_at_the_boundary" in page
-    assert "grading.check" in (html / "ex03_fkine.html").read_text(encoding="utf-8")
+    assert "Grade it" in (html / "ex03_fkine.html").read_text(encoding="utf-8")
 
 
 @pytest.mark.slow
