@@ -29,6 +29,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _progress(line: str) -> None:
+    print(line)
+    sys.stdout.flush()
+
+
 def run(args: argparse.Namespace) -> int:
     from sandbox import notebooks
 
@@ -37,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
         args.out,
         execute_them=args.execute,
         quick=args.quick,
-        progress=lambda line: (print(line), sys.stdout.flush()),
+        progress=_progress,
     )
     failed = [r for r in runs if r.error]
     verdict = f", {len(failed)} failed" if failed else ""
