@@ -149,8 +149,15 @@ def lesson_cells(info: LessonInfo, parts: LessonParts, *, quick: bool) -> Any:
 def exercise_cells(spec: Any, stem: str, number: int, task: str, template: str) -> Any:
     """The notebook of one exercise: task, template cell, grading cell."""
     cells = _Cells(stem)
+    first, _, rest = task.strip().partition("\n")
+    heading = (
+        first.rstrip(".")
+        if first.startswith("Exercise")
+        else (f"Exercise {number}: `{spec.name}`")
+    )
+    body = rest.strip() if first.startswith("Exercise") else task.strip()
     cells.md(
-        f"# Exercise {number}: `{spec.name}`\n\n{task}\n\n"
+        f"# {heading}\n\n{body}\n\n"
         f"Fill in `{spec.function}` in the template cell below (replace the "
         "`raise NotImplementedError`), run it, then run the grading cell."
     )

@@ -68,7 +68,7 @@ def rst_to_markdown(text: str) -> str:
     while i < len(lines):
         line = lines[i]
         if line.rstrip().endswith("::"):
-            head = line.rstrip()[:-2].rstrip()
+            head = line.rstrip()[:-2].rstrip().replace("``", "`")
             out.append(head + ":" if head else "")
             i += 1
             block: list[str] = []

@@ -152,7 +152,7 @@ def test_exercise_notebook_task_template_and_grading_cell(spec):
     )
     task = nb.cells[0].source
     first = ast.get_docstring(ast.parse(template)).splitlines()[0]
-    assert first.replace("``", "`") in task
+    assert task.startswith("# " + first.replace("``", "`").rstrip("."))
     assert "sandbox grade" not in task.split("Fill in")[0]  # the cell replaces it
 
 
