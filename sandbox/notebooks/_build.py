@@ -10,6 +10,7 @@ No path in a notebook is absolute: lesson files are written under
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 from sandbox.errors import SandboxError
@@ -80,6 +81,11 @@ class _Cells:
         return nb
 
 
+def _literal(text: str) -> str:
+    """A Python string literal in double quotes (as ruff format writes it)."""
+    return json.dumps(text, ensure_ascii=False)
+
+
 def _lesson_intro(info: LessonInfo) -> str:
     goals = "\n".join(
         f"{i}. {g.replace('``', '`')}" for i, g in enumerate(info.goals, start=1)
@@ -117,17 +123,23 @@ def lesson_cells(info: LessonInfo, parts: LessonParts, *, quick: bool) -> Any:
     cells.code(INSTALL_CELL)
     cells.md("The lesson's imports, then its constants and helpers.")
     cells.code(parts.imports)
+    rest = list(parts.parts)
+    if rest and isinstance(rest[0], str):
+        cells.code(rest.pop(0))
+    cells.md(
+        "The narrator: each step prints below its cell and ticks its claims; "
+        f"figures show inline and are written to `{out}/` next to this "
+        "notebook. `quick=True` runs smaller samples (as the tests do)."
+    )
     cells.code(
         "from sandbox.lesson import NotebookNarrator\n\n"
-        "# The narrator: each step prints below its cell and ticks its claims;\n"
-        f"# figures show inline and are written to {out}/ next to this notebook.\n"
-        "# quick=True runs smaller samples (as the tests do).\n"
-        f"nr = NotebookNarrator(\n    {out!r},\n    lesson={info.slug!r},\n"
-        f"    title={info.title!r},\n    seed={DEFAULT_SEED},\n"
+        f"nr = NotebookNarrator(\n    {_literal(out)},\n"
+        f"    lesson={_literal(info.slug)},\n"
+        f"    title={_literal(info.title)},\n    seed={DEFAULT_SEED},\n"
         f"    quick={quick},\n)"
     )
     number = 0
-    for part in parts.parts:
+    for part in rest:
         if isinstance(part, str):
             cells.code(part)
             continue
@@ -177,6 +189,7 @@ the function to a file and run ``sandbox grade {spec.name} FILE``."""
         )
     )
     cells.code(
-        f"from sandbox import grading\n\ngrading.check({spec.name!r}, {spec.function})"
+        "from sandbox import grading\n\n"
+        f"grading.check({_literal(spec.name)}, {spec.function})"
     )
     return cells.notebook(f"lessons/exercises/{stem}.py")

@@ -134,7 +134,7 @@ def test_step_markdown_uses_the_steps_words():
 def test_the_narrator_cell():
     code = _code(notebooks.lesson_notebook(3, quick=True))
     cell = next(c for c in code if "NotebookNarrator(" in c)
-    assert "'out/l03_fk_vs_pybullet'" in cell and "quick=True" in cell
+    assert '"out/l03_fk_vs_pybullet"' in cell and "quick=True" in cell
     assert "quick=False" in next(
         c for c in _code(BOOKS["l03_fk_vs_pybullet.ipynb"]) if "NotebookNarrator(" in c
     )
@@ -148,7 +148,7 @@ def test_exercise_notebook_task_template_and_grading_cell(spec):
     body = template.split('"""', 2)[2].strip("\n")  # the template without its docstring
     assert code[1] == body
     assert code[-1] == (
-        f"from sandbox import grading\n\ngrading.check({spec.name!r}, {spec.function})"
+        f'from sandbox import grading\n\ngrading.check("{spec.name}", {spec.function})'
     )
     task = nb.cells[0].source
     first = ast.get_docstring(ast.parse(template)).splitlines()[0]
