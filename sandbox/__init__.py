@@ -42,6 +42,7 @@ _LAZY = {
     "ik",
     "limits",
     "matlab",
+    "notebooks",
     "plot",
     "spatial",
     "tables",
