@@ -149,6 +149,9 @@ def execute(nb: Any, cwd: str | Path, *, timeout: float = CELL_TIMEOUT_S) -> Any
         timeout=timeout,
         kernel_name="python3",
         resources={"metadata": {"path": str(cwd)}},
+        # The kernel's start-up warning about unencrypted local TCP, once
+        # per notebook, says nothing about the notebook; errors still show.
+        extra_arguments=["--log-level=ERROR"],
     )
     client.execute()
     return nb
