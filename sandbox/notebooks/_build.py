@@ -124,8 +124,10 @@ def lesson_cells(info: LessonInfo, parts: LessonParts, *, quick: bool) -> Any:
     cells.md("The lesson's imports, then its constants and helpers.")
     cells.code(parts.imports)
     rest = list(parts.parts)
-    if rest and isinstance(rest[0], str):
-        cells.code(rest.pop(0))
+    first = rest[0] if rest else None
+    if isinstance(first, str):
+        cells.code(first)
+        rest = rest[1:]
     cells.md(
         "The narrator: each step prints below its cell and ticks its claims; "
         f"figures show inline and are written to `{out}/` next to this "
