@@ -41,6 +41,7 @@ _LAZY = {
     "ik",
     "limits",
     "matlab",
+    "notebooks",
     "plot",
     "spatial",
     "tables",

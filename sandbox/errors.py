@@ -25,6 +25,7 @@ __all__ = [
     "UrdfError",
     "NoDisplay",
     "MissingExtra",
+    "LessonCheckError",
 ]
 
 
@@ -89,3 +90,12 @@ class NoDisplay(SandboxError, RuntimeError):
 
 class MissingExtra(SandboxError, ImportError):
     """An optional extra (``pip install "dh-sandbox[extra]"``) is not installed."""
+
+
+class LessonCheckError(SandboxError, AssertionError):
+    """A claim a lesson checked did not hold (raised in a lesson notebook).
+
+    The script form of a lesson records failed claims and exits 1; in a
+    notebook :meth:`sandbox.lesson.NotebookNarrator.raise_for_failed` raises
+    this, so the cell that ran the step fails and names the claims.
+    """

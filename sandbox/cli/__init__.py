@@ -34,6 +34,7 @@ COMMANDS = (
     "teach",
     "traj",
     "lesson",
+    "notebooks",
     "grade",
     "import_matlab",
     "import_urdf",

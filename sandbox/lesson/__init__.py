@@ -7,7 +7,8 @@ checked.  The runner (``_runner``) finds the lesson modules (``lessons.lNN_*``,
 in number order, without importing them), runs one or all through their own
 ``main`` and prints a summary table; ``_handout`` writes ``index.md`` and
 ``index.html`` (the handout).  ``_docstring`` reads a lesson's title, goals
-and MATLAB habit.
+and MATLAB habit.  ``_notebook`` holds the :class:`NotebookNarrator` a lesson
+notebook runs the steps with (figures inline, a failed claim fails the cell).
 
 This package and ``sandbox.cli`` are the only places in ``sandbox`` that print.
 """
@@ -24,6 +25,7 @@ from sandbox.lesson._narrator import SUMMARY_FILE as SUMMARY_FILE
 from sandbox.lesson._narrator import TRANSCRIPT_FILE as TRANSCRIPT_FILE
 from sandbox.lesson._narrator import WIDTH as WIDTH
 from sandbox.lesson._narrator import format_value as format_value
+from sandbox.lesson._notebook import NotebookNarrator
 from sandbox.lesson._runner import LESSONS_PACKAGE as LESSONS_PACKAGE
 from sandbox.lesson._runner import (
     LessonInfo,
@@ -38,6 +40,7 @@ from sandbox.lesson._runner import format_table as format_table
 __all__ = [
     "DEFAULT_SEED",
     "Narrator",
+    "NotebookNarrator",
     "LessonInfo",
     "LessonRun",
     "discover",
