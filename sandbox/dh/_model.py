@@ -229,6 +229,26 @@ class DHRobot:
         """Joint limits, shape (n, 2), rad or m (defaults filled in)."""
         return np.array([lk.qlim or DEFAULT_QLIM[lk.kind] for lk in self.links])
 
+    def __repr__(self) -> str:
+        """A compact table, as ``sandbox show`` prints it (SI units)."""
+        head = (
+            f"DHRobot {self.name!r}: {self.n} joints, {self.convention} DH "
+            "(a, d [m]; alpha, theta [rad]; qlim [rad or m])"
+        )
+        rows = []
+        for i, (lk, lim) in enumerate(zip(self.links, self.qlim, strict=True), 1):
+            kind = "P" if lk.kind == "prismatic" else "R"
+            rows.append(
+                f"  {i:>2} {kind}{' flip' if lk.flip else '':<5} a={lk.a:<10.6g} "
+                f"alpha={lk.alpha:<9.6g} d={lk.d:<10.6g} theta={lk.theta:<9.6g} "
+                f"qlim=[{lim[0]:.6g}, {lim[1]:.6g}]"
+            )
+        for name, T in (("base", self.base), ("tool", self.tool)):
+            if not np.array_equal(T, np.eye(4)):
+                xyz = ", ".join(f"{v:.6g}" for v in T[:3, 3])
+                rows.append(f"  {name}: xyz = [{xyz}] m, R = {T[:3, :3].tolist()}")
+        return "\n".join([head, *rows])
+
     @property
     def vmax(self) -> npt.NDArray[np.float64]:
         """Velocity limits, shape (n,), rad/s or m/s; ``inf`` where none given."""

@@ -407,8 +407,9 @@ def bullet_ik(
 
     Parameters
     ----------
-    arm : BulletArm
-        An open session; the end effector is ``arm.ee_index``.
+    arm : BulletArm or DHRobot
+        An open session (the end effector is ``arm.ee_index``), or the arm
+        itself: then a DIRECT session is opened for this call and closed.
     T : array_like, shape (4, 4)
         Target pose of the end effector in the world, as ``robot.fkine``
         returns it.
@@ -458,6 +459,21 @@ def bullet_ik(
     >>> res.success, bool(res.pos_err > 1e-6)   # defaults: 20 iterations
     (False, True)
     """
+    if isinstance(arm, DHRobot):  # the natural call: open a session for it
+        with BulletArm(arm, visuals=False) as session:
+            return bullet_ik(
+                session, T, q_start, robot=robot, max_iter=max_iter,
+                threshold=threshold, solver=solver, joint_damping=joint_damping,
+                null_space=null_space, position_only=position_only,
+                resolves=resolves, tol_pos=tol_pos, tol_rot=tol_rot,
+            )  # fmt: skip
+    if not isinstance(arm, BulletArm):
+        raise BulletError(
+            f"bullet_ik: expected a DHRobot or an open BulletArm session, got "
+            f"{type(arm).__name__} {arm!r:.60}; call bullet_ik(robot, T) or, to "
+            "reuse a session, bullet_ik(arm, T) inside "
+            "'with sandbox.bullet.BulletArm(robot) as arm:'"
+        )
     robot = _judging_robot(arm, robot)
     call = pybullet_keywords(
         arm,
