@@ -88,12 +88,29 @@ PUBLIC = {
     ],
     "sandbox.compare": ["ik_methods"],
     "sandbox.lesson": ["Narrator"],
-    "sandbox.errors": ["SandboxError", "NoClosedForm", "TableError", "ShapeError"],
+    "sandbox.errors": [
+        "SandboxError",
+        "NoClosedForm",
+        "TableError",
+        "ShapeError",
+        "UnitWarning",
+    ],
+    "sandbox.units": [
+        "ANGLE_PLAUSIBLE_RAD",
+        "QLIM_PLAUSIBLE_RAD",
+        "LENGTH_PLAUSIBLE_M",
+        "REACH_MM_FACTOR",
+        "strict_units",
+    ],
+    "sandbox.accel": ["ENV_VAR", "MIN_BATCH", "enabled", "kernels", "report"],
 }
 
 #: Documented names that are not there yet, with the reason (the lead
 #: removes an entry when its branch is merged).
-NOT_YET: dict[str, str] = {}
+NOT_YET: dict[str, str] = {
+    "sandbox.interactive": "branch viz (the teach GUI, plotly pages)",
+    "sandbox.notebooks": "branch nb (sandbox notebooks)",
+}
 
 #: The lazy submodules ``import sandbox`` offers as attributes.
 LAZY = (
@@ -136,7 +153,7 @@ def test_public_names_import_and_are_exported(module):
     for name in PUBLIC[module]:
         obj = getattr(mod, name)  # AttributeError names the missing one
         assert isinstance(
-            obj, (type, types.ModuleType, int, float, Mapping)
+            obj, (type, types.ModuleType, int, float, str, Mapping)
         ) or callable(obj), name
         if exported is not None and name != "errors":
             assert name in exported, f"{module}.{name} is not in __all__"
@@ -213,6 +230,26 @@ def test_urdf_and_matlab_names():
         "r = SerialLink(L, 'name', 'two');\n"
     )
     assert isinstance(arm, sandbox.DHRobot) and arm.n == 2
+
+
+def test_units_and_accel_values_as_documented():
+    """docs/contract.md states these values; a change must change the page."""
+    import math
+
+    from sandbox import accel, units
+
+    assert (units.ANGLE_PLAUSIBLE_RAD, units.QLIM_PLAUSIBLE_RAD) == (
+        2 * math.pi,
+        4 * math.pi,
+    )
+    assert (units.LENGTH_PLAUSIBLE_M, units.REACH_MM_FACTOR) == (5.0, 20.0)
+    assert issubclass(sandbox.errors.UnitWarning, sandbox.errors.SandboxError)
+    assert issubclass(sandbox.errors.UnitWarning, UserWarning)
+    with units.strict_units(), pytest.raises(sandbox.errors.UnitWarning):
+        units.check_plausible_angle(90.0, "alpha", "declare degrees")
+    assert (accel.ENV_VAR, accel.MIN_BATCH) == ("SANDBOX_NUMBA", 64)
+    assert isinstance(accel.enabled(), bool) and isinstance(accel.kernels(), list)
+    assert isinstance(accel.report(), str)
 
 
 def test_shapes(rng):

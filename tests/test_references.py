@@ -29,9 +29,13 @@ ROOT = Path(__file__).resolve().parents[1]
 
 #: References that are meant not to resolve, with the reason.
 ALLOWED = {
-    # Being added by other issue-15/round-2 helpers; the lead removes these
-    # entries when the branches are merged (the test then proves they landed).
-    "sandbox/_accel.py": "issue 15, core helper: the acceleration switch",
+    # On branches the lead merges right after docs2 (viz, nb, handout); the
+    # lead removes these entries then (the stale-entry test says when).
+    "sandbox/interactive/": "branch viz: the teach GUI and plotly pages",
+    "sandbox.interactive": "branch viz: the teach GUI and plotly pages",
+    "sandbox/notebooks/": "branch nb: sandbox notebooks",
+    "sandbox.notebooks": "branch nb: sandbox notebooks",
+    "sandbox/lesson/_handout.py": "branch handout: the handout of sandbox lesson",
     # Illustrative names in the statement of the layering rule.
     "sandbox/P/_m.py": "layering rule: P stands for any package",
     "sandbox/P/Q/_m.py": "layering rule: P, Q stand for any packages",
