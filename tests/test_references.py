@@ -96,6 +96,9 @@ def resolves(dotted: str) -> bool:
             if exc.name is not None and name.startswith(exc.name):
                 continue  # ``name`` (or its parent) is not a module: try shorter
             raise
+        where = getattr(obj, "__file__", None)
+        if where is not None and not Path(where).resolve().is_relative_to(ROOT):
+            return False  # found in another checkout (an editable install): not here
         for attr in parts[i:]:
             fields = (
                 {f.name for f in dataclasses.fields(obj)}
