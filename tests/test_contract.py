@@ -87,7 +87,16 @@ PUBLIC = {
         "trajectory",
     ],
     "sandbox.compare": ["ik_methods"],
-    "sandbox.lesson": ["Narrator"],
+    "sandbox.lesson": ["Narrator", "NotebookNarrator"],
+    "sandbox.interactive": [
+        "TeachSession",
+        "GuiArm",
+        "play",
+        "video",
+        "arm_page",
+        "trajectory_page",
+        "figure_page",
+    ],
     "sandbox.errors": [
         "SandboxError",
         "NoClosedForm",
@@ -107,10 +116,7 @@ PUBLIC = {
 
 #: Documented names that are not there yet, with the reason (the lead
 #: removes an entry when its branch is merged).
-NOT_YET: dict[str, str] = {
-    "sandbox.interactive": "branch viz (the teach GUI, plotly pages)",
-    "sandbox.notebooks": "branch nb (sandbox notebooks)",
-}
+NOT_YET: dict[str, str] = {}
 
 #: The lazy submodules ``import sandbox`` offers as attributes.
 LAZY = (
@@ -122,6 +128,7 @@ LAZY = (
     "ik",
     "limits",
     "matlab",
+    "notebooks",
     "plot",
     "spatial",
     "tables",

@@ -29,13 +29,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 #: References that are meant not to resolve, with the reason.
 ALLOWED = {
-    # On branches the lead merges right after docs2 (viz, nb, handout); the
-    # lead removes these entries then (the stale-entry test says when).
-    "sandbox/interactive/": "branch viz: the teach GUI and plotly pages",
-    "sandbox.interactive": "branch viz: the teach GUI and plotly pages",
-    "sandbox/notebooks/": "branch nb: sandbox notebooks",
-    "sandbox.notebooks": "branch nb: sandbox notebooks",
-    "sandbox/lesson/_handout.py": "branch handout: the handout of sandbox lesson",
+    # Not a document: the notebook builder's method cells.md(...).
+    "cells.md": "sandbox/notebooks/_build.py: the _Cells.md method",
     # Illustrative names in the statement of the layering rule.
     "sandbox/P/_m.py": "layering rule: P stands for any package",
     "sandbox/P/Q/_m.py": "layering rule: P, Q stand for any packages",
