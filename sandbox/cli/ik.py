@@ -88,7 +88,7 @@ def _solve(method, robot, T, q0, tol, seed):
                 "limits (dropped)"
             )
         else:
-            reason = "no closed-form solution: the target is outside the workspace"
+            reason = _unreachable(robot, T)
     elif method == "numeric":
         from sandbox.ik.numerical import numeric
 
@@ -106,6 +106,25 @@ def _solve(method, robot, T, q0, tol, seed):
         Q = res.q[None] if res.success else np.zeros((0, robot.n))
         reason = res.reason
     return Q, reason, time.perf_counter() - t0
+
+
+def _unreachable(robot, T) -> str:
+    """Why the closed form found nothing, computed: beyond the reach bound by
+    how much, or within it but outside the workspace the joints can reach."""
+    from sandbox.limits import reach_bound
+
+    dist = float(np.linalg.norm(T[:3, 3] - robot.base[:3, 3]))
+    reach = reach_bound(robot)
+    if dist > reach:
+        return (
+            f"target {dist - reach:.3g} m beyond reach ({dist:.3g} m from the "
+            f"base, reach at most {reach:.3g} m)"
+        )
+    return (
+        f"no closed-form solution: within the reach bound ({dist:.3g} of "
+        f"{reach:.3g} m) but outside the workspace (the wrist centre cannot be "
+        "placed there)"
+    )
 
 
 def _has_closed_form(robot) -> bool:

@@ -100,6 +100,12 @@ def _bullet():
     return bullet
 
 
+def _pybullet_ik():
+    from sandbox.ik import pybullet_ik
+
+    return pybullet_ik
+
+
 def _compare():
     import sandbox.compare as compare
 
@@ -409,6 +415,12 @@ RAISES: list[Raises] = [
         lambda f: _with_arm(lambda arm: arm.link_index("tool1")),
         E.BulletError,
         "tool1",
+    ),
+    Raises(
+        "bullet-ik-name-for-robot",
+        lambda f: _pybullet_ik().bullet_ik("ur5", EYE),
+        E.BulletError,
+        r"got str 'ur5'; call bullet_ik\(robot, T\)",
     ),
     Raises(
         "bullet-closed-session",

@@ -693,7 +693,7 @@ CLI_CASES: list[CliCase] = [
         "ik-unreachable-reason",
         "ik ur5 --xyz 3 0 0 --rpy 0 0 0",
         1,
-        r"outside the workspace",
+        r"target 1\.8\d m beyond reach \(3 m from the base",
     ),
     _c(
         "traj-degrees-within-limits",
