@@ -75,9 +75,14 @@ def test_report_equals_the_file_grade(name, relative):
     by_file = grade(name, path)
     in_process = check(name, _function(path, get_exercise(name).function))
     assert by_file.notes == ()  # these files do not import sandbox
-    file_line = f"file: {path}\n"
-    assert file_line in by_file.render()
-    assert in_process.render() == by_file.render().replace(file_line, "")
+    # The file grade names the file (relative to the working folder, or on a
+    # line of its own when long); the in-process grade has no file line.
+    rendered = by_file.render().splitlines()
+    assert rendered[1].startswith("file:"), rendered[:3]
+    file_block = 2 if rendered[1] == "file:" else 1  # a long path: next line
+    assert path.name in " ".join(rendered[1 : 1 + file_block])
+    without = rendered[:1] + rendered[1 + file_block :]
+    assert in_process.render().splitlines() == without
     assert in_process.to_json() | {"file": ""} == by_file.to_json() | {"file": ""}
 
 
