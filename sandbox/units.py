@@ -220,6 +220,12 @@ def looks_like_degrees(q: npt.ArrayLike, revolute: npt.ArrayLike) -> bool:
     return bool(np.any(np.abs(q[mask]) > 2 * math.pi + 1e-9))
 
 
+def _warn_beyond(value: float, bound: float, text: str) -> None:
+    """The one test of the policy: a finite value beyond its bound warns."""
+    if math.isfinite(value) and abs(value) > bound + _SLACK:
+        warnings.warn(UnitWarning(text), stacklevel=3)
+
+
 def check_plausible_angle(
     value: float, where: str, fix: str, bound: float = ANGLE_PLAUSIBLE_RAD
 ) -> None:
@@ -243,15 +249,13 @@ def check_plausible_angle(
     --------
     >>> check_plausible_angle(1.5708, "alpha", "use radians")  # no warning
     """
-    if math.isfinite(value) and abs(value) > bound + _SLACK:
-        warnings.warn(
-            UnitWarning(
-                f"{where} = {value:g} rad is beyond {bound / math.pi:g}*pi: it "
-                f"looks like degrees ({value:g} deg = "
-                f"{value * ANGLE_UNITS['deg']:.4g} rad); if it is, {fix}"
-            ),
-            stacklevel=2,
-        )
+    _warn_beyond(
+        value,
+        bound,
+        f"{where} = {value:g} rad is beyond {bound / math.pi:g}*pi: it looks like "
+        f"degrees ({value:g} deg = {value * ANGLE_UNITS['deg']:.4g} rad); if it "
+        f"is, {fix}",
+    )
 
 
 def check_plausible_length(
@@ -265,14 +269,12 @@ def check_plausible_length(
     --------
     >>> check_plausible_length(0.089159, "d", "use metres")  # no warning
     """
-    if math.isfinite(value) and abs(value) > bound + _SLACK:
-        warnings.warn(
-            UnitWarning(
-                f"{where} = {value:g} m is beyond {bound:g} m: it looks like "
-                f"millimetres ({value:g} mm = {value / 1000:g} m); if it is, {fix}"
-            ),
-            stacklevel=2,
-        )
+    _warn_beyond(
+        value,
+        bound,
+        f"{where} = {value:g} m is beyond {bound:g} m: it looks like millimetres "
+        f"({value:g} mm = {value / 1000:g} m); if it is, {fix}",
+    )
 
 
 @contextlib.contextmanager

@@ -278,9 +278,9 @@ def numeric_batch(
             restarts,
             parallel,
         )
-    q, iters = _polish_misses(robot, T, q, iters, far, tol_pos, tol_rot)
     q = _tidy(robot, prep, q, q0_arr)
     pos, rot = pose_error(robot.fkine(q), T)
+    _polish_misses(robot, prep, T, q, q0_arr, (pos, rot, iters), far, tol_pos, tol_rot)
     return [
         _result(
             robot,
@@ -344,16 +344,24 @@ def _polish(robot, T, q, tol_pos: float, tol_rot: float):
     return (x if better else q), int(sol.nfev)
 
 
-def _polish_misses(robot, T, q, iters, far, tol_pos, tol_rot):
-    """:func:`_polish` every row of ``q`` (m, n) that missed by little."""
-    pos, rot = pose_error(robot.fkine(q), T)
+def _polish_misses(robot, prep, T, q, q0, measured, far, tol_pos, tol_rot) -> None:
+    """:func:`_polish` the rows of ``q`` (m, n) that missed by little, in place.
+
+    ``measured`` is ``(pos, rot, iters)`` of the tidied answers, as the
+    caller already has them: a solved target costs nothing here, and only a
+    polished row is tidied and measured again (its entries updated in place).
+    """
+    pos, rot, iters = measured
     for i in range(len(q)):
         missed = pos[i] > tol_pos or rot[i] > tol_rot
         close = pos[i] <= POLISH_FROM and rot[i] <= POLISH_FROM
-        if missed and close and not far[i]:
-            q[i], spent = _polish(robot, T[i], q[i], tol_pos, tol_rot)
-            iters[i] += spent
-    return q, iters
+        if not (missed and close) or far[i]:
+            continue
+        x, spent = _polish(robot, T[i], q[i], tol_pos, tol_rot)
+        ref = None if q0 is None else q0[i : i + 1]
+        q[i] = _tidy(robot, prep, x[None], ref)[0]
+        pos[i], rot[i] = pose_error(robot.fkine(q[i]), T[i])
+        iters[i] += spent
 
 
 def _tidy(robot, prep, q, q0):
@@ -480,13 +488,13 @@ def numeric(
             q, _, iters, starts = _solve_one(
                 prep, T, q0, key[0], tol_pos, tol_rot, max_iter, restarts
             )
-    Q, its = _polish_misses(
-        robot, T[None], np.array(q, dtype=np.float64)[None], np.array([iters]),
-        np.array([far]), tol_pos, tol_rot,
-    )  # fmt: skip
-    q, iters = Q[0], int(its[0])
     q = _tidy(robot, prep, q[None], None if q0 is None else q0[None])[0]
     pos, rot = pose_error(robot.fkine(q), T)
+    if pos > tol_pos or rot > tol_rot:  # a miss: perhaps one the polish finishes
+        Q, measured = q[None].copy(), (np.array([pos]), np.array([rot]), [iters])
+        rows = None if q0 is None else q0[None]
+        _polish_misses(robot, prep, T[None], Q, rows, measured, [far], tol_pos, tol_rot)
+        q, pos, rot, iters = Q[0], measured[0][0], measured[1][0], measured[2][0]
     return _result(robot, prep, q, dist, pos, rot, iters, starts, far, tol_pos, tol_rot)
 
 

@@ -132,19 +132,18 @@ def _check_units(name: str, rows: list, values: np.ndarray, robot: DHRobot) -> N
     degrees (or millimetres) is named with its line and column.  A value
     outside the joint limits is left to the limits check, whose one error
     line carries the same hint."""
-    revolute = ~robot.is_prismatic
+    bound = np.where(robot.is_prismatic, LENGTH_PLAUSIBLE_M, ANGLE_PLAUSIBLE_RAD)
     qlim = robot.qlim
-    for k, (lineno, _) in enumerate(rows[1:]):
-        for j in range(robot.n):
-            if not qlim[j, 0] <= values[k, j] <= qlim[j, 1]:
-                continue
-            where = f"{name}, line {lineno}, column q{j + 1}"
-            if revolute[j] and abs(values[k, j]) > ANGLE_PLAUSIBLE_RAD:
-                check_plausible_angle(values[k, j], where, "add --deg")
-                return
-            if not revolute[j] and abs(values[k, j]) > LENGTH_PLAUSIBLE_M:
-                check_plausible_length(values[k, j], where, "give metres")
-                return
+    inside = (values >= qlim[:, 0]) & (values <= qlim[:, 1])
+    suspect = np.argwhere(inside & (np.abs(values) > bound))
+    if not suspect.size:
+        return
+    k, j = (int(v) for v in suspect[0])
+    where = f"{name}, line {rows[k + 1][0]}, column q{j + 1}"
+    if robot.is_prismatic[j]:
+        check_plausible_length(values[k, j], where, "give metres")
+    else:
+        check_plausible_angle(values[k, j], where, "add --deg")
 
 
 def write_csv(

@@ -58,6 +58,21 @@ def test_a_nearly_stretched_elbow_is_solved(numba, monkeypatch):
     _solved("iiwa14", np.array([0.0, 0.0, 0.0, 2.0**-9, 0.0, 1.0, 0.0]))
 
 
+@pytest.mark.parametrize("numba", ["0", "1"])
+def test_a_singular_target_is_polished_to_the_tolerance(numba, monkeypatch):
+    """Found by the property above: a Stanford target with q1 = q2 = q4 = 0
+    (shoulder and wrist singular) where LM stops at 1.06e-10 m; the bounded
+    least-squares polish of the near miss finishes it."""
+    monkeypatch.setenv("SANDBOX_NUMBA", numba)
+    q = np.array([0.0, 0.0, 0.3125, 0.0, 0.0625, 0.0])
+    _solved("stanford", q)
+    from sandbox.ik import numerical
+
+    monkeypatch.setattr(numerical, "POLISH_FROM", 0.0)  # no polish: the old miss
+    robot = BUILTINS["stanford"]
+    assert not numeric(robot, robot.fkine(q), rng=0).success
+
+
 @settings(max_examples=25)
 @given(data=st.data(), robot=dh_robot(min_joints=1, max_joints=8))
 def test_random_arms_hold_the_contract(data, robot):
