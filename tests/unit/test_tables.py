@@ -235,6 +235,24 @@ def test_ur5_d1_is_the_published_value():
     assert sandbox.load_robot("ur5").links[0].d == 0.089159
 
 
+def test_stanford_is_corkes_mdl_stanford_table():
+    """Corke's MATLAB toolbox ``models/mdl_stanford.m`` (the cited source), row by row:
+    theta, d, a, alpha of ``Link([th d a alpha sigma])``; joint 3 prismatic with theta
+    -pi/2, and the tool flange d6 = 0.263 m (roboticstoolbox-python's port has 0)."""
+    published = [
+        (0.0, 0.412, 0.0, -math.pi / 2),
+        (0.0, 0.154, 0.0, math.pi / 2),
+        (-math.pi / 2, 0.0, 0.0, 0.0),
+        (0.0, 0.0, 0.0, -math.pi / 2),
+        (0.0, 0.0, 0.0, math.pi / 2),
+        (0.0, 0.263, 0.0, 0.0),
+    ]
+    robot = sandbox.load_robot("stanford")
+    got = [(lk.theta, lk.d, lk.a, lk.alpha) for lk in robot.links]
+    assert got == published
+    assert [lk.is_prismatic for lk in robot.links] == [False, False, True, False, False, False]
+
+
 @pytest.mark.parametrize("pitch", [math.pi / 2, -math.pi / 2])
 def test_xyz_rpy_from_pose_at_gimbal_lock_is_exact_and_quiet(pitch: float) -> None:
     # scipy's as_euler warns here (an error under -W error) and drops accuracy;
