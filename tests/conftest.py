@@ -10,8 +10,15 @@ from hypothesis import HealthCheck, settings
 
 import sandbox
 
+# The default run draws the same examples every time (derandomize): a CI run
+# must not fail on an example no earlier run met. The slow profile explores
+# new ones (HYPOTHESIS_PROFILE=slow); what it finds is pinned with @example.
 settings.register_profile(
-    "ci", max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+    "ci",
+    max_examples=40,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow],
 )
 settings.register_profile(
     "slow",

@@ -26,8 +26,8 @@
       <inertia ixx="1e-05" ixy="0" ixz="0" iyy="1e-05" iyz="0" izz="1e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 -0.0033950000000000004" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0452" length="0.006790000000000001"/></geometry>
+      <origin xyz="0 0 -0.004975" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0664" length="0.00995"/></geometry>
       <material name="joint"/>
     </visual>
   </link>
@@ -46,12 +46,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0226" length="0.0679"/></geometry>
+      <geometry><cylinder radius="0.0332" length="0.0995"/></geometry>
       <material name="joint"/>
     </visual>
     <visual>
       <origin xyz="0 0 -0.206" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0085" length="0.412"/></geometry>
+      <geometry><cylinder radius="0.0124" length="0.412"/></geometry>
       <material name="link"/>
     </visual>
   </link>
@@ -82,12 +82,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0226" length="0.0679"/></geometry>
+      <geometry><cylinder radius="0.0332" length="0.0995"/></geometry>
       <material name="joint"/>
     </visual>
     <visual>
       <origin xyz="0 0 -0.077" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0085" length="0.154"/></geometry>
+      <geometry><cylinder radius="0.0124" length="0.154"/></geometry>
       <material name="link"/>
     </visual>
   </link>
@@ -118,12 +118,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0226" length="0.0679"/></geometry>
+      <geometry><cylinder radius="0.0332" length="0.0995"/></geometry>
       <material name="joint"/>
     </visual>
     <visual>
       <origin xyz="0 0 -0.1524" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0085" length="0.3048"/></geometry>
+      <geometry><cylinder radius="0.0124" length="0.3048"/></geometry>
       <material name="link"/>
     </visual>
   </link>
@@ -154,7 +154,7 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0226" length="0.0679"/></geometry>
+      <geometry><cylinder radius="0.0332" length="0.0995"/></geometry>
       <material name="joint"/>
     </visual>
   </link>
@@ -185,7 +185,7 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0226" length="0.0679"/></geometry>
+      <geometry><cylinder radius="0.0332" length="0.0995"/></geometry>
       <material name="joint"/>
     </visual>
   </link>
@@ -204,7 +204,7 @@
   <joint name="j6" type="revolute">
     <parent link="link5"/>
     <child link="link6_axis"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <origin xyz="0 0 0.263" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.9670597283903604" upper="2.9670597283903604" effort="100.0" velocity="3.141592653589793"/>
   </joint>
@@ -216,8 +216,13 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0226" length="0.0679"/></geometry>
+      <geometry><cylinder radius="0.0332" length="0.0995"/></geometry>
       <material name="joint"/>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.1315" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0124" length="0.263"/></geometry>
+      <material name="link"/>
     </visual>
   </link>
   <joint name="link6_dh" type="fixed">

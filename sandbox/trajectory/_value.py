@@ -138,7 +138,8 @@ class Trajectory:
         """[s] times of toppra's grid points, all pieces, shape (N,).
 
         Accelerations jump there (constant path acceleration in between);
-        with ``jmax``, the jerk jumps there and one window later.
+        with ``jmax``, the jerk jumps there and one window later.  The jerk
+        also jumps where the path passes a knot of its spline.
         """
         return np.concatenate([p.breaks + p.t0 for p in self._pieces])
 

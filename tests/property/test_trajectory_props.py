@@ -85,6 +85,23 @@ def _plan(robot, wp, limits) -> tr.Trajectory:
 
 @given(cases())
 def test_trajectory_properties(case) -> None:
+    _check_properties(case)
+
+
+def test_properties_when_a_jerk_jump_falls_on_a_grid_midpoint() -> None:
+    """Found by the property above (random profile): the jerk of this Panda plan
+    jumps (-303 -> +163 rad/s^3) within 1e-6 s of a grid interval's midpoint."""
+    wp = np.array(
+        [
+            [-2.31784, -1.41024, -2.31784, -2.7716, -2.31784, 0.3595, -2.31784],
+            [-2.31784, -1.41024, -2.31784, -2.7716, 2.31784, 0.3595, -2.31784],
+            [-2.31784, -1.41024, -2.31784, -2.7716, 1.73838, 0.3595, -2.31784],
+        ]
+    )
+    _check_properties((PANDA, wp, {"jmax": "table", "rest_at_reversals": False}))
+
+
+def _check_properties(case) -> None:
     robot, wp, limits = case
     traj = _plan(robot, wp, limits)
     vmax, amax = tr.check_limits(robot, limits.get("vmax"), limits.get("amax"))
@@ -135,9 +152,13 @@ def test_trajectory_properties(case) -> None:
     _, _, qdp, _ = traj.at(mid + h)
     _, _, qdm, _ = traj.at(mid - h)
     _, _, _, qdd_mid = traj.at(mid)
-    np.testing.assert_allclose(
-        (qdp - qdm) / (2 * h), qdd_mid, rtol=0, atol=TRAJ_FD_ATOL, err_msg=msg
-    )
+    # The jerk also jumps where the path passes a spline knot, which is no grid
+    # point and can fall on a midpoint (found: 2.5e-7 s away, Panda). A central
+    # difference across one jump of the jerk errs by at most h * |jump| / 4, and
+    # a jerk-limited plan's jump is at most 2 * jmax.
+    atol = TRAJ_FD_ATOL + (0.0 if jmax is None else h * 2 * jmax / 4)  # (n,)
+    fd_err = np.abs((qdp - qdm) / (2 * h) - qdd_mid)
+    assert np.all(fd_err <= atol), f"{msg}: qdd vs FD of qd off by {fd_err.max()}"
 
 
 # -- against the baselines ---------------------------------------------------------

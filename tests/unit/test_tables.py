@@ -250,7 +250,14 @@ def test_stanford_is_corkes_mdl_stanford_table():
     robot = sandbox.load_robot("stanford")
     got = [(lk.theta, lk.d, lk.a, lk.alpha) for lk in robot.links]
     assert got == published
-    assert [lk.is_prismatic for lk in robot.links] == [False, False, True, False, False, False]
+    assert [lk.is_prismatic for lk in robot.links] == [
+        False,
+        False,
+        True,
+        False,
+        False,
+        False,
+    ]
 
 
 @pytest.mark.parametrize("pitch", [math.pi / 2, -math.pi / 2])
