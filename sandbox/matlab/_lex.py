@@ -140,147 +140,167 @@ def tokenize(text: str, where: str = "<text>") -> list[Token]:
     MatlabError
         Unterminated string, unbalanced bracket, unexpected character.
     """
-    text = text.replace("\r\n", "\n").replace("\r", "\n")
-    toks: list[Token] = []
-    stack: list[tuple[str, int]] = []
-    i, n, line = 0, len(text), 1
-    space = False
-    at_line_start = True
-    while i < n:
+    return _Lexer(text.replace("\r\n", "\n").replace("\r", "\n"), where).run()
+
+
+class _Lexer:
+    """One pass over the text: a method per kind of token."""
+
+    def __init__(self, text: str, where: str) -> None:
+        self.text = text
+        self.n = len(text)
+        self.where = where
+        self.i = 0
+        self.line = 1
+        self.space = False  # whitespace seen since the last token
+        self.at_line_start = True
+        self.toks: list[Token] = []
+        self.stack: list[tuple[str, int]] = []  # open brackets and their lines
+
+    def run(self) -> list[Token]:
+        while self.i < self.n:
+            if self.at_line_start:
+                self.at_line_start = False
+                if self.text[self.i : self._line_end()].strip() == "%{":
+                    self.block_comment()
+                    continue
+            self.step()
+        if self.stack:
+            opener, opened = self.stack[-1]
+            raise _fail(self.where, opened, f"{opener!r} is never closed")
+        self.toks.append(Token("NL", "\n", self.line, False))
+        self.toks.append(Token("EOF", None, self.line, False))
+        return self.toks
+
+    def step(self) -> None:
+        """Read one token (or skip blanks, a comment or a continuation)."""
+        text, i = self.text, self.i
         c = text[i]
-        if at_line_start:
-            at_line_start = False
-            j = text.find("\n", i)
-            stripped = text[i : n if j < 0 else j].strip()
-            if stripped == "%{":
-                start = line
-                depth = 0
-                while True:
-                    j = text.find("\n", i)
-                    row = text[i : n if j < 0 else j].strip()
-                    if row == "%{":
-                        depth += 1
-                    elif row == "%}":
-                        depth -= 1
-                    if depth == 0:
-                        i = n if j < 0 else j
-                        break
-                    if j < 0:
-                        raise _fail(where, start, "block comment '%{' is never closed")
-                    i = j + 1
-                    line += 1
-                continue
         if c in " \t\f\v":
-            space = True
-            i += 1
-            continue
-        if c == "%":
-            j = text.find("\n", i)
-            i = n if j < 0 else j
-            continue
-        if text.startswith("...", i):
-            j = text.find("\n", i)
-            if j < 0:
-                i = n
-            else:
-                i = j + 1
-                line += 1
-            space = True
-            continue
-        if c == "\n":
-            if stack and stack[-1][0] in "[{":
-                toks.append(Token("OP", ";", line, space))
-            else:
-                toks.append(Token("NL", "\n", line, space))
-            line += 1
-            i += 1
-            space = False
-            at_line_start = True
-            continue
-        prev = toks[-1] if toks else None
-        if c in _DIGITS or (c == "." and i + 1 < n and text[i + 1] in _DIGITS):
-            m = _NUMBER.match(text, i)
-            if m is None:  # pragma: no cover - the first character is a digit
-                raise _fail(where, line, f"unexpected character {c!r}")
-            num = m.group(0)
-            end = m.end()
-            if num.endswith(".") and end < n and text[end] in "*/\\^'":
-                num, end = num[:-1], end - 1
-            if end < n and (text[end].isalnum() or text[end] == "_"):
-                if text[end] in "ij" and not (
-                    end + 1 < n and (text[end + 1].isalnum() or text[end + 1] == "_")
-                ):
-                    raise _fail(where, line, f"complex number {text[i : end + 1]!r}")
-                raise _fail(
-                    where,
-                    line,
-                    f"unexpected {text[i : end + 1]!r}: a number directly followed "
-                    "by a name (write 2*pi, not 2pi)",
-                )
-            toks.append(
-                Token(
-                    "NUM", float(num.replace("d", "e").replace("D", "e")), line, space
-                )
-            )
-            i = end
-            space = False
-            continue
-        m = _IDENT.match(text, i)
-        if m is not None:
-            toks.append(Token("ID", m.group(0), line, space))
-            i = m.end()
-            space = False
-            continue
-        if (
-            c == "'"
-            and _value_end(prev)
-            and not (space and stack and stack[-1][0] in "[{")
-        ):
-            toks.append(Token("OP", "'", line, space))
-            i += 1
-            space = False
-            continue
-        if c in "'\"":
-            j = i + 1
-            chars = []
-            while True:
-                if j >= n or text[j] == "\n":
-                    raise _fail(
-                        where,
-                        line,
-                        f"string starting {text[i : i + 12]!r} is never closed",
-                    )
-                if text[j] == c:
-                    if j + 1 < n and text[j + 1] == c:
-                        chars.append(c)
-                        j += 2
-                        continue
-                    break
-                chars.append(text[j])
-                j += 1
-            toks.append(
-                Token("STR" if c == "'" else "DQSTR", "".join(chars), line, space)
-            )
-            i = j + 1
-            space = False
-            continue
-        for op in _OPERATORS:
-            if text.startswith(op, i):
-                break
+            self.space = True
+            self.i += 1
+        elif c == "%":
+            self.i = self._line_end()
+        elif text.startswith("...", i):
+            self.continuation()
+        elif c == "\n":
+            self.newline()
+        elif c in _DIGITS or (c == "." and i + 1 < self.n and text[i + 1] in _DIGITS):
+            self.number()
+        elif (m := _IDENT.match(text, i)) is not None:
+            self.emit("ID", m.group(0), m.end() - i)
+        elif c == "'" and self._is_transpose():
+            self.emit("OP", "'", 1)
+        elif c in "'\"":
+            self.string(c)
         else:
-            raise _fail(where, line, f"unexpected character {c!r}")
+            self.operator(c)
+
+    # -- helpers ---------------------------------------------------------------
+    def _line_end(self) -> int:
+        j = self.text.find("\n", self.i)
+        return self.n if j < 0 else j
+
+    def fail(self, message: str) -> MatlabError:
+        return _fail(self.where, self.line, message)
+
+    def emit(self, kind: str, value: Any, width: int) -> None:
+        self.toks.append(Token(kind, value, self.line, self.space))
+        self.i += width
+        self.space = False
+
+    def _is_transpose(self) -> bool:
+        """A quote after a value is the transpose, but not ``[a 'text']``."""
+        prev = self.toks[-1] if self.toks else None
+        in_brackets = bool(self.stack) and self.stack[-1][0] in "[{"
+        return _value_end(prev) and not (self.space and in_brackets)
+
+    # -- one method per kind -----------------------------------------------------
+    def block_comment(self) -> None:
+        """``%{`` ... ``%}`` on lines of their own, nested."""
+        start = self.line
+        depth = 0
+        while True:
+            j = self.text.find("\n", self.i)
+            row = self.text[self.i : self.n if j < 0 else j].strip()
+            if row == "%{":
+                depth += 1
+            elif row == "%}":
+                depth -= 1
+            if depth == 0:
+                self.i = self.n if j < 0 else j
+                return
+            if j < 0:
+                raise _fail(self.where, start, "block comment '%{' is never closed")
+            self.i = j + 1
+            self.line += 1
+
+    def continuation(self) -> None:
+        """``...``: the rest of the line is a comment and the line goes on."""
+        j = self.text.find("\n", self.i)
+        if j < 0:
+            self.i = self.n
+        else:
+            self.i = j + 1
+            self.line += 1
+        self.space = True
+
+    def newline(self) -> None:
+        if self.stack and self.stack[-1][0] in "[{":
+            self.toks.append(Token("OP", ";", self.line, self.space))
+        else:
+            self.toks.append(Token("NL", "\n", self.line, self.space))
+        self.line += 1
+        self.i += 1
+        self.space = False
+        self.at_line_start = True
+
+    def number(self) -> None:
+        text, n, i = self.text, self.n, self.i
+        m = _NUMBER.match(text, i)
+        if m is None:  # pragma: no cover - the first character is a digit
+            raise self.fail(f"unexpected character {text[i]!r}")
+        digits, end = m.group(0), m.end()
+        if digits.endswith(".") and end < n and text[end] in "*/\\^'":
+            digits, end = digits[:-1], end - 1  # 2.*x is 2 .* x
+        if end < n and (text[end].isalnum() or text[end] == "_"):
+            if text[end] in "ij" and not (
+                end + 1 < n and (text[end + 1].isalnum() or text[end + 1] == "_")
+            ):
+                raise self.fail(f"complex number {text[i : end + 1]!r}")
+            raise self.fail(
+                f"unexpected {text[i : end + 1]!r}: a number directly followed "
+                "by a name (write 2*pi, not 2pi)"
+            )
+        value = float(digits.replace("d", "e").replace("D", "e"))
+        self.emit("NUM", value, end - i)
+
+    def string(self, quote: str) -> None:
+        """``'text'`` or ``"text"``; a doubled quote stands for itself."""
+        text, n, i = self.text, self.n, self.i
+        j = i + 1
+        chars = []
+        while True:
+            if j >= n or text[j] == "\n":
+                raise self.fail(f"string starting {text[i : i + 12]!r} is never closed")
+            if text[j] == quote:
+                if j + 1 < n and text[j + 1] == quote:
+                    chars.append(quote)
+                    j += 2
+                    continue
+                break
+            chars.append(text[j])
+            j += 1
+        self.emit("STR" if quote == "'" else "DQSTR", "".join(chars), j + 1 - i)
+
+    def operator(self, c: str) -> None:
+        op = next((op for op in _OPERATORS if self.text.startswith(op, self.i)), None)
+        if op is None:
+            raise self.fail(f"unexpected character {c!r}")
         if op in "([{":
-            stack.append((op, line))
+            self.stack.append((op, self.line))
         elif op in _CLOSERS:
-            if not stack or stack[-1][0] != _CLOSERS[op]:
-                raise _fail(where, line, f"unbalanced {op!r}")
-            stack.pop()
-        toks.append(Token("OP", op, line, space))
-        i += len(op)
-        space = False
-    if stack:
-        opener, opened = stack[-1]
-        raise _fail(where, opened, f"{opener!r} is never closed")
-    toks.append(Token("NL", "\n", line, False))
-    toks.append(Token("EOF", None, line, False))
-    return toks
+            if not self.stack or self.stack[-1][0] != _CLOSERS[op]:
+                raise self.fail(f"unbalanced {op!r}")
+            self.stack.pop()
+        self.emit("OP", op, len(op))
