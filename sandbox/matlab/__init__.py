@@ -65,12 +65,8 @@ import numpy as np
 from sandbox.dh import DHRobot
 from sandbox.errors import MatlabError
 from sandbox.matlab._builtins import BUILTINS
-from sandbox.matlab._corke import (
-    CorkeRobot,
-    _build_corke,
-    _link_fn,
-    _serial_link,
-)
+from sandbox.matlab._corke import CorkeRobot, _build_corke, _serial_link
+from sandbox.matlab._corke_links import _link_fn
 from sandbox.matlab._eval import Interpreter, MObject, MStruct, num
 from sandbox.matlab._parse import parse
 from sandbox.matlab._rst import (
