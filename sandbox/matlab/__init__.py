@@ -66,7 +66,7 @@ from sandbox.dh import DHRobot
 from sandbox.errors import MatlabError
 from sandbox.matlab._builtins import BUILTINS
 from sandbox.matlab._corke import CorkeRobot, _build_corke, _serial_link
-from sandbox.matlab._corke_links import _link_fn
+from sandbox.matlab._corke_links import LinkClass
 from sandbox.matlab._eval import Interpreter, MObject, MStruct, num
 from sandbox.matlab._parse import parse
 from sandbox.matlab._rst import (
@@ -144,11 +144,11 @@ def _ignored(name: str) -> Callable[..., Any]:
 #: Every function a MATLAB file may call: numeric builtins and both toolboxes.
 FUNCTIONS: dict[str, Callable[..., Any]] = {
     **BUILTINS,
-    "Link": _link_fn("Link", None, False),
-    "Revolute": _link_fn("Revolute", "revolute", False),
-    "Prismatic": _link_fn("Prismatic", "prismatic", False),
-    "RevoluteMDH": _link_fn("RevoluteMDH", "revolute", True),
-    "PrismaticMDH": _link_fn("PrismaticMDH", "prismatic", True),
+    "Link": LinkClass("Link", None, False),
+    "Revolute": LinkClass("Revolute", "revolute", False),
+    "Prismatic": LinkClass("Prismatic", "prismatic", False),
+    "RevoluteMDH": LinkClass("RevoluteMDH", "revolute", True),
+    "PrismaticMDH": LinkClass("PrismaticMDH", "prismatic", True),
     "SerialLink": _serial_link,
     "transl": _transl,
     "trotx": _trot("x", True),

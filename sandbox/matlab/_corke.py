@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from sandbox.dh import DHRobot
-from sandbox.matlab._corke_links import CorkeLink, LinkArray, _corke_link
+from sandbox.matlab._corke_links import CorkeLink, LinkArray, LinkClass
 from sandbox.matlab._eval import (
     Interpreter,
     MCell,
@@ -32,6 +32,8 @@ from sandbox.matlab._tools import (
     _qlim,
     _text,
 )
+
+_LINK = LinkClass("Link", None, modified=False)
 
 # -- Corke's toolbox: SerialLink ---------------------------------------------------
 _ROBOT_IGNORED_PROPS = (
@@ -253,13 +255,10 @@ def _serial_link(ip: Interpreter, args: list[Any], line: int) -> CorkeRobot:
         and first.shape[0] >= 1
     ):
         rows = [
-            _corke_link(
+            _LINK(
                 ip,
                 [num(first[k])] + (["modified"] if "modified" in flags else []),
                 line,
-                "Link",
-                None,
-                False,
             )
             for k in range(first.shape[0])
         ]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import copy
 import math
-from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -25,7 +25,7 @@ from sandbox.matlab._eval import (
 )
 from sandbox.matlab._tools import _DYNAMICS, _options, _qlim, _text
 
-__all__ = ["CorkeLink", "LinkArray"]
+__all__ = ["CorkeLink", "LinkArray", "LinkClass"]
 
 
 class CorkeLink(MObject):
@@ -179,34 +179,114 @@ _OPTION_FLAGS = ("revolute", "prismatic", "fixed", "sym", "flip", "nofriction")
 _SIGMA_OF_FLAG = {"revolute": 0.0, "r": 0.0, "prismatic": 1.0, "p": 1.0}
 
 
-def _corke_link(
-    ip: Interpreter,
-    args: list[Any],
-    line: int,
-    fn: str,
-    kind: str | None,
-    modified: bool,
-) -> CorkeLink:
-    """``Link``, ``Revolute``, ``Prismatic`` (``MDH`` twins: ``modified``).
+@dataclass(frozen=True)
+class LinkClass:
+    """``Link``, ``Revolute``, ``Prismatic`` or an ``MDH`` twin, as the file calls it.
 
-    ``kind`` is the joint type the class fixes (None for ``Link``).
+    ``kind`` is the joint type the class fixes (None for ``Link``);
+    ``modified`` is True for the ``MDH`` twins.
     """
-    link = CorkeLink(line)
-    link.mdh = int(modified)
-    if fn == "Link" and not args:
-        return link
-    if fn == "Link" and len(args) == 1 and isinstance(args[0], CorkeLink):
-        clone = copy.copy(args[0])
-        clone.line = line
-        return clone
-    if args and isinstance(args[0], np.ndarray):
-        if fn != "Link":
+
+    fn: str
+    kind: str | None
+    modified: bool
+
+    def __call__(self, ip: Interpreter, args: list[Any], line: int) -> CorkeLink:
+        fn = self.fn
+        link = CorkeLink(line)
+        link.mdh = int(self.modified)
+        if fn == "Link" and not args:
+            return link
+        if fn == "Link" and len(args) == 1 and isinstance(args[0], CorkeLink):
+            clone = copy.copy(args[0])
+            clone.line = line
+            return clone
+        if args and isinstance(args[0], np.ndarray):
+            if fn != "Link":
+                raise ip.fail(
+                    line,
+                    f"{fn}(...) takes options such as 'd', 'a', 'alpha', not a DH "
+                    "vector",
+                )
+            dh, rest = args[0].ravel(), args[1:]
+            return _link_from_vector(ip, link, dh, rest, line, self.modified)
+        return self.from_options(ip, link, args, line)
+
+    def from_options(
+        self, ip: Interpreter, link: CorkeLink, args: list[Any], line: int
+    ) -> CorkeLink:
+        """``Revolute('d', 0.1, 'a', 0.2, 'alpha', pi/2, 'qlim', [...], ...)``."""
+        fn = self.fn
+        keys = ("theta", "d", "a", "alpha", "offset", "qlim", *_DYNAMICS)
+        values, flags = _options(ip, args, line, fn, keys, _CONVENTIONS + _OPTION_FLAGS)
+        _refuse_unsupported(ip, flags, line, fn)
+        link.flip = "flip" in flags
+        if "theta" in values and "d" in values:
             raise ip.fail(
                 line,
-                f"{fn}(...) takes options such as 'd', 'a', 'alpha', not a DH vector",
+                f"{fn}(...): specify only one of 'd' or 'theta' (the other is the "
+                "joint variable)",
             )
-        return _link_from_vector(ip, link, args[0].ravel(), args[1:], line, modified)
-    return _link_from_options(ip, link, args, line, fn, kind, modified)
+        for key in ("theta", "d", "a", "alpha", "offset"):
+            if key in values:
+                setattr(
+                    link, key, scalar(values[key], ip, line, f"{fn} option {key!r}")
+                )
+        if "qlim" in values:
+            link.qlim = _qlim(values["qlim"], ip, line, f"{fn} option 'qlim'")
+        dyn = [k for k in values if k in _DYNAMICS]
+        if dyn:
+            ip.note(
+                line,
+                f"{fn} dynamics options {', '.join(dyn)} ignored: the sandbox models "
+                "kinematics",
+            )
+        joint = self.joint_kind(ip, values, flags, line)
+        link.sigma = int(joint == "prismatic")
+        link.mdh = int(self.modified or "modified" in flags)
+        return link
+
+    def joint_kind(
+        self, ip: Interpreter, values: dict[str, Any], flags: list[str], line: int
+    ) -> str:
+        """'revolute' or 'prismatic': from the class, the last flag, or which of
+        'theta' and 'd' is given (the other is the joint variable)."""
+        fn, kind = self.fn, self.kind
+        flag_kind = None
+        for f in flags:
+            if f in ("revolute", "prismatic"):
+                flag_kind = f
+        if kind is not None:
+            if kind == "revolute" and "theta" in values:
+                raise ip.fail(
+                    line,
+                    f"{fn}(...): 'theta' is the joint variable of a revolute link; "
+                    "give its zero angle as 'offset'",
+                )
+            if kind == "prismatic" and "d" in values:
+                raise ip.fail(
+                    line,
+                    f"{fn}(...): 'd' is the joint variable of a prismatic link; "
+                    "give its zero extension as 'offset'",
+                )
+            flag_kind = kind
+        if flag_kind == "revolute" and "theta" in values:
+            raise ip.fail(
+                line,
+                f"{fn}(...): 'theta' fixes the joint angle, which makes the link "
+                "prismatic, but 'revolute' was given; use 'offset' for a revolute zero "
+                "angle",
+            )
+        if flag_kind == "prismatic" and "d" in values:
+            raise ip.fail(
+                line,
+                f"{fn}(...): 'd' fixes the extension, which makes the link revolute, "
+                "but 'prismatic' was given; use 'offset' for a prismatic zero "
+                "extension",
+            )
+        if flag_kind is None:
+            flag_kind = "prismatic" if "theta" in values else "revolute"
+        return flag_kind
 
 
 def _link_from_vector(
@@ -278,94 +358,3 @@ def _refuse_unsupported(ip: Interpreter, flags: list[str], line: int, fn: str) -
     for bad in ("fixed", "sym"):
         if bad in flags:
             raise ip.fail(line, f"{fn} option {bad!r} is not supported")
-
-
-def _link_from_options(
-    ip: Interpreter,
-    link: CorkeLink,
-    args: list[Any],
-    line: int,
-    fn: str,
-    kind: str | None,
-    modified: bool,
-) -> CorkeLink:
-    """``Revolute('d', 0.1, 'a', 0.2, 'alpha', pi/2, 'qlim', [...], ...)``."""
-    keys = ("theta", "d", "a", "alpha", "offset", "qlim", *_DYNAMICS)
-    values, flags = _options(ip, args, line, fn, keys, _CONVENTIONS + _OPTION_FLAGS)
-    _refuse_unsupported(ip, flags, line, fn)
-    link.flip = "flip" in flags
-    if "theta" in values and "d" in values:
-        raise ip.fail(
-            line,
-            f"{fn}(...): specify only one of 'd' or 'theta' (the other is the "
-            "joint variable)",
-        )
-    for key in ("theta", "d", "a", "alpha", "offset"):
-        if key in values:
-            setattr(link, key, scalar(values[key], ip, line, f"{fn} option {key!r}"))
-    if "qlim" in values:
-        link.qlim = _qlim(values["qlim"], ip, line, f"{fn} option 'qlim'")
-    dyn = [k for k in values if k in _DYNAMICS]
-    if dyn:
-        ip.note(
-            line,
-            f"{fn} dynamics options {', '.join(dyn)} ignored: the sandbox models "
-            "kinematics",
-        )
-    joint = _joint_kind(ip, values, flags, line, fn, kind)
-    link.sigma = int(joint == "prismatic")
-    link.mdh = int(modified or "modified" in flags)
-    return link
-
-
-def _joint_kind(
-    ip: Interpreter,
-    values: dict[str, Any],
-    flags: list[str],
-    line: int,
-    fn: str,
-    kind: str | None,
-) -> str:
-    """'revolute' or 'prismatic': from the class, the last flag, or which of
-    'theta' and 'd' is given (the other is the joint variable)."""
-    flag_kind = None
-    for f in flags:
-        if f in ("revolute", "prismatic"):
-            flag_kind = f
-    if kind is not None:
-        if kind == "revolute" and "theta" in values:
-            raise ip.fail(
-                line,
-                f"{fn}(...): 'theta' is the joint variable of a revolute link; "
-                "give its zero angle as 'offset'",
-            )
-        if kind == "prismatic" and "d" in values:
-            raise ip.fail(
-                line,
-                f"{fn}(...): 'd' is the joint variable of a prismatic link; "
-                "give its zero extension as 'offset'",
-            )
-        flag_kind = kind
-    if flag_kind == "revolute" and "theta" in values:
-        raise ip.fail(
-            line,
-            f"{fn}(...): 'theta' fixes the joint angle, which makes the link "
-            "prismatic, but 'revolute' was given; use 'offset' for a revolute zero "
-            "angle",
-        )
-    if flag_kind == "prismatic" and "d" in values:
-        raise ip.fail(
-            line,
-            f"{fn}(...): 'd' fixes the extension, which makes the link revolute, "
-            "but 'prismatic' was given; use 'offset' for a prismatic zero extension",
-        )
-    if flag_kind is None:
-        flag_kind = "prismatic" if "theta" in values else "revolute"
-    return flag_kind
-
-
-def _link_fn(fn: str, kind: str | None, modified: bool) -> Callable[..., Any]:
-    def f(ip: Interpreter, args: list[Any], line: int) -> CorkeLink:
-        return _corke_link(ip, args, line, fn, kind, modified)
-
-    return f
