@@ -67,7 +67,7 @@ from sandbox.errors import MatlabError
 from sandbox.matlab._builtins import BUILTINS
 from sandbox.matlab._corke import CorkeRobot, _build_corke, _serial_link
 from sandbox.matlab._corke_links import LinkClass
-from sandbox.matlab._eval import Interpreter, MObject, MStruct, num
+from sandbox.matlab._eval import Interpreter
 from sandbox.matlab._parse import parse
 from sandbox.matlab._rst import (
     RBTree,
@@ -89,6 +89,7 @@ from sandbox.matlab._tools import (
     _trot,
     _trvec2tform,
 )
+from sandbox.matlab._values import MObject, MStruct, num
 
 __all__ = ["MatlabImport", "MatlabImportWarning", "load", "read"]
 

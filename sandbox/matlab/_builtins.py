@@ -16,8 +16,9 @@ from typing import Any
 
 import numpy as np
 
-from sandbox.matlab._eval import (
-    Interpreter,
+from sandbox.matlab._eval import Interpreter
+from sandbox.matlab._ops import _num2str
+from sandbox.matlab._values import (
     MCell,
     MObject,
     MStruct,
@@ -26,7 +27,6 @@ from sandbox.matlab._eval import (
     num,
     scalar,
 )
-from sandbox.matlab._ops import _num2str
 
 __all__ = ["BUILTINS"]
 

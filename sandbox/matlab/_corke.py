@@ -14,15 +14,7 @@ import numpy as np
 
 from sandbox.dh import DHRobot
 from sandbox.matlab._corke_links import CorkeLink, LinkArray, LinkClass
-from sandbox.matlab._eval import (
-    Interpreter,
-    MCell,
-    MObject,
-    Opaque,
-    describe,
-    num,
-    scalar,
-)
+from sandbox.matlab._eval import Interpreter
 from sandbox.matlab._tools import (
     SE3,
     _dhlink,
@@ -32,6 +24,7 @@ from sandbox.matlab._tools import (
     _qlim,
     _text,
 )
+from sandbox.matlab._values import MCell, MObject, Opaque, describe, num, scalar
 
 _LINK = LinkClass("Link", None, modified=False)
 

@@ -15,15 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from sandbox.matlab._eval import (
-    COLON,
-    Interpreter,
-    MObject,
-    describe,
-    num,
-    scalar,
-)
+from sandbox.matlab._eval import Interpreter
 from sandbox.matlab._tools import _DYNAMICS, _options, _qlim, _text
+from sandbox.matlab._values import COLON, MObject, describe, num, scalar
 
 __all__ = ["CorkeLink", "LinkArray", "LinkClass"]
 

@@ -14,15 +14,7 @@ from typing import Any
 import numpy as np
 
 from sandbox.dh import DHLink, DHRobot
-from sandbox.matlab._eval import (
-    Interpreter,
-    MCell,
-    MObject,
-    Opaque,
-    describe,
-    num,
-    scalar,
-)
+from sandbox.matlab._eval import Interpreter
 from sandbox.matlab._tools import (
     _dhlink,
     _dhrobot,
@@ -33,6 +25,7 @@ from sandbox.matlab._tools import (
     _sdh,
     _text,
 )
+from sandbox.matlab._values import MCell, MObject, Opaque, describe, num, scalar
 
 # -- MathWorks' Robotics System Toolbox ------------------------------------------
 _JOINT_TYPES = ("revolute", "prismatic", "fixed")

@@ -17,7 +17,8 @@ import numpy as np
 
 from sandbox.dh import DHLink, DHRobot
 from sandbox.errors import SandboxError
-from sandbox.matlab._eval import Interpreter, MObject, describe, num, scalar
+from sandbox.matlab._eval import Interpreter
+from sandbox.matlab._values import MObject, describe, num, scalar
 
 # -- small helpers ---------------------------------------------------------------
 _DYNAMICS = ("m", "I", "r", "Jm", "G", "B", "Tc")
