@@ -98,8 +98,7 @@ class RBJoint(MObject):
 
     def method(self, name: str, args: list[Any], ip: Interpreter, line: int) -> Any:
         if name == "setFixedTransform":
-            _set_fixed_transform(ip, [self, *args], line)
-            return num(np.zeros((0, 0)))
+            return _set_fixed_transform(ip, [self, *args], line)
         return NotImplemented
 
 
@@ -188,8 +187,7 @@ class RBTree(MObject):
 
     def method(self, name: str, args: list[Any], ip: Interpreter, line: int) -> Any:
         if name == "addBody":
-            _add_body(ip, [self, *args], line)
-            return num(np.zeros((0, 0)))
+            return _add_body(ip, [self, *args], line)
         if name == "getBody" and len(args) == 1 and isinstance(args[0], str):
             for body, _, _ in self.bodies:
                 if body.name == str(args[0]):

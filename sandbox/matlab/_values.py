@@ -309,22 +309,26 @@ def describe(value: Any) -> str:
     if isinstance(value, np.ndarray):
         if value.size == 1:
             return f"the number {float(value.item())!r}"
-        return f"a {value.shape[0]}x{value.shape[1]} matrix"
+        return f"a {_dims(value)} matrix"
     if isinstance(value, str):
         return f"the text {str(value)!r}"
     if isinstance(value, Opaque):
         return f"a value the reader cannot compute ({value.origin})"
     if isinstance(value, MStrArray):
         return f"a 1x{value.cells.size} string array"
-    if isinstance(value, MCell):
-        return f"a {value.cells.shape[0]}x{value.cells.shape[1]} cell array"
-    if isinstance(value, MStruct):
-        return f"a {value.cells.shape[0]}x{value.cells.shape[1]} struct"
+    if isinstance(value, (MCell, MStruct)):
+        what = "cell array" if isinstance(value, MCell) else "struct"
+        return f"a {_dims(value.cells)} {what}"
     if isinstance(value, CSList):
         return f"a list of {len(value)} values from c{{...}}"
     if isinstance(value, MObject):
         return f"a {value.kind}"
     return type(value).__name__
+
+
+def _dims(arr: np.ndarray) -> str:
+    """``"2x3"``: the size of a 2-D array, as MATLAB writes it."""
+    return f"{arr.shape[0]}x{arr.shape[1]}"
 
 
 def _check_size(ip: Interpreter, line: int, count: float) -> None:
