@@ -4,7 +4,8 @@ Package-private helper of :mod:`sandbox.matlab`: each entry of
 :data:`BUILTINS` is ``f(ip, args, line)`` on evaluated MATLAB values (2-D
 float64 arrays, text) and raises :class:`~sandbox.errors.MatlabError` through
 ``ip.fail`` with the line.  Display calls (``disp``, ``figure``) are accepted
-and noted.
+and noted.  The text functions (``sprintf``, ``num2str``, ``strcmp``) are in
+:mod:`sandbox.matlab._text_builtins`.
 """
 
 from __future__ import annotations
@@ -17,12 +18,14 @@ from typing import Any
 import numpy as np
 
 from sandbox.matlab._eval import Interpreter
-from sandbox.matlab._ops import _num2str
+from sandbox.matlab._text_builtins import TEXT_BUILTINS
 from sandbox.matlab._values import (
     MCell,
     MObject,
     MStruct,
+    _args,
     _check_size,
+    _numeric,
     describe,
     num,
     scalar,
@@ -32,20 +35,6 @@ __all__ = ["BUILTINS"]
 
 
 # -- builtins --------------------------------------------------------------------
-def _args(
-    ip: Interpreter, args: list[Any], line: int, name: str, low: int, high: int
-) -> None:
-    if not low <= len(args) <= high:
-        want = str(low) if low == high else f"{low} to {high}"
-        raise ip.fail(line, f"{name}(...) takes {want} arguments, got {len(args)}")
-
-
-def _numeric(ip: Interpreter, value: Any, line: int, name: str) -> np.ndarray:
-    if not isinstance(value, np.ndarray):
-        raise ip.fail(line, f"{name}(...) needs numbers, got {describe(value)}")
-    return value
-
-
 def _const(value: float) -> Callable[..., Any]:
     def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
         if args:
@@ -175,90 +164,6 @@ def binary_minmax(
     return num(np.minimum(a, b) if name == "min" else np.maximum(a, b))
 
 
-def _num2str_fn(ip: Interpreter, args: list[Any], line: int) -> str:
-    _args(ip, args, line, "num2str", 1, 2)
-    if len(args) == 2 and isinstance(args[1], str):
-        return _sprintf(ip, [args[1], args[0]], line)
-    if len(args) == 2:
-        digits = scalar(args[1], ip, line, "num2str(..., precision)")
-        x = scalar(_numeric(ip, args[0], line, "num2str"), ip, line, "num2str")
-        if not 1 <= digits <= 17 or digits != int(digits):
-            raise ip.fail(line, f"num2str(..., {digits!r}): precision 1 to 17")
-        return f"{x:.{int(digits)}g}"
-    if isinstance(args[0], str):
-        return str(args[0])
-    v = _numeric(ip, args[0], line, "num2str")
-    if v.size != 1:
-        raise ip.fail(line, "num2str(...) of a matrix is not supported")
-    return _num2str(float(v.item()))
-
-
-_FORMAT = re.compile(r"%(-?\d*)(?:\.(\d+))?([disfgeu])|%%")
-
-
-def _sprintf(ip: Interpreter, args: list[Any], line: int) -> str:
-    if not args or not isinstance(args[0], str):
-        raise ip.fail(line, "sprintf(...) needs a format text first")
-    fmt = str(args[0]).replace("\\n", "\n").replace("\\t", "\t")
-    values: list[str | float] = []
-    for a in args[1:]:
-        if isinstance(a, str):
-            values.append(str(a))
-        elif isinstance(a, np.ndarray):
-            values.extend(float(v) for v in a.ravel(order="F"))
-        else:
-            raise ip.fail(line, f"sprintf(...) cannot format {describe(a)}")
-    it = iter(values)
-    out = []
-    pos = 0
-    for m in _FORMAT.finditer(fmt):
-        out.append(fmt[pos : m.start()])
-        pos = m.end()
-        if m.group(0) == "%%":
-            out.append("%")
-            continue
-        try:
-            v = next(it)
-        except StopIteration:
-            break
-        width, prec, conv = m.group(1), m.group(2), m.group(3)
-        if len(width) > 3 or (prec and len(prec) > 2):
-            raise ip.fail(line, f"sprintf(...): format {m.group(0)!r} is too wide")
-        spec = width + (f".{prec}" if prec else "")
-        if conv == "s":
-            out.append(
-                format(v if isinstance(v, str) else _num2str(v), spec.replace(".", ""))
-            )
-        elif isinstance(v, str):
-            out.append(v)
-        elif conv in "diu":
-            if not math.isfinite(v):
-                out.append(str(v))
-            elif v == int(v):
-                out.append(format(int(v), width))
-            else:
-                out.append(format(v, "e"))
-        else:
-            out.append(format(v, spec + conv))
-    out.append(fmt[pos:])
-    text = "".join(out)
-    _check_size(ip, line, len(text))
-    return text
-
-
-def _strcmp(name: str) -> Callable[..., Any]:
-    def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
-        _args(ip, args, line, name, 2, 2)
-        a, b = args
-        if not (isinstance(a, str) and isinstance(b, str)):
-            return num(0)
-        if name == "strcmpi":
-            return num(float(a.lower() == b.lower()))
-        return num(float(a == b))
-
-    return f
-
-
 def _ignored(name: str) -> Callable[..., Any]:
     def f(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
         ip.note(line, f"{name}(...) ignored: it does not change the arm")
@@ -330,33 +235,6 @@ def _linspace(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
 
 
 _assignin.ignores_args = True  # type: ignore[attr-defined]
-
-
-def _error(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
-    """``error(msg, ...)``: MATLAB stops here, so the import does too."""
-    text = _sprintf(ip, args, line) if args and isinstance(args[0], str) else ""
-    raise ip.fail(line, f"the file calls error(...): {text or 'no message'}")
-
-
-def _strcat(ip: Interpreter, args: list[Any], line: int) -> str:
-    parts = []
-    for a in args:
-        if not isinstance(a, str):
-            raise ip.fail(line, f"strcat(...) joins text, got {describe(a)}")
-        parts.append(str(a))
-    text = "".join(parts)
-    _check_size(ip, line, len(text))
-    return text
-
-
-def _case(name: str) -> Callable[..., Any]:
-    def f(ip: Interpreter, args: list[Any], line: int) -> str:
-        _args(ip, args, line, name, 1, 1)
-        if not isinstance(args[0], str):
-            raise ip.fail(line, f"{name}(...) needs text, got {describe(args[0])}")
-        return str(args[0]).upper() if name == "upper" else str(args[0]).lower()
-
-    return f
 
 
 def _anyall(name: str) -> Callable[..., Any]:
@@ -439,6 +317,7 @@ def _inv(ip: Interpreter, args: list[Any], line: int) -> np.ndarray:
 
 
 BUILTINS: dict[str, Callable[..., Any]] = {
+    **TEXT_BUILTINS,
     "norm": _norm,
     "dot": _vector_op("dot"),
     "cross": _vector_op("cross"),
@@ -446,10 +325,6 @@ BUILTINS: dict[str, Callable[..., Any]] = {
     "struct": _struct,
     "isfield": _isfield,
     "diag": _diag,
-    "error": _error,
-    "strcat": _strcat,
-    "upper": _case("upper"),
-    "lower": _case("lower"),
     "any": _anyall("any"),
     "all": _anyall("all"),
     "cell": _cell,
@@ -503,11 +378,6 @@ BUILTINS: dict[str, Callable[..., Any]] = {
     "length": _length,
     "numel": _numel,
     "isempty": _isempty,
-    "num2str": _num2str_fn,
-    "int2str": _num2str_fn,
-    "sprintf": _sprintf,
-    "strcmp": _strcmp("strcmp"),
-    "strcmpi": _strcmp("strcmpi"),
     "disp": _ignored("disp"),
     "fprintf": _ignored("fprintf"),
     "display": _ignored("display"),

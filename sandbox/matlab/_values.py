@@ -340,3 +340,19 @@ def _check_size(ip: Interpreter, line: int, count: float) -> None:
             f"a matrix of {int(count)} elements is larger than this reader "
             f"allows ({MAX_ELEMENTS})",
         )
+
+
+def _args(
+    ip: Interpreter, args: list[Any], line: int, name: str, low: int, high: int
+) -> None:
+    """``name(...)`` takes ``low`` to ``high`` arguments, or a MatlabError."""
+    if not low <= len(args) <= high:
+        want = str(low) if low == high else f"{low} to {high}"
+        raise ip.fail(line, f"{name}(...) takes {want} arguments, got {len(args)}")
+
+
+def _numeric(ip: Interpreter, value: Any, line: int, name: str) -> np.ndarray:
+    """A numeric argument of ``name(...)``, or a MatlabError."""
+    if not isinstance(value, np.ndarray):
+        raise ip.fail(line, f"{name}(...) needs numbers, got {describe(value)}")
+    return value
