@@ -14,15 +14,7 @@ from typing import Any
 import numpy as np
 
 from sandbox.dh import DHLink, DHRobot
-from sandbox.matlab._eval import (
-    Interpreter,
-    MCell,
-    MObject,
-    Opaque,
-    describe,
-    num,
-    scalar,
-)
+from sandbox.matlab._eval import Interpreter
 from sandbox.matlab._tools import (
     _dhlink,
     _dhrobot,
@@ -33,6 +25,7 @@ from sandbox.matlab._tools import (
     _sdh,
     _text,
 )
+from sandbox.matlab._values import MCell, MObject, Opaque, describe, num, scalar
 
 # -- MathWorks' Robotics System Toolbox ------------------------------------------
 _JOINT_TYPES = ("revolute", "prismatic", "fixed")
@@ -105,8 +98,7 @@ class RBJoint(MObject):
 
     def method(self, name: str, args: list[Any], ip: Interpreter, line: int) -> Any:
         if name == "setFixedTransform":
-            _set_fixed_transform(ip, [self, *args], line)
-            return num(np.zeros((0, 0)))
+            return _set_fixed_transform(ip, [self, *args], line)
         return NotImplemented
 
 
@@ -195,8 +187,7 @@ class RBTree(MObject):
 
     def method(self, name: str, args: list[Any], ip: Interpreter, line: int) -> Any:
         if name == "addBody":
-            _add_body(ip, [self, *args], line)
-            return num(np.zeros((0, 0)))
+            return _add_body(ip, [self, *args], line)
         if name == "getBody" and len(args) == 1 and isinstance(args[0], str):
             for body, _, _ in self.bodies:
                 if body.name == str(args[0]):
