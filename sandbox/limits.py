@@ -11,7 +11,9 @@ needs, so that they all give the same answer:
   picks the one in ``[-pi, pi]``, :func:`shift_into_limits` the one inside
   the limits (nearest the limit the value broke), :func:`nearest_equivalent`
   the one inside the limits nearest a reference configuration.
-* **How far the tool can be from the base.**  :func:`reach_bound`.
+* **How far the tool can be from the base.**  :func:`reach_bound`, and
+  the one sentence every solver gives for a target beyond it,
+  :func:`beyond_reach_reason`.
 
 Does not own the limits themselves (``robot.qlim``, from the DH table), the
 velocity and acceleration limits of trajectories, or the choice among IK
@@ -47,6 +49,7 @@ __all__ = [
     "shift_into_limits",
     "nearest_equivalent",
     "reach_bound",
+    "beyond_reach_reason",
 ]
 
 #: [rad for revolute joints, m for prismatic joints] how far outside a limit
@@ -514,3 +517,32 @@ def reach_bound(robot: DHRobot) -> float:
             d = link.d
         total += math.hypot(link.a, d)
     return total
+
+
+def beyond_reach_reason(dist: float, reach: float) -> str:
+    """Say why a target beyond the reach bound has no IK answer.
+
+    The one wording of this failure, for ``IKResult.reason`` and the CLI.
+
+    Parameters
+    ----------
+    dist : float
+        [m] distance of the target's position from the base origin.
+    reach : float
+        [m] the arm's :func:`reach_bound`.
+
+    Returns
+    -------
+    str
+        ``"target X m beyond reach (D m from the base, reach at most R m)"``
+        with ``X = dist - reach``, three significant digits each.
+
+    Examples
+    --------
+    >>> beyond_reach_reason(2.0, 1.25)
+    'target 0.75 m beyond reach (2 m from the base, reach at most 1.25 m)'
+    """
+    return (
+        f"target {dist - reach:.3g} m beyond reach ({dist:.3g} m from the "
+        f"base, reach at most {reach:.3g} m)"
+    )

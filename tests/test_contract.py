@@ -53,6 +53,7 @@ PUBLIC = {
         "shift_into_limits",
         "nearest_equivalent",
         "reach_bound",
+        "beyond_reach_reason",
     ],
     "sandbox.ik.numerical": ["numeric", "position_only_slsqp", "pinv_newton_steps"],
     "sandbox.ik.closed_form": ["analytic"],

@@ -111,15 +111,12 @@ def _solve(method, robot, T, q0, tol, seed):
 def _unreachable(robot, T) -> str:
     """Why the closed form found nothing, computed: beyond the reach bound by
     how much, or within it but outside the workspace the joints can reach."""
-    from sandbox.limits import reach_bound
+    from sandbox.limits import beyond_reach_reason, reach_bound
 
     dist = float(np.linalg.norm(T[:3, 3] - robot.base[:3, 3]))
     reach = reach_bound(robot)
     if dist > reach:
-        return (
-            f"target {dist - reach:.3g} m beyond reach ({dist:.3g} m from the "
-            f"base, reach at most {reach:.3g} m)"
-        )
+        return beyond_reach_reason(dist, reach)
     return (
         f"no closed-form solution: within the reach bound ({dist:.3g} of "
         f"{reach:.3g} m) but outside the workspace (the wrist centre cannot be "

@@ -277,3 +277,32 @@ def test_reach_bound_prismatic_travel_and_base():
     # travel below zero: the farthest limit counts
     neg = DHRobot([DHLink(d=0.1, kind="prismatic", qlim=(-0.9, 0.2))])
     assert limits.reach_bound(neg) == pytest.approx(0.8, abs=1e-15)
+
+
+def test_beyond_reach_reason_wording():
+    # three significant digits each
+    assert limits.beyond_reach_reason(2.0, 1.25) == (
+        "target 0.75 m beyond reach (2 m from the base, reach at most 1.25 m)"
+    )
+    assert limits.beyond_reach_reason(3.14159, 1.0) == (
+        "target 2.14 m beyond reach (3.14 m from the base, reach at most 1 m)"
+    )
+
+
+@pytest.mark.parametrize("method", ["numeric", "analytic"])
+def test_solvers_and_cli_give_the_one_beyond_reach_sentence(method, capsys):
+    """The numeric solver and ``sandbox ik`` (analytic: its own distance test)
+    word a far target with :func:`limits.beyond_reach_reason`."""
+    from sandbox import ik, load_robot
+    from sandbox.cli import main
+
+    robot = load_robot("ur5")
+    T = np.eye(4)
+    T[:3, 3] = [3.0, 0.0, 0.0]
+    dist = float(np.linalg.norm(T[:3, 3] - robot.base[:3, 3]))
+    want = limits.beyond_reach_reason(dist, limits.reach_bound(robot))
+    if method == "numeric":
+        assert ik.numeric(robot, T, rng=0).reason == want
+    args = ["ik", "ur5", "--xyz", "3", "0", "0", "--rpy", "0", "0", "0"]
+    assert main([*args, "--method", method]) == 1
+    assert f"{method}: unreachable: {want}" in capsys.readouterr().out
