@@ -100,6 +100,12 @@ def _joints(robot: DHRobot, q: npt.ArrayLike, what: str) -> npt.NDArray[np.float
 
 
 # -- the joint-limit test -----------------------------------------------------
+def _inside(x, lo, hi, tol):
+    """``lo - tol <= x <= hi + tol``, elementwise: the one joint-limit test
+    (False for NaN).  :func:`shift_row_into_range` writes it out on floats."""
+    return (x >= lo - tol) & (x <= hi + tol)
+
+
 def outside_limits(
     robot: DHRobot, q: npt.ArrayLike, atol: float = LIMIT_ATOL
 ) -> npt.NDArray[np.bool_]:
@@ -135,7 +141,7 @@ def outside_limits(
     arr = _joints(robot, q, "q")
     tol = _check_atol(atol)
     qlim = robot.qlim
-    return ~((arr >= qlim[:, 0] - tol) & (arr <= qlim[:, 1] + tol))
+    return ~_inside(arr, qlim[:, 0], qlim[:, 1], tol)
 
 
 def within_limits(
@@ -293,12 +299,14 @@ def shift_into_range(
     >>> s.round(4).tolist(), ok.tolist()
     ([-2.2832, 4.0], [True, False])
     """
+    # Twinned on Python floats by shift_row_into_range (speed, one row):
+    # the same operations; test_limits pins that both give the same bits.
     q = np.asarray(q, dtype=np.float64)
     lo = np.asarray(lo, dtype=np.float64)
     hi = np.asarray(hi, dtype=np.float64)
     qj = np.where(q < lo - atol, q + TWO_PI * np.ceil((lo - q) / TWO_PI), q)
     qj = np.where(qj > hi + atol, qj - TWO_PI * np.ceil((qj - hi) / TWO_PI), qj)
-    fits = (qj >= lo - atol) & (qj <= hi + atol)
+    fits = _inside(qj, lo, hi, atol)
     return np.where(fits, np.clip(qj, lo, hi), q), fits
 
 
@@ -346,7 +354,7 @@ def shift_row_into_range(
             x += TWO_PI * math.ceil((lo - x) / TWO_PI)
         elif x > hi + atol:
             x -= TWO_PI * math.ceil((x - hi) / TWO_PI)
-        if not lo - atol <= x <= hi + atol:
+        if not lo - atol <= x <= hi + atol:  # _inside, on floats
             return False
         row[j] = min(max(x, lo), hi)
     return True
@@ -396,7 +404,7 @@ def shift_into_limits(
     shifted, fits = shift_into_range(arr, qlim[:, 0], qlim[:, 1], tol)
     revolute = ~robot.is_prismatic
     out = np.where(revolute, shifted, arr)
-    prismatic_in = (arr >= qlim[:, 0] - tol) & (arr <= qlim[:, 1] + tol)
+    prismatic_in = _inside(arr, qlim[:, 0], qlim[:, 1], tol)
     return out, np.all(np.where(revolute, fits, prismatic_in), axis=-1)
 
 
@@ -458,7 +466,7 @@ def nearest_equivalent(
     best_dist = np.full(best.shape, np.inf)
     for dk in (-1.0, 0.0, 1.0):
         c = arr + TWO_PI * (k0 + dk)
-        take = (c >= lo - tol) & (c <= hi + tol) & revolute
+        take = _inside(c, lo, hi, tol) & revolute
         dist = np.abs(c - ref)
         take &= dist < best_dist
         best = np.where(take, c, best)
