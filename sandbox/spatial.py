@@ -58,12 +58,7 @@ def check_pose(
         :data:`ORTHONORMAL_ATOL`) or a last row other than ``[0, 0, 0, 1]``
         raises; if False it warns.
     """
-    try:
-        arr = np.asarray(T, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ShapeError(f"{name} must be a 4x4 array of numbers, got {T!r}") from None
-    if arr.ndim < 2 or arr.shape[-2:] != (4, 4):
-        raise ShapeError(f"{name} needs shape (..., 4, 4), got {arr.shape}")
+    arr = _poses(T, name)
     if not np.all(np.isfinite(arr)):
         raise ShapeError(f"{name} must be finite, got NaN or inf")
     R = arr[..., :3, :3]
