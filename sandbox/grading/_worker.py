@@ -1,9 +1,11 @@
 """Run a student's function on the grading cases, inside a child process.
 
 This file is executed by path (``python -S -B _worker.py ...``) by
-``sandbox.grading.runner``, never imported by the sandbox: it needs only the
-standard library and numpy, so the child starts fast and the student's code
-cannot reach the grader's state.  Usage::
+``sandbox.grading.runner``: it needs only the standard library and numpy, so
+the child starts fast and the student's code cannot reach the grader's state.
+``sandbox.grading.inprocess`` imports its two converters (:func:`describe`,
+:func:`as_lists`), so that a notebook's grade turns a returned value and an
+exception into the same text as the child does.  Usage::
 
     python -S -B _worker.py STUDENT_FILE FUNCTION JOB.json RESULT.json
 
@@ -33,18 +35,28 @@ import traceback
 #: instead of pressing the machine.
 MEMORY_LIMIT = 2 * 1024**3
 
+#: Longest error text kept [characters]; a longer one ends in "...".
+MAX_MESSAGE = 200
+
 
 def _one_line(exc: BaseException, path: str) -> str:
     """``ExcType: message (line N)``, the line taken in the student's file."""
     if isinstance(exc, SyntaxError) and exc.filename == path:
         return f"SyntaxError: {exc.msg} (line {exc.lineno})"
+    return describe(exc, path)
+
+
+def describe(exc: BaseException, path: str | None) -> str:
+    """``ExcType: message (line N)``: the first line of the message, and N the
+    last line of the traceback in the file ``path`` (none when None)."""
     line = None
     for frame in traceback.extract_tb(exc.__traceback__):
         if frame.filename == path:
             line = frame.lineno
     where = f" (line {line})" if line is not None else ""
     text = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
-    text = text if len(text) <= 200 else text[:197] + "..."
+    if len(text) > MAX_MESSAGE:
+        text = text[: MAX_MESSAGE - 3] + "..."
     return (
         f"{type(exc).__name__}: {text}{where}"
         if text
@@ -61,7 +73,7 @@ def _write(path: str, obj: dict) -> None:
     os.replace(part, path)
 
 
-def _value(result, np):
+def as_lists(result, np):
     """The returned object as nested float lists, or raise TypeError."""
     if result is None:
         raise TypeError("returned None: is a 'return' statement missing?")
@@ -130,7 +142,7 @@ def main(argv: list[str]) -> int:
     outputs = []
     for args in cases:
         try:
-            value = _value(fn(*args), np)
+            value = as_lists(fn(*args), np)
             outputs.append({"value": value, "error": None})
         except Exception as exc:
             outputs.append({"value": None, "error": _one_line(exc, student)})

@@ -21,13 +21,13 @@ For a grade that counts, run ``sandbox grade EXERCISE FILE`` on a file.
 from __future__ import annotations
 
 import json
-import traceback
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from sandbox.errors import GradingError
+from sandbox.grading import _worker
 from sandbox.grading.diagnose import DEFAULT_SEED, case_list, grade_outputs
 from sandbox.grading.report import GradeReport
 from sandbox.grading.runner import Output
@@ -35,49 +35,19 @@ from sandbox.grading.spec import ExerciseSpec
 
 __all__ = ["check"]
 
-#: Longest error text kept, as in the child process's one-line messages.
-_MAX_MESSAGE = 200
-
-
-def _one_line(exc: BaseException, code: Any) -> str:
-    """``ExcType: message (line N)``, the line taken in the student's code."""
-    line = None
-    for frame in traceback.extract_tb(exc.__traceback__):
-        if code is not None and frame.filename == code.co_filename:
-            line = frame.lineno
-    where = f" (line {line})" if line is not None else ""
-    text = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
-    if len(text) > _MAX_MESSAGE:
-        text = text[: _MAX_MESSAGE - 3] + "..."
-    return (
-        f"{type(exc).__name__}: {text}{where}"
-        if text
-        else (f"{type(exc).__name__}{where}")
-    )
-
-
-def _value(result: Any) -> Any:
-    """The returned object as nested float lists, or raise TypeError."""
-    if result is None:
-        raise TypeError("returned None: is a 'return' statement missing?")
-    try:
-        arr = np.asarray(result, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise TypeError(
-            f"returned a {type(result).__name__} that is not an array of numbers"
-        ) from None
-    return arr.tolist() if arr.ndim else float(arr)
-
 
 def _call(function: Callable[..., Any], args: tuple[Any, ...]) -> Output:
     # The arguments go through JSON, as they do to the child process: the
     # student gets lists and floats, and a function that changes them cannot
-    # change the next case or the reference's inputs.
+    # change the next case or the reference's inputs.  The value and the
+    # error become text as in the child process (its converters, _worker).
     fresh = json.loads(json.dumps(list(args)))
     try:
-        return Output(_value(function(*fresh)), None)
+        return Output(_worker.as_lists(function(*fresh), np), None)
     except Exception as exc:  # noqa: BLE001 - a raising case is a failed case
-        return Output(None, _one_line(exc, getattr(function, "__code__", None)))
+        code = getattr(function, "__code__", None)
+        path = None if code is None else code.co_filename
+        return Output(None, _worker.describe(exc, path))
 
 
 def check(
