@@ -36,6 +36,7 @@ from sandbox.lesson._runner import (
     select,
 )
 from sandbox.lesson._runner import format_table as format_table
+from sandbox.lesson._runner import package_folders as package_folders
 
 __all__ = [
     "DEFAULT_SEED",

@@ -47,13 +47,8 @@ class LessonInfo:
     habit: str
 
 
-def discover(package: str = LESSONS_PACKAGE) -> list[LessonInfo]:
-    """The lesson modules ``<package>.lNN_*``, in number order.
-
-    The package is located with :func:`importlib.util.find_spec` and its
-    folder listed, and titles and goals are read from each source with
-    :mod:`ast`, so discovering imports (or runs) neither the package nor
-    any lesson.
+def package_folders(package: str = LESSONS_PACKAGE) -> list[str]:
+    """The folders of the lessons package, located without importing it.
 
     Raises
     ------
@@ -68,8 +63,24 @@ def discover(package: str = LESSONS_PACKAGE) -> list[LessonInfo]:
         raise SandboxError(
             f"the lessons package {package!r} is not installed; reinstall dh-sandbox"
         )
+    return list(spec.submodule_search_locations)
+
+
+def discover(package: str = LESSONS_PACKAGE) -> list[LessonInfo]:
+    """The lesson modules ``<package>.lNN_*``, in number order.
+
+    The package is located with :func:`importlib.util.find_spec` and its
+    folder listed, and titles and goals are read from each source with
+    :mod:`ast`, so discovering imports (or runs) neither the package nor
+    any lesson.
+
+    Raises
+    ------
+    SandboxError
+        When the package cannot be found.
+    """
     found = []
-    for mod in pkgutil.iter_modules(spec.submodule_search_locations):
+    for mod in pkgutil.iter_modules(package_folders(package)):
         m = _LESSON_RE.match(mod.name)
         if not m or mod.ispkg:
             continue

@@ -23,7 +23,6 @@ no absolute path.  Building needs ``nbformat``, executing ``nbclient`` and
 from __future__ import annotations
 
 import importlib
-import importlib.util
 import re
 import time
 from collections.abc import Callable
@@ -35,7 +34,13 @@ from sandbox._checks import check_out_dir
 from sandbox._io import atomic_write_text
 from sandbox.errors import SandboxError
 from sandbox.grading import ExerciseSpec, all_exercises, get_exercise
-from sandbox.lesson import LESSONS_PACKAGE, LessonInfo, discover, select
+from sandbox.lesson import (
+    LESSONS_PACKAGE,
+    LessonInfo,
+    discover,
+    package_folders,
+    select,
+)
 from sandbox.notebooks._build import (
     INSTALL_CELL,
     MISSING_EXTRA,
@@ -76,16 +81,7 @@ def require(*, execute: bool = False) -> None:
 
 
 def _package_dir() -> Path:
-    try:
-        spec = importlib.util.find_spec(LESSONS_PACKAGE)
-    except (ImportError, ValueError):
-        spec = None
-    if spec is None or not spec.submodule_search_locations:
-        raise SandboxError(
-            f"the lessons package {LESSONS_PACKAGE!r} is not installed; "
-            "reinstall dh-sandbox"
-        )
-    return Path(next(iter(spec.submodule_search_locations)))
+    return Path(package_folders(LESSONS_PACKAGE)[0])
 
 
 def lesson_notebook(lesson: LessonInfo | int | str, *, quick: bool = False) -> Any:

@@ -151,6 +151,22 @@ def _fake_package(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> str:
     return "fake_lessons"
 
 
+def test_package_folders_finds_the_package_without_importing_it(
+    tmp_path, monkeypatch
+) -> None:
+    import sys
+
+    name = _fake_package(tmp_path, monkeypatch)
+    assert lesson.package_folders(name) == [str(tmp_path / name)]
+    assert name not in sys.modules
+    for missing in ("no_such_lessons_pkg", "json.decoder"):  # absent; not a package
+        with pytest.raises(
+            SandboxError,
+            match=rf"the lessons package '{missing}' is not installed; reinstall",
+        ):
+            lesson.package_folders(missing)
+
+
 def test_runner_reports_failures_and_errors(tmp_path, monkeypatch, capsys) -> None:
     infos = lesson.discover(_fake_package(tmp_path, monkeypatch))
     assert [(i.number, i.title) for i in infos] == [
