@@ -128,6 +128,11 @@ def frames_single(
     p0, p1, p2 = B[0][3], B[1][3], B[2][3]
     out = [[x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2]]
     standard = table.standard
+    # The loop body is twinned, on purpose, by sandbox.dh._numba._link_py,
+    # the link step the compiled kernels inline: that module imports this
+    # one, and this reference keeps the pose as 12 local floats emitting
+    # rows for as_matrix.  Same operations, same order: test_numba_kernel.py
+    # (test_the_link_step_twins_give_the_same_bits) pins the bits.
     for (a, ca, sa, twist, z_offset), t, d in zip(
         table.constants, t_all, d_all, strict=True
     ):

@@ -55,13 +55,25 @@ from sandbox.dh._links import LinkTable
 
 
 # -- the chain, one link at a time (same steps as sandbox.dh._chain) ----------------
-def _link_py(T, c, s, d, a, ca, sa, twist, z_offset, standard):
+# A deliberate twin of the loop body of sandbox.dh._chain.frames_single: this
+# one must be a function Numba can compile and inline into the kernels' loops
+# (pose as a 12-tuple in column order); that one is the plain-Python reference
+# of the single-configuration path, keeping the pose as 12 local floats and
+# emitting rows for as_matrix, and _chain cannot import this module (this
+# module imports _chain).  Both do the same operations in the same order;
+# tests/unit/test_numba_kernel.py::test_the_link_step_twins_give_the_same_bits
+# pins that (no Numba needed), and the compiled tests pin the kernels.
+def _link_py(T, c, s, d, link, standard):
     """Pose T (x0 x1 x2 y0 y1 y2 z0 z1 z2 p0 p1 p2) times the link transform.
 
-    SDH: Rz(theta) Tz(d) Tx(a) Rx(alpha); MDH: Rx(alpha) Tx(a) Rz(theta)
-    Tz(d).  Steps with an exactly zero a, d or alpha are skipped, as in
+    ``c, s`` are cos and sin of the joint angle theta, ``d`` the link offset
+    (joint value included), ``link`` the link's constants ``(a, cos alpha,
+    sin alpha, twist, z_offset)`` as in ``LinkTable.constants``.  SDH:
+    Rz(theta) Tz(d) Tx(a) Rx(alpha); MDH: Rx(alpha) Tx(a) Rz(theta) Tz(d).
+    Steps with an exactly zero a, d or alpha are skipped, as in
     ``sandbox.dh._chain``, so both paths do the same arithmetic.
     """
+    a, ca, sa, twist, z_offset = link
     x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2 = T
     if not standard and twist:  # MDH: Rx(alpha) Tx(a) first
         y0, y1, y2, z0, z1, z2 = (
@@ -123,8 +135,8 @@ def _frames_py(q, c, s, links, base, standard, out):
             _store(out[row, 0], T)
         for i in range(n):
             d = sign[i] * q[row, i] + d0[i] if prismatic[i] else d0[i]
-            T = _link(T, c[row, i], s[row, i], d, a[i], ca[i], sa[i],
-                      twist[i], z_offset[i], standard)  # fmt: skip
+            link = (a[i], ca[i], sa[i], twist[i], z_offset[i])
+            T = _link(T, c[row, i], s[row, i], d, link, standard)
             if every:
                 _store(out[row, i + 1], T)
         if not every:
@@ -151,8 +163,8 @@ def _jacobian_py(q, c, s, links, base, tool, standard, out):
                 zo[i, 0], zo[i, 1], zo[i, 2] = T[6], T[7], T[8]
                 zo[i, 3], zo[i, 4], zo[i, 5] = T[9], T[10], T[11]
             d = sign[i] * q[row, i] + d0[i] if prismatic[i] else d0[i]
-            T = _link(T, c[row, i], s[row, i], d, a[i], ca[i], sa[i],
-                      twist[i], z_offset[i], standard)  # fmt: skip
+            link = (a[i], ca[i], sa[i], twist[i], z_offset[i])
+            T = _link(T, c[row, i], s[row, i], d, link, standard)
             if not standard:
                 zo[i, 0], zo[i, 1], zo[i, 2] = T[6], T[7], T[8]
                 zo[i, 3], zo[i, 4], zo[i, 5] = T[9], T[10], T[11]

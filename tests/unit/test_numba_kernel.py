@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 import sandbox
 from sandbox import accel, dh
-from sandbox.dh import _numba
+from sandbox.dh import _chain, _numba
 from tests.strategies import dh_robot
 from tests.tolerances import FD_STEP, JACOBIAN_FD_ATOL
 
@@ -94,6 +94,27 @@ def test_a_compiled_batch_equals_the_loop(builtin_robot, monkeypatch, compiled_c
         np.testing.assert_array_equal(T[i], builtin_robot.fkine(q[i]))
         np.testing.assert_array_equal(F[i], builtin_robot.fkine_all(q[i]))
         np.testing.assert_array_equal(J[i], builtin_robot.jacobian(q[i]))
+
+
+@given(robot=dh_robot(flip=None), seed=st.integers(0, 2**32 - 1))
+def test_the_link_step_twins_give_the_same_bits(robot, seed):
+    """The compiled kernels' link step (``_numba._link_py``, run here as plain
+    Python, no Numba needed) and the loop body of ``_chain.frames_single``
+    are written twice on purpose: every frame the same to the last bit."""
+    q = dh.random_q(robot, seed)
+    table = robot.table
+    rows = _chain.frames_single(table, q)
+    theta, d = _chain.joint_values(table, q)
+    c, s = _chain.cos_sin(theta)
+    d = np.broadcast_to(d, theta.shape)
+    T = _numba._base_pose_py(table.base)
+    got = np.empty((robot.n + 1, 4, 4))
+    _numba._store_py(got[0], T)
+    for i, link in enumerate(table.constants):
+        T = _numba._link_py(T, c[i], s[i], d[i], link, table.standard)
+        _numba._store_py(got[i + 1], T)
+    want = np.array([_chain.as_matrix(row) for row in rows])
+    np.testing.assert_array_equal(got, want, err_msg=str(robot))
 
 
 def numeric_jacobian(robot, q, h=FD_STEP):
