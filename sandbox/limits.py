@@ -19,8 +19,10 @@ Does not own the limits themselves (``robot.qlim``, from the DH table), the
 velocity and acceleration limits of trajectories, or the choice among IK
 solutions (:mod:`sandbox.ik.select` builds on this module).
 
-Imports only numpy and :mod:`sandbox.errors`, so that every package can use
-it without an import circle.
+Imports only numpy, :mod:`sandbox.errors` and :mod:`sandbox.dh` (its gate
+for joint values, :func:`sandbox.dh.check_q`), none of which imports this
+module, so that every package above ``dh`` can use it without an import
+circle.
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from sandbox.dh import check_q
 from sandbox.errors import ShapeError
 
 if TYPE_CHECKING:
@@ -85,18 +88,8 @@ def _check_atol(atol: float) -> float:
 
 
 def _joints(robot: DHRobot, q: npt.ArrayLike, what: str) -> npt.NDArray[np.float64]:
-    try:
-        arr = np.asarray(q, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ShapeError(
-            f"{what} for {_name(robot)}: expected numbers, got {q!r}"
-        ) from None
-    if arr.ndim == 0 or arr.shape[-1] != robot.n:
-        raise ShapeError(
-            f"{what} for {_name(robot)} needs shape (..., {robot.n}), got "
-            f"{arr.shape}. Did you drop a joint?"
-        )
-    return arr
+    """The joint-value gate of :mod:`sandbox.dh`; NaN allowed (it is outside)."""
+    return check_q(robot, q, what, finite=False)
 
 
 # -- the joint-limit test -----------------------------------------------------

@@ -414,14 +414,18 @@ def check_robot(robot: Any, name: str = "robot") -> DHRobot:
 
 
 def check_q(
-    robot: DHRobot, q: npt.ArrayLike, name: str = "q"
+    robot: DHRobot, q: npt.ArrayLike, name: str = "q", *, finite: bool = True
 ) -> npt.NDArray[np.float64]:
     """Return ``q`` as a float64 array of shape ``(..., robot.n)``.
+
+    The one gate for joint values (``sandbox.limits`` uses it too, with
+    ``finite=False``: a NaN is a value outside every limit, not an error).
 
     Raises
     ------
     ShapeError
-        When the last axis is not ``robot.n`` long or a value is not finite.
+        When a value is not a number, the last axis is not ``robot.n`` long
+        or (with ``finite``, the default) a value is not finite.
     """
     if not hasattr(robot, "n"):  # a name or a path given for the robot
         check_robot(robot)
@@ -438,13 +442,15 @@ def check_q(
             f"{name} for {robot.name or 'the robot'!r} needs shape (..., {robot.n}), "
             f"got {got}.{hint}"
         )
+    if not finite:
+        return arr
     # One configuration: a Python-level check is 1 us cheaper than numpy's.
-    finite = (
+    all_finite = (
         all(map(math.isfinite, arr.tolist()))
         if arr.ndim == 1
         else bool(np.isfinite(arr).all())
     )
-    if not finite:
+    if not all_finite:
         bad = np.argwhere(~np.isfinite(arr))[0]
         raise ShapeError(
             f"{name} for {robot.name or 'the robot'!r} must be finite, got "

@@ -82,7 +82,7 @@ def test_joints_outside_names_joints_from_one():
     [
         (lambda: limits.within_limits(ARM, [0.0, 0.0]), r"needs shape \(\.\.\., 3\)"),
         (lambda: limits.within_limits(ARM, 0.0), r"got \(\)"),
-        (lambda: limits.within_limits(ARM, ["a", 0, 0]), "expected numbers"),
+        (lambda: limits.within_limits(ARM, ["a", 0, 0]), "must be numbers"),
         (lambda: limits.within_limits(ARM, [0, 0, 0], atol=-1), "atol"),
         (lambda: limits.within_limits(ARM, [0, 0, 0], atol=math.inf), "atol"),
         (lambda: limits.joints_outside(ARM, np.zeros((2, 3))), "one configuration"),
