@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from sandbox import limits
@@ -136,6 +136,12 @@ ranges = st.tuples(st.floats(-7.0, 7.0), st.floats(0.0, 9.0)).map(
 @given(ranges, st.floats(-30.0, 30.0))
 def test_shift_into_range_against_brute_force(rng_lohi, x):
     lo, hi = rng_lohi
+    # An equivalent within rounding (ANGLE_ATOL) of an edge of the slack is
+    # in or out by the rounding of x +- 2 pi k (x = -2e-284 with lo = hi =
+    # 1e-12: x is out, x + 2 pi - 2 pi = 0.0 is in): no exact verdict.
+    c = x + TAU * KS
+    assume(np.all(np.abs(c - (lo - ATOL)) > ANGLE_ATOL))
+    assume(np.all(np.abs(c - (hi + ATOL)) > ANGLE_ATOL))
     shifted, fits = limits.shift_into_range(np.array([x]), [lo], [hi])
     inside = _equivalents_inside(x, lo, hi)
     assert bool(fits[0]) is (len(inside) > 0)
