@@ -11,14 +11,18 @@ needs, so that they all give the same answer:
   picks the one in ``[-pi, pi]``, :func:`shift_into_limits` the one inside
   the limits (nearest the limit the value broke), :func:`nearest_equivalent`
   the one inside the limits nearest a reference configuration.
-* **How far the tool can be from the base.**  :func:`reach_bound`.
+* **How far the tool can be from the base.**  :func:`reach_bound`, and
+  the one sentence every solver gives for a target beyond it,
+  :func:`beyond_reach_reason`.
 
 Does not own the limits themselves (``robot.qlim``, from the DH table), the
 velocity and acceleration limits of trajectories, or the choice among IK
 solutions (:mod:`sandbox.ik.select` builds on this module).
 
-Imports only numpy and :mod:`sandbox.errors`, so that every package can use
-it without an import circle.
+Imports only numpy, :mod:`sandbox.errors` and :mod:`sandbox.dh` (its gate
+for joint values, :func:`sandbox.dh.check_q`), none of which imports this
+module, so that every package above ``dh`` can use it without an import
+circle.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from sandbox.dh import check_q
 from sandbox.errors import ShapeError
 
 if TYPE_CHECKING:
@@ -47,6 +52,7 @@ __all__ = [
     "shift_into_limits",
     "nearest_equivalent",
     "reach_bound",
+    "beyond_reach_reason",
 ]
 
 #: [rad for revolute joints, m for prismatic joints] how far outside a limit
@@ -82,21 +88,17 @@ def _check_atol(atol: float) -> float:
 
 
 def _joints(robot: DHRobot, q: npt.ArrayLike, what: str) -> npt.NDArray[np.float64]:
-    try:
-        arr = np.asarray(q, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ShapeError(
-            f"{what} for {_name(robot)}: expected numbers, got {q!r}"
-        ) from None
-    if arr.ndim == 0 or arr.shape[-1] != robot.n:
-        raise ShapeError(
-            f"{what} for {_name(robot)} needs shape (..., {robot.n}), got "
-            f"{arr.shape}. Did you drop a joint?"
-        )
-    return arr
+    """The joint-value gate of :mod:`sandbox.dh`; NaN allowed (it is outside)."""
+    return check_q(robot, q, what, finite=False)
 
 
 # -- the joint-limit test -----------------------------------------------------
+def _inside(x, lo, hi, tol):
+    """``lo - tol <= x <= hi + tol``, elementwise: the one joint-limit test
+    (False for NaN).  :func:`shift_row_into_range` writes it out on floats."""
+    return (x >= lo - tol) & (x <= hi + tol)
+
+
 def outside_limits(
     robot: DHRobot, q: npt.ArrayLike, atol: float = LIMIT_ATOL
 ) -> npt.NDArray[np.bool_]:
@@ -132,7 +134,7 @@ def outside_limits(
     arr = _joints(robot, q, "q")
     tol = _check_atol(atol)
     qlim = robot.qlim
-    return ~((arr >= qlim[:, 0] - tol) & (arr <= qlim[:, 1] + tol))
+    return ~_inside(arr, qlim[:, 0], qlim[:, 1], tol)
 
 
 def within_limits(
@@ -290,12 +292,14 @@ def shift_into_range(
     >>> s.round(4).tolist(), ok.tolist()
     ([-2.2832, 4.0], [True, False])
     """
+    # Twinned on Python floats by shift_row_into_range (speed, one row):
+    # the same operations; test_limits pins that both give the same bits.
     q = np.asarray(q, dtype=np.float64)
     lo = np.asarray(lo, dtype=np.float64)
     hi = np.asarray(hi, dtype=np.float64)
     qj = np.where(q < lo - atol, q + TWO_PI * np.ceil((lo - q) / TWO_PI), q)
     qj = np.where(qj > hi + atol, qj - TWO_PI * np.ceil((qj - hi) / TWO_PI), qj)
-    fits = (qj >= lo - atol) & (qj <= hi + atol)
+    fits = _inside(qj, lo, hi, atol)
     return np.where(fits, np.clip(qj, lo, hi), q), fits
 
 
@@ -343,7 +347,7 @@ def shift_row_into_range(
             x += TWO_PI * math.ceil((lo - x) / TWO_PI)
         elif x > hi + atol:
             x -= TWO_PI * math.ceil((x - hi) / TWO_PI)
-        if not lo - atol <= x <= hi + atol:
+        if not lo - atol <= x <= hi + atol:  # _inside, on floats
             return False
         row[j] = min(max(x, lo), hi)
     return True
@@ -393,7 +397,7 @@ def shift_into_limits(
     shifted, fits = shift_into_range(arr, qlim[:, 0], qlim[:, 1], tol)
     revolute = ~robot.is_prismatic
     out = np.where(revolute, shifted, arr)
-    prismatic_in = (arr >= qlim[:, 0] - tol) & (arr <= qlim[:, 1] + tol)
+    prismatic_in = _inside(arr, qlim[:, 0], qlim[:, 1], tol)
     return out, np.all(np.where(revolute, fits, prismatic_in), axis=-1)
 
 
@@ -455,7 +459,7 @@ def nearest_equivalent(
     best_dist = np.full(best.shape, np.inf)
     for dk in (-1.0, 0.0, 1.0):
         c = arr + TWO_PI * (k0 + dk)
-        take = (c >= lo - tol) & (c <= hi + tol) & revolute
+        take = _inside(c, lo, hi, tol) & revolute
         dist = np.abs(c - ref)
         take &= dist < best_dist
         best = np.where(take, c, best)
@@ -514,3 +518,32 @@ def reach_bound(robot: DHRobot) -> float:
             d = link.d
         total += math.hypot(link.a, d)
     return total
+
+
+def beyond_reach_reason(dist: float, reach: float) -> str:
+    """Say why a target beyond the reach bound has no IK answer.
+
+    The one wording of this failure, for ``IKResult.reason`` and the CLI.
+
+    Parameters
+    ----------
+    dist : float
+        [m] distance of the target's position from the base origin.
+    reach : float
+        [m] the arm's :func:`reach_bound`.
+
+    Returns
+    -------
+    str
+        ``"target X m beyond reach (D m from the base, reach at most R m)"``
+        with ``X = dist - reach``, three significant digits each.
+
+    Examples
+    --------
+    >>> beyond_reach_reason(2.0, 1.25)
+    'target 0.75 m beyond reach (2 m from the base, reach at most 1.25 m)'
+    """
+    return (
+        f"target {dist - reach:.3g} m beyond reach ({dist:.3g} m from the "
+        f"base, reach at most {reach:.3g} m)"
+    )

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from sandbox import limits
@@ -82,7 +82,7 @@ def test_joints_outside_names_joints_from_one():
     [
         (lambda: limits.within_limits(ARM, [0.0, 0.0]), r"needs shape \(\.\.\., 3\)"),
         (lambda: limits.within_limits(ARM, 0.0), r"got \(\)"),
-        (lambda: limits.within_limits(ARM, ["a", 0, 0]), "expected numbers"),
+        (lambda: limits.within_limits(ARM, ["a", 0, 0]), "must be numbers"),
         (lambda: limits.within_limits(ARM, [0, 0, 0], atol=-1), "atol"),
         (lambda: limits.within_limits(ARM, [0, 0, 0], atol=math.inf), "atol"),
         (lambda: limits.joints_outside(ARM, np.zeros((2, 3))), "one configuration"),
@@ -136,6 +136,12 @@ ranges = st.tuples(st.floats(-7.0, 7.0), st.floats(0.0, 9.0)).map(
 @given(ranges, st.floats(-30.0, 30.0))
 def test_shift_into_range_against_brute_force(rng_lohi, x):
     lo, hi = rng_lohi
+    # An equivalent within rounding (ANGLE_ATOL) of an edge of the slack is
+    # in or out by the rounding of x +- 2 pi k (x = -2e-284 with lo = hi =
+    # 1e-12: x is out, x + 2 pi - 2 pi = 0.0 is in): no exact verdict.
+    c = x + TAU * KS
+    assume(np.all(np.abs(c - (lo - ATOL)) > ANGLE_ATOL))
+    assume(np.all(np.abs(c - (hi + ATOL)) > ANGLE_ATOL))
     shifted, fits = limits.shift_into_range(np.array([x]), [lo], [hi])
     inside = _equivalents_inside(x, lo, hi)
     assert bool(fits[0]) is (len(inside) > 0)
@@ -277,3 +283,32 @@ def test_reach_bound_prismatic_travel_and_base():
     # travel below zero: the farthest limit counts
     neg = DHRobot([DHLink(d=0.1, kind="prismatic", qlim=(-0.9, 0.2))])
     assert limits.reach_bound(neg) == pytest.approx(0.8, abs=1e-15)
+
+
+def test_beyond_reach_reason_wording():
+    # three significant digits each
+    assert limits.beyond_reach_reason(2.0, 1.25) == (
+        "target 0.75 m beyond reach (2 m from the base, reach at most 1.25 m)"
+    )
+    assert limits.beyond_reach_reason(3.14159, 1.0) == (
+        "target 2.14 m beyond reach (3.14 m from the base, reach at most 1 m)"
+    )
+
+
+@pytest.mark.parametrize("method", ["numeric", "analytic"])
+def test_solvers_and_cli_give_the_one_beyond_reach_sentence(method, capsys):
+    """The numeric solver and ``sandbox ik`` (analytic: its own distance test)
+    word a far target with :func:`limits.beyond_reach_reason`."""
+    from sandbox import ik, load_robot
+    from sandbox.cli import main
+
+    robot = load_robot("ur5")
+    T = np.eye(4)
+    T[:3, 3] = [3.0, 0.0, 0.0]
+    dist = float(np.linalg.norm(T[:3, 3] - robot.base[:3, 3]))
+    want = limits.beyond_reach_reason(dist, limits.reach_bound(robot))
+    if method == "numeric":
+        assert ik.numeric(robot, T, rng=0).reason == want
+    args = ["ik", "ur5", "--xyz", "3", "0", "0", "--rpy", "0", "0", "0"]
+    assert main([*args, "--method", method]) == 1
+    assert f"{method}: unreachable: {want}" in capsys.readouterr().out
