@@ -67,7 +67,7 @@ STANFORD = [
     P(theta=-PI / 2, qlim=[12 * 0.0254, 50 * 0.0254]),
     R(alpha=-PI / 2, qlim=[-170 * DEG, 170 * DEG]),
     R(alpha=PI / 2, qlim=[-90 * DEG, 90 * DEG]),
-    R(qlim=[-170 * DEG, 170 * DEG]),
+    R(d=0.263, qlim=[-170 * DEG, 170 * DEG]),
 ]
 PANDA_ROWS = [
     (0, 0.333, 0, 2.8973, -2.8973),
