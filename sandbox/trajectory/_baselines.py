@@ -19,7 +19,8 @@ velocity) or ``A = max_j |dq_j| / amax_j`` (for acceleration):
   ``A / V`` when ``V^2 >= A``, else ``T = 2 sqrt(A)`` (triangle).
 
 Private: :mod:`sandbox.trajectory` re-exports :func:`quintic`,
-:func:`trapezoid` and :class:`Baseline`.
+:func:`trapezoid` and :class:`Baseline`; :class:`RestToRest` is also the base
+of :class:`sandbox.trajectory.RuckigBaseline`.
 """
 
 from __future__ import annotations
@@ -53,8 +54,46 @@ QUINTIC_PEAK_VEL = 15.0 / 8.0
 QUINTIC_PEAK_ACC = 10.0 / math.sqrt(3.0)
 
 
+class RestToRest:
+    """The clock every stop-at-each-waypoint baseline shares.
+
+    A subclass holds ``segment_durations`` (m - 1,) [s] and evaluates one
+    segment in :meth:`at`; the segments follow each other, at rest between.
+    """
+
+    segment_durations: npt.NDArray[np.float64]
+
+    @property
+    def duration(self) -> float:
+        """[s] total, the sum of the segment durations."""
+        return float(self.segment_durations.sum())
+
+    @property
+    def waypoint_times(self) -> npt.NDArray[np.float64]:
+        """[s] when each waypoint is reached (and rested at), shape (m,)."""
+        return np.concatenate([[0.0], np.cumsum(self.segment_durations)])
+
+    def _segment_at(
+        self, times: npt.ArrayLike
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.intp], npt.NDArray[np.float64]]:
+        """Times [s] clipped to the motion, each one's segment, and the time
+        into that segment."""
+        t = np.clip(finite_times(times), 0, self.duration)
+        starts = self.waypoint_times
+        seg = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, starts.size - 2)
+        return t, seg, t - starts[seg]
+
+    def at(self, times: npt.ArrayLike) -> tuple[npt.NDArray[np.float64], ...]:
+        """Evaluate at times [s] (clipped): ``t (k,), q, qd, qdd (k, n)``."""
+        raise NotImplementedError
+
+    def sample(self, rate: float = 100.0) -> tuple[npt.NDArray[np.float64], ...]:
+        """Sample at ``rate`` Hz, the final sample at ``duration`` included."""
+        return self.at(sample_times(self.duration, rate))
+
+
 @dataclass(frozen=True, eq=False)
-class Baseline:
+class Baseline(RestToRest):
     """A rest-to-rest-at-every-waypoint trajectory (quintic or trapezoid).
 
     Attributes
@@ -79,23 +118,10 @@ class Baseline:
         for name in ("waypoints", "vmax", "amax", "segment_durations", "blend"):
             getattr(self, name).setflags(write=False)  # a frozen value
 
-    @property
-    def duration(self) -> float:
-        """[s] total, sum of the segment durations."""
-        return float(self.segment_durations.sum())
-
-    @property
-    def waypoint_times(self) -> npt.NDArray[np.float64]:
-        """[s] when each waypoint is reached (and rested at), shape (m,)."""
-        return np.concatenate([[0.0], np.cumsum(self.segment_durations)])
-
     def at(self, times: npt.ArrayLike) -> tuple[npt.NDArray[np.float64], ...]:
         """Evaluate at times [s] (clipped): ``t (k,), q, qd, qdd (k, n)``."""
-        t = np.clip(finite_times(times), 0, self.duration)
-        starts = self.waypoint_times
-        seg = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, starts.size - 2)
+        t, seg, tau = self._segment_at(times)
         T = self.segment_durations[seg]
-        tau = t - starts[seg]
         if self.kind == "quintic":
             s, sd, sdd = _quintic_profile(tau, T)
         else:
@@ -108,10 +134,6 @@ class Baseline:
             dq * sd[:, None],
             dq * sdd[:, None],
         )
-
-    def sample(self, rate: float = 100.0) -> tuple[npt.NDArray[np.float64], ...]:
-        """Sample at ``rate`` Hz, the final sample at ``duration`` included."""
-        return self.at(sample_times(self.duration, rate))
 
     def report(
         self, rate: float = 1000.0, jmax: npt.ArrayLike | None = None
@@ -171,12 +193,17 @@ def _trapezoid_profile(
 
 
 def _binding(
-    wp: npt.NDArray[np.float64],
-    vmax: npt.NDArray[np.float64],
-    amax: npt.NDArray[np.float64],
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    robot: DHRobot,
+    waypoints: npt.ArrayLike,
+    vmax: npt.ArrayLike | None,
+    amax: npt.ArrayLike | None,
+) -> tuple[npt.NDArray[np.float64], ...]:
+    """The checked waypoints and limits, and per segment the binding joint's
+    ``V = max_j |dq_j| / vmax_j`` and ``A = max_j |dq_j| / amax_j``."""
+    wp = check_waypoints(robot, waypoints)
+    vlim, alim = check_limits(robot, vmax, amax)
     dq = np.abs(np.diff(wp, axis=0))
-    return (dq / vmax).max(axis=1), (dq / amax).max(axis=1)
+    return wp, vlim, alim, (dq / vlim).max(axis=1), (dq / alim).max(axis=1)
 
 
 def quintic(
@@ -208,9 +235,7 @@ def quintic(
     >>> round(b.duration, 4)
     1.875
     """
-    wp = check_waypoints(robot, waypoints)
-    vlim, alim = check_limits(robot, vmax, amax)
-    V, A = _binding(wp, vlim, alim)
+    wp, vlim, alim, V, A = _binding(robot, waypoints, vmax, amax)
     T = np.maximum(QUINTIC_PEAK_VEL * V, np.sqrt(QUINTIC_PEAK_ACC * A))
     return Baseline("quintic", wp, vlim, alim, T, np.zeros_like(T))
 
@@ -244,9 +269,7 @@ def trapezoid(
     >>> round(b.duration, 4)
     1.5
     """
-    wp = check_waypoints(robot, waypoints)
-    vlim, alim = check_limits(robot, vmax, amax)
-    V, A = _binding(wp, vlim, alim)
+    wp, vlim, alim, V, A = _binding(robot, waypoints, vmax, amax)
     triangle = V**2 < A
     T = np.where(triangle, 2 * np.sqrt(A), V + A / V)
     tb = np.where(triangle, T / 2, A / V)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -25,6 +26,7 @@ __all__ = [
     "dense_report",
     "limit_usage",
     "sampled_jerk",
+    "sampled_usage",
 ]
 
 #: [fraction] allowed excess of |qd| over vmax at any sample (the brief: 0.1%).
@@ -254,6 +256,33 @@ def limit_usage(
         jmax=None if jmax is None else _positive("jmax", jmax),
         jerk_definition=jerk_definition if jerk is not None else "",
     )
+
+
+class _Sampled(Protocol):
+    """A timed motion: ``sample(rate)`` gives ``t, q, qd, qdd``; its limits."""
+
+    @property
+    def vmax(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def amax(self) -> npt.NDArray[np.float64]: ...
+    def sample(self, rate: float) -> tuple[npt.NDArray[np.float64], ...]: ...
+
+
+def sampled_usage(
+    motion: _Sampled, rate: float, jmax: npt.ArrayLike | None
+) -> LimitReport:
+    """Limit usage of ``motion`` sampled at ``rate`` Hz, with its sampled jerk.
+
+    What a controller at that rate sees: the velocities and accelerations of
+    the samples against ``motion``'s own vmax and amax, and
+    :func:`sampled_jerk` of the sampled accelerations against ``jmax``.
+    """
+    t, _, qd, qdd = motion.sample(rate)
+    return limit_usage(
+        t, qd, qdd, motion.vmax, motion.amax,
+        jerk=sampled_jerk(t, qdd), jmax=jmax,
+        jerk_definition=SAMPLED_JERK.format(rate=rate),
+    )  # fmt: skip
 
 
 def dense_report(

@@ -36,18 +36,15 @@ import numpy.typing as npt
 
 from sandbox.errors import TrajectoryError
 from sandbox.limits import LIMIT_ATOL
+from sandbox.trajectory._baselines import RestToRest
 from sandbox.trajectory._common import (
     JERK_RATE,
-    SAMPLED_JERK,
     LimitReport,
     check_jerk_limit,
     check_limits,
     check_waypoints,
-    finite_times,
-    limit_usage,
-    sample_times,
-    sampled_jerk,
 )
+from sandbox.trajectory._report import sampled_usage
 
 if TYPE_CHECKING:
     from sandbox.dh import DHRobot
@@ -69,7 +66,7 @@ def import_ruckig() -> ModuleType:
 
 
 @dataclass(frozen=True, eq=False)
-class RuckigBaseline:
+class RuckigBaseline(RestToRest):
     """Ruckig's rest-to-rest motions chained: at rest at every waypoint.
 
     Attributes
@@ -93,38 +90,17 @@ class RuckigBaseline:
 
     kind = "ruckig"
 
-    @property
-    def duration(self) -> float:
-        """[s] total, the sum of the segment durations."""
-        return float(self.segment_durations.sum())
-
-    @property
-    def waypoint_times(self) -> npt.NDArray[np.float64]:
-        """[s] when each waypoint is reached (and rested at), shape (m,)."""
-        return np.concatenate([[0.0], np.cumsum(self.segment_durations)])
-
     def at(self, times: npt.ArrayLike) -> tuple[npt.NDArray[np.float64], ...]:
         """Evaluate at times [s] (clipped): ``t (k,), q, qd, qdd (k, n)``."""
-        t = np.clip(finite_times(times), 0, self.duration)
-        starts = self.waypoint_times
-        seg = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, starts.size - 2)
+        t, seg, tau = self._segment_at(times)
         out = np.empty((3, t.size, self.waypoints.shape[1]))
-        for k, (i, tk) in enumerate(zip(seg, t - starts[seg], strict=True)):
+        for k, (i, tk) in enumerate(zip(seg, tau, strict=True)):
             out[:, k] = self._segments[i].at_time(float(tk))
         return t, out[0], out[1], out[2]
 
-    def sample(self, rate: float = 100.0) -> tuple[npt.NDArray[np.float64], ...]:
-        """Sample at ``rate`` Hz, the final sample at ``duration`` included."""
-        return self.at(sample_times(self.duration, rate))
-
     def report(self, rate: float = JERK_RATE) -> LimitReport:
         """Limit usage of the samples at ``rate`` Hz, sampled jerk included."""
-        t, _, qd, qdd = self.sample(rate)
-        return limit_usage(
-            t, qd, qdd, self.vmax, self.amax,
-            jerk=sampled_jerk(t, qdd), jmax=self.jmax,
-            jerk_definition=SAMPLED_JERK.format(rate=rate),
-        )  # fmt: skip
+        return sampled_usage(self, rate, self.jmax)
 
 
 def _segment(

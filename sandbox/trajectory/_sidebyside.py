@@ -13,15 +13,9 @@ from typing import TYPE_CHECKING
 import numpy.typing as npt
 
 from sandbox.errors import TrajectoryError
-from sandbox.trajectory._common import (
-    JERK_RATE,
-    SAMPLED_JERK,
-    LimitReport,
-    check_jerk_limit,
-    limit_usage,
-    sampled_jerk,
-)
+from sandbox.trajectory._common import JERK_RATE, LimitReport, check_jerk_limit
 from sandbox.trajectory._plan import plan
+from sandbox.trajectory._report import sampled_usage
 from sandbox.trajectory._ruckig import ruckig_stops
 
 if TYPE_CHECKING:
@@ -61,6 +55,7 @@ def jerk_baselines(
     vmax: npt.ArrayLike | None = None,
     amax: npt.ArrayLike | None = None,
     jmax: npt.ArrayLike | str = "table",
+    *,
     rate: float = JERK_RATE,
     rest_at_reversals: bool = True,
     unlimited: Trajectory | None = None,
@@ -78,7 +73,8 @@ def jerk_baselines(
     vmax, amax : array_like, optional
         Limits (SI); default the table's.
     jmax : array_like or ``"table"``
-        Jerk limits [rad/s^3 or m/s^3].
+        Jerk limits [rad/s^3 or m/s^3].  The arguments after it are
+        keyword-only.
     rate : float
         [Hz] the sample rate of the check (a 1 kHz controller by default).
     rest_at_reversals : bool
@@ -105,11 +101,7 @@ def jerk_baselines(
                 robot, waypoints, vmax, amax, jmax=limit,
                 rest_at_reversals=rest_at_reversals,
             )  # fmt: skip
-        t, _, qd, qdd = traj.sample(rate)
-        report = limit_usage(
-            t, qd, qdd, traj.vmax, traj.amax, jerk=sampled_jerk(t, qdd),
-            jmax=jlim, jerk_definition=SAMPLED_JERK.format(rate=rate),
-        )  # fmt: skip
+        report = sampled_usage(traj, rate, jlim)
         rows.append(Timed(name, traj.duration, report, traj.plan_seconds))
     name = "ruckig, stop at each waypoint"
     tic = time.perf_counter()

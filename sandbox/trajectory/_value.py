@@ -15,13 +15,11 @@ from scipy.interpolate import CubicSpline
 
 from sandbox.trajectory._common import (
     JERK_RATE,
-    SAMPLED_JERK,
     LimitReport,
     finite_times,
-    limit_usage,
     sample_times,
-    sampled_jerk,
 )
+from sandbox.trajectory._report import sampled_usage
 
 if TYPE_CHECKING:
     from sandbox.trajectory._jerk import _Smoothed
@@ -200,9 +198,4 @@ class Trajectory:
         -------
         LimitReport
         """
-        t, _, qd, qdd = self.sample(rate)
-        return limit_usage(
-            t, qd, qdd, self.vmax, self.amax,
-            jerk=sampled_jerk(t, qdd), jmax=self.jmax,
-            jerk_definition=SAMPLED_JERK.format(rate=rate),
-        )  # fmt: skip
+        return sampled_usage(self, rate, self.jmax)
