@@ -15,13 +15,14 @@ from typing import Any
 
 import numpy as np
 
-from sandbox._io import atomic_write_text
 from sandbox.interactive._page import (
-    CONFIG,
     COORD_DECIMALS,
     PLOTLY_JS,
     plotly_available,
     require_plotly,
+    scene_layout,
+    slider,
+    write_page,
 )
 
 
@@ -112,8 +113,6 @@ def figure_page(
         None when the figure has no 3D panel (nothing is written).
     """
     require_plotly()
-    import plotly.io as pio
-
     panels = _panels(fig)
     if not panels:
         return None
@@ -133,20 +132,9 @@ def figure_page(
     )
     flat = np.concatenate([np.asarray(p, dtype=float) for p in points if len(p)])
     half = 1.05 * float(np.max(np.abs(flat))) if flat.size else 1.0
-    axis = {"range": [-half, half], "autorange": False}
     suptitle = getattr(fig, "_suptitle", None)
     title = title or (suptitle.get_text() if suptitle is not None else labels[0])
-    title = title.replace("\n", "<br>")
-    layout: dict[str, Any] = {
-        "title": {"text": title},
-        "scene": {
-            "xaxis": {**axis, "title": {"text": "x [m]"}},
-            "yaxis": {**axis, "title": {"text": "y [m]"}},
-            "zaxis": {**axis, "title": {"text": "z [m]"}},
-            "aspectmode": "cube",
-        },
-        "margin": {"l": 0, "r": 0, "t": 40, "b": 0},
-    }
+    layout = scene_layout(title.replace("\n", "<br>"), half)
     frames = []
     if len(panels) > 1:
         idx = list(range(width))
@@ -154,23 +142,10 @@ def figure_page(
             {"name": lb, "data": tr, "traces": idx}
             for lb, tr in zip(labels, per_panel, strict=True)
         ]
-        step = {"mode": "immediate", "frame": {"duration": 0, "redraw": True},
-                "transition": {"duration": 0}}  # fmt: skip
-        layout["sliders"] = [
-            {"active": 0, "currentvalue": {"prefix": ""},
-             "steps": [{"label": lb, "method": "animate", "args": [[lb], step]}
-                       for lb in labels]}
-        ]  # fmt: skip
-    page = pio.to_html(
-        {"data": per_panel[0], "frames": frames, "layout": layout},
-        include_plotlyjs=plotly_js,
-        full_html=True,
-        include_mathjax=False,
-        auto_play=False,
-        config=CONFIG,
-        validate=False,
+        layout["sliders"] = [slider(labels)]
+    return write_page(
+        {"data": per_panel[0], "frames": frames, "layout": layout}, path, plotly_js
     )
-    return atomic_write_text(path, page)
 
 
 def lesson_page(fig: Any, png: str | os.PathLike[str]) -> str | None:

@@ -135,10 +135,10 @@ def arm_traces(
     return traces
 
 
-def _layout(title: str, scale: float, n_steps: int, labels: list[str]) -> dict:
-    box = [-1.05 * scale, 1.05 * scale]
-    axis = {"range": box, "autorange": False}
-    layout: dict[str, Any] = {
+def scene_layout(title: str, half: float) -> dict[str, Any]:
+    """A page's layout: its title and one cube scene of +-``half`` [m]."""
+    axis = {"range": [-half, half], "autorange": False}
+    return {
         "title": {"text": title},
         "scene": {
             "xaxis": {**axis, "title": {"text": "x [m]"}},
@@ -147,27 +147,47 @@ def _layout(title: str, scale: float, n_steps: int, labels: list[str]) -> dict:
             "aspectmode": "cube",
         },
         "margin": {"l": 0, "r": 0, "t": 40, "b": 0},
-        "legend": {"x": 0, "y": 1},
     }
+
+
+def slider(labels: Sequence[str], **place: float) -> dict[str, Any]:
+    """A slider with one step per frame label (at ``place``: x, len)."""
+    step = {"mode": "immediate", "frame": {"duration": 0, "redraw": True},
+            "transition": {"duration": 0}}  # fmt: skip
+    return {
+        "active": 0,
+        "currentvalue": {"prefix": ""},
+        **place,
+        "steps": [
+            {"label": label, "method": "animate", "args": [[label], step]}
+            for label in labels
+        ],
+    }
+
+
+def write_page(
+    figure: dict[str, Any], path: str | os.PathLike[str], plotly_js: bool | str
+) -> Path:
+    """Write a plotly figure dict as one HTML page, atomically."""
+    import plotly.io as pio
+
+    page = pio.to_html(
+        figure,
+        include_plotlyjs=plotly_js,
+        full_html=True,
+        include_mathjax=False,
+        auto_play=False,
+        config=CONFIG,
+        validate=False,
+    )
+    return atomic_write_text(path, page)
+
+
+def _layout(title: str, scale: float, n_steps: int, labels: list[str]) -> dict:
+    layout = scene_layout(title, 1.05 * scale)
+    layout["legend"] = {"x": 0, "y": 1}
     if n_steps > 1:
-        frame = {"duration": 0, "redraw": True}
-        layout["sliders"] = [
-            {
-                "active": 0,
-                "currentvalue": {"prefix": ""},
-                "x": 0.12,
-                "len": 0.88,
-                "steps": [
-                    {
-                        "label": label,
-                        "method": "animate",
-                        "args": [[label], {"mode": "immediate", "frame": frame,
-                                           "transition": {"duration": 0}}],
-                    }
-                    for label in labels
-                ],
-            }
-        ]  # fmt: skip
+        layout["sliders"] = [slider(labels, x=0.12, len=0.88)]
     return layout
 
 
@@ -182,8 +202,6 @@ def _page(
     extra: list[dict[str, Any]] | None = None,
 ) -> Path:
     require_plotly()
-    import plotly.io as pio
-
     from sandbox.interactive._gui import reach
 
     scale = reach(robot)
@@ -215,16 +233,7 @@ def _page(
         ]  # fmt: skip
     fig = {"data": first + extra, "frames": frames if len(qs) > 1 else [],
            "layout": layout}  # fmt: skip
-    page = pio.to_html(
-        fig,
-        include_plotlyjs=plotly_js,
-        full_html=True,
-        include_mathjax=False,
-        auto_play=False,
-        config=CONFIG,
-        validate=False,
-    )
-    return atomic_write_text(path, page)
+    return write_page(fig, path, plotly_js)
 
 
 def arm_page(
