@@ -17,7 +17,7 @@ from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.axes3d import Axes3D
 
 from sandbox.dh import DHRobot, check_q, convert
-from sandbox.errors import SandboxError, ShapeError
+from sandbox.errors import ShapeError
 from sandbox.plot._common import (
     FONT,
     SERIES_COLOURS,
@@ -65,6 +65,26 @@ def _title(robot: DHRobot) -> str:
 
 def _legend(ax: Axes3D) -> None:
     ax.legend(loc="upper left", fontsize=FONT["legend"], framealpha=0.85)
+
+
+def _one_view(ax: Axes3D | None, key: bool) -> tuple[Figure, Axes3D]:
+    """The caller's 3D axes and its figure, or a new 900 x 800 px figure with
+    one 3D view (and the triad colour key when ``key``)."""
+    if ax is not None:
+        return figure_of(ax), ax
+    fig = new_figure(9.0, 8.0)
+    ax = axes3d(fig, 1, 1, 1)
+    fig.subplots_adjust(left=0.0, right=0.95, bottom=0.03, top=0.9)
+    if key:
+        axis_key(fig)
+    return fig, ax
+
+
+def _same_cube(axes: Sequence[Axes3D], points: Sequence[npt.ArrayLike]) -> None:
+    """Give every panel the same cube around all ``points``: arms compare in size."""
+    allpts = np.concatenate(points)
+    for ax in axes:
+        equal_3d(ax, allpts)
 
 
 def robot(
@@ -120,12 +140,7 @@ def robot(
     """
     Q = _configurations(robot, q)
     names = labels_or_default(labels, len(Q))
-    fig = new_figure(9.0, 8.0) if ax is None else figure_of(ax)
-    if ax is None:
-        ax = axes3d(fig, 1, 1, 1)
-        fig.subplots_adjust(left=0.0, right=0.95, bottom=0.03, top=0.9)
-        if frames:
-            axis_key(fig)
+    fig, ax = _one_view(ax, key=frames)
     origins = robot.fkine_all(Q)[..., :3, 3]  # (k, n+1, 3)
     points = []
     for i, (qi, name) in enumerate(zip(Q, names, strict=True)):
@@ -203,9 +218,7 @@ def _panels(
             points.append(_target(ax, robot, target, f"arm{i}:target"))
         ax.set_title(text, fontsize=FONT["label"] - (1 if rows > 1 else 0))
         axes.append(ax)
-    allpts = np.concatenate(points)
-    for ax in axes:
-        equal_3d(ax, allpts)
+    _same_cube(axes, points)
     fig.suptitle(suptitle, fontsize=FONT["title"])
     axis_key(fig)
     fig.subplots_adjust(
@@ -305,9 +318,7 @@ def conventions(
         ax.set_title(text, fontsize=FONT["label"] + 1)
         axes.append(ax)
     axis_key(fig)
-    allpts = np.concatenate(points)
-    for ax in axes:
-        equal_3d(ax, allpts)
+    _same_cube(axes, points)
     fig.suptitle(
         f"{robot.name or 'robot'}: the same arm in both conventions, "
         f"q = {format_q_deg(robot, q)}\n"
@@ -348,10 +359,7 @@ def tool_path(
         The figure, or the path written when ``path`` is given.
     """
     q = path_q(robot, q)
-    fig = new_figure(9.0, 8.0) if ax is None else figure_of(ax)
-    if ax is None:
-        ax = axes3d(fig, 1, 1, 1)
-        fig.subplots_adjust(left=0.0, right=0.95, bottom=0.03, top=0.9)
+    fig, ax = _one_view(ax, key=False)
     p = robot.fkine(q)[:, :3, 3]
     pts = [p]
     for i, (qi, name) in enumerate(((q[0], "start"), (q[-1], "end"))):
@@ -396,16 +404,3 @@ def tool_path(
     )
     _legend(ax)
     return finish(fig, path)
-
-
-def check_png_size(width: int, height: int) -> tuple[int, int]:
-    for name, v in (("width", width), ("height", height)):
-        if (
-            isinstance(v, bool)
-            or not isinstance(v, (int, np.integer))
-            or not (16 <= v <= 4096)
-        ):
-            raise SandboxError(
-                f"{name}: expected a whole number of pixels from 16 to 4096, got {v!r}"
-            )
-    return int(width), int(height)
