@@ -55,8 +55,9 @@ from __future__ import annotations
 from sandbox.plot._anim import animation, simulator_view
 from sandbox.plot._arm import configurations, conventions, robot, tool_path
 from sandbox.plot._common import DPI, png_bytes, save
-from sandbox.plot._data import along_path, error_histograms, path_metrics, trajectory
+from sandbox.plot._data import along_path, error_histograms, path_metrics
 from sandbox.plot._ik import branch_labels, ik_solutions
+from sandbox.plot._trajectory import trajectory
 
 __all__ = [
     "DPI",

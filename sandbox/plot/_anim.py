@@ -26,16 +26,18 @@ from sandbox.plot._common import (
     DPI,
     FONT,
     SERIES_COLOURS,
-    axes3d,
-    draw_arm,
-    draw_frame,
-    equal_3d,
     finish,
     format_q_deg,
     new_figure,
     one_q,
     path_q,
     reach,
+)
+from sandbox.plot._draw3d import (
+    axes3d,
+    draw_arm,
+    draw_frame,
+    equal_3d,
 )
 
 #: Most frames a GIF holds; longer trajectories are subsampled evenly.

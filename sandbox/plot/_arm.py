@@ -21,13 +21,7 @@ from sandbox.errors import ShapeError
 from sandbox.plot._common import (
     FONT,
     SERIES_COLOURS,
-    axes3d,
-    axis_key,
     convention_name,
-    draw_arm,
-    draw_frame,
-    equal_3d,
-    figure_of,
     finish,
     format_q_deg,
     labels_or_default,
@@ -35,6 +29,15 @@ from sandbox.plot._common import (
     one_q,
     path_q,
     reach,
+)
+from sandbox.plot._draw3d import (
+    axes3d,
+    axis_key,
+    draw_arm,
+    draw_frame,
+    equal_3d,
+    one_view,
+    same_cube,
 )
 
 #: Most configurations one figure shows (overlaid, side by side, IK branches).
@@ -65,26 +68,6 @@ def _title(robot: DHRobot) -> str:
 
 def _legend(ax: Axes3D) -> None:
     ax.legend(loc="upper left", fontsize=FONT["legend"], framealpha=0.85)
-
-
-def _one_view(ax: Axes3D | None, key: bool) -> tuple[Figure, Axes3D]:
-    """The caller's 3D axes and its figure, or a new 900 x 800 px figure with
-    one 3D view (and the triad colour key when ``key``)."""
-    if ax is not None:
-        return figure_of(ax), ax
-    fig = new_figure(9.0, 8.0)
-    ax = axes3d(fig, 1, 1, 1)
-    fig.subplots_adjust(left=0.0, right=0.95, bottom=0.03, top=0.9)
-    if key:
-        axis_key(fig)
-    return fig, ax
-
-
-def _same_cube(axes: Sequence[Axes3D], points: Sequence[npt.ArrayLike]) -> None:
-    """Give every panel the same cube around all ``points``: arms compare in size."""
-    allpts = np.concatenate(points)
-    for ax in axes:
-        equal_3d(ax, allpts)
 
 
 def robot(
@@ -140,7 +123,7 @@ def robot(
     """
     Q = _configurations(robot, q)
     names = labels_or_default(labels, len(Q))
-    fig, ax = _one_view(ax, key=frames)
+    fig, ax = one_view(ax, key=frames)
     origins = robot.fkine_all(Q)[..., :3, 3]  # (k, n+1, 3)
     points = []
     for i, (qi, name) in enumerate(zip(Q, names, strict=True)):
@@ -218,7 +201,7 @@ def _panels(
             points.append(_target(ax, robot, target, f"arm{i}:target"))
         ax.set_title(text, fontsize=FONT["label"] - (1 if rows > 1 else 0))
         axes.append(ax)
-    _same_cube(axes, points)
+    same_cube(axes, points)
     fig.suptitle(suptitle, fontsize=FONT["title"])
     axis_key(fig)
     fig.subplots_adjust(
@@ -318,7 +301,7 @@ def conventions(
         ax.set_title(text, fontsize=FONT["label"] + 1)
         axes.append(ax)
     axis_key(fig)
-    _same_cube(axes, points)
+    same_cube(axes, points)
     fig.suptitle(
         f"{robot.name or 'robot'}: the same arm in both conventions, "
         f"q = {format_q_deg(robot, q)}\n"
@@ -359,7 +342,7 @@ def tool_path(
         The figure, or the path written when ``path`` is given.
     """
     q = path_q(robot, q)
-    fig, ax = _one_view(ax, key=False)
+    fig, ax = one_view(ax, key=False)
     p = robot.fkine(q)[:, :3, 3]
     pts = [p]
     for i, (qi, name) in enumerate(((q[0], "start"), (q[-1], "end"))):

@@ -19,14 +19,16 @@ from sandbox.plot._arm import _configurations, _panels
 from sandbox.plot._common import (
     FONT,
     SERIES_COLOURS,
-    axes3d,
-    draw_arm,
-    draw_frame,
-    equal_3d,
     finish,
     labels_or_default,
     new_figure,
     reach,
+)
+from sandbox.plot._draw3d import (
+    axes3d,
+    draw_arm,
+    draw_frame,
+    equal_3d,
 )
 from sandbox.spatial import check_pose
 
