@@ -195,8 +195,9 @@ def _page(
     robot: DHRobot,
     qs: npt.NDArray[np.float64],
     labels: list[str],
-    title: str,
     path: str | os.PathLike[str],
+    *,
+    title: str,
     plotly_js: bool | str,
     frame_ms: float | None,
     extra: list[dict[str, Any]] | None = None,
@@ -283,7 +284,9 @@ def arm_page(
     if len(labels) != len(qs):
         raise ShapeError(f"{len(qs)} configurations but {len(labels)} labels")
     title = title or f"{robot.name or 'robot'} ({robot.convention} DH)"
-    return _page(robot, qs, labels, title, path, plotly_js, frame_ms=None)
+    return _page(
+        robot, qs, labels, path, title=title, plotly_js=plotly_js, frame_ms=None
+    )
 
 
 def trajectory_page(
@@ -323,4 +326,7 @@ def trajectory_page(
     step_ms = 1000.0 * float(np.mean(np.diff(t[keep]))) if keep.size > 1 else None
     title = title or f"{robot.name or 'robot'}: trajectory, {t[-1] - t[0]:.2f} s"
     labels = [f"t = {t[k]:.2f} s" for k in keep]
-    return _page(robot, q[keep], labels, title, path, plotly_js, step_ms, [path_trace])
+    return _page(
+        robot, q[keep], labels, path,
+        title=title, plotly_js=plotly_js, frame_ms=step_ms, extra=[path_trace],
+    )  # fmt: skip

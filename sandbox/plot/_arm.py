@@ -44,7 +44,7 @@ from sandbox.plot._draw3d import (
 MAX_CONFIGURATIONS = 8
 
 
-def _configurations(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
+def checked_configurations(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """``q`` as (k, n) with 1 <= k <= :data:`MAX_CONFIGURATIONS`."""
     q = check_q(robot, q)
     if q.ndim == 1:
@@ -121,7 +121,7 @@ def robot(
     SandboxError
         ``labels`` of the wrong length, or ``path`` not a ``.png`` name.
     """
-    Q = _configurations(robot, q)
+    Q = checked_configurations(robot, q)
     names = labels_or_default(labels, len(Q))
     fig, ax = one_view(ax, key=frames)
     origins = robot.fkine_all(Q)[..., :3, 3]  # (k, n+1, 3)
@@ -170,11 +170,12 @@ def _grid(k: int) -> tuple[int, int]:
     return (1, k) if k <= 4 else (2, math.ceil(k / 2))
 
 
-def _panels(
+def arm_panels(
     robot: DHRobot,
     Q: npt.NDArray[np.float64],
     titles: Sequence[str],
     suptitle: str,
+    *,
     target: npt.NDArray[np.float64] | None = None,
     panel_in: float = 4.4,
 ) -> Figure:
@@ -246,13 +247,13 @@ def configurations(
     Figure or Path
         The figure, or the path written when ``path`` is given.
     """
-    Q = _configurations(robot, q)
+    Q = checked_configurations(robot, q)
     names = labels_or_default(labels, len(Q))
     titles = [
         f"{name}\nq = {format_q_deg(robot, qi, digits=0)}"
         for name, qi in zip(names, Q, strict=True)
     ]
-    fig = _panels(
+    fig = arm_panels(
         robot, Q, titles, title or _title(robot), panel_in=6.0 if len(Q) <= 2 else 4.4
     )
     return finish(fig, path)

@@ -78,6 +78,7 @@ def draw_frame(
     s: float,
     label: str | None,
     gid: str,
+    *,
     linewidth: float = 2.0,
     alpha: float = 1.0,
     text_colour: str = "#111111",

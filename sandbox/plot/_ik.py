@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 
 from sandbox.dh import DHRobot, convert
 from sandbox.errors import ShapeError
-from sandbox.plot._arm import _configurations, _panels
+from sandbox.plot._arm import arm_panels, checked_configurations
 from sandbox.plot._common import (
     FONT,
     SERIES_COLOURS,
@@ -138,13 +138,13 @@ def ik_solutions(
             fontsize=FONT["title"],
         )
         return finish(fig, path)
-    Q = _configurations(robot, Q)
+    Q = checked_configurations(robot, Q)
     names = (
         branch_labels(robot, Q) if labels is None else labels_or_default(labels, len(Q))
     )
     err = np.linalg.norm(robot.fkine(Q)[:, :3, 3] - T[:3, 3], axis=-1)
     titles = [f"{name}\n|dp| = {e:.1e} m" for name, e in zip(names, err, strict=True)]
-    fig = _panels(
+    fig = arm_panels(
         robot, Q, titles, f"{head}: {len(Q)} branches", target=T, panel_in=4.0
     )
     return finish(fig, path)
