@@ -17,17 +17,11 @@ from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.axes3d import Axes3D
 
 from sandbox.dh import DHRobot, check_q, convert
-from sandbox.errors import SandboxError, ShapeError
+from sandbox.errors import ShapeError
 from sandbox.plot._common import (
     FONT,
     SERIES_COLOURS,
-    axes3d,
-    axis_key,
     convention_name,
-    draw_arm,
-    draw_frame,
-    equal_3d,
-    figure_of,
     finish,
     format_q_deg,
     labels_or_default,
@@ -36,12 +30,21 @@ from sandbox.plot._common import (
     path_q,
     reach,
 )
+from sandbox.plot._draw3d import (
+    axes3d,
+    axis_key,
+    draw_arm,
+    draw_frame,
+    equal_3d,
+    one_view,
+    same_cube,
+)
 
 #: Most configurations one figure shows (overlaid, side by side, IK branches).
 MAX_CONFIGURATIONS = 8
 
 
-def _configurations(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
+def checked_configurations(robot: DHRobot, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """``q`` as (k, n) with 1 <= k <= :data:`MAX_CONFIGURATIONS`."""
     q = check_q(robot, q)
     if q.ndim == 1:
@@ -118,14 +121,9 @@ def robot(
     SandboxError
         ``labels`` of the wrong length, or ``path`` not a ``.png`` name.
     """
-    Q = _configurations(robot, q)
+    Q = checked_configurations(robot, q)
     names = labels_or_default(labels, len(Q))
-    fig = new_figure(9.0, 8.0) if ax is None else figure_of(ax)
-    if ax is None:
-        ax = axes3d(fig, 1, 1, 1)
-        fig.subplots_adjust(left=0.0, right=0.95, bottom=0.03, top=0.9)
-        if frames:
-            axis_key(fig)
+    fig, ax = one_view(ax, key=frames)
     origins = robot.fkine_all(Q)[..., :3, 3]  # (k, n+1, 3)
     points = []
     for i, (qi, name) in enumerate(zip(Q, names, strict=True)):
@@ -172,11 +170,12 @@ def _grid(k: int) -> tuple[int, int]:
     return (1, k) if k <= 4 else (2, math.ceil(k / 2))
 
 
-def _panels(
+def arm_panels(
     robot: DHRobot,
     Q: npt.NDArray[np.float64],
     titles: Sequence[str],
     suptitle: str,
+    *,
     target: npt.NDArray[np.float64] | None = None,
     panel_in: float = 4.4,
 ) -> Figure:
@@ -203,9 +202,7 @@ def _panels(
             points.append(_target(ax, robot, target, f"arm{i}:target"))
         ax.set_title(text, fontsize=FONT["label"] - (1 if rows > 1 else 0))
         axes.append(ax)
-    allpts = np.concatenate(points)
-    for ax in axes:
-        equal_3d(ax, allpts)
+    same_cube(axes, points)
     fig.suptitle(suptitle, fontsize=FONT["title"])
     axis_key(fig)
     fig.subplots_adjust(
@@ -250,13 +247,13 @@ def configurations(
     Figure or Path
         The figure, or the path written when ``path`` is given.
     """
-    Q = _configurations(robot, q)
+    Q = checked_configurations(robot, q)
     names = labels_or_default(labels, len(Q))
     titles = [
         f"{name}\nq = {format_q_deg(robot, qi, digits=0)}"
         for name, qi in zip(names, Q, strict=True)
     ]
-    fig = _panels(
+    fig = arm_panels(
         robot, Q, titles, title or _title(robot), panel_in=6.0 if len(Q) <= 2 else 4.4
     )
     return finish(fig, path)
@@ -305,9 +302,7 @@ def conventions(
         ax.set_title(text, fontsize=FONT["label"] + 1)
         axes.append(ax)
     axis_key(fig)
-    allpts = np.concatenate(points)
-    for ax in axes:
-        equal_3d(ax, allpts)
+    same_cube(axes, points)
     fig.suptitle(
         f"{robot.name or 'robot'}: the same arm in both conventions, "
         f"q = {format_q_deg(robot, q)}\n"
@@ -348,10 +343,7 @@ def tool_path(
         The figure, or the path written when ``path`` is given.
     """
     q = path_q(robot, q)
-    fig = new_figure(9.0, 8.0) if ax is None else figure_of(ax)
-    if ax is None:
-        ax = axes3d(fig, 1, 1, 1)
-        fig.subplots_adjust(left=0.0, right=0.95, bottom=0.03, top=0.9)
+    fig, ax = one_view(ax, key=False)
     p = robot.fkine(q)[:, :3, 3]
     pts = [p]
     for i, (qi, name) in enumerate(((q[0], "start"), (q[-1], "end"))):
@@ -396,16 +388,3 @@ def tool_path(
     )
     _legend(ax)
     return finish(fig, path)
-
-
-def check_png_size(width: int, height: int) -> tuple[int, int]:
-    for name, v in (("width", width), ("height", height)):
-        if (
-            isinstance(v, bool)
-            or not isinstance(v, (int, np.integer))
-            or not (16 <= v <= 4096)
-        ):
-            raise SandboxError(
-                f"{name}: expected a whole number of pixels from 16 to 4096, got {v!r}"
-            )
-    return int(width), int(height)
