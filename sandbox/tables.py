@@ -288,32 +288,10 @@ def loads(text: str, where: str = "<table>", *, strict: bool = False) -> DHRobot
 
 
 def _loads(text: str, where: str) -> DHRobot:
-    if not isinstance(text, str):
-        raise TableError(
-            f"{where}: expected the TOML text as a str, got {type(text).__name__}"
-            + (
-                " (decode it first: data.decode('utf-8'))"
-                if isinstance(text, bytes)
-                else ""
-            )
-        )
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise TableError(f"{where}: TOML syntax error: {exc}") from None
+    data = _parse_toml(text, where)
     rd = _Reader(where)
     rd.check_keys(data, _TOP_KEYS, "")
-
-    units = data.get("units", {})
-    rd.check_keys(units, _UNIT_KEYS, "units")
-    length_unit = units.get("length", "m")
-    angle_unit = units.get("angle", "rad")
-    if not isinstance(length_unit, str) or length_unit not in LENGTH_UNITS:
-        raise rd.fail("units.length", f"expected 'm' or 'mm', got {length_unit!r}")
-    if not isinstance(angle_unit, str) or angle_unit not in ANGLE_UNITS:
-        raise rd.fail("units.angle", f"expected 'rad' or 'deg', got {angle_unit!r}")
-    lu, au = length_unit, angle_unit
-
+    lu, au = _units(rd, data)
     convention = data.get("convention", "standard")
     if convention not in CONVENTIONS:
         raise rd.fail(
@@ -328,68 +306,10 @@ def _loads(text: str, where: str) -> DHRobot:
         raise rd.fail("links", "missing; add one [[links]] table per joint")
     if not isinstance(rows, list) or not rows:
         raise rd.fail("links", f"expected at least one [[links]] table, got {rows!r}")
-
-    links = []
-    for i, row in enumerate(rows):
-        field = f"links[{i}] (joint {i + 1})"
-        rd.check_keys(row, _LINK_KEYS, field)
-        kind = row.get("type", "revolute")
-        if kind not in JOINT_KINDS:
-            raise rd.fail(
-                f"{field}.type", f"expected 'revolute' or 'prismatic', got {kind!r}"
-            )
-        for key in ("a", "alpha", "d"):
-            if key not in row:
-                raise rd.fail(
-                    f"{field}.{key}", "missing; every link needs a, alpha and d"
-                )
-        a = rd.number(row["a"], f"{field}.a", lu, False)
-        alpha = rd.number(row["alpha"], f"{field}.alpha", au, True)
-        d = rd.number(row["d"], f"{field}.d", lu, False)
-        theta = rd.number(row.get("theta", 0.0), f"{field}.theta", au, True)
-        # Joint quantities use the joint's unit: angle if revolute, length if prismatic.
-        junit, jangle = (lu, False) if kind == "prismatic" else (au, True)
-        qlim = None
-        if "qlim" in row:
-            value = row["qlim"]
-            if not isinstance(value, list) or len(value) != 2:
-                raise rd.fail(f"{field}.qlim", f"expected [low, high], got {value!r}")
-            low, high = (
-                rd.number(v, f"{field}.qlim[{j}]", junit, jangle)
-                for j, v in enumerate(value)
-            )
-            if low > high:
-                raise rd.fail(
-                    f"{field}.qlim",
-                    f"low must not exceed high, got {value!r}. "
-                    "Are the limits reversed?",
-                )
-            qlim = (low, high)
-        limits = {}
-        for key in ("vmax", "amax", "jmax"):
-            if key in row:
-                value = rd.number(row[key], f"{field}.{key}", junit, jangle)
-                if value <= 0:
-                    raise rd.fail(
-                        f"{field}.{key}",
-                        f"expected a positive number, got {row[key]!r}",
-                    )
-                limits[key] = value
-        flip = row.get("flip", False)
-        if not isinstance(flip, bool):
-            raise rd.fail(f"{field}.flip", f"expected true or false, got {flip!r}")
-        links.append(
-            DHLink(
-                a=a,
-                alpha=alpha,
-                d=d,
-                theta=theta,
-                kind=kind,
-                qlim=qlim,
-                flip=flip,
-                **limits,
-            )
-        )
+    links = [
+        _link(rd, row, f"links[{i}] (joint {i + 1})", lu, au)
+        for i, row in enumerate(rows)
+    ]
 
     _configs(rd, data, links, lu, au)
     poses = {
@@ -404,6 +324,106 @@ def _loads(text: str, where: str) -> DHRobot:
         tool=poses["tool"],
         source=data.get("source", ""),
     )
+
+
+def _parse_toml(text: str, where: str) -> dict[str, Any]:
+    """The TOML text as a dict; a wrong type or a syntax error is a TableError."""
+    if not isinstance(text, str):
+        raise TableError(
+            f"{where}: expected the TOML text as a str, got {type(text).__name__}"
+            + (
+                " (decode it first: data.decode('utf-8'))"
+                if isinstance(text, bytes)
+                else ""
+            )
+        )
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise TableError(f"{where}: TOML syntax error: {exc}") from None
+
+
+def _units(rd: _Reader, data: dict[str, Any]) -> tuple[str, str]:
+    """The ``[units]`` section: the (length, angle) unit of the file."""
+    units = data.get("units", {})
+    rd.check_keys(units, _UNIT_KEYS, "units")
+    length_unit = units.get("length", "m")
+    angle_unit = units.get("angle", "rad")
+    if not isinstance(length_unit, str) or length_unit not in LENGTH_UNITS:
+        raise rd.fail("units.length", f"expected 'm' or 'mm', got {length_unit!r}")
+    if not isinstance(angle_unit, str) or angle_unit not in ANGLE_UNITS:
+        raise rd.fail("units.angle", f"expected 'rad' or 'deg', got {angle_unit!r}")
+    return length_unit, angle_unit
+
+
+# -- one [[links]] row -----------------------------------------------------------------
+def _link(rd: _Reader, row: Any, field: str, lu: str, au: str) -> DHLink:
+    """One ``[[links]]`` table as a DHLink, every value in SI units."""
+    rd.check_keys(row, _LINK_KEYS, field)
+    kind = row.get("type", "revolute")
+    if kind not in JOINT_KINDS:
+        raise rd.fail(
+            f"{field}.type", f"expected 'revolute' or 'prismatic', got {kind!r}"
+        )
+    for key in ("a", "alpha", "d"):
+        if key not in row:
+            raise rd.fail(f"{field}.{key}", "missing; every link needs a, alpha and d")
+    a = rd.number(row["a"], f"{field}.a", lu, False)
+    alpha = rd.number(row["alpha"], f"{field}.alpha", au, True)
+    d = rd.number(row["d"], f"{field}.d", lu, False)
+    theta = rd.number(row.get("theta", 0.0), f"{field}.theta", au, True)
+    # Joint quantities use the joint's unit: angle if revolute, length if prismatic.
+    junit, jangle = (lu, False) if kind == "prismatic" else (au, True)
+    qlim = _qlim(rd, row, field, junit, jangle) if "qlim" in row else None
+    limits = _rate_limits(rd, row, field, junit, jangle)
+    flip = row.get("flip", False)
+    if not isinstance(flip, bool):
+        raise rd.fail(f"{field}.flip", f"expected true or false, got {flip!r}")
+    return DHLink(
+        a=a,
+        alpha=alpha,
+        d=d,
+        theta=theta,
+        kind=kind,
+        qlim=qlim,
+        flip=flip,
+        **limits,
+    )
+
+
+def _qlim(
+    rd: _Reader, row: Any, field: str, junit: str, jangle: bool
+) -> tuple[float, float]:
+    """A link's ``qlim = [low, high]`` in SI units, low not above high."""
+    value = row["qlim"]
+    if not isinstance(value, list) or len(value) != 2:
+        raise rd.fail(f"{field}.qlim", f"expected [low, high], got {value!r}")
+    low, high = (
+        rd.number(v, f"{field}.qlim[{j}]", junit, jangle) for j, v in enumerate(value)
+    )
+    if low > high:
+        raise rd.fail(
+            f"{field}.qlim",
+            f"low must not exceed high, got {value!r}. Are the limits reversed?",
+        )
+    return (low, high)
+
+
+def _rate_limits(
+    rd: _Reader, row: Any, field: str, junit: str, jangle: bool
+) -> dict[str, float]:
+    """A link's optional ``vmax``/``amax``/``jmax``, each positive, in SI units."""
+    limits = {}
+    for key in ("vmax", "amax", "jmax"):
+        if key in row:
+            value = rd.number(row[key], f"{field}.{key}", junit, jangle)
+            if value <= 0:
+                raise rd.fail(
+                    f"{field}.{key}",
+                    f"expected a positive number, got {row[key]!r}",
+                )
+            limits[key] = value
+    return limits
 
 
 # -- named configurations --------------------------------------------------------------
