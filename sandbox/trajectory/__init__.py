@@ -122,18 +122,11 @@ from sandbox.trajectory._common import (
     sampled_jerk,
 )
 from sandbox.trajectory._io import read_waypoints, write_csv
-from sandbox.trajectory._plan import (
-    AUX_FRACTION,
-    GRID_PER_SEGMENT,
-    MARGIN_A,
-    MARGIN_V,
-    ToppraSolve,
-    plan,
-    toppra_solves,
-)
+from sandbox.trajectory._path import AUX_FRACTION
+from sandbox.trajectory._plan import GRID_PER_SEGMENT, MARGIN_A, MARGIN_V, plan
 from sandbox.trajectory._ruckig import RuckigBaseline, import_ruckig, ruckig_stops
 from sandbox.trajectory._sidebyside import Timed, jerk_baselines
-from sandbox.trajectory._toppra import import_toppra
+from sandbox.trajectory._toppra import ToppraSolve, import_toppra, toppra_solves
 from sandbox.trajectory._value import Trajectory
 
 if TYPE_CHECKING:

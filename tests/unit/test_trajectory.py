@@ -11,7 +11,7 @@ import pytest
 import sandbox
 from sandbox import trajectory as tr
 from sandbox.errors import TrajectoryError
-from sandbox.trajectory._plan import _failure
+from sandbox.trajectory._toppra import Stretch, toppra_failure
 from sandbox.units import EncoderConverter
 from tests.tolerances import TRAJ_WAYPOINT_ATOL
 
@@ -149,7 +149,7 @@ def test_failure_message_names_where() -> None:
         K = np.array([[0.0, 1.0], [np.nan, np.nan], [0.0, 1.0]])
 
     grid = np.array([0.0, 0.5, 1.0])
-    err = _failure(Data(), grid, np.array([0.0, 1.0]))
+    err = toppra_failure(Data(), grid, Stretch(0, np.array([0.0, 1.0]), None))
     assert isinstance(err, TrajectoryError)
     assert "at grid point 1 of 3 (path position 0.5, between waypoints 0 and 1)" in (
         str(err)
