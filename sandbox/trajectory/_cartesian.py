@@ -214,76 +214,17 @@ def cartesian_line(
     NoClosedForm
         ``method="analytic"`` for an arm without a closed form.
     """
-    from sandbox import ik
-    from sandbox.ik import select
-
     if method not in ("auto", "analytic", "numeric"):
         raise TrajectoryError(
             f"method must be 'auto', 'analytic' or 'numeric', got {method!r}"
         )
     poses = line_poses(T_start, T_goal, n_points)
-    qlim = robot.qlim
-    use = method
-    if method in ("auto", "analytic"):
-        try:
-            ik.analytic(robot, poses[0])
-            use = "analytic"
-        except NoClosedForm:
-            if method == "analytic":
-                raise
-            use = "numeric"
-    if q_start is None:
-        q_prev = np.clip(np.zeros(robot.n), qlim[:, 0], qlim[:, 1])
-        first_free = True
-    else:
-        q_prev = check_q(robot, q_start, name="q_start")
-        pe, re = pose_error(robot.fkine(q_prev), poses[0])
-        if pe > 1e-6 or re > 1e-6:
-            raise TrajectoryError(
-                f"q_start does not reach T_start (position error {float(pe):.3g} m, "
-                f"rotation error {float(re):.3g} rad)"
-            )
-        first_free = False
-    qs = np.empty((n_points, robot.n))
-    reachable = np.zeros(n_points, dtype=bool)
+    use = _ik_method(robot, method, poses[0])
+    q_prev, first_free = _start(robot, q_start, poses[0])
     if use == "analytic":
-        # Every closed-form branch at every point, then the sequence with the
-        # least total joint motion (Viterbi, sandbox.ik.select.choose_path):
-        # branch-consistent unless every sequence must switch.
-        cands = []
-        for i, T in enumerate(poses):
-            kept, _ = select.keep_within_limits(robot, ik.analytic(robot, T))
-            reachable[i] = len(kept) > 0
-            if reachable[i]:
-                cands.append(kept)
-        if cands:
-            start = None if first_free else q_prev
-            chosen = select.choose_path(robot, cands, q_start=start)
-            qs[reachable] = chosen
-            # unreachable points repeat the last reachable configuration
-            last = chosen[0]
-            for i in range(n_points):
-                if reachable[i]:
-                    last = qs[i]
-                else:
-                    qs[i] = last
-        else:
-            qs[:] = q_prev
+        qs, reachable = _closed_form_path(robot, poses, q_prev, first_free)
     else:
-        for i, T in enumerate(poses):
-            res = ik.numeric(
-                robot,
-                T,
-                q0=q_prev,
-                rng=rng,
-                tol_pos=IK_TOL_POS,
-                tol_rot=IK_TOL_ROT,
-                restarts=40 if (i == 0 and first_free) else 4,
-            )
-            if res.success:
-                reachable[i] = True
-                q_prev = res.q
-            qs[i] = q_prev
+        qs, reachable = _numeric_path(robot, poses, q_prev, first_free, rng)
     pos_err, rot_err = pose_error(robot.fkine(qs), poses)
     steps = np.abs(np.diff(qs, axis=0)).max(axis=1)
     flips = tuple(int(i) + 1 for i in np.flatnonzero(steps > jump_tol))
@@ -297,7 +238,7 @@ def cartesian_line(
     return CartesianPath(
         poses=poses,
         q=qs,
-        method=use,  # type: ignore[arg-type]
+        method=use,
         reachable=reachable,
         pos_err=pos_err,
         rot_err=rot_err,
@@ -306,3 +247,112 @@ def cartesian_line(
         crossings=crossings,
         condition=cond,
     )
+
+
+def _ik_method(
+    robot: DHRobot, method: str, T0: npt.NDArray[np.float64]
+) -> Literal["analytic", "numeric"]:
+    """The IK a line uses: the closed form if asked (or ``"auto"``) and there is one."""
+    from sandbox import ik
+
+    if method == "numeric":
+        return "numeric"
+    try:
+        ik.analytic(robot, T0)
+    except NoClosedForm:
+        if method == "analytic":
+            raise
+        return "numeric"
+    return "analytic"
+
+
+def _start(
+    robot: DHRobot, q_start: npt.ArrayLike | None, T0: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], bool]:
+    """The configuration the line starts from, and whether the IK may choose it.
+
+    Without ``q_start``: zero clipped into the limits, free.  With it: the
+    given one, which must reach the first pose ``T0``.
+    """
+    if q_start is None:
+        qlim = robot.qlim
+        return np.clip(np.zeros(robot.n), qlim[:, 0], qlim[:, 1]), True
+    q0 = check_q(robot, q_start, name="q_start")
+    pe, re = pose_error(robot.fkine(q0), T0)
+    if pe > 1e-6 or re > 1e-6:
+        raise TrajectoryError(
+            f"q_start does not reach T_start (position error {float(pe):.3g} m, "
+            f"rotation error {float(re):.3g} rad)"
+        )
+    return q0, False
+
+
+def _closed_form_path(
+    robot: DHRobot,
+    poses: npt.NDArray[np.float64],
+    q_prev: npt.NDArray[np.float64],
+    first_free: bool,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]:
+    """Joint values (and reachability) at every pose from the closed-form IK.
+
+    Every closed-form branch at every point, then the sequence with the
+    least total joint motion (Viterbi, :func:`sandbox.ik.select.choose_path`):
+    branch-consistent unless every sequence must switch.  An unreachable
+    point repeats the last reachable configuration.
+    """
+    from sandbox import ik
+    from sandbox.ik import select
+
+    n_points = poses.shape[0]
+    qs = np.empty((n_points, robot.n))
+    reachable = np.zeros(n_points, dtype=bool)
+    cands = []
+    for i, T in enumerate(poses):
+        kept, _ = select.keep_within_limits(robot, ik.analytic(robot, T))
+        reachable[i] = len(kept) > 0
+        if reachable[i]:
+            cands.append(kept)
+    if not cands:
+        qs[:] = q_prev
+        return qs, reachable
+    start = None if first_free else q_prev
+    chosen = select.choose_path(robot, cands, q_start=start)
+    qs[reachable] = chosen
+    last = chosen[0]
+    for i in range(n_points):
+        if reachable[i]:
+            last = qs[i]
+        else:
+            qs[i] = last
+    return qs, reachable
+
+
+def _numeric_path(
+    robot: DHRobot,
+    poses: npt.NDArray[np.float64],
+    q_prev: npt.NDArray[np.float64],
+    first_free: bool,
+    rng: np.random.Generator | int | None,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]:
+    """Joint values (and reachability) from the numeric IK, each warm-started
+    at the previous point; a miss keeps the previous configuration."""
+    from sandbox import ik
+
+    n_points = poses.shape[0]
+    qs = np.empty((n_points, robot.n))
+    reachable = np.zeros(n_points, dtype=bool)
+    for i, T in enumerate(poses):
+        res = ik.numeric(
+            robot,
+            T,
+            q0=q_prev,
+            rng=rng,
+            tol_pos=IK_TOL_POS,
+            tol_rot=IK_TOL_ROT,
+            restarts=40 if (i == 0 and first_free) else 4,
+        )
+        if res.success:
+            reachable[i] = True
+            q_prev = res.q
+        qs[i] = q_prev
+    return qs, reachable
