@@ -303,9 +303,7 @@ def _closed_form_path(
     from sandbox import ik
     from sandbox.ik import select
 
-    n_points = poses.shape[0]
-    qs = np.empty((n_points, robot.n))
-    reachable = np.zeros(n_points, dtype=bool)
+    qs, reachable = _unfilled(robot, poses)
     cands = []
     for i, T in enumerate(poses):
         kept, _ = select.keep_within_limits(robot, ik.analytic(robot, T))
@@ -319,7 +317,7 @@ def _closed_form_path(
     chosen = select.choose_path(robot, cands, q_start=start)
     qs[reachable] = chosen
     last = chosen[0]
-    for i in range(n_points):
+    for i in range(len(poses)):
         if reachable[i]:
             last = qs[i]
         else:
@@ -338,9 +336,7 @@ def _numeric_path(
     at the previous point; a miss keeps the previous configuration."""
     from sandbox import ik
 
-    n_points = poses.shape[0]
-    qs = np.empty((n_points, robot.n))
-    reachable = np.zeros(n_points, dtype=bool)
+    qs, reachable = _unfilled(robot, poses)
     for i, T in enumerate(poses):
         res = ik.numeric(
             robot,
@@ -356,3 +352,11 @@ def _numeric_path(
             q_prev = res.q
         qs[i] = q_prev
     return qs, reachable
+
+
+def _unfilled(
+    robot: DHRobot, poses: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]:
+    """Joint values to fill, one row per pose, none reachable yet."""
+    n_points = poses.shape[0]
+    return np.empty((n_points, robot.n)), np.zeros(n_points, dtype=bool)
