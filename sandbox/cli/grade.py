@@ -83,6 +83,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=DEFAULT_SEED,
         help="seed of the random cases (default: the course's)",
     )
+    _add_folder_options(p)
+    p.set_defaults(func=run)
+
+
+def _add_folder_options(p: argparse.ArgumentParser) -> None:
+    """--csv, --jobs and --feedback: what grading a folder writes, and how fast."""
     p.add_argument(
         "--csv",
         metavar="FILE",
@@ -103,7 +109,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="folder mode: write one report per student to DIR/<student>.txt "
         "(the text the single-file mode prints)",
     )
-    p.set_defaults(func=run)
 
 
 def _list(as_json: bool) -> int:

@@ -36,6 +36,25 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--deg", action="store_true", help="revolute waypoint columns are in degrees"
     )
+    _add_limit_options(p)
+    _add_output_options(p)
+    p.add_argument(
+        "--baseline",
+        choices=("quintic", "trapezoid", "ruckig"),
+        help="compare with this baseline only (default: all; ruckig needs "
+        'jerk limits and pip install "dh-sandbox[jerk]")',
+    )
+    p.add_argument(
+        "--no-rests",
+        action="store_true",
+        help="one spline through all waypoints, no rest where a joint reverses",
+    )
+    _add_view_options(p)
+    p.set_defaults(func=run)
+
+
+def _add_limit_options(p: argparse.ArgumentParser) -> None:
+    """--vmax, --amax, --jmax and --rate: what the plan must keep, and where."""
     p.add_argument(
         "--vmax",
         type=float,
@@ -67,6 +86,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="sample rate of the written samples (100) and of the jerk check "
         "(1000 when not given: a 1 kHz controller)",
     )
+
+
+def _add_output_options(p: argparse.ArgumentParser) -> None:
+    """-o with its units and encoder columns, and --plot: what is written."""
     p.add_argument("-o", "--output", metavar="traj.csv", help="write the samples")
     p.add_argument(
         "--out-deg",
@@ -93,19 +116,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="metres per motor turn of prismatic joints, for the counts",
     )
     p.add_argument("--plot", metavar="FILE.png", help="plot q, qd, qdd to a PNG")
-    p.add_argument(
-        "--baseline",
-        choices=("quintic", "trapezoid", "ruckig"),
-        help="compare with this baseline only (default: all; ruckig needs "
-        'jerk limits and pip install "dh-sandbox[jerk]")',
-    )
-    p.add_argument(
-        "--no-rests",
-        action="store_true",
-        help="one spline through all waypoints, no rest where a joint reverses",
-    )
-    _add_view_options(p)
-    p.set_defaults(func=run)
 
 
 def _add_view_options(p: argparse.ArgumentParser) -> None:
@@ -304,21 +314,7 @@ def run(args: argparse.Namespace) -> int:
         robot, wp, vmax, amax, jmax=jmax, rest_at_reversals=not args.no_rests
     )
     _print_plan(robot, traj, wp, args.waypoints)
-    kinds = (
-        (args.baseline,)
-        if args.baseline in ("quintic", "trapezoid")
-        else ("quintic", "trapezoid")
-        if args.baseline is None
-        else ()
-    )
-    for kind in kinds:
-        base = getattr(tr, kind)(robot, wp, traj.vmax, traj.amax)
-        ratio = traj.duration / base.duration
-        verdict = "faster" if ratio < 1 else "not faster"
-        print(
-            f"baseline {kind} (stop at every waypoint): {base.duration:.4f} s; "
-            f"toppra / {kind} = {ratio:.3f} ({verdict})"
-        )
+    _print_stop_baselines(robot, wp, traj, args.baseline)
     if traj.jmax is not None and args.baseline in (None, "ruckig"):
         _print_jerk_baselines(
             robot, wp, traj, check_rate, args.baseline, not args.no_rests
@@ -333,23 +329,59 @@ def run(args: argparse.Namespace) -> int:
         )
         print(f"wrote {path} ({t.size} samples at {rate:g} Hz)")
     if args.plot:
-        from sandbox import plot
+        _plot(args.plot, robot, traj, (t, q, qd, qdd))
+    _print_checks(checked, written, traj, check_rate, ok)
+    print(f"end q = {format_q(robot, q[-1])}")
+    _views(args, robot, t, q)
+    return 0 if ok else 1
 
-        written_plot = plot.trajectory(
-            t,
-            q,
-            qd,
-            qdd,
-            qlim=robot.qlim,
-            vmax=traj.vmax,
-            amax=traj.amax,
-            prismatic=robot.is_prismatic,
-            title=f"{robot.name}: toppra through {wp.shape[0]} waypoints",
-            path=args.plot,
-            jerk=tr.sampled_jerk(t, qdd)[1],
-            jmax=traj.jmax,
+
+def _print_stop_baselines(robot, wp: np.ndarray, traj, only: str | None) -> None:
+    """The quintic and trapezoidal baselines (or the one asked for) against toppra."""
+    from sandbox import trajectory as tr
+
+    kinds = (
+        (only,)
+        if only in ("quintic", "trapezoid")
+        else ("quintic", "trapezoid")
+        if only is None
+        else ()
+    )
+    for kind in kinds:
+        base = getattr(tr, kind)(robot, wp, traj.vmax, traj.amax)
+        ratio = traj.duration / base.duration
+        verdict = "faster" if ratio < 1 else "not faster"
+        print(
+            f"baseline {kind} (stop at every waypoint): {base.duration:.4f} s; "
+            f"toppra / {kind} = {ratio:.3f} ({verdict})"
         )
-        print(f"wrote {written_plot}")
+
+
+def _plot(path: str, robot, traj, samples: tuple[np.ndarray, ...]) -> None:
+    """--plot: q, qd, qdd (and the sampled jerk) against their limits."""
+    from sandbox import plot
+    from sandbox import trajectory as tr
+
+    t, q, qd, qdd = samples
+    written_plot = plot.trajectory(
+        t,
+        q,
+        qd,
+        qdd,
+        qlim=robot.qlim,
+        vmax=traj.vmax,
+        amax=traj.amax,
+        prismatic=robot.is_prismatic,
+        title=f"{robot.name}: toppra through {traj.waypoints.shape[0]} waypoints",
+        path=path,
+        jerk=tr.sampled_jerk(t, qdd)[1],
+        jmax=traj.jmax,
+    )
+    print(f"wrote {written_plot}")
+
+
+def _print_checks(checked, written, traj, check_rate: float, ok: bool) -> None:
+    """The jerk at the check rate and the limit usage of the written samples."""
     jerk_line = (
         f"max |jerk|/jmax = {checked.max_jerk_ratio:.4f}"
         if traj.jmax is not None
@@ -364,6 +396,3 @@ def run(args: argparse.Namespace) -> int:
         f"|qdd|/amax = {written.max_acc_ratio:.4f} "
         + ("(within limits)" if ok else "(LIMITS EXCEEDED)")
     )
-    print(f"end q = {format_q(robot, q[-1])}")
-    _views(args, robot, t, q)
-    return 0 if ok else 1
