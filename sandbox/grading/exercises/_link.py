@@ -8,6 +8,8 @@ cases and mistakes, with the reference and the "other convention" swapped.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -61,17 +63,49 @@ def link_cases(rng: np.random.Generator) -> list[Case]:
 def make_link_spec(convention: str, number: int, template: str) -> ExerciseSpec:
     """The spec of ``link-sdh`` (``"standard"``) or ``link-mdh``."""
     ref = TRANSFORM[convention]
-    other = OTHER[convention]
-    wrong = TRANSFORM[other]
 
     def reference(a, alpha, d, theta):
         return ref(a, alpha, d, theta)
 
+    short = "sdh" if convention == "standard" else "mdh"
+    return ExerciseSpec(
+        name=f"link-{short}",
+        number=number,
+        title=f"one {_NAMES[convention]} link transform {_PRODUCT[convention]}",
+        function="link_transform",
+        signature="link_transform(a, alpha, d, theta) -> (4, 4) array",
+        template=template,
+        reference=reference,
+        cases=link_cases,
+        atol=LINK_ATOL,
+        lesson=2,
+        mistakes=link_mistakes(convention),
+        homogeneous=True,
+        fmt_args=fmt_link,
+    )
+
+
+def link_mistakes(convention: str) -> tuple[Mistake, ...]:
+    """The classic mistakes of one link transform, in the order they are tried.
+
+    Angles read as degrees, then the other convention's product, then a
+    wrong factor (a sign, a transposed block, two parameters swapped).
+    """
+    ref = TRANSFORM[convention]
+    return (
+        *_degree_mistakes(ref),
+        _convention_swapped(convention),
+        *_factor_mistakes(ref),
+    )
+
+
+def _degree_mistakes(ref: Callable[..., Any]) -> tuple[Mistake, ...]:
+    """alpha and theta, theta alone, alpha alone read as degrees."""
     degrees_fix = (
         "the arguments are already in radians: remove the conversion "
         "(np.radians, np.deg2rad, math.radians or *pi/180)."
     )
-    mistakes = (
+    return (
         Mistake(
             "degrees-for-radians",
             "with alpha and theta read as degrees",
@@ -93,16 +127,28 @@ def make_link_spec(convention: str, number: int, template: str) -> ExerciseSpec:
             1,
             lambda a, al, d, th: ref(a, _deg(al), d, th),
         ),
-        Mistake(
-            "convention-swapped",
-            f"computed in the {_NAMES[other]} convention, {_PRODUCT[other]}, "
-            f"instead of the {_NAMES[convention]} one (the same four factors in "
-            "reverse order)",
-            f"this exercise asks for the {_NAMES[convention]} link transform "
-            f"{_PRODUCT[convention]}: multiply the factors in that order.",
-            2,
-            lambda a, al, d, th: wrong(a, al, d, th),
-        ),
+    )
+
+
+def _convention_swapped(convention: str) -> Mistake:
+    """The four factors multiplied in the other convention's order."""
+    other = OTHER[convention]
+    wrong = TRANSFORM[other]
+    return Mistake(
+        "convention-swapped",
+        f"computed in the {_NAMES[other]} convention, {_PRODUCT[other]}, "
+        f"instead of the {_NAMES[convention]} one (the same four factors in "
+        "reverse order)",
+        f"this exercise asks for the {_NAMES[convention]} link transform "
+        f"{_PRODUCT[convention]}: multiply the factors in that order.",
+        2,
+        lambda a, al, d, th: wrong(a, al, d, th),
+    )
+
+
+def _factor_mistakes(ref: Callable[..., Any]) -> tuple[Mistake, ...]:
+    """One factor wrong: the twist's sign, the rotation transposed, a swap."""
+    return (
         Mistake(
             "alpha-sign",
             "with the sign of the twist alpha flipped",
@@ -134,20 +180,4 @@ def make_link_spec(convention: str, number: int, template: str) -> ExerciseSpec:
             2,
             lambda a, al, d, th: ref(a, th, d, al),
         ),
-    )
-    short = "sdh" if convention == "standard" else "mdh"
-    return ExerciseSpec(
-        name=f"link-{short}",
-        number=number,
-        title=f"one {_NAMES[convention]} link transform {_PRODUCT[convention]}",
-        function="link_transform",
-        signature="link_transform(a, alpha, d, theta) -> (4, 4) array",
-        template=template,
-        reference=reference,
-        cases=link_cases,
-        atol=LINK_ATOL,
-        lesson=2,
-        mistakes=mistakes,
-        homogeneous=True,
-        fmt_args=fmt_link,
     )
