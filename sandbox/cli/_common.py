@@ -1,4 +1,5 @@
-"""Shared pieces of the sub-commands: robot argument, joint values, JSON."""
+"""Shared pieces of the sub-commands: robot argument, joint values, target poses,
+output file names, JSON."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import numpy.typing as npt
 
 from sandbox.dh import DHRobot
 from sandbox.errors import SandboxError
-from sandbox.tables import load_robot
+from sandbox.tables import load_robot, pose_from_xyz_rpy
 from sandbox.units import (
     ANGLE_PLAUSIBLE_RAD,
     check_plausible_angle,
@@ -31,6 +32,36 @@ def add_robot(parser: argparse.ArgumentParser) -> None:
 
 def robot_from(args: argparse.Namespace) -> DHRobot:
     return load_robot(args.robot)
+
+
+def add_joint_values(parser: argparse.ArgumentParser, help: str) -> None:
+    """Optional joint values ``Q ...`` (read with :func:`joint_values`)."""
+    parser.add_argument("q", metavar="Q", type=float, nargs="*", help=help)
+
+
+def add_target_pose(
+    parser: argparse.ArgumentParser, position: str, position_help: str, rpy_help: str
+) -> None:
+    """A tool pose as ``POSITION X Y Z`` (metres) and ``--rpy R P Y``."""
+    for flag, names, text in (
+        (position, ("X", "Y", "Z"), position_help),
+        ("--rpy", ("R", "P", "Y"), rpy_help),
+    ):
+        parser.add_argument(flag, type=float, nargs=3, metavar=names, help=text)
+
+
+def target_pose(
+    xyz: list[float], rpy: list[float], deg: bool
+) -> npt.NDArray[np.float64]:
+    """The pose of a position [m] and a fixed x-y-z roll-pitch-yaw (deg if ``deg``)."""
+    angles = np.array(rpy, dtype=np.float64)
+    return pose_from_xyz_rpy(xyz, rad_from_deg(angles) if deg else angles)
+
+
+def check_suffix(option: str, value: str, suffix: str) -> None:
+    """Refuse an output file name without ``suffix`` (case aside), before any work."""
+    if not value.lower().endswith(suffix):
+        raise SandboxError(f"{option} {value!r}: expected a {suffix} file name")
 
 
 def joint_values(

@@ -8,11 +8,17 @@ from pathlib import Path
 
 import numpy as np
 
-from sandbox.cli._common import add_robot, joint_values, robot_from
+from sandbox.cli._common import (
+    add_joint_values,
+    add_robot,
+    add_target_pose,
+    check_suffix,
+    joint_values,
+    robot_from,
+    target_pose,
+)
 from sandbox.dh import Convention, convert
 from sandbox.errors import SandboxError
-from sandbox.tables import pose_from_xyz_rpy
-from sandbox.units import rad_from_deg
 
 _FRAMES: dict[str, Convention] = {"sdh": "standard", "mdh": "modified"}
 
@@ -29,12 +35,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--xyz/--rpy instead (no Q needed).  Prints the path written.",
     )
     add_robot(p)
-    p.add_argument(
-        "q",
-        metavar="Q",
-        type=float,
-        nargs="*",
-        help="joint values, base to tip (rad, or deg with --deg; prismatic in m)",
+    add_joint_values(
+        p, "joint values, base to tip (rad, or deg with --deg; prismatic in m)"
     )
     p.add_argument("-o", "--output", metavar="FILE.png", help="PNG file to write")
     p.add_argument(
@@ -60,19 +62,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         action="store_true",
         help="draw every closed-form IK solution for --xyz/--rpy",
     )
-    p.add_argument(
+    add_target_pose(
+        p,
         "--xyz",
-        type=float,
-        nargs=3,
-        metavar=("X", "Y", "Z"),
-        help="target position of the tool [m] (with --solutions)",
-    )
-    p.add_argument(
-        "--rpy",
-        type=float,
-        nargs=3,
-        metavar=("R", "P", "Y"),
-        help="target roll-pitch-yaw, fixed x-y-z (rad, or deg with --deg)",
+        "target position of the tool [m] (with --solutions)",
+        "target roll-pitch-yaw, fixed x-y-z (rad, or deg with --deg)",
     )
     p.set_defaults(func=run)
 
@@ -99,10 +93,7 @@ def run(args: argparse.Namespace) -> int:
             raise SandboxError("--solutions needs both --xyz X Y Z and --rpy R P Y")
         if args.frames == "both":
             raise SandboxError("--solutions draws one convention: use sdh or mdh")
-        rpy = np.array(args.rpy, dtype=np.float64)
-        if args.deg:
-            rpy = rad_from_deg(rpy)
-        T = pose_from_xyz_rpy(args.xyz, rpy)
+        T = target_pose(args.xyz, args.rpy, args.deg)
         solutions = np.asarray(analytic(robot, T), dtype=np.float64)
         shown = robot if args.frames is None else convert(robot, _FRAMES[args.frames])
         if out is not None:
@@ -137,8 +128,7 @@ def _check_html(args: argparse.Namespace) -> None:
     """Refuse a bad --html before any work (and without plotly, say so)."""
     from sandbox.interactive import require_plotly
 
-    if not args.html.lower().endswith(".html"):
-        raise SandboxError(f"--html {args.html!r}: expected a .html file name")
+    check_suffix("--html", args.html, ".html")
     if args.frames == "both":
         raise SandboxError("--html draws one convention: use --frames sdh or mdh")
     require_plotly("sandbox plot --html")

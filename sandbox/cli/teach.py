@@ -7,10 +7,17 @@ import sys
 
 import numpy as np
 
-from sandbox.cli._common import add_robot, joint_values, robot_from
+from sandbox.cli._common import (
+    add_joint_values,
+    add_robot,
+    add_target_pose,
+    check_suffix,
+    joint_values,
+    robot_from,
+    target_pose,
+)
 from sandbox.errors import SandboxError
 from sandbox.tables import pose_from_xyz_rpy
-from sandbox.units import rad_from_deg
 
 
 def add_gui_options(p: argparse.ArgumentParser) -> None:
@@ -35,10 +42,7 @@ def check_gui_options(args: argparse.Namespace) -> None:
             f"--frames must be a positive number of steps, got {args.frames}"
         )
     if args.screenshot is not None:
-        if not args.screenshot.lower().endswith(".png"):
-            raise SandboxError(
-                f"--screenshot {args.screenshot!r}: expected a .png file name"
-            )
+        check_suffix("--screenshot", args.screenshot, ".png")
         if args.frames is None:
             args.frames = 30
 
@@ -58,32 +62,20 @@ def register(sub: argparse._SubParsersAction) -> None:
         epilog="Exit codes: 0 success, 2 bad input or no display.",
     )
     add_robot(p)
-    p.add_argument(
-        "q",
-        metavar="Q",
-        type=float,
-        nargs="*",
-        help="start joint values (rad, or deg with --deg; prismatic in m); "
-        "default zeros",
+    add_joint_values(
+        p,
+        "start joint values (rad, or deg with --deg; prismatic in m); default zeros",
     )
     p.add_argument(
         "--deg",
         action="store_true",
         help="joint values, sliders and --rpy in degrees for revolute joints",
     )
-    p.add_argument(
+    add_target_pose(
+        p,
         "--target",
-        type=float,
-        nargs=3,
-        metavar=("X", "Y", "Z"),
-        help="IK target position of the tool [m]",
-    )
-    p.add_argument(
-        "--rpy",
-        type=float,
-        nargs=3,
-        metavar=("R", "P", "Y"),
-        help="target roll-pitch-yaw, fixed x-y-z (rad, or deg with --deg); "
+        "IK target position of the tool [m]",
+        "target roll-pitch-yaw, fixed x-y-z (rad, or deg with --deg); "
         "default the tool's orientation at the start",
     )
     add_gui_options(p)
@@ -110,10 +102,7 @@ def run(args: argparse.Namespace) -> int:
             target = pose_from_xyz_rpy(args.target, np.zeros(3))
             target[:3, :3] = start[:3, :3]
         else:
-            rpy = np.array(args.rpy, dtype=np.float64)
-            target = pose_from_xyz_rpy(
-                args.target, rad_from_deg(rpy) if args.deg else rpy
-            )
+            target = target_pose(args.target, args.rpy, args.deg)
     from sandbox.interactive import TeachSession, require_display
 
     require_display("teach")

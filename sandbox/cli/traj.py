@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from sandbox.cli._common import add_robot, format_q, robot_from
+from sandbox.cli._common import add_robot, check_suffix, format_q, robot_from
 from sandbox.errors import SandboxError
 from sandbox.units import EncoderConverter, deg_from_rad
 
@@ -149,13 +149,12 @@ def _check_views(args: argparse.Namespace) -> None:
     if (args.screenshot is not None or args.frames is not None) and not args.gui:
         raise SandboxError("--screenshot/--frames are for the GUI: add --gui")
     check_gui_options(args)
-    if args.video is not None and not args.video.lower().endswith(".gif"):
-        raise SandboxError(f"--video {args.video!r}: expected a .gif file name")
+    if args.video is not None:
+        check_suffix("--video", args.video, ".gif")
     if args.html is not None:
         from sandbox.interactive import require_plotly
 
-        if not args.html.lower().endswith(".html"):
-            raise SandboxError(f"--html {args.html!r}: expected a .html file name")
+        check_suffix("--html", args.html, ".html")
         require_plotly("sandbox traj --html")
     if args.gui:
         from sandbox.interactive import require_display
