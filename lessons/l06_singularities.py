@@ -116,12 +116,7 @@ def step_2_what_the_jacobian_loses(nr: Narrator) -> None:
 def step_3_pinv_vs_damped(nr: Narrator) -> None:
     nr.step("Pseudo-inverse steps blow up; damped least squares does not")
     robot = sandbox.load_robot(ROBOT)
-    q0 = units.rad_from_deg(Q_START_DEG)
-    q0[4] = Q5_START
-    q_goal = q0.copy()
-    q_goal[3] += Q4_CHANGE
-    q_goal[4] = Q5_TARGET
-    T = robot.fkine(q_goal)
+    q0, T = _near_singular_start_and_goal(robot)
     nr.say(
         f"""Start {Q5_START:g} rad from the singularity (q5 = {Q5_START:g}) and
         ask for a pose {Q5_TARGET:g} rad away in q5 and {Q4_CHANGE:g} rad in q4.
@@ -130,17 +125,7 @@ def step_3_pinv_vs_damped(nr: Narrator) -> None:
         takes dq = J^T (J J^T + lambda^2 I)^-1 e with lambda = {DLS_LAMBDA:g}."""
     )
     h = numerical.pinv_newton_steps(robot, T, q0, N_STEPS)
-    q, dls_step, dls_rot = q0.copy(), [], [spatial.pose_error(robot.fkine(q0), T)[1]]
-    dls_q = [q0]
-    for _ in range(N_STEPS):
-        e = spatial.pose_error_vector(robot.fkine(q), T)
-        J = robot.jacobian(q)
-        dq = J.T @ np.linalg.solve(J @ J.T + DLS_LAMBDA**2 * np.eye(6), e)
-        q = q + dq
-        dls_q.append(q)
-        dls_step.append(np.abs(dq).max())
-        dls_rot.append(spatial.pose_error(robot.fkine(q), T)[1])
-    dls_step, dls_rot = np.array(dls_step), np.array(dls_rot)
+    dls_q, dls_step, dls_rot = _dls_steps(robot, T, q0)
     nr.show_value("cond(J) at the start", h.cond[0])
     nr.show_value("first pinv step (largest joint change)", h.step[0], "rad")
     nr.show_value("first DLS step", dls_step[0], "rad")
@@ -169,6 +154,43 @@ def step_3_pinv_vs_damped(nr: Narrator) -> None:
         "adaptive damping reaches the target without spinning the wrist",
     )
 
+    fig = _pinv_vs_dls_figure(robot, h, (dls_q, dls_step, dls_rot), q0, spin)
+    nr.save(fig, "pinv_vs_dls.png", caption="Pseudo-inverse vs damped steps")
+
+
+def _near_singular_start_and_goal(robot):
+    """The start q0, Q5_START rad from the wrist singularity, and the goal
+    pose T: Q5_TARGET in q5 and Q4_CHANGE further in q4."""
+    q0 = units.rad_from_deg(Q_START_DEG)
+    q0[4] = Q5_START
+    q_goal = q0.copy()
+    q_goal[3] += Q4_CHANGE
+    q_goal[4] = Q5_TARGET
+    return q0, robot.fkine(q_goal)
+
+
+def _dls_steps(robot, T, q0):
+    """N_STEPS damped least-squares steps dq = J^T (J J^T + lambda^2 I)^-1 e.
+
+    Returns the configurations visited (q0 first), the largest joint change
+    of each step [rad] and the rotation error before and after each step [rad].
+    """
+    q, dls_step, dls_rot = q0.copy(), [], [spatial.pose_error(robot.fkine(q0), T)[1]]
+    dls_q = [q0]
+    for _ in range(N_STEPS):
+        e = spatial.pose_error_vector(robot.fkine(q), T)
+        J = robot.jacobian(q)
+        dq = J.T @ np.linalg.solve(J @ J.T + DLS_LAMBDA**2 * np.eye(6), e)
+        q = q + dq
+        dls_q.append(q)
+        dls_step.append(np.abs(dq).max())
+        dls_rot.append(spatial.pose_error(robot.fkine(q), T)[1])
+    return dls_q, np.array(dls_step), np.array(dls_rot)
+
+
+def _pinv_vs_dls_figure(robot, h, dls, q0, spin) -> Figure:
+    """Step size, rotation error and joint travel of the two methods, per step."""
+    dls_q, dls_step, dls_rot = dls
     fig = Figure(figsize=(15, 4.8))
     ax1, ax2, ax3 = fig.subplots(1, 3)
     k = np.arange(1, N_STEPS + 1)
@@ -207,7 +229,7 @@ def step_3_pinv_vs_damped(nr: Narrator) -> None:
         "(pinv's small error costs a wrist spin)"
     )
     fig.subplots_adjust(left=0.06, right=0.98, bottom=0.13, top=0.85, wspace=0.3)
-    nr.save(fig, "pinv_vs_dls.png", caption="Pseudo-inverse vs damped steps")
+    return fig
 
 
 def main(argv: list[str] | None = None) -> int:

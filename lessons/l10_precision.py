@@ -131,12 +131,8 @@ def step_1_drift_of_repeated_products(nr: Narrator) -> None:
     )
     stretch = np.abs(np.linalg.norm(c["R32"] @ [LEVER_M, 0, 0], axis=-1) - LEVER_M)
     nr.show_value("float32: length error of a 1 m vector", 1000 * stretch.max(), "mm")
-    angle64 = spatial.rotation_angle(
-        np.swapaxes(spatial.orthonormalize(c["R64"]), -1, -2) @ c["exact"]
-    )
-    angle32 = spatial.rotation_angle(
-        np.swapaxes(spatial.orthonormalize(c["R32"]), -1, -2) @ c["exact"]
-    )
+    angle64 = _angle_from_exact(c["R64"], c["exact"])
+    angle32 = _angle_from_exact(c["R32"], c["exact"])
     nr.show_value("angle from the exact rotation, float64", angle64.max(), "rad")
     nr.show_value("angle from the exact rotation, float32", angle32.max(), "rad")
     nr.check(
@@ -154,6 +150,21 @@ def step_1_drift_of_repeated_products(nr: Narrator) -> None:
         "periodic re-orthonormalization keeps float32 drift 10x smaller",
     )
 
+    fig = _drift_figure(c)
+    nr.save(fig, "drift.png", caption="Drift of repeated products, float64 vs float32")
+
+
+def _angle_from_exact(R, exact):
+    """Angle [rad] between the repaired (orthonormalized) R and the exact rotation."""
+    return spatial.rotation_angle(
+        np.swapaxes(spatial.orthonormalize(R), -1, -2) @ exact
+    )
+
+
+def _drift_figure(c: dict) -> Figure:
+    """The drift of every chain against the number of products, log-log."""
+    n, marks = c["n"], c["marks"]
+    eps64, eps32 = np.finfo(np.float64).eps, np.finfo(np.float32).eps
     fig = Figure(figsize=(9, 5.5))
     ax = fig.add_subplot()
     styles = (
@@ -177,7 +188,7 @@ def step_1_drift_of_repeated_products(nr: Narrator) -> None:
     )
     ax.grid(True, which="major", alpha=0.3)
     ax.legend(loc="upper left")
-    nr.save(fig, "drift.png", caption="Drift of repeated products, float64 vs float32")
+    return fig
 
 
 def step_2_svd_orthonormalization(nr: Narrator) -> None:

@@ -195,66 +195,15 @@ def _time_per_target(solve, targets) -> tuple[float, list]:
 
 def step_5_ik_throughput(nr: Narrator) -> None:
     nr.step("IK throughput, with the success rate next to the time")
-    from sandbox.bullet import BulletArm
-    from sandbox.ik.closed_form import analytic_batch
-    from sandbox.ik.pybullet_ik import bullet_ik
-
     robot = sandbox.load_robot(ROBOT)
     count = N_TARGETS // 3 if nr.quick else N_TARGETS
     q_true = dh.random_q(robot, nr.rng, count)
     targets = robot.fkine(q_true)
-
-    def ok(q, T) -> bool:
-        pos, rot = pose_error(robot.fkine(q), T)
-        return bool(pos < IK_TOL and rot < IK_TOL)
-
-    rows = []
-    t, sols = _time_per_target(lambda T: ik.analytic(robot, T), targets)
-    rows.append(
-        (
-            "closed form, all 8 (single)",
-            t,
-            np.mean(
-                [
-                    len(s) > 0 and all(ok(q, T) for q in s)
-                    for s, T in zip(sols, targets, strict=True)
-                ]
-            ),
-        )
-    )
-    start = time.perf_counter()
-    analytic_batch(robot, targets)
-    rows.append(
-        ("closed form, batch", (time.perf_counter() - start) / count, rows[0][2])
-    )
-    t, res = _time_per_target(lambda T: ik.numeric(robot, T, rng=nr.seed), targets)
-    rows.append(("numeric LM (ours)", t, np.mean([r.success for r in res])))
-    with BulletArm(robot, visuals=False) as arm:
-        q0 = np.zeros(robot.n)
-        t, res = _time_per_target(
-            lambda T: bullet_ik(
-                arm, T, q0, robot=robot, tol_pos=IK_TOL, tol_rot=IK_TOL
-            ),
-            targets,
-        )
-        rows.append(("PyBullet defaults", t, np.mean([r.success for r in res])))
-        t, res = _time_per_target(
-            lambda T: bullet_ik(
-                arm,
-                T,
-                q0,
-                robot=robot,
-                max_iter=200,
-                threshold=1e-12,
-                joint_damping=1e-6,
-                tol_pos=IK_TOL,
-                tol_rot=IK_TOL,
-            ),
-            targets,
-        )
-        rows.append(
-            ("PyBullet DLS, damping 1e-6, 200 it", t, np.mean([r.success for r in res]))
-        )
+    rows = [
+        *_closed_form_rows(robot, targets),
+        _numeric_row(robot, targets, nr.seed),
+        *_bullet_rows(robot, targets),
+    ]
     nr.block(
         "\n".join(
             f"{name:<36} {t * 1e6:9.1f} us per target   success {rate:6.1%}"
@@ -279,6 +228,74 @@ def step_5_ik_throughput(nr: Narrator) -> None:
         "because they stop after 20 iterations at a 0.1 mm position residual "
         "and never look at the orientation (lesson 7)."
     )
+    fig = _throughput_figure(robot, rows)
+    nr.save(fig, "ik_throughput.png", caption="IK time per target, with success rates")
+
+
+def _reaches(robot, q, T) -> bool:
+    """Does ``q`` put the tool at ``T`` within IK_TOL (metres and radians)?"""
+    pos, rot = pose_error(robot.fkine(q), T)
+    return bool(pos < IK_TOL and rot < IK_TOL)
+
+
+def _closed_form_rows(robot, targets) -> list[tuple[str, float, float]]:
+    """(name, seconds per target, success rate) of the closed form, one
+    target at a time and as one batch; a target succeeds when it has
+    solutions and every one of them reaches it."""
+    from sandbox.ik.closed_form import analytic_batch
+
+    t, sols = _time_per_target(lambda T: ik.analytic(robot, T), targets)
+    rate = np.mean(
+        [
+            len(s) > 0 and all(_reaches(robot, q, T) for q in s)
+            for s, T in zip(sols, targets, strict=True)
+        ]
+    )
+    start = time.perf_counter()
+    analytic_batch(robot, targets)
+    t_batch = (time.perf_counter() - start) / len(targets)
+    return [
+        ("closed form, all 8 (single)", t, rate),
+        ("closed form, batch", t_batch, rate),
+    ]
+
+
+def _numeric_row(robot, targets, seed) -> tuple[str, float, float]:
+    """(name, seconds per target, success rate) of our Levenberg-Marquardt IK."""
+    t, res = _time_per_target(lambda T: ik.numeric(robot, T, rng=seed), targets)
+    return ("numeric LM (ours)", t, np.mean([r.success for r in res]))
+
+
+def _bullet_rows(robot, targets) -> list[tuple[str, float, float]]:
+    """(name, seconds per target, success rate) of PyBullet's IK, with its
+    default settings and with a tight damped least-squares setting."""
+    from sandbox.bullet import BulletArm
+    from sandbox.ik.pybullet_ik import bullet_ik
+
+    settings = {
+        "PyBullet defaults": {},
+        "PyBullet DLS, damping 1e-6, 200 it": {
+            "max_iter": 200,
+            "threshold": 1e-12,
+            "joint_damping": 1e-6,
+        },
+    }
+    rows = []
+    with BulletArm(robot, visuals=False) as arm:
+        q0 = np.zeros(robot.n)
+        for name, extra in settings.items():
+            t, res = _time_per_target(
+                lambda T, extra=extra: bullet_ik(
+                    arm, T, q0, robot=robot, tol_pos=IK_TOL, tol_rot=IK_TOL, **extra
+                ),
+                targets,
+            )
+            rows.append((name, t, np.mean([r.success for r in res])))
+    return rows
+
+
+def _throughput_figure(robot, rows) -> Figure:
+    """Time per target (log scale) of each solver, its success rate beside it."""
     fig = Figure(figsize=(8.0, 4.2), layout="constrained")
     ax = fig.add_subplot()
     names = [r[0] for r in rows]
@@ -290,7 +307,7 @@ def step_5_ik_throughput(nr: Narrator) -> None:
     ax.set_xlabel("time per target [us] (log scale)")
     ax.set_title(f"IK on {robot.name}: time and success at {IK_TOL:g} m / rad")
     ax.invert_yaxis()
-    nr.save(fig, "ik_throughput.png", caption="IK time per target, with success rates")
+    return fig
 
 
 def main(argv: list[str] | None = None) -> int:
