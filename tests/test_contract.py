@@ -331,14 +331,26 @@ def test_cli_fk_warns_about_degrees(capsys):
     assert code == 0 and "looks like degrees" in err
 
 
+#: One fresh interpreter each (1-3 s): the default run keeps a sandbox error
+#: and an argparse error; tests/reliability/test_cli_bad_input.py runs more
+#: real processes and the whole bad-input matrix in-process.
+_SLOW = pytest.mark.slow
+
+
 @pytest.mark.parametrize(
     ("argv", "match"),
     [
-        (["fk", "ur5", "1", "2"], "'UR5' has 6 joints, got 2 values"),
+        pytest.param(
+            ["fk", "ur5", "1", "2"], "'UR5' has 6 joints, got 2 values", marks=_SLOW
+        ),
         (["fk", "ur9", "1"], "unknown robot 'ur9'"),
-        (["fk", "ur5", "a", "b"], "invalid float value: 'a'"),
-        (["show", "nosuch.toml"], "nosuch.toml: no such file"),
-        (["fk", "ur5", "nan", "0", "0", "0", "0", "0"], "joint values must be finite"),
+        pytest.param(["fk", "ur5", "a", "b"], "invalid float value: 'a'", marks=_SLOW),
+        pytest.param(["show", "nosuch.toml"], "nosuch.toml: no such file", marks=_SLOW),
+        pytest.param(
+            ["fk", "ur5", "nan", "0", "0", "0", "0", "0"],
+            "joint values must be finite",
+            marks=_SLOW,
+        ),
         (["frobnicate"], "invalid choice: 'frobnicate'"),
     ],
 )

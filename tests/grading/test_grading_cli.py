@@ -155,6 +155,9 @@ def test_endless_loop_is_stopped_exit_2_one_line(capsys):
     code, out, err = _run(
         capsys, "link-sdh", BROKEN / "endless_loop.py", "--timeout", "1.5"
     )
+    # The limit runs from the child's start (wall clock), so this returns after
+    # about 1.5 s plus a kill at any load; 15 s, ten times the limit, only
+    # tells a stop from a loop left running (it holds at load 4 on 2 cores).
     assert time.perf_counter() - start < 15
     assert code == 2 and out == ""
     assert err == (
@@ -189,7 +192,9 @@ def test_time_limit_also_stops_what_the_file_started(tmp_path):
     else:
         pytest.fail("the student file never started its grandchild")
     pid = int(pid_file.read_text())
-    deadline = time.monotonic() + 5
+    # The grandchild was killed before grade() returned; the loop ends as soon as
+    # it is gone, so a wide deadline costs nothing and holds at any load.
+    deadline = time.monotonic() + 30
     while time.monotonic() < deadline:
         try:
             os.kill(pid, 0)

@@ -93,6 +93,8 @@ print(json.dumps({"before": before, "after": after, "q": q, "branches": branches
 """
 
 
+@pytest.mark.slow  # a second GUI window (7-18 s); the screenshot test above is
+# the default run's GUI check, and test_teach_ik.py the branches without a window
 def test_a_slider_moves_the_arm(xvfb):
     """Sliders set programmatically, and by the IK key; the arm follows (FK
     of the read-back values vs the GUI's link state)."""
@@ -223,8 +225,11 @@ def test_keys_n_and_enter_in_the_window(xvfb):
     """xdotool presses n (next IK solution) and Enter (print the fk line)."""
     if shutil.which("xdotool") is None:
         pytest.skip("xdotool is not installed (apt-get install xdotool; .ci/run does)")
+    # The child stops as soon as Enter printed its line; the frame budget (30 s
+    # or more: a frame is at least 1/30 s) only ends a run whose keys never
+    # came, so it is set far above the 2-3 s of key presses at any load.
     with subprocess.Popen(
-        [sys.executable, "-c", _KEYS_SCRIPT, "300"], stdout=subprocess.PIPE,
+        [sys.executable, "-c", _KEYS_SCRIPT, "900"], stdout=subprocess.PIPE,
         stderr=subprocess.DEVNULL, text=True, cwd=ROOT, env=xvfb,
     ) as child:  # fmt: skip
         assert child.stdout is not None

@@ -30,6 +30,21 @@ LESSONS = discover()
 #: kernels (about 10 s idle) can triple on a loaded 2-core machine, so the limit
 #: sits far above both.  Lesson speed is measured by ``sandbox bench``, not here.
 QUICK_BUDGET_S = 240
+#: The lessons the default run executes here; every other lesson runs under
+#: ``-m slow`` (a quick lesson costs 2-11 s idle, 3-30 s loaded: together they
+#: were a fifth of the default run).  These three are among the cheapest:
+#: units, closed-form IK with the choice of a solution, rotations with their
+#: floating-point error; lesson 2 runs in the default run too, as a notebook
+#: (``test_notebooks_run.py``).
+DEFAULT_LESSONS = ("l01_units", "l08_choosing_solutions", "l10_precision")
+RUNS = [
+    pytest.param(
+        info,
+        id=info.slug,
+        marks=() if info.slug in DEFAULT_LESSONS else pytest.mark.slow,
+    )
+    for info in LESSONS
+]
 
 
 def test_lessons_are_found_in_order() -> None:
@@ -51,7 +66,7 @@ def test_lesson_docstring_follows_the_skeleton(info) -> None:
     assert steps, "a lesson is made of step_K_<idea>(nr) functions"
 
 
-@pytest.mark.parametrize("info", LESSONS, ids=[i.slug for i in LESSONS])
+@pytest.mark.parametrize("info", RUNS)
 def test_lesson_runs_and_every_claim_holds(info, tmp_path: Path) -> None:
     run = run_quick(info.module, tmp_path / info.slug, QUICK_BUDGET_S)
     assert_every_claim_holds(run, at_least=3)

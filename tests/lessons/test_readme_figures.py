@@ -8,7 +8,7 @@ compared with
 * the checks and images: the summaries of the lesson runs this session already
   made (``test_lessons.py``, recorded by ``conftest.py``; quick mode gives the
   same counts as full mode). This file sits next to them and runs after
-  them; run alone, that test is skipped, never guessed;
+  them, and runs the lessons the session did not (slow: it needs all 11);
 * the bad inputs: the length of the case lists the reliability tests are
   parametrized over (each case is one bad input tried);
 * the fuzz and property cases: counted by a fresh run of
@@ -31,6 +31,7 @@ from pathlib import Path
 import pytest
 
 from sandbox.lesson import discover
+from tests.lessons import _quick_run
 from tests.lessons._record import SUMMARIES
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -80,14 +81,13 @@ def test_readme_lesson_count_is_the_discovered_lessons():
     assert rows == [info.number for info in lessons], "README lesson table"
 
 
-def test_readme_checks_and_images_are_the_lessons_summaries():
+@pytest.mark.slow  # needs every lesson's run; the default run makes only a few
+def test_readme_checks_and_images_are_the_lessons_summaries(tmp_path):
     lessons = discover()
-    missing = [info.module for info in lessons if info.module not in SUMMARIES]
-    if missing:
-        pytest.skip(
-            "needs the lesson runs of tests/lessons/test_lessons.py in the same "
-            f"session; not run here: {', '.join(missing)}"
-        )
+    for info in lessons:  # the ones this session did not run (all, when run alone)
+        if info.module not in SUMMARIES:
+            _quick_run.run_quick(info.module, tmp_path / info.slug, 240)  # recorded
+
     runs = [SUMMARIES[info.module] for info in lessons]
     passed = sum(r["checks_passed"] for r in runs)
     total = sum(r["checks_total"] for r in runs)

@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import sandbox
@@ -83,8 +83,22 @@ def _plan(robot, wp, limits) -> tr.Trajectory:
         raise
 
 
+# One case costs 0.1-0.3 s idle (plan, 20 001 samples, differences): the default
+# run draws 10, ``-m slow`` the profile's number (40; 500 with
+# HYPOTHESIS_PROFILE=slow).
+@settings(max_examples=10)
 @given(cases())
 def test_trajectory_properties(case) -> None:
+    check_trajectory_properties(case)
+
+
+@pytest.mark.slow
+@given(cases())
+def test_trajectory_properties_profile(case) -> None:
+    check_trajectory_properties(case)
+
+
+def check_trajectory_properties(case) -> None:
     robot, wp, limits = case
     traj = _plan(robot, wp, limits)
     vmax, amax = tr.check_limits(robot, limits.get("vmax"), limits.get("amax"))

@@ -103,6 +103,7 @@ def test_real_process_one_line_no_traceback(case_id: str, files):
     tally("bad_input_cli_ok")
 
 
+@pytest.mark.slow  # a fresh interpreter; test_contract.py's twin runs by default
 def test_debug_shows_the_traceback(files):
     proc = _subprocess(["--debug", "show", str(files["png"])])
     assert proc.returncode != 0

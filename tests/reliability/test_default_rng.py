@@ -94,15 +94,26 @@ def test_same_call_same_bits_in_one_process(numba, monkeypatch):
     assert fingerprint() == first
 
 
-@pytest.mark.parametrize("numba", ["0", "1"])
+@pytest.mark.parametrize(
+    "numba",
+    # The default path (compiled) in the default run; a fresh interpreter
+    # costs 3-8 s, so the pure-NumPy path's runs under -m slow (its
+    # in-process twin above stays in the default run).
+    [pytest.param("0", marks=pytest.mark.slow), "1"],
+)
 def test_same_call_same_bits_in_fresh_processes(numba, monkeypatch):
     monkeypatch.setenv("SANDBOX_NUMBA", numba)
     code = (
         "import json; from tests.reliability.test_default_rng import fingerprint; "
         "print(json.dumps(fingerprint()))"
     )
+    # One child with a hash seed other than this process's (random here unless
+    # PYTHONHASHSEED is set): two hash seeds, as with two children, one start
+    # fewer.  The slow, pure-NumPy case starts two children.
+    mine = os.environ.get("PYTHONHASHSEED")
+    seeds = [s for s in ("1", "2", "3") if s != mine][: 1 if numba == "1" else 2]
     runs = []
-    for hash_seed in ("1", "2"):
+    for hash_seed in seeds:
         env = dict(os.environ, PYTHONPATH=str(ROOT), PYTHONHASHSEED=hash_seed)
         proc = subprocess.run(
             [sys.executable, "-c", code], capture_output=True, text=True,
@@ -110,7 +121,7 @@ def test_same_call_same_bits_in_fresh_processes(numba, monkeypatch):
         )  # fmt: skip
         assert proc.returncode == 0, proc.stderr
         runs.append(json.loads(proc.stdout))
-    assert runs[0] == runs[1]
+    assert all(run == runs[0] for run in runs)
     here = json.loads(json.dumps(fingerprint()))  # the same JSON round trip
     assert here == runs[0]
 

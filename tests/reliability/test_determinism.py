@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import sandbox
 from sandbox.cli import main
@@ -42,6 +43,8 @@ def _without_times(summary: dict) -> dict:
     return {k: v for k, v in summary.items() if k != "seconds"}
 
 
+@pytest.mark.slow  # two lesson runs (5-11 s); image bytes repeat in the default
+# run by test_plot_twice_same_bytes, lesson 1's claims by tests/lessons
 def test_lesson_twice_same_numbers_and_png_bytes(tmp_path, capsys):
     runs = []
     for k in range(2):

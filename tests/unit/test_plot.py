@@ -439,14 +439,20 @@ def test_along_path_marks_infinite_samples():
 
 
 # -- files: PNG size, content, determinism --
+#: Each kind renders twice (bytes repeat) at full size: 1-4 s each idle.  The
+#: default run keeps a 3D and a 2D figure (one saving path for all); every kind
+#: is drawn headless in the default run by test_no_pyplot_and_no_display_needed.
+_SLOW = pytest.mark.slow
+
+
 @pytest.mark.parametrize(
     ("kind", "size"),
     [
         ("robot", (900, 800)),
-        ("conventions", (1500, 780)),
-        ("gallery", (1600, 890)),
-        ("trajectory", (1620, 800)),
-        ("histogram", (1000, 750)),
+        pytest.param("conventions", (1500, 780), marks=_SLOW),
+        pytest.param("gallery", (1600, 890), marks=_SLOW),
+        pytest.param("trajectory", (1620, 800), marks=_SLOW),
+        pytest.param("histogram", (1000, 750), marks=_SLOW),
         ("metrics", (1000, 640)),
     ],
 )

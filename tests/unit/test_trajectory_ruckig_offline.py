@@ -136,6 +136,12 @@ def _run(prefix: list[str], tmp_path: Path) -> str:
     return line[0]
 
 
+def test_ruckig_paths_run_with_python_sockets_refused(tmp_path) -> None:
+    """The audit hook alone: one child process (the default run's check)."""
+    _run([], tmp_path)
+
+
+@pytest.mark.slow  # two or three more child processes (4-13 s in all)
 def test_ruckig_paths_run_with_the_network_refused(tmp_path) -> None:
     plain = _run([], tmp_path)
     if shutil.which("strace"):
