@@ -166,9 +166,17 @@ def test_public_names_import_and_are_exported(module):
             assert name in exported, f"{module}.{name} is not in __all__"
 
 
-def test_lazy_submodules_are_modules():
+@pytest.fixture(scope="module")
+def fresh_import() -> list[str]:
+    """One fresh interpreter for both import checks (a start costs 1-4 s).
+
+    Prints what ``import sandbox`` and one FK loaded of the heavy packages,
+    then touches the lazy submodules and prints whether they are modules.
+    """
     code = (
-        "import sys, types, sandbox; "
+        "import sys, types, sandbox; sandbox.load_robot('ur5').fkine([0.0] * 6); "
+        "heavy = [m for m in ('pybullet', 'toppra', 'matplotlib', 'pytransform3d') "
+        "if m in sys.modules]; print(heavy); "
         f"mods = [getattr(sandbox, m) for m in {LAZY!r}]; "
         "print(all(isinstance(m, types.ModuleType) for m in mods), "
         "sorted(set(sandbox._LAZY)) == sorted(%r))" % (LAZY,)
@@ -176,7 +184,11 @@ def test_lazy_submodules_are_modules():
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
     )
-    assert out.stdout.split() == ["True", "True"], out
+    return out.stdout.strip().splitlines()
+
+
+def test_lazy_submodules_are_modules(fresh_import):
+    assert fresh_import[1].split() == ["True", "True"], fresh_import
     for sub in ("closed_form", "numerical", "select", "pybullet_ik"):
         assert isinstance(getattr(sandbox.ik, sub), types.ModuleType)
     assert sorted(sandbox.plot.__all__) == sorted(PUBLIC["sandbox.plot"])
@@ -274,16 +286,8 @@ def test_all_is_unique():
         assert hasattr(sandbox, name)
 
 
-def test_import_sandbox_needs_only_numpy_and_scipy():
-    code = (
-        "import sys, sandbox; sandbox.load_robot('ur5').fkine([0.0] * 6); "
-        "heavy = [m for m in ('pybullet', 'toppra', 'matplotlib', 'pytransform3d') "
-        "if m in sys.modules]; print(heavy)"
-    )
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True
-    )
-    assert out.stdout.strip() == "[]"
+def test_import_sandbox_needs_only_numpy_and_scipy(fresh_import):
+    assert fresh_import[0] == "[]", fresh_import
 
 
 def run_cli(capsys, *argv):
