@@ -2,7 +2,8 @@
 
 Each lesson runs in a fresh interpreter with ``-W error``, so a lesson that
 warns, imports ``matplotlib.pyplot`` or fails a claim fails here; a library
-change that breaks a lesson's claim fails CI.  In the same run every saved
+change that breaks a lesson's claim fails the run (three lessons in the
+default run, the other eight under ``-m slow``).  In the same run every saved
 figure's text is checked: no two drawn texts (labels, ticks, titles, legend
 entries) overlap by more than 1 px in both x and y, and none reaches beyond the
 canvas (``tests/lessons/_layout.py`` states the rule).

@@ -169,8 +169,7 @@ def _leftovers(folder: Path) -> list[str]:
     return sorted(p.name for p in folder.iterdir() if p.name.endswith(".tmp"))
 
 
-# 1 renders like 0, only slower (2-6 s): under -m slow
-@pytest.mark.parametrize("which", [0, pytest.param(1, marks=pytest.mark.slow), 2, 3, 4])
+@pytest.mark.parametrize("which", range(5))
 def test_interrupted_write_leaves_no_partial_file(tmp_path, interrupt_writes, which):
     name, target, call = _writers(tmp_path)[which]
     with pytest.raises(interrupt_writes):
