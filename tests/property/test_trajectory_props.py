@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import sandbox
@@ -83,9 +83,19 @@ def _plan(robot, wp, limits) -> tr.Trajectory:
         raise
 
 
+# One case costs 0.1-0.3 s idle (plan, 20 001 samples, differences): the default
+# run draws 10, ``-m slow`` the profile's number (40; 500 with
+# HYPOTHESIS_PROFILE=slow).
+@settings(max_examples=10)
 @given(cases())
 def test_trajectory_properties(case) -> None:
-    _check_properties(case)
+    check_trajectory_properties(case)
+
+
+@pytest.mark.slow
+@given(cases())
+def test_trajectory_properties_profile(case) -> None:
+    check_trajectory_properties(case)
 
 
 def test_properties_when_a_jerk_jump_falls_on_a_grid_midpoint() -> None:
@@ -98,10 +108,12 @@ def test_properties_when_a_jerk_jump_falls_on_a_grid_midpoint() -> None:
             [-2.31784, -1.41024, -2.31784, -2.7716, 1.73838, 0.3595, -2.31784],
         ]
     )
-    _check_properties((PANDA, wp, {"jmax": "table", "rest_at_reversals": False}))
+    check_trajectory_properties(
+        (PANDA, wp, {"jmax": "table", "rest_at_reversals": False})
+    )
 
 
-def _check_properties(case) -> None:
+def check_trajectory_properties(case) -> None:
     robot, wp, limits = case
     traj = _plan(robot, wp, limits)
     vmax, amax = tr.check_limits(robot, limits.get("vmax"), limits.get("amax"))
