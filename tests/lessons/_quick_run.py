@@ -68,6 +68,75 @@ def run_quick(module: str, out: Path, timeout: float) -> dict[str, Any]:
     }
 
 
+_RUNNER_ALL = """
+import json, os, sys, importlib, tempfile, traceback
+sys.path.insert(0, sys.argv[3])
+import _layout
+results = {}
+for module_name in sys.argv[1].split(","):
+    out = os.path.join(sys.argv[2], module_name.rsplit(".", 1)[-1])
+    err = tempfile.TemporaryFile()
+    sys.stderr.flush()
+    saved = os.dup(2)
+    os.dup2(err.fileno(), 2)
+    try:
+        with _layout.recording() as saves:
+            _layout.name_lesson_images(saves)
+            try:
+                module = importlib.import_module(module_name)
+                code = module.main(["--out", out, "--quick", "--quiet", "--seed", "3"])
+                crash = None
+            except BaseException:
+                code, crash = None, traceback.format_exc()
+    finally:
+        sys.stderr.flush()
+        os.dup2(saved, 2)
+        os.close(saved)
+    err.seek(0)
+    results[module_name] = {
+        "code": code, "crash": crash, "out": out,
+        "pyplot": "matplotlib.pyplot" in sys.modules,
+        "layout": [[name or "(unnamed)", found] for name, found in saves if found],
+        "figures": len(saves), "noise": err.read().decode(errors="replace"),
+    }
+print(json.dumps(results))
+"""
+
+
+def run_quick_all(modules: list[str], out_root: Path, timeout: float) -> dict[str, Any]:
+    """Run every module's ``main`` in ONE fresh interpreter, as ``sandbox lesson
+    all`` does; return ``{module: run}`` with the keys of :func:`run_quick`.
+
+    One interpreter pays the imports once (the default run checks every
+    lesson's claims this way); ``noise`` is what each lesson wrote to file
+    descriptor 2 (C-level writes included), ``pyplot`` whether
+    ``matplotlib.pyplot`` was imported by then.
+    """
+    out_root.mkdir(parents=True, exist_ok=True)
+    proc = subprocess.run(
+        [sys.executable, "-W", "error", "-c", _RUNNER_ALL, ",".join(modules),
+         str(out_root), str(Path(__file__).parent)],
+        capture_output=True, text=True, timeout=timeout, cwd=out_root,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    results = json.loads(proc.stdout.strip().splitlines()[-1])
+    runs = {}
+    for module, r in results.items():
+        assert r["crash"] is None, f"{module} raised:\n{r['crash']}"
+        out = Path(r["out"])
+        runs[module] = {
+            "proc": proc,
+            "code": r["code"],
+            "pyplot": r["pyplot"],
+            "layout": r["layout"],
+            "figures": r["figures"],
+            "summary": json.loads((out / "summary.json").read_text()),
+            "out": out,
+            "noise": r["noise"].splitlines(),
+        }
+    return runs
+
+
 def claims(run: dict[str, Any]) -> dict[str, bool]:
     """Each check of the run's summary: claim text -> passed."""
     return {c["claim"]: c["passed"] for c in run["summary"]["checks"]}

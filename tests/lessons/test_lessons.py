@@ -1,12 +1,14 @@
 """Every lesson runs (quick mode) into a temporary folder and all its claims hold.
 
-Each lesson runs in a fresh interpreter with ``-W error``, so a lesson that
-warns, imports ``matplotlib.pyplot`` or fails a claim fails here; a library
-change that breaks a lesson's claim fails the run (three lessons in the
-default run, the other eight under ``-m slow``).  In the same run every saved
-figure's text is checked: no two drawn texts (labels, ticks, titles, legend
-entries) overlap by more than 1 px in both x and y, and none reaches beyond the
-canvas (``tests/lessons/_layout.py`` states the rule).
+The default run runs every lesson once, all in one fresh interpreter with
+``-W error`` (as ``sandbox lesson all`` does), so a lesson that warns, imports
+``matplotlib.pyplot`` or fails a claim fails here, and a library change that
+breaks a lesson's claim fails the run.  Under ``-m slow`` each lesson also
+runs alone in its own fresh interpreter (no state shared with other lessons).
+In the same run every saved figure's text is checked: no two drawn texts
+(labels, ticks, titles, legend entries) overlap by more than 1 px in both x
+and y, and none reaches beyond the canvas (``tests/lessons/_layout.py``
+states the rule).
 """
 
 from __future__ import annotations
@@ -31,21 +33,6 @@ LESSONS = discover()
 #: kernels (about 10 s idle) can triple on a loaded 2-core machine, so the limit
 #: sits far above both.  Lesson speed is measured by ``sandbox bench``, not here.
 QUICK_BUDGET_S = 240
-#: The lessons the default run executes here; every other lesson runs under
-#: ``-m slow`` (a quick lesson costs 2-11 s idle, 3-30 s loaded: together they
-#: were a fifth of the default run).  These three are among the cheapest:
-#: units, closed-form IK with the choice of a solution, rotations with their
-#: floating-point error; lesson 2 runs in the default run too, as a notebook
-#: (``test_notebooks_run.py``).
-DEFAULT_LESSONS = ("l01_units", "l08_choosing_solutions", "l10_precision")
-RUNS = [
-    pytest.param(
-        info,
-        id=info.slug,
-        marks=() if info.slug in DEFAULT_LESSONS else pytest.mark.slow,
-    )
-    for info in LESSONS
-]
 
 
 def test_lessons_are_found_in_order() -> None:
@@ -67,14 +54,24 @@ def test_lesson_docstring_follows_the_skeleton(info) -> None:
     assert steps, "a lesson is made of step_K_<idea>(nr) functions"
 
 
-@pytest.mark.parametrize("info", RUNS)
-def test_lesson_runs_and_every_claim_holds(info, tmp_path: Path) -> None:
-    run = run_quick(info.module, tmp_path / info.slug, QUICK_BUDGET_S)
+def _assert_lesson_ran_well(run: dict) -> None:
     assert_every_claim_holds(run, at_least=3)
     assert_no_pyplot_and_no_noise(run)
     assert_real_pngs(run)  # every lesson draws at least one real image
     assert_no_text_overlaps(run)  # labels readable: none overlaps or is clipped
     assert (run["out"] / "transcript.txt").read_text().count("Step ") >= 3
+
+
+@pytest.mark.parametrize("info", LESSONS, ids=[i.slug for i in LESSONS])
+def test_lesson_runs_and_every_claim_holds(info, every_lesson_run) -> None:
+    _assert_lesson_ran_well(every_lesson_run[info.module])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("info", LESSONS, ids=[i.slug for i in LESSONS])
+def test_lesson_runs_alone_in_a_fresh_interpreter(info, tmp_path: Path) -> None:
+    run = run_quick(info.module, tmp_path / info.slug, QUICK_BUDGET_S)
+    _assert_lesson_ran_well(run)
 
 
 def test_the_layout_check_sees_overlaps_and_clipping() -> None:

@@ -31,8 +31,6 @@ from pathlib import Path
 import pytest
 
 from sandbox.lesson import discover
-from tests.lessons import _quick_run
-from tests.lessons._record import SUMMARIES
 
 ROOT = Path(__file__).resolve().parents[2]
 README = (ROOT / "README.md").read_text(encoding="utf-8")
@@ -81,14 +79,9 @@ def test_readme_lesson_count_is_the_discovered_lessons():
     assert rows == [info.number for info in lessons], "README lesson table"
 
 
-@pytest.mark.slow  # needs every lesson's run; the default run makes only a few
-def test_readme_checks_and_images_are_the_lessons_summaries(tmp_path):
+def test_readme_checks_and_images_are_the_lessons_summaries(every_lesson_run):
     lessons = discover()
-    for info in lessons:  # the ones this session did not run (all, when run alone)
-        if info.module not in SUMMARIES:
-            _quick_run.run_quick(info.module, tmp_path / info.slug, 240)  # recorded
-
-    runs = [SUMMARIES[info.module] for info in lessons]
+    runs = [every_lesson_run[info.module]["summary"] for info in lessons]
     passed = sum(r["checks_passed"] for r in runs)
     total = sum(r["checks_total"] for r in runs)
     images = sum(len(r["images"]) for r in runs)
