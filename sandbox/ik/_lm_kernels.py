@@ -24,6 +24,7 @@ from typing import cast
 
 import numpy as np
 import numpy.typing as npt
+from scipy.linalg.lapack import dposv as _dposv
 
 from sandbox.dh import (
     DHRobot,
@@ -587,24 +588,48 @@ def _limit_step_one(
 
     The free joints' right-hand side ``J_f^T (e - J d)`` is ``(g - J^T J d)_f``
     (d: the blocked joints' steps to their limits), so J itself is not needed.
+    The free joints' system is solved as the full n x n one with the blocked
+    rows and columns zeroed (their unknowns come out 0), as the compiled
+    kernel does: one LAPACK call and no index gathering.
     """
     d, free = [], []
-    for i, (qi, hi_, lo, hi, bounded) in enumerate(
-        zip(q, h, kin.lo_list, kin.hi_list, kin.bounded_list, strict=True)
+    for qi, hi_, lo, hi, bounded in zip(
+        q, h, kin.lo_list, kin.hi_list, kin.bounded_list, strict=True
     ):
         target = qi + hi_
         if bounded and (target < lo or target > hi):
             d.append(min(max(target, lo), hi) - qi)
+            free.append(0.0)
         else:
             d.append(0.0)
-            free.append(i)
-    if len(free) == len(q) or not free:
-        return h if free else d
-    rhs = (g - JtJ @ d)[free]
-    H = JtJ[np.ix_(free, free)] + lam * np.eye(len(free))
-    for i, step in zip(free, np.linalg.solve(H, rhs).tolist(), strict=True):
-        d[i] = step
+            free.append(1.0)
+    n_free = sum(free)
+    if n_free == len(q) or not n_free:
+        return h if n_free else d
+    mask = np.array(free)
+    rhs = (g - JtJ @ d) * mask
+    H = JtJ * np.multiply.outer(mask, mask)
+    H.ravel()[:: len(q) + 1] += lam
+    for i, step in enumerate(_spd_solve_one(H, rhs)):
+        if free[i]:
+            d[i] = step
     return d
+
+
+def _spd_solve_one(
+    H: npt.NDArray[np.float64], g: npt.NDArray[np.float64]
+) -> list[float]:
+    """Solve ``H h = g`` for one symmetric positive definite H (n, n), as floats.
+
+    LAPACK's Cholesky solve (``dposv``) directly: for a 6 x 6 system about
+    6 us against 10-40 us for :func:`numpy.linalg.solve` (its per-call
+    checks cost more than the solve).  A pivot that rounding makes
+    non-positive (``info > 0``) falls back to the LU solve.
+    """
+    _, x, info = _dposv(H, g)
+    if info:
+        return cast("list[float]", np.linalg.solve(H, g).tolist())
+    return cast("list[float]", x.tolist())
 
 
 def _fk_jac_one(

@@ -34,6 +34,7 @@ from sandbox.ik._lm_numpy import (
     MAX_STEP,
     PROGRESS_EVERY,
     SHRINK_MIN,
+    _Settings,
 )
 from sandbox.ik._lm_seeds import _listed_starts, _prepare, _random_starts
 from sandbox.limits import LIMIT_ATOL
@@ -350,8 +351,8 @@ def _build():
     # timing is honest (the argument types are those of every real call)
     robot = DHRobot([DHLink(a=1.0)], name="warm-up")
     Tt = robot.fkine(np.zeros((1, 1)))
-    _nb_run(kernel, _prepare(robot), Tt, np.zeros((1, 1, 1)), np.ones(1), 1e-10,
-            1e-10, 5)  # fmt: skip
+    warm = _Settings(tol_pos=1e-10, tol_rot=1e-10, max_iter=5, restarts=0)
+    _nb_run(kernel, _prepare(robot), Tt, np.zeros((1, 1, 1)), np.ones(1), warm)
     _NB_KERNEL = kernel
     return kernel, [kernel, _nb_eval, _nb_leg]
 
@@ -366,8 +367,11 @@ def _nb_kernel(load: bool = True):
     return accel.load("ik.lm", "numeric IK", _build)
 
 
-def _nb_run(kernel, prep, Tt, seeds, n_seeds, tol_pos, tol_rot, max_iter):
+def _nb_run(kernel, prep, Tt, seeds, n_seeds, settings):
+    """Run ``kernel`` from ``seeds`` (m, k, n), the first ``n_seeds`` (m,) of
+    each target: q (m, n), converged, iterations and starts used (m,)."""
     m, n = Tt.shape[0], prep.kin.n
+    tol_p2, tol_r2 = settings.tol2
     out_q = np.empty((m, n))
     out_conv = np.zeros(m, dtype=np.bool_)
     out_iters = np.zeros(m, dtype=np.int64)
@@ -375,7 +379,7 @@ def _nb_run(kernel, prep, Tt, seeds, n_seeds, tol_pos, tol_rot, max_iter):
     kernel(
         np.ascontiguousarray(Tt), np.ascontiguousarray(seeds),
         np.ascontiguousarray(n_seeds, dtype=np.int64), *prep.nb_args,
-        (0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2, int(max_iter), _NB_PARAMS,
+        tol_p2, tol_r2, int(settings.max_iter), _NB_PARAMS,
         out_q, out_conv, out_iters, out_starts,
     )  # fmt: skip
     return out_q, out_conv, out_iters, out_starts
@@ -390,19 +394,22 @@ _NB_PARAMS = np.array(
 _NB_PARAMS.setflags(write=False)
 
 
-def _solve_compiled(kernel, prep, Tt, q0, keys, tol_pos, tol_rot, max_iter, restarts):
+def _solve_compiled(kernel, prep, Tt, q0, keys, settings):
     """The compiled iteration over the same start list as the numpy solver.
+
+    ``settings`` is the ``_lm_numpy._Settings`` of the call (its ``parallel``
+    does not apply: the kernel runs each target's starts one after another).
 
     First the listed starts (q0, the nearest table entries by margin), then,
     for the targets still unsolved, the random ones (``_lm_seeds``).
     """
     kin = prep.kin
     m = Tt.shape[0]
-    n_starts = 1 + restarts
+    n_starts = 1 + settings.restarts
     near = _listed_starts(prep, Tt, q0, n_starts)
     listed = near.shape[1]
     q, conv, iters, starts = _nb_run(
-        kernel, prep, Tt, near, np.full(m, listed), tol_pos, tol_rot, max_iter
+        kernel, prep, Tt, near, np.full(m, listed), settings
     )
     left = np.flatnonzero(~conv)
     n_random = n_starts - listed
@@ -411,7 +418,7 @@ def _solve_compiled(kernel, prep, Tt, q0, keys, tol_pos, tol_rot, max_iter, rest
         seeds = _random_starts(kin, np.repeat(keys[left], n_random), k)
         q2, c2, i2, s2 = _nb_run(
             kernel, prep, Tt[left], seeds.reshape(len(left), n_random, kin.n),
-            np.full(len(left), n_random), tol_pos, tol_rot, max_iter,
+            np.full(len(left), n_random), settings,
         )  # fmt: skip
         # keep the better of the two passes for targets that failed both
         T1, _ = _fk_jac(kin, q[left], want_jac=False)

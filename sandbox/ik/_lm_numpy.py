@@ -20,6 +20,7 @@ results (``sandbox.ik.numerical``).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, replace
 
 import numpy as np
 import numpy.typing as npt
@@ -37,6 +38,7 @@ from sandbox.ik._lm_kernels import (
     _project_cols,
     _project_one,
     _spd_solve_cols,
+    _spd_solve_one,
 )
 from sandbox.ik._lm_seeds import (
     _listed_starts,
@@ -86,6 +88,27 @@ E_CLOSE = 1e-8
 #: 72 unsolved at 1e-10 and 16 leaves 34 (all within 5e-8 m), with uniform
 #: targets unchanged (all solved, same time per target).
 CLOSE_ITER_FACTOR = 16
+
+
+@dataclass(frozen=True)
+class _Settings:
+    """What the caller asked of the solver (checked by ``sandbox.ik.numerical``).
+
+    ``tol_pos`` [m] and ``tol_rot`` [rad] are the success tolerances,
+    ``max_iter`` the iterations per start, ``restarts`` the starts after the
+    first, ``parallel`` the starts a batch runs side by side per target.
+    """
+
+    tol_pos: float
+    tol_rot: float
+    max_iter: int
+    restarts: int
+    parallel: int = 1
+
+    @property
+    def tol2(self) -> tuple[float, float]:
+        """Squared tolerances on half the errors, as ``E = |e|^2 / 2`` splits."""
+        return (0.5 * self.tol_pos) ** 2, (0.5 * self.tol_rot) ** 2
 
 
 class _Rows:
@@ -209,11 +232,8 @@ def _solve(
     Tt: npt.NDArray[np.float64],
     q0: npt.NDArray[np.float64] | None,
     keys: npt.NDArray[np.uint64],
-    tol_pos: float,
-    tol_rot: float,
-    max_iter: int,
-    restarts: int,
-    parallel: int,
+    settings: _Settings,
+    *,
     first_start: int = 0,
     stop_below: int = 0,
     resume: npt.NDArray[np.float64] | None = None,
@@ -228,7 +248,7 @@ def _solve(
 
     ``Tt`` (m, 4, 4) are trusted targets, ``keys`` (m,) their random-start
     keys.  Each target runs starts ``first_start .. restarts`` of its start
-    list (``sandbox.ik._lm_seeds``), ``parallel`` at a time, and is finished
+    list (``sandbox.ik._lm_seeds``), ``settings.parallel`` at a time, and is finished
     by the first start that meets both tolerances.  A start that stalls with
     a joint held at a limit is continued once from that joint's other limit
     (``_jump``).  With ``stop_below``, the loop returns as soon as fewer rows
@@ -242,7 +262,7 @@ def _solve(
     """
     kin = prep.kin
     m = Tt.shape[0]
-    n_starts = 1 + restarts
+    n_starts = 1 + settings.restarts
     listed = _listed_starts(prep, Tt, q0, n_starts)
     best = _Best(listed[:, 0] if resume is None else resume)
 
@@ -255,7 +275,7 @@ def _solve(
         return out
 
     # Row slot j of a target takes starts first + j, first + j + p, ...
-    p = max(1, min(parallel, n_starts - first_start))
+    p = max(1, min(settings.parallel, n_starts - first_start))
     tgt = np.repeat(np.arange(m), p)
     k = first_start + np.tile(np.arange(p), m)
     tgt, k = tgt[k < n_starts], k[k < n_starts]
@@ -267,24 +287,25 @@ def _solve(
         q[slot0] = resume[tgt[slot0]]
     rows = _Rows(kin, tgt, k, q.T, Ft)
     cand = rows.q.copy()
-    tol_p2, tol_r2 = (0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2
+    tol_p2, tol_r2 = settings.tol2
     while len(rows.tgt):
         conv = _accept(kin, rows, cand, tol_p2, tol_r2)
         if conv.any():
             best.done[rows.tgt[conv]] = True
             best.q[rows.tgt[conv]] = rows.q[:, conv].T
             best.E[rows.tgt[conv]] = rows.E[conv]
-        spent = _spent(rows, max_iter) & ~conv
+        spent = _spent(rows, settings.max_iter) & ~conv
         finished = best.done[rows.tgt]
         if (spent | finished).any() and not _retire(
-            kin, rows, best, spent, finished, n_starts, p, start_q, stop_below
-        ):
+            kin, rows, best, spent, finished,
+            n_starts=n_starts, p=p, start_q=start_q, stop_below=stop_below,
+        ):  # fmt: skip
             break
         cand = _step(kin, rows)
     return best.q, best.E, best.done, best.iters, best.used
 
 
-def _retire(kin, rows, best, spent, finished, n_starts, p, start_q, stop_below):
+def _retire(kin, rows, best, spent, finished, *, n_starts, p, start_q, stop_below):
     """Retire finished rows; continue or replace spent ones.  False when the
     loop should end (no row left, or fewer than ``stop_below``).
 
@@ -331,10 +352,8 @@ def _solve_one(
     Tt: npt.NDArray[np.float64],
     q0: npt.NDArray[np.float64] | None,
     key: np.uint64,
-    tol_pos: float,
-    tol_rot: float,
-    max_iter: int,
-    restarts: int,
+    settings: _Settings,
+    *,
     first_start: int = 0,
     resume: npt.NDArray[np.float64] | None = None,
 ) -> tuple[npt.NDArray[np.float64], bool, int, int]:
@@ -347,10 +366,10 @@ def _solve_one(
     limit (``_jump_one``).  The starts count includes ``resume``.
     """
     kin = prep.kin
-    n_starts = 1 + restarts
+    n_starts = 1 + settings.restarts
     listed = _listed_starts(prep, Tt[None], None if q0 is None else q0[None], n_starts)
     target = Tt[:3].ravel().tolist()
-    tol2 = ((0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2)
+    tol2, max_iter = settings.tol2, settings.max_iter
     best_q = (listed[0, 0] if resume is None else resume).tolist()
     best_E = math.inf
     total = 0
@@ -382,7 +401,7 @@ def _lm_leg(kin, target, q, tol2, max_iter):
     For one target numpy's cost per call, not the arithmetic, dominates, so
     q, e and the step are Python lists, and numpy does only the normal
     equations: one product ``[J e]^T [J e]`` gives both ``J^T J`` and
-    ``g = J^T e``, then one ``numpy.linalg.solve``.  The Jacobian is built
+    ``g = J^T e``, then one Cholesky solve (``_spd_solve_one``).  The Jacobian is built
     only for accepted steps; a rejected candidate needs just its error.
     """
     n = kin.n
@@ -409,7 +428,7 @@ def _lm_leg(kin, target, q, tol2, max_iter):
         Je = np.array(Jcols + [e])  # [J e]^T, (n + 1, 6)
         M = Je.dot(Je.T)  # [[J^T J, J^T e], [e^T J, e^T e]]
         JtJ, g_arr = M[:n, :n], M[:n, n]
-        h = np.linalg.solve(JtJ + lam * eye, g_arr).tolist()
+        h = _spd_solve_one(JtJ + lam * eye, g_arr)
         if kin.any_bounded:
             h = _limit_step_one(kin, q, h, JtJ, g_arr, lam)
         big = max(map(abs, h))
@@ -442,7 +461,7 @@ def _sq3(v: list[float], i: int) -> float:
     return v[i] * v[i] + v[i + 1] * v[i + 1] + v[i + 2] * v[i + 2]
 
 
-def _solve_phased(prep, Tt, q0, keys, tol_pos, tol_rot, max_iter, restarts, parallel):
+def _solve_phased(prep, Tt, q0, keys, settings):
     """Cheap first starts for all targets, then many starts side by side.
 
     Most targets are solved by one of their first starts.  The rest would run
@@ -453,20 +472,19 @@ def _solve_phased(prep, Tt, q0, keys, tol_pos, tol_rot, max_iter, restarts, para
     phase goes on down the same start list, first continuing from where the
     previous phase left the target.
     """
-    first = min(restarts, FIRST_PHASE_STARTS - 1)
-    q, E, done, iters, used = _solve(
-        prep, Tt, q0, keys, tol_pos, tol_rot, min(max_iter, FIRST_PHASE_ITER), first,
-        parallel, stop_below=TAIL_ROWS,
-    )  # fmt: skip
+    first = min(settings.restarts, FIRST_PHASE_STARTS - 1)
+    cheap = replace(
+        settings, max_iter=min(settings.max_iter, FIRST_PHASE_ITER), restarts=first
+    )
+    q, E, done, iters, used = _solve(prep, Tt, q0, keys, cheap, stop_below=TAIL_ROWS)
     left = np.flatnonzero(~done)
-    if len(left) > TAIL_ROWS and restarts > first:
+    if len(left) > TAIL_ROWS and settings.restarts > first:
         # side by side only as far as the batch stays about TAIL_BATCH_ROWS wide
         p2 = int(np.clip(TAIL_BATCH_ROWS // len(left), 1, TAIL_PARALLEL))
-        p2 = max(p2, parallel)
+        wide = replace(settings, parallel=max(p2, settings.parallel))
         q2, E2, d2, i2, u2 = _solve(
-            prep, Tt[left], None if q0 is None else q0[left], keys[left], tol_pos,
-            tol_rot, max_iter, restarts, p2, first_start=first,
-            stop_below=TAIL_ROWS, resume=q[left],
+            prep, Tt[left], None if q0 is None else q0[left], keys[left], wide,
+            first_start=first, stop_below=TAIL_ROWS, resume=q[left],
         )  # fmt: skip
         better = d2 | (E2 < E[left])
         q[left[better]] = q2[better]
@@ -476,8 +494,8 @@ def _solve_phased(prep, Tt, q0, keys, tol_pos, tol_rot, max_iter, restarts, para
         left = left[~d2]
     for i in left:
         qi, ok, it, starts = _solve_one(
-            prep, Tt[i], None if q0 is None else q0[i], keys[i], tol_pos, tol_rot,
-            max_iter, restarts, first_start=int(used[i]), resume=q[i],
+            prep, Tt[i], None if q0 is None else q0[i], keys[i], settings,
+            first_start=int(used[i]), resume=q[i],
         )  # fmt: skip
         q[i], done[i] = qi, ok
         iters[i] += it

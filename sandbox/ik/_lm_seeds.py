@@ -3,8 +3,8 @@
 Owns what is built once per arm and cached (:func:`_prepare`): the
 kinematics constants, a table of random configurations and a k-d tree over
 their poses (position and weighted rotation, :func:`_features`), from which
-the first starts of every target are the nearest entries, ordered by their
-margin to the joint limits (:func:`_by_margin`); the reach bound
+the first starts of every target are the nearest entries, ordered by pose
+distance and margin to the joint limits (:func:`_by_margin`); the reach bound
 (:func:`sandbox.limits.reach_bound`, also public as
 ``sandbox.ik.numerical.reach_bound``); and the
 arm's arrays as the compiled kernel takes them.
@@ -46,6 +46,9 @@ NEAREST_SEEDS = 16
 SEED_QUERY_EPS = 0.5
 #: Weight of rotation-matrix entries against metres in the seed look-up.
 SEED_ROT_WEIGHT = 0.25
+#: Weight of a seed's margin to the limits against its pose distance when
+#: the nearest seeds are ordered (:func:`_by_margin`).
+MARGIN_WEIGHT = 2.0
 
 
 # -- per-arm preparation (cached) -----------------------------------------------
@@ -112,21 +115,31 @@ def _prepare(robot: DHRobot) -> _Prepared:
     return _prepare_key(_robot_key(robot))
 
 
-def _by_margin(kin: _Kin, near: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """Order each target's nearest seeds (m, k, n) by their distance to the limits.
+def _by_margin(
+    kin: _Kin, near: npt.NDArray[np.float64], dist: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """Order each target's nearest seeds (m, k, n) by pose distance and margin.
 
-    A start near a joint limit tends to run into it and stall there; among
-    seeds about equally near the target pose, the one with the largest
-    smallest margin (as a fraction of each joint's range) goes first.
-    Measured on 2000 Panda targets: the first start succeeds for 89% instead
-    of 81%.
+    A start near a joint limit tends to run into it and stall there, and a
+    start far from the target pose has further to go: the score is the
+    seed's pose distance over the nearest one's (``dist`` (m, k), from the
+    k-d tree) minus :data:`MARGIN_WEIGHT` times its smallest margin to the
+    limits (as a fraction of each joint's range); the lowest goes first.
+    Measured by running every one of the 16 nearest seeds of 2400 targets
+    on 12 general arms and 1500 on the built-ins, counting the iterations
+    until the first that solves: margin alone (the rule before) 33.8 / 31.4
+    on the two halves of the general arms (99th percentile 218 / 225) and
+    14.0 on the built-ins; distance alone 29.2 / 28.6 (193 / 200) and 14.8;
+    this score 28.9 / 28.2 (185 / 213) and 13.9.
     """
     if not kin.any_bounded:
         return near
     span = kin.hi - kin.lo
     margin = np.minimum(near - kin.lo, kin.hi - near) / np.where(span > 0, span, 1.0)
     margin = np.where(kin.bounded, margin, 0.5).min(axis=2)
-    order = np.argsort(-margin, axis=1, kind="stable")
+    closest = np.maximum(dist[:, :1], 1e-300)
+    score = dist / closest - MARGIN_WEIGHT * margin
+    order = np.argsort(score, axis=1, kind="stable")
     return np.take_along_axis(near, order[:, :, None], axis=1)
 
 
@@ -141,17 +154,18 @@ def _listed_starts(
 
     ``q0`` (m, n) if given (projected into the limits), then the
     :data:`NEAREST_SEEDS` table entries nearest to each target's pose,
-    ordered by their margin to the limits (:func:`_by_margin`).  Every
+    ordered by pose distance and margin to the limits (:func:`_by_margin`).  Every
     solver path starts from these, in this order, then from
     :func:`_random_starts`.
     """
     kin = prep.kin
     m = Tt.shape[0]
     k_near = min(NEAREST_SEEDS, n_starts)
-    _, idx = prep.tree.query(
+    dist, idx = prep.tree.query(
         _features(Tt, max(prep.reach, 1e-3)), k=k_near, eps=SEED_QUERY_EPS
     )
-    near = _by_margin(kin, prep.seed_q[np.asarray(idx).reshape(m, k_near)])
+    near = prep.seed_q[np.asarray(idx).reshape(m, k_near)]
+    near = _by_margin(kin, near, np.asarray(dist, dtype=float).reshape(m, k_near))
     if q0 is not None:
         near = np.concatenate([_project(kin, q0)[:, None, :], near], axis=1)
     return near[:, :n_starts]

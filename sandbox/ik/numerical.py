@@ -89,7 +89,7 @@ from sandbox.dh import DHRobot, check_q, check_robot
 from sandbox.errors import SandboxError
 from sandbox.ik._lm_kernels import AT_LIMIT_ATOL
 from sandbox.ik._lm_numba import _nb_kernel, _solve_compiled
-from sandbox.ik._lm_numpy import _solve_one, _solve_phased
+from sandbox.ik._lm_numpy import _Settings, _solve_one, _solve_phased
 from sandbox.ik._lm_seeds import _prepare, _Prepared, _start_keys
 from sandbox.ik._naive import NewtonHistory, pinv_newton_steps, position_only_slsqp
 from sandbox.ik.result import IKResult
@@ -120,8 +120,7 @@ def _reason(
     q: npt.NDArray[np.float64],
     pos_err: float,
     rot_err: float,
-    tol_pos: float,
-    tol_rot: float,
+    settings: _Settings,
     starts: int,
 ) -> str:
     """A human reason for a failure (empty on success).
@@ -131,6 +130,7 @@ def _reason(
     tried and where the best attempt ended, naming the joints it held at a
     limit (a hint that the target needs them there, or beyond).
     """
+    tol_pos, tol_rot = settings.tol_pos, settings.tol_rot
     if pos_err <= tol_pos and rot_err <= tol_rot:
         return ""
     held = []
@@ -146,7 +146,10 @@ def _reason(
     )
 
 
-def _check_settings(tol_pos: float, tol_rot: float, max_iter: int, restarts: int):
+def _check_settings(
+    tol_pos: float, tol_rot: float, max_iter: int, restarts: int, parallel: int = 1
+) -> _Settings:
+    """The call's :class:`_Settings`, or the error that names the bad one."""
     for name, value in (("tol_pos", tol_pos), ("tol_rot", tol_rot)):
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
             raise SandboxError(
@@ -161,6 +164,7 @@ def _check_settings(tol_pos: float, tol_rot: float, max_iter: int, restarts: int
             raise SandboxError(
                 f"numeric IK {name}: expected an integer >= {low}, got {value!r}"
             )
+    return _Settings(tol_pos, tol_rot, int(max_iter), int(restarts), int(parallel))
 
 
 def numeric_batch(
@@ -229,7 +233,7 @@ def numeric_batch(
     >>> [r.success for r in numeric_batch(robot, robot.fkine(q), rng=2)]
     [True, True, True]
     """
-    _check_settings(tol_pos, tol_rot, max_iter, restarts)
+    settings = _check_settings(tol_pos, tol_rot, max_iter, restarts, parallel)
     robot = check_robot(robot)
     T = check_pose(T)
     if T.ndim != 3:
@@ -248,55 +252,55 @@ def numeric_batch(
     dist = distance(T[:, :3, 3], prep.base_origin)
     far = dist > prep.reach + tol_pos
     q = np.zeros((m, robot.n))
-    conv = np.zeros(m, dtype=bool)
     iters = np.zeros(m, dtype=np.int64)
     starts = np.zeros(m, dtype=np.int64)
     q[far] = prep.kin.mid if q0_arr is None else q0_arr[far]
     near = np.flatnonzero(~far)
-    kernel = _nb_kernel() if accel.wanted(len(near)) else None
-    if len(near) and kernel is not None:
-        q[near], conv[near], iters[near], starts[near] = _solve_compiled(
-            kernel,
-            prep,
-            T[near],
-            None if q0_arr is None else q0_arr[near],
-            keys[near],
-            tol_pos,
-            tol_rot,
-            max_iter,
-            restarts,
-        )
-    elif len(near):
-        q[near], conv[near], iters[near], starts[near] = _solve_phased(
-            prep,
-            T[near],
-            None if q0_arr is None else q0_arr[near],
-            keys[near],
-            tol_pos,
-            tol_rot,
-            max_iter,
-            restarts,
-            parallel,
-        )
+    if len(near):
+        q[near], iters[near], starts[near] = _solve_near(
+            prep, T[near], None if q0_arr is None else q0_arr[near], keys[near],
+            settings, one=False,
+        )  # fmt: skip
     q = _tidy(robot, prep, q, q0_arr)
     pos, rot = pose_error(robot.fkine(q), T)
-    _polish_misses(robot, prep, T, q, q0_arr, (pos, rot, iters), far, tol_pos, tol_rot)
+    measured = (pos, rot, iters)
+    _polish_misses(robot, prep, T, q, q0=q0_arr, measured=measured, far=far,
+                   settings=settings)  # fmt: skip
     return [
         _result(
             robot,
             prep,
             q[i],
-            dist[i],
-            pos[i],
-            rot[i],
-            iters[i],
-            starts[i],
-            far[i],
-            tol_pos,
-            tol_rot,
+            dist=dist[i],
+            pos=pos[i],
+            rot=rot[i],
+            iters=iters[i],
+            starts=starts[i],
+            far=far[i],
+            settings=settings,
         )  # fmt: skip
         for i in range(m)
     ]
+
+
+def _solve_near(prep, T, q0, keys, settings, *, one):
+    """q (m, n), iterations and starts used (m,) for targets T within reach.
+
+    The compiled kernel when it is wanted (always for one target, ``one``;
+    from :data:`COMPILED_MIN_BATCH` targets for a batch), else numpy: the
+    one-target solver or the phased batch.
+    """
+    kernel = _nb_kernel() if one or accel.wanted(len(T)) else None
+    if kernel is not None:  # loaded now if wanted: the path is not history
+        q, _, iters, starts = _solve_compiled(kernel, prep, T, q0, keys, settings)
+        return q, iters, starts
+    if not one:
+        q, _, iters, starts = _solve_phased(prep, T, q0, keys, settings)
+        return q, iters, starts
+    q1, _, it, st = _solve_one(
+        prep, T[0], None if q0 is None else q0[0], keys[0], settings
+    )
+    return q1[None], np.array([it]), np.array([st])
 
 
 #: [m, rad] a failed answer this close to its target gets the bounded polish.
@@ -305,7 +309,7 @@ POLISH_FROM = 1e-6
 POLISH_MAX_NFEV = 200
 
 
-def _polish(robot, T, q, tol_pos: float, tol_rot: float):
+def _polish(robot, T, q, settings: _Settings):
     """A bounded trust-region polish of a near miss: ``(q, evaluations)``.
 
     At an exactly singular target (a wrist or shoulder aligned, joints at
@@ -338,13 +342,13 @@ def _polish(robot, T, q, tol_pos: float, tol_rot: float):
     x = np.clip(sol.x, lo, hi)
     before = pose_error(robot.fkine(q), T)
     after = pose_error(robot.fkine(x), T)
-    better = (after[0] <= tol_pos and after[1] <= tol_rot) or (
+    better = (after[0] <= settings.tol_pos and after[1] <= settings.tol_rot) or (
         after[0] + after[1] < before[0] + before[1]
     )
     return (x if better else q), int(sol.nfev)
 
 
-def _polish_misses(robot, prep, T, q, q0, measured, far, tol_pos, tol_rot) -> None:
+def _polish_misses(robot, prep, T, q, *, q0, measured, far, settings) -> None:
     """:func:`_polish` the rows of ``q`` (m, n) that missed by little, in place.
 
     ``measured`` is ``(pos, rot, iters)`` of the tidied answers, as the
@@ -353,11 +357,11 @@ def _polish_misses(robot, prep, T, q, q0, measured, far, tol_pos, tol_rot) -> No
     """
     pos, rot, iters = measured
     for i in range(len(q)):
-        missed = pos[i] > tol_pos or rot[i] > tol_rot
+        missed = pos[i] > settings.tol_pos or rot[i] > settings.tol_rot
         close = pos[i] <= POLISH_FROM and rot[i] <= POLISH_FROM
         if not (missed and close) or far[i]:
             continue
-        x, spent = _polish(robot, T[i], q[i], tol_pos, tol_rot)
+        x, spent = _polish(robot, T[i], q[i], settings)
         ref = None if q0 is None else q0[i : i + 1]
         q[i] = _tidy(robot, prep, x[None], ref)[0]
         pos[i], rot[i] = pose_error(robot.fkine(q[i]), T[i])
@@ -379,14 +383,15 @@ def _tidy(robot, prep, q, q0):
     return np.where(kin.wraps, best, q)
 
 
-def _result(robot, prep, q, dist, pos, rot, iters, starts, far, tol_pos, tol_rot):
+def _result(robot, prep, q, *, dist, pos, rot, iters, starts, far, settings):
+    """The :class:`IKResult` of one target, with its reason on a failure."""
     if far:
         reason = (
             f"target {dist - prep.reach:.3g} m beyond reach ({dist:.3g} m "
             f"from the base, reach at most {prep.reach:.3g} m)"
         )
     else:
-        reason = _reason(prep, q, pos, rot, tol_pos, tol_rot, starts)
+        reason = _reason(prep, q, pos, rot, settings, starts)
     return IKResult(
         q=q,
         success=not reason,
@@ -469,7 +474,7 @@ def numeric(
             raise SandboxError(
                 f"numeric q0: expected shape ({robot.n},), got {q0.shape}"
             )
-    _check_settings(tol_pos, tol_rot, max_iter, restarts)
+    settings = _check_settings(tol_pos, tol_rot, max_iter, restarts)
     prep = _prepare(robot)
     key = _start_keys(T[None], None if q0 is None else q0[None], rng)
     dist = float(distance(T[:3, 3], prep.base_origin))
@@ -477,25 +482,21 @@ def numeric(
     if far:
         q, iters, starts = (prep.kin.mid if q0 is None else q0), 0, 0
     else:
-        kernel = _nb_kernel()  # loaded now if wanted: the path is not history
-        if kernel is not None:
-            Q, _, it_, st_ = _solve_compiled(
-                kernel, prep, T[None], None if q0 is None else q0[None],
-                key, tol_pos, tol_rot, max_iter, restarts,
-            )  # fmt: skip
-            q, iters, starts = Q[0], int(it_[0]), int(st_[0])
-        else:
-            q, _, iters, starts = _solve_one(
-                prep, T, q0, key[0], tol_pos, tol_rot, max_iter, restarts
-            )
+        rows = None if q0 is None else q0[None]
+        Q, it_, st_ = _solve_near(prep, T[None], rows, key, settings, one=True)
+        q, iters, starts = Q[0], int(it_[0]), int(st_[0])
     q = _tidy(robot, prep, q[None], None if q0 is None else q0[None])[0]
     pos, rot = pose_error(robot.fkine(q), T)
     if pos > tol_pos or rot > tol_rot:  # a miss: perhaps one the polish finishes
         Q, measured = q[None].copy(), (np.array([pos]), np.array([rot]), [iters])
         rows = None if q0 is None else q0[None]
-        _polish_misses(robot, prep, T[None], Q, rows, measured, [far], tol_pos, tol_rot)
+        _polish_misses(robot, prep, T[None], Q, q0=rows, measured=measured,
+                       far=[far], settings=settings)  # fmt: skip
         q, pos, rot, iters = Q[0], measured[0][0], measured[1][0], measured[2][0]
-    return _result(robot, prep, q, dist, pos, rot, iters, starts, far, tol_pos, tol_rot)
+    return _result(
+        robot, prep, q, dist=dist, pos=pos, rot=rot, iters=iters, starts=starts,
+        far=far, settings=settings,
+    )  # fmt: skip
 
 
 def load_compiled() -> bool:
