@@ -35,6 +35,7 @@ from sandbox.ik._lm_numpy import (
     MAX_STEP,
     PROGRESS_EVERY,
     SHRINK_MIN,
+    _screen,
     _Settings,
 )
 from sandbox.ik._lm_seeds import _listed_starts, _prepare, _random_starts
@@ -462,8 +463,10 @@ def _solve_compiled(kernel, prep, Tt, q0, keys, settings):
     ``settings`` is the ``_lm_numpy._Settings`` of the call (its ``parallel``
     does not apply: the kernel runs each target's starts one after another).
 
-    First the listed starts (q0, the nearest table entries by margin), then,
-    for the targets still unsolved, the random ones (``_lm_seeds``).
+    In three passes, each for the targets the one before left unsolved: the
+    first listed start (q0, else the best-placed nearest table entry), the
+    other listed starts in their screened order (``_lm_numpy._screen``), and
+    the random ones (``_lm_seeds``).
     """
     kin = prep.kin
     m = Tt.shape[0]
@@ -471,25 +474,36 @@ def _solve_compiled(kernel, prep, Tt, q0, keys, settings):
     near = _listed_starts(prep, Tt, q0, n_starts)
     listed = near.shape[1]
     q, conv, iters, starts = _nb_run(
-        kernel, prep, Tt, near, np.full(m, listed), settings
+        kernel, prep, Tt, near[:, :1], np.ones(m, dtype=np.int64), settings
     )
+    left = np.flatnonzero(~conv)
+    if len(left) and listed > 1:
+        rest = _screen(prep, Tt[left], near[left])[:, 1:]
+        _next_pass(kernel, prep, Tt, left, rest, settings, (q, conv, iters, starts))
     left = np.flatnonzero(~conv)
     n_random = n_starts - listed
     if len(left) and n_random > 0:
         k = np.tile(np.arange(listed, n_starts), len(left))
         seeds = _random_starts(kin, np.repeat(keys[left], n_random), k)
-        q2, c2, i2, s2 = _nb_run(
-            kernel, prep, Tt[left], seeds.reshape(len(left), n_random, kin.n),
-            np.full(len(left), n_random), settings,
-        )  # fmt: skip
-        # keep the better of the two passes for targets that failed both
-        T1, _ = _fk_jac(kin, q[left], want_jac=False)
-        T2, _ = _fk_jac(kin, q2, want_jac=False)
-        e1 = _log_error(T1, Tt[left])
-        e2 = _log_error(T2, Tt[left])
-        better = c2 | (np.einsum("ij,ij->i", e2, e2) < np.einsum("ij,ij->i", e1, e1))
-        q[left[better]] = q2[better]
-        conv[left] = c2
-        iters[left] += i2
-        starts[left] += s2
+        seeds = seeds.reshape(len(left), n_random, kin.n)
+        _next_pass(kernel, prep, Tt, left, seeds, settings, (q, conv, iters, starts))
     return q, conv, iters, starts
+
+
+def _next_pass(kernel, prep, Tt, left, seeds, settings, out):
+    """Run the targets ``left`` from ``seeds`` (r, k, n) and merge into ``out``
+    = (q, conv, iters, starts) in place, keeping each target's better q."""
+    q, conv, iters, starts = out
+    q2, c2, i2, s2 = _nb_run(
+        kernel, prep, Tt[left], seeds, np.full(len(left), seeds.shape[1]), settings
+    )
+    # keep the better of the two passes for targets that failed both
+    T1, _ = _fk_jac(prep.kin, q[left], want_jac=False)
+    T2, _ = _fk_jac(prep.kin, q2, want_jac=False)
+    e1 = _log_error(T1, Tt[left])
+    e2 = _log_error(T2, Tt[left])
+    better = c2 | (np.einsum("ij,ij->i", e2, e2) < np.einsum("ij,ij->i", e1, e1))
+    q[left[better]] = q2[better]
+    conv[left] = c2
+    iters[left] += i2
+    starts[left] += s2

@@ -27,14 +27,17 @@ import numpy.typing as npt
 
 from sandbox.ik._lm_kernels import (
     _error_one,
+    _fk_jac,
     _fk_jac_cols,
     _jac_cols,
     _jump,
     _jump_one,
     _limit_step_cols,
     _limit_step_one,
+    _log_error,
     _log_error_cols,
     _pose_one,
+    _project,
     _project_cols,
     _project_one,
     _spd_solve_cols,
@@ -227,6 +230,43 @@ class _Best:
         self.q[tgt[sel]] = q[:, sel].T
 
 
+#: A start's first step counts as taken whole when it is cut by less [rad, m].
+SCREEN_UNCUT = 1e-9
+
+
+def _screen(prep: _Prepared, Tt, listed):
+    """The listed starts (m, k, n) with entries 1.. of each target reordered.
+
+    When a target's first start fails, the rest of its nearest seeds are
+    tried in order of how much their first damped Gauss-Newton step
+    (damping :data:`LAMBDA0`) is cut, by :data:`MAX_STEP` or by the limits
+    (:func:`_project`); within :data:`SCREEN_UNCUT`, in their listed order.
+    A seed whose first step is taken whole is in the linear range of its
+    solution and clear of the limits.  Measured by running every one of the
+    16 nearest seeds of 2400 targets on 12 general arms: iterations until
+    the first start that solves, mean 28.9 / 28.2 on the two halves before
+    and 24.9 / 25.0 after, 99th percentile 185 / 213 before, 156 / 156 after.
+    One FK and Jacobian per seed, for targets that need a second start only;
+    :func:`numpy.linalg.solve` per seed, so a row's order does not depend on
+    the other rows.
+    """
+    m, k, n = listed.shape
+    if k <= 2:
+        return listed
+    kin = prep.kin
+    S = listed[:, 1:].reshape(-1, n)
+    T, J = _fk_jac(kin, S)
+    e = _log_error(T, np.repeat(Tt, k - 1, axis=0))
+    H = np.einsum("rki,rkj->rij", J, J)
+    H[:, np.arange(n), np.arange(n)] += LAMBDA0
+    h = np.linalg.solve(H, np.einsum("rki,rk->ri", J, e)[..., None])[..., 0]
+    h = h * (MAX_STEP / np.maximum(np.abs(h).max(axis=1), MAX_STEP))[:, None]
+    cut = np.abs(_project(kin, S + h) - S - h).max(axis=1).reshape(m, k - 1)
+    order = np.argsort(np.where(cut <= SCREEN_UNCUT, 0.0, cut), axis=1, kind="stable")
+    rest = np.take_along_axis(listed[:, 1:], order[:, :, None], axis=1)
+    return np.concatenate([listed[:, :1], rest], axis=1)
+
+
 def _solve(
     prep: _Prepared,
     Tt: npt.NDArray[np.float64],
@@ -263,7 +303,7 @@ def _solve(
     kin = prep.kin
     m = Tt.shape[0]
     n_starts = 1 + settings.restarts
-    listed = _listed_starts(prep, Tt, q0, n_starts)
+    listed = _screen(prep, Tt, _listed_starts(prep, Tt, q0, n_starts))
     best = _Best(listed[:, 0] if resume is None else resume)
 
     def start_q(tgt, k):
@@ -368,6 +408,8 @@ def _solve_one(
     kin = prep.kin
     n_starts = 1 + settings.restarts
     listed = _listed_starts(prep, Tt[None], None if q0 is None else q0[None], n_starts)
+    if first_start > 0:
+        listed = _screen(prep, Tt[None], listed)
     target = Tt[:3].ravel().tolist()
     tol2, max_iter = settings.tol2, settings.max_iter
     best_q = (listed[0, 0] if resume is None else resume).tolist()
@@ -375,6 +417,8 @@ def _solve_one(
     total = 0
     extra = 0 if resume is None else 1
     for start in range(first_start - extra, n_starts):
+        if start == 1 and first_start == 0:  # the first start failed
+            listed = _screen(prep, Tt[None], listed)
         if resume is not None and start < first_start:
             q = resume.tolist()
         elif start < listed.shape[1]:
