@@ -129,6 +129,20 @@ def _rtb_solver() -> Any:
     return solve
 
 
+def _one_at_a_time(name: str, solve: Any, sets: list, reference: bool = False) -> Any:
+    """A case that solves every target of ``sets`` with ``solve(robot, T)``,
+    one at a time; its notes give the success rate, median and p99."""
+    return BenchCase(
+        "ik general arms",
+        name,
+        lambda: [solve(r, t) for r, T in sets for t in T],
+        units=sum(len(T) for _, T in sets),
+        unit="target",
+        reference=reference,
+        extra=_notes(lambda: _per_target(solve, sets)),
+    )
+
+
 def general_arm_cases(arms: int = 6, targets: int = 200) -> list[Any]:
     """Numeric IK on :func:`general_arms`: ours (single, batch) and rtb ik_LM.
 
@@ -152,15 +166,7 @@ def general_arm_cases(arms: int = 6, targets: int = 200) -> list[Any]:
 
     label = f"{arms} arms x {targets}"
     cases = [
-        BenchCase(
-            "ik general arms",
-            f"numeric LM (single), {label}",
-            lambda: [ours(r, t) for r, T in sets for t in T],
-            units=total,
-            unit="target",
-            reference=True,
-            extra=_notes(lambda: _per_target(ours, sets)),
-        ),
+        _one_at_a_time(f"numeric LM (single), {label}", ours, sets, reference=True),
         BenchCase(
             "ik general arms",
             f"numeric LM (batch per arm), {label}",
@@ -171,15 +177,6 @@ def general_arm_cases(arms: int = 6, targets: int = 200) -> list[Any]:
         ),
     ]
     if importlib.util.find_spec("roboticstoolbox") is not None:
-        rtb_solve = _rtb_solver()
-        cases.append(
-            BenchCase(
-                "ik general arms",
-                f"roboticstoolbox ets.ik_LM (C++, slimit 100), {label}",
-                lambda: [rtb_solve(r, t) for r, T in sets for t in T],
-                units=total,
-                unit="target",
-                extra=_notes(lambda: _per_target(rtb_solve, sets)),
-            )
-        )
+        name = f"roboticstoolbox ets.ik_LM (C++, slimit 100), {label}"
+        cases.append(_one_at_a_time(name, _rtb_solver(), sets))
     return cases

@@ -56,6 +56,27 @@ _TOL = 39
 _N_CONSTS = 40
 
 
+def _elbow_py(X, Y, a2, L3):
+    """``closed_form._elbow`` (the law of cosines) and the angles of
+    ``_planar_2r`` for both k3 (by the oddness of atan2): returns
+    (reachable, psi, inner, beta) for the point (X, Y) and links a2, L3."""
+    c = (X * X + Y * Y - a2 * a2 - L3 * L3) / (2.0 * a2 * L3)
+    if not abs(c) <= 1.0 + REACH_RTOL:
+        return False, 0.0, 0.0, 0.0
+    if abs(c) >= 1.0 - SNAP_RTOL:
+        c = math.copysign(1.0, c)
+    s_abs = np.sqrt(max(1.0 - c * c, 0.0))
+    psi = math.atan2(Y, X)
+    inner = math.atan2(L3 * s_abs, a2 + L3 * c)
+    beta = math.atan2(s_abs, c)
+    return True, psi, inner, beta
+
+
+#: What _solve_py calls the elbow by: the plain function until _build()
+#: compiles it (a kernel binds the compiled callee when it is compiled).
+_elbow = _elbow_py
+
+
 def _solve_py(M, consts, ur, limited, q_out, valid_out, dropped_out, rigid_out):
     """All 8 slots of every target M (m, 4, 4) into q_out, valid_out, dropped_out.
 
@@ -148,17 +169,9 @@ def _solve_py(M, consts, ur, limited, q_out, valid_out, dropped_out, rigid_out):
                         t5k = -t5
                         t6k = t6 - math.copysign(math.pi, t6)
                         phik = phi - math.copysign(math.pi, phi)
-                    # _elbow: law of cosines
-                    c = (X * X + Y * Y - a2 * a2 - L3 * L3) / (2.0 * a2 * L3)
-                    if not abs(c) <= 1.0 + REACH_RTOL:
+                    reachable, psi, inner, beta = _elbow(X, Y, a2, L3)
+                    if not reachable:
                         continue
-                    if abs(c) >= 1.0 - SNAP_RTOL:
-                        c = math.copysign(1.0, c)
-                    s_abs = np.sqrt(max(1.0 - c * c, 0.0))
-                    psi = math.atan2(Y, X)
-                    # _planar_2r for both k3, by the oddness of atan2
-                    inner = math.atan2(L3 * s_abs, a2 + L3 * c)
-                    beta = math.atan2(s_abs, c)
                     for i3 in range(2):
                         k3 = signs[i3]
                         t2 = psi - k3 * inner
@@ -169,16 +182,9 @@ def _solve_py(M, consts, ur, limited, q_out, valid_out, dropped_out, rigid_out):
                         theta[j, 3], theta[j, 4], theta[j, 5] = t4, t5k, t6k
                         ok[j] = True
                 continue
-            # _elbow: law of cosines
-            c = (X5 * X5 + Y5 * Y5 - a2 * a2 - L3 * L3) / (2.0 * a2 * L3)
-            if not abs(c) <= 1.0 + REACH_RTOL:
+            reachable, psi, inner, beta = _elbow(X5, Y5, a2, L3)
+            if not reachable:
                 continue
-            if abs(c) >= 1.0 - SNAP_RTOL:
-                c = math.copysign(1.0, c)
-            s_abs = np.sqrt(max(1.0 - c * c, 0.0))
-            psi = math.atan2(Y5, X5)
-            inner = math.atan2(L3 * s_abs, a2 + L3 * c)
-            beta = math.atan2(s_abs, c)
             for i3 in range(2):
                 k3 = signs[i3]
                 # _planar_2r (atan2 is odd: atan2(k3 |.|, .) = k3 atan2(|.|, .))
@@ -258,7 +264,9 @@ def _solve_py(M, consts, ur, limited, q_out, valid_out, dropped_out, rigid_out):
 
 def _build() -> tuple[Any, list[Any]]:
     """Compile (or load from Numba's cache) the kernel, and warm it up."""
+    global _elbow
 
+    _elbow = njit_cached(_elbow_py, nogil=True)
     kernel = njit_cached(_solve_py, nogil=True)
     # Compile (or load from cache) now, so the first timing is honest.
     kernel(
@@ -266,7 +274,7 @@ def _build() -> tuple[Any, list[Any]]:
         np.zeros((1, 8, 6)), np.zeros((1, 8), np.bool_), np.zeros(1, np.int64),
         np.zeros(1, np.bool_),
     )  # fmt: skip
-    return kernel, [kernel]
+    return kernel, [kernel, _elbow]
 
 
 def _load() -> Any:

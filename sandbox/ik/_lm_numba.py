@@ -1,13 +1,14 @@
 """The optional compiled kernel (Numba) of numeric IK, and its loading.
 
-The numpy code (``sandbox.ik._lm_numpy``) is the reference and is what a
-reader should study.  With Numba installed (``pip install dh-sandbox[fast]``;
-``SANDBOX_NUMBA=0`` switches it off, see :mod:`sandbox.accel`), the iteration
-here runs compiled: the same Levenberg-Marquardt steps, gain ratio,
-active-set limit handling, progress check and start order, written as loops
-over floats.  Seeds are computed by the numpy code (nearest table entries,
-q0, the caller's random generator) and passed in, so both paths try the
-same starts in the same order.
+The numpy code (``sandbox.ik._lm_numpy``, ``_lm_numpy_batch``) is the
+reference and is what a reader should study.  With Numba installed (``pip
+install dh-sandbox[fast]``; ``SANDBOX_NUMBA=0`` switches it off, see
+:mod:`sandbox.accel`), the iteration here runs compiled: the same
+Levenberg-Marquardt steps, gain ratio, active-set limit handling, progress
+check and start order, written as loops over floats.  Seeds are computed
+by the numpy code (nearest table entries, q0, the caller's random
+generator) and passed in, so both paths try the same starts in the same
+order.
 
 Owns the plain-Python kernels (:func:`_nb_eval_py`, :func:`_nb_leg_py`,
 :func:`_nb_lm_py` and the pieces they call), their compilation on demand
@@ -25,19 +26,9 @@ import numpy as np
 from sandbox import accel
 from sandbox._jit import njit_cached
 from sandbox.dh import DHLink, DHRobot
+from sandbox.ik import _lm_numpy as lm
 from sandbox.ik._lm_kernels import AT_LIMIT_ATOL, _fk_jac, _log_error
-from sandbox.ik._lm_numpy import (
-    CLOSE_ITER_FACTOR,
-    E_CLOSE,
-    LAMBDA0,
-    LAMBDA_MIN,
-    LAMBDA_STUCK,
-    MAX_STEP,
-    PROGRESS_EVERY,
-    SHRINK_MIN,
-    _screen,
-    _Settings,
-)
+from sandbox.ik._lm_numpy import _screen, _Settings
 from sandbox.ik._lm_seeds import _listed_starts, _prepare, _random_starts
 from sandbox.limits import LIMIT_ATOL
 
@@ -197,7 +188,7 @@ def _nb_chol_solve_py(H, g, L, y, h):
 
 def _nb_step_py(q, J, e, lam, arm, ws):
     """The damped step h = ws[4, 5] with the active set for the limits
-    (``_lm_kernels._limit_step_cols``): a second sweep holds every joint whose
+    (``_lm_columns._limit_step_cols``): a second sweep holds every joint whose
     step would cross a limit it cannot wrap around, at that limit.  Also
     leaves g = J^T e (of the free joints) in ws[4, 3]."""
     lo, hi, bounded = arm[12], arm[13], arm[15]
@@ -335,7 +326,7 @@ def _nb_lm_py(Tts, seeds, n_seeds, arm, tol_p2, tol_r2, max_iter, params, out_q,
               out_conv, out_iters, out_starts):  # fmt: skip
     """``_lm_numpy._solve_one`` over every target, compiled: each start runs
     one leg, and a second from the other limit of every joint held at one
-    (``_lm_kernels._jump_one``) if the first stalled there."""
+    (``_lm_one._jump_one``) if the first stalled there."""
     prismatic, lo, hi, bounded = arm[2], arm[12], arm[13], arm[15]
     at_limit = params[8]
     m, _, n = seeds.shape
@@ -450,8 +441,9 @@ def _nb_run(kernel, prep, Tt, seeds, n_seeds, settings):
 
 #: Solver constants in the order the compiled kernel reads them.
 _NB_PARAMS = np.array(
-    [LAMBDA0, LAMBDA_MIN, LAMBDA_STUCK, MAX_STEP, E_CLOSE, SHRINK_MIN,
-     PROGRESS_EVERY, CLOSE_ITER_FACTOR, AT_LIMIT_ATOL, LIMIT_ATOL],
+    [lm.LAMBDA0, lm.LAMBDA_MIN, lm.LAMBDA_STUCK, lm.MAX_STEP, lm.E_CLOSE,
+     lm.SHRINK_MIN, lm.PROGRESS_EVERY, lm.CLOSE_ITER_FACTOR, AT_LIMIT_ATOL,
+     LIMIT_ATOL],
     dtype=np.float64,
 )  # fmt: skip
 _NB_PARAMS.setflags(write=False)

@@ -48,7 +48,7 @@ SEED_QUERY_EPS = 0.5
 SEED_ROT_WEIGHT = 0.25
 #: Weight of a seed's margin to the limits against its pose distance when
 #: the nearest seeds are ordered (:func:`_by_margin`).
-MARGIN_WEIGHT = 2.0
+MARGIN_WEIGHT = 4.0
 
 
 # -- per-arm preparation (cached) -----------------------------------------------
@@ -126,11 +126,12 @@ def _by_margin(
     k-d tree) minus :data:`MARGIN_WEIGHT` times its smallest margin to the
     limits (as a fraction of each joint's range); the lowest goes first.
     Measured by running every one of the 16 nearest seeds of 2400 targets
-    on 12 general arms and 1500 on the built-ins, counting the iterations
-    until the first that solves: margin alone (the rule before) 33.8 / 31.4
-    on the two halves of the general arms (99th percentile 218 / 225) and
-    14.0 on the built-ins; distance alone 29.2 / 28.6 (193 / 200) and 14.8;
-    this score 28.9 / 28.2 (185 / 213) and 13.9.
+    on 12 general arms and 1500 on the built-ins (150 per arm), counting the
+    iterations until the first that solves: margin alone (the rule before)
+    a mean of 32.6 on the general arms (99th percentile 224) and 14.0 on the
+    built-ins (74), the first start solving 67% / 91%; this score 29.0 (208)
+    and 13.6 (63), 72% / 91%.  Weights 1 and 2 do better on the general
+    arms (28.6) but the first start solves fewer built-in targets (90%).
     """
     if not kin.any_bounded:
         return near

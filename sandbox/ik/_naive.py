@@ -8,7 +8,7 @@ public through ``sandbox.ik.numerical``.
 
 Does not own the general-purpose solver they are contrasted with
 (:func:`sandbox.ik.numerical.numeric`); they only reuse its kinematics
-kernels (``sandbox.ik._lm_kernels``) and per-arm preparation.
+kernels (``sandbox.ik._lm_kernels``, ``_lm_one``) and per-arm preparation.
 """
 
 from __future__ import annotations
@@ -21,7 +21,8 @@ import numpy.typing as npt
 
 from sandbox.dh import DHRobot, check_q
 from sandbox.errors import SandboxError
-from sandbox.ik._lm_kernels import _fk_jac_one, _log_error_one, _project
+from sandbox.ik._lm_kernels import _project
+from sandbox.ik._lm_one import _fk_jac_one, _log_error_one
 from sandbox.ik._lm_seeds import _prepare
 from sandbox.ik.result import IKResult
 from sandbox.spatial import check_pose, pose_error

@@ -71,10 +71,11 @@ for batches), and are tested against :func:`sandbox.dh.fkine` and
 :func:`sandbox.dh.fkine` and :func:`sandbox.spatial.pose_error`.
 
 Layout: this module is the public face (input checks, the reach test,
-results and reasons).  The iteration lives in ``sandbox.ik._lm_numpy``, its
-kernels in ``sandbox.ik._lm_kernels``, the per-arm seed table in
-``sandbox.ik._lm_seeds``, the compiled copy in ``sandbox.ik._lm_numba``, and
-the naive methods in ``sandbox.ik._naive``.
+results and reasons).  The iteration lives in ``sandbox.ik._lm_numpy`` (one
+target) and ``sandbox.ik._lm_numpy_batch`` (rows of a batch), its kernels
+in ``sandbox.ik._lm_kernels``, ``_lm_columns`` and ``_lm_one``, the per-arm
+seed table in ``sandbox.ik._lm_seeds``, the compiled copy in
+``sandbox.ik._lm_numba``, and the naive methods in ``sandbox.ik._naive``.
 """
 
 from __future__ import annotations
@@ -89,7 +90,8 @@ from sandbox.dh import DHRobot, check_q, check_robot
 from sandbox.errors import SandboxError
 from sandbox.ik._lm_kernels import AT_LIMIT_ATOL
 from sandbox.ik._lm_numba import _nb_kernel, _solve_compiled
-from sandbox.ik._lm_numpy import _Settings, _solve_one, _solve_phased
+from sandbox.ik._lm_numpy import _Settings, _solve_one
+from sandbox.ik._lm_numpy_batch import _solve_phased
 from sandbox.ik._lm_seeds import _prepare, _Prepared, _start_keys
 from sandbox.ik._naive import NewtonHistory, pinv_newton_steps, position_only_slsqp
 from sandbox.ik.result import IKResult

@@ -1,5 +1,5 @@
-"""The internal kernels of numeric IK (sandbox.ik._lm_kernels, the compiled
-sandbox.ik._lm_numba) against the public definitions.
+"""The internal kernels of numeric IK (sandbox.ik._lm_kernels, _lm_columns,
+_lm_one, the compiled sandbox.ik._lm_numba) against the public definitions.
 
 Oracles: :func:`sandbox.dh.fkine`, :func:`sandbox.dh.jacobian` (itself checked
 against finite differences in test_dh.py) and
@@ -15,8 +15,10 @@ import pytest
 
 import sandbox
 from sandbox.dh import DHLink, DHRobot, random_q
+from sandbox.ik import _lm_columns as kcols
 from sandbox.ik import _lm_kernels as kern
 from sandbox.ik import _lm_numba as nb
+from sandbox.ik import _lm_one as kone
 from sandbox.ik import _lm_seeds as seeds
 from sandbox.spatial import pose_error_vector, random_rotation
 from sandbox.tables import pose_from_xyz_rpy
@@ -74,7 +76,7 @@ def test_fk_and_jacobian_kernels(robot):
     np.testing.assert_allclose(T, robot.fkine(Q), rtol=0, atol=KERNEL_ATOL)
     np.testing.assert_allclose(J, robot.jacobian(Q), rtol=0, atol=KERNEL_ATOL)
     for qi, Ti, Ji in zip(Q[:4], T, J, strict=False):
-        T1, J1 = kern._fk_jac_one(kin, qi)
+        T1, J1 = kone._fk_jac_one(kin, qi)
         np.testing.assert_allclose(T1, Ti, rtol=0, atol=KERNEL_ATOL)
         np.testing.assert_allclose(J1, Ji, rtol=0, atol=KERNEL_ATOL)
 
@@ -91,7 +93,7 @@ def test_compiled_kernel_source_matches(robot):
         J = np.empty((6, robot.n))
         e = np.empty(6)
         E, p2, r2 = nb._nb_eval_py(qi, arm, Tt, J, e)
-        T1, J1 = kern._fk_jac_one(kin, qi)
+        T1, J1 = kone._fk_jac_one(kin, qi)
         np.testing.assert_allclose(J, J1, rtol=0, atol=KERNEL_ATOL)
         want = pose_error_vector(T1, Tt)
         np.testing.assert_allclose(e, want, rtol=0, atol=1e-9)
@@ -109,11 +111,11 @@ def test_log_error_matches_scipy_including_large_angles():
     want = pose_error_vector(T, Tt)
     # angles up to pi are drawn; away from pi within a few 1e-9 of scipy
     np.testing.assert_allclose(kern._log_error(T, Tt), want, rtol=0, atol=1e-9)
-    got = kern._log_error_cols(_as_cols(T), _as_cols(Tt))
+    got = kcols._log_error_cols(_as_cols(T), _as_cols(Tt))
     np.testing.assert_allclose(got.T, want, rtol=0, atol=1e-9)
     for k in range(20):
         np.testing.assert_allclose(
-            kern._log_error_one(T[k], Tt[k]), want[k], rtol=0, atol=1e-9
+            kone._log_error_one(T[k], Tt[k]), want[k], rtol=0, atol=1e-9
         )
 
 
@@ -121,7 +123,7 @@ def test_log_error_at_pi_and_zero():
     Rx_pi = np.diag([1.0, -1.0, -1.0, 1.0])
     e = kern._log_error(np.eye(4)[None], Rx_pi[None])[0]
     np.testing.assert_allclose(np.abs(e[3:]), [np.pi, 0, 0], atol=LOG_NEAR_PI_ATOL)
-    e0 = kern._log_error_one(np.eye(4), np.eye(4))
+    e0 = kone._log_error_one(np.eye(4), np.eye(4))
     np.testing.assert_array_equal(e0, np.zeros(6))
 
 
@@ -146,7 +148,7 @@ def _as_cols(T):
 def test_column_kernels_match_public_fk_and_jacobian(robot):
     kin = kern._kin(robot)
     Q = random_q(robot, rng=4, size=12)
-    F, J = kern._fk_jac_cols(kin, np.ascontiguousarray(Q.T))
+    F, J = kcols._fk_jac_cols(kin, np.ascontiguousarray(Q.T))
     np.testing.assert_allclose(F, _as_cols(robot.fkine(Q)), rtol=0, atol=KERNEL_ATOL)
     np.testing.assert_allclose(
         J, robot.jacobian(Q).transpose(2, 1, 0), rtol=0, atol=KERNEL_ATOL
@@ -154,7 +156,7 @@ def test_column_kernels_match_public_fk_and_jacobian(robot):
 
 
 def test_column_log_error_at_pi():
-    e = kern._log_error_cols(
+    e = kcols._log_error_cols(
         _as_cols(np.eye(4)[None]), _as_cols(np.diag([1.0, -1, -1, 1])[None])
     )
     np.testing.assert_allclose(np.abs(e[3:, 0]), [np.pi, 0, 0], atol=LOG_NEAR_PI_ATOL)
@@ -174,7 +176,7 @@ def test_limit_step_holds_blocked_joints_and_solves_for_the_free_ones(name):
     J = robot.jacobian(q)
     e = rng.standard_normal((50, 6))
     lam = rng.uniform(1e-6, 1e-1, 50)
-    got = kern._limit_step_cols(kin, q.T, h.T, J.transpose(2, 1, 0), e.T, lam).T
+    got = kcols._limit_step_cols(kin, q.T, h.T, J.transpose(2, 1, 0), e.T, lam).T
     lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
     # a joint that cannot wrap around its limits: prismatic, or under a turn
     bounded = robot.is_prismatic | (hi - lo < 2 * np.pi)
@@ -192,12 +194,12 @@ def test_limit_step_holds_blocked_joints_and_solves_for_the_free_ones(name):
         rhs = Jf.T @ (e[r] - J[r][:, b] @ got[r][b])
         lhs = (Jf.T @ Jf + lam[r] * np.eye(f.sum())) @ got[r][f]
         np.testing.assert_allclose(lhs, rhs, rtol=0, atol=1e-9)
-        one = kern._limit_step_one(
+        one = kone._limit_step_one(
             kin, q[r].tolist(), h[r].tolist(), J[r].T @ J[r], J[r].T @ e[r], lam[r]
         )
         np.testing.assert_allclose(one, got[r], rtol=0, atol=1e-9)
     far = q + 3.0 * h
-    projected = kern._project_cols(kin, far.T).T
+    projected = kcols._project_cols(kin, far.T).T
     np.testing.assert_array_equal(projected, kern._project(kin, far))
 
 
@@ -209,5 +211,5 @@ def test_column_spd_solve_matches_lapack():
         g = rng.standard_normal((7, m))
         want = np.linalg.solve(H.transpose(2, 0, 1), g.T[..., None])[..., 0]
         np.testing.assert_allclose(
-            kern._spd_solve_cols(H, g).T, want, rtol=0, atol=1e-8
+            kcols._spd_solve_cols(H, g).T, want, rtol=0, atol=1e-8
         )

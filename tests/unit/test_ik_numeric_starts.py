@@ -15,6 +15,7 @@ import pytest
 import sandbox
 from sandbox.dh import DHLink, DHRobot, random_q
 from sandbox.ik import _lm_kernels as kern
+from sandbox.ik import _lm_one as kone
 from sandbox.ik import _lm_seeds as seeds
 from sandbox.ik.numerical import load_compiled, numeric, numeric_batch
 
@@ -75,11 +76,11 @@ def test_jump_moves_held_revolute_joints_to_the_other_limit():
     moved = kern._jump(kin, q)
     np.testing.assert_array_equal(moved[0], [-3.1, 0.0, 3.1, 1.0, -3.1, 0.2])
     np.testing.assert_array_equal(moved[1], q[1])  # nothing held: unchanged
-    assert kern._jump_one(kin, q[0].tolist()) == moved[0].tolist()
-    assert kern._jump_one(kin, q[1].tolist()) is None
+    assert kone._jump_one(kin, q[0].tolist()) == moved[0].tolist()
+    assert kone._jump_one(kin, q[1].tolist()) is None
     # a joint that wraps (a turn or more of range) or slides never jumps
     ur5 = kern._kin(sandbox.load_robot("ur5"))  # limits +-2 pi
-    assert kern._jump_one(ur5, [2 * np.pi] * 6) is None
+    assert kone._jump_one(ur5, [2 * np.pi] * 6) is None
 
 
 def test_random_starts_are_within_limits_and_the_same_on_both_kernels():
