@@ -11,9 +11,9 @@ generator) and passed in, so both paths try the same starts in the same
 order.
 
 Owns the plain-Python kernels (:func:`_nb_eval_py`, :func:`_nb_leg_py`,
-:func:`_nb_lm_py` and the pieces they call), their compilation on demand
-(:func:`_nb_kernel`), and the driver that feeds them
-the same starts as the numpy solver (:func:`_solve_compiled`).  Does not own
+:func:`_nb_lm_py`), their compilation on demand (:func:`_nb_kernel`), and
+the driver that feeds them the same starts as the numpy solver
+(:func:`_solve_compiled`).  Does not own
 the solver's constants (``sandbox.ik._lm_numpy``), the seed table
 (``sandbox.ik._lm_seeds``), or the public switch
 (:func:`sandbox.ik.numerical.load_compiled`).
@@ -32,37 +32,37 @@ from sandbox.ik._lm_numpy import _screen, _Settings
 from sandbox.ik._lm_seeds import _listed_starts, _prepare, _random_starts
 from sandbox.limits import LIMIT_ATOL
 
-# Numba compiles functions of plain arrays and scalars, positionally: no
-# dataclass and no keyword-only parameters.  So the kernels below take the
-# arm's arrays as one tuple ``arm`` (``_Prepared.nb_args``: theta, d,
-# prismatic, sign, a, cos alpha, sin alpha, has twist, has z offset, base,
-# tool, standard, lo, hi, mid, bounded), their work arrays and outputs
-# preallocated by the caller, and call one another through the module names
-# ``_nb_*`` (the plain ``_py`` functions until :func:`_build` swaps in their
-# compiled versions).  Splitting the iteration into these pieces costs
-# nothing measurable: LLVM inlines the small ones (see ``_build``).
+# Numba compiles functions of plain arrays and scalars, positionally (no
+# dataclass, no keyword-only parameters): so the kernels below take the arm's
+# arrays one by one (``_Prepared.nb_args``, in that order) and their outputs
+# preallocated.  They stay long on purpose: split into the chain, the log
+# error, the Cholesky solve, the active-set step and the candidate (with the
+# arm as one tuple), the compiled iteration was 20-50% slower (per iteration
+# on 400 targets x 4 starts, process time, minimum of 15: Panda 1.55-1.64 us
+# -> 2.06-2.16 us, UR5 1.08-1.13 -> 1.61-1.67 us; with Numba's
+# ``inline="always"`` still 1.87-1.99 / 1.37-1.43 us), and the numpy twin,
+# which a reader studies, is split.
 
 
-def _nb_twist_py(ca, sa, y0, y1, y2, z0, z1, z2):
-    """The twist about x: ``y, z <- ca y + sa z, ca z - sa y`` (6 floats)."""
-    return (
-        ca * y0 + sa * z0, ca * y1 + sa * z1, ca * y2 + sa * z2,
-        ca * z0 - sa * y0, ca * z1 - sa * y1, ca * z2 - sa * y2,
-    )  # fmt: skip
+_nb_eval = None  # the compiled _nb_eval_py, set by _nb_kernel()
+_nb_leg = None  # the compiled _nb_leg_py, set by _nb_kernel()
+_NB_KERNEL = None
 
 
-def _nb_chain_py(q, arm, zs, os_, R):
-    """FK at q: joint axes zs and origins os_ (n, 3), the tool rotation R (3, 3)
-    written in place; returns the tool position (px, py, pz).
+def _nb_eval_py(q, theta, d, prismatic, sign, a, ca, sa, twist, zoff, base, tool,
+                standard, Tt, J, e):  # fmt: skip
+    """FK, Jacobian and log-map error at q; returns (E, |dp|^2, |w|^2).
 
     ``sign`` is -1 for a flipped joint (joint value ``-q + offset``), else 1.
     """
-    theta, d, prismatic, sign, a, ca, sa, twist, zoff, base, tool, standard = arm[:12]
+    n = q.shape[0]
     x0, x1, x2 = base[0, 0], base[1, 0], base[2, 0]
     y0, y1, y2 = base[0, 1], base[1, 1], base[2, 1]
     z0, z1, z2 = base[0, 2], base[1, 2], base[2, 2]
     p0, p1, p2 = base[0, 3], base[1, 3], base[2, 3]
-    for i in range(q.shape[0]):
+    zs = np.empty((n, 3))
+    os_ = np.empty((n, 3))
+    for i in range(n):
         if prismatic[i]:
             th, di = theta[i], sign[i] * q[i] + d[i]
         else:
@@ -72,7 +72,11 @@ def _nb_chain_py(q, arm, zs, os_, R):
             os_[i, 0], os_[i, 1], os_[i, 2] = p0, p1, p2
         else:
             if twist[i]:
-                y0, y1, y2, z0, z1, z2 = _nb_twist(ca[i], sa[i], y0, y1, y2, z0, z1, z2)
+                y0, y1, y2, z0, z1, z2 = (
+                    ca[i] * y0 + sa[i] * z0, ca[i] * y1 + sa[i] * z1,
+                    ca[i] * y2 + sa[i] * z2, ca[i] * z0 - sa[i] * y0,
+                    ca[i] * z1 - sa[i] * y1, ca[i] * z2 - sa[i] * y2,
+                )  # fmt: skip
             p0, p1, p2 = p0 + a[i] * x0, p1 + a[i] * x1, p2 + a[i] * x2
         c, s = np.cos(th), np.sin(th)
         x0, x1, x2, y0, y1, y2 = (
@@ -84,11 +88,16 @@ def _nb_chain_py(q, arm, zs, os_, R):
         if standard:
             p0, p1, p2 = p0 + a[i] * x0, p1 + a[i] * x1, p2 + a[i] * x2
             if twist[i]:
-                y0, y1, y2, z0, z1, z2 = _nb_twist(ca[i], sa[i], y0, y1, y2, z0, z1, z2)
+                y0, y1, y2, z0, z1, z2 = (
+                    ca[i] * y0 + sa[i] * z0, ca[i] * y1 + sa[i] * z1,
+                    ca[i] * y2 + sa[i] * z2, ca[i] * z0 - sa[i] * y0,
+                    ca[i] * z1 - sa[i] * y1, ca[i] * z2 - sa[i] * y2,
+                )  # fmt: skip
         else:
             zs[i, 0], zs[i, 1], zs[i, 2] = z0, z1, z2
             os_[i, 0], os_[i, 1], os_[i, 2] = p0, p1, p2
     # tool: R = [x y z] R_tool, p = [x y z] t_tool + p
+    R = np.empty((3, 3))
     for k in range(3):
         R[0, k] = x0 * tool[0, k] + y0 * tool[1, k] + z0 * tool[2, k]
         R[1, k] = x1 * tool[0, k] + y1 * tool[1, k] + z1 * tool[2, k]
@@ -96,11 +105,21 @@ def _nb_chain_py(q, arm, zs, os_, R):
     px = x0 * tool[0, 3] + y0 * tool[1, 3] + z0 * tool[2, 3] + p0
     py = x1 * tool[0, 3] + y1 * tool[1, 3] + z1 * tool[2, 3] + p1
     pz = x2 * tool[0, 3] + y2 * tool[1, 3] + z2 * tool[2, 3] + p2
-    return px, py, pz
-
-
-def _nb_log_error_py(Tt, R, px, py, pz, e):
-    """``e = [p_t - p; log(R_t R^T)]`` in place; returns (E, |dp|^2, |w|^2)."""
+    for j in range(n):
+        zx, zy, zz = zs[j, 0], zs[j, 1], zs[j, 2]
+        if prismatic[j]:
+            J[0, j], J[1, j], J[2, j] = zx, zy, zz
+            J[3, j], J[4, j], J[5, j] = 0.0, 0.0, 0.0
+        else:
+            rx, ry, rz = px - os_[j, 0], py - os_[j, 1], pz - os_[j, 2]
+            J[0, j] = zy * rz - zz * ry
+            J[1, j] = zz * rx - zx * rz
+            J[2, j] = zx * ry - zy * rx
+            J[3, j], J[4, j], J[5, j] = zx, zy, zz
+        if sign[j] < 0.0:  # flipped: d(joint value)/dq = -1
+            for k in range(6):
+                J[k, j] = -J[k, j]
+    # error [p_t - p; log(R_t R^T)]
     e[0], e[1], e[2] = Tt[0, 3] - px, Tt[1, 3] - py, Tt[2, 3] - pz
     M = np.empty((3, 3))
     for r in range(3):
@@ -134,145 +153,16 @@ def _nb_log_error_py(Tt, R, px, py, pz, e):
     return 0.5 * (pos2 + rot2), pos2, rot2
 
 
-def _nb_eval_py(q, arm, Tt, J, e):
-    """FK, Jacobian J (6, n) and log-map error e (6,) at q, in place; returns
-    (E, |dp|^2, |w|^2)."""
-    prismatic, sign = arm[2], arm[3]
-    n = q.shape[0]
-    zs = np.empty((n, 3))
-    os_ = np.empty((n, 3))
-    R = np.empty((3, 3))
-    px, py, pz = _nb_chain(q, arm, zs, os_, R)
-    for j in range(n):
-        zx, zy, zz = zs[j, 0], zs[j, 1], zs[j, 2]
-        if prismatic[j]:
-            J[0, j], J[1, j], J[2, j] = zx, zy, zz
-            J[3, j], J[4, j], J[5, j] = 0.0, 0.0, 0.0
-        else:
-            rx, ry, rz = px - os_[j, 0], py - os_[j, 1], pz - os_[j, 2]
-            J[0, j] = zy * rz - zz * ry
-            J[1, j] = zz * rx - zx * rz
-            J[2, j] = zx * ry - zy * rx
-            J[3, j], J[4, j], J[5, j] = zx, zy, zz
-        if sign[j] < 0.0:  # flipped: d(joint value)/dq = -1
-            for k in range(6):
-                J[k, j] = -J[k, j]
-    return _nb_log_error(Tt, R, px, py, pz, e)
-
-
-def _nb_chol_solve_py(H, g, L, y, h):
-    """Solve ``H h = g`` (H symmetric positive definite) by Cholesky
-    ``H = L L^T`` and two triangular solves; L and y are work arrays."""
-    n = g.shape[0]
-    for j in range(n):
-        s_ = H[j, j]
-        for k in range(j):
-            s_ -= L[j, k] * L[j, k]
-        L[j, j] = np.sqrt(max(s_, 1e-300))
-        for i in range(j + 1, n):
-            s_ = H[i, j]
-            for k in range(j):
-                s_ -= L[i, k] * L[j, k]
-            L[i, j] = s_ / L[j, j]
-    for i in range(n):
-        s_ = g[i]
-        for k in range(i):
-            s_ -= L[i, k] * y[k]
-        y[i] = s_ / L[i, i]
-    for i in range(n - 1, -1, -1):
-        s_ = y[i]
-        for k in range(i + 1, n):
-            s_ -= L[k, i] * h[k]
-        h[i] = s_ / L[i, i]
-
-
-def _nb_step_py(q, J, e, lam, arm, ws):
-    """The damped step h = ws[4, 5] with the active set for the limits
-    (``_lm_columns._limit_step_cols``): a second sweep holds every joint whose
-    step would cross a limit it cannot wrap around, at that limit.  Also
-    leaves g = J^T e (of the free joints) in ws[4, 3]."""
-    lo, hi, bounded = arm[12], arm[13], arm[15]
-    n = q.shape[0]
-    H, L = ws[2, :n, :n], ws[3, :n, :n]
-    eres, g, rhs, h, dfix = (
-        ws[4, 2, :6],
-        ws[4, 3, :n],
-        ws[4, 4, :n],
-        ws[4, 5, :n],
-        ws[4, 6, :n],
-    )
-    free = np.empty(n, np.bool_)
-    for i in range(n):
-        free[i] = True
-        dfix[i] = 0.0
-    for sweep in range(2):  # 2nd sweep: blocked joints held
-        for k in range(6):
-            eres[k] = e[k]
-            for j in range(n):
-                eres[k] -= J[k, j] * dfix[j]
-        for i in range(n):
-            acc = 0.0
-            for k in range(6):
-                acc += J[k, i] * eres[k]
-            g[i] = acc if free[i] else 0.0
-            for j in range(n):
-                if free[i] and free[j]:
-                    acc = 0.0
-                    for k in range(6):
-                        acc += J[k, i] * J[k, j]
-                    H[i, j] = acc
-                else:
-                    H[i, j] = 0.0
-            H[i, i] += lam
-        _nb_chol_solve(H, g, L, rhs, h)
-        for i in range(n):
-            h[i] += dfix[i]
-        if sweep == 1:
-            break
-        blocked = False
-        for i in range(n):
-            tgt_i = q[i] + h[i]
-            if bounded[i] and (tgt_i < lo[i] or tgt_i > hi[i]):
-                blocked = True
-                free[i] = False
-                dfix[i] = min(max(tgt_i, lo[i]), hi[i]) - q[i]
-        if not blocked:
-            break
-
-
-def _nb_candidate_py(q, h, arm, max_step, limit_atol, cand):
-    """cand = q + h, h scaled to at most max_step, then into the limits
-    (``limits.shift_row_into_range`` for a revolute joint, then clipped)."""
-    prismatic, lo, hi = arm[2], arm[12], arm[13]
-    n = q.shape[0]
-    two_pi = 2.0 * np.pi
-    big = 0.0
-    for i in range(n):
-        big = max(big, abs(h[i]))
-    if big > max_step:
-        for i in range(n):
-            h[i] *= max_step / big
-    for i in range(n):
-        v = q[i] + h[i]
-        if v < lo[i] or v > hi[i]:
-            if not prismatic[i]:
-                x = v
-                if x < lo[i] - limit_atol:
-                    x += two_pi * np.ceil((lo[i] - x) / two_pi)
-                elif x > hi[i] + limit_atol:
-                    x -= two_pi * np.ceil((x - hi[i]) / two_pi)
-                if lo[i] - limit_atol <= x <= hi[i] + limit_atol:
-                    v = x
-            v = min(max(v, lo[i]), hi[i])
-        cand[i] = v
-
-
-def _nb_leg_py(q, Tt, arm, tol_p2, tol_r2, max_iter, params, ws):
+def _nb_leg_py(q, Tt, theta, d, prismatic, sign, a, ca, sa, twist, zoff, base,
+               tool, standard, lo, hi, mid, bounded, tol_p2, tol_r2, max_iter, params,
+               ws):  # fmt: skip
     """LM from q (updated in place) until converged or spent, compiled:
     ``_lm_numpy._lm_leg``.  Returns (E, converged, iterations).
 
-    The step (``_nb_step``) and the candidate (``_nb_candidate``) reuse the
-    work rows of ``ws`` in place.
+    One loop nest on purpose (longer than the project's 80 lines): the step
+    (two active-set sweeps, Cholesky, projection) reuses the work rows of
+    ``ws`` in place, and split out it would take some 20 arguments; the
+    numpy twin, which a reader studies, is split.
     """
     lam0, lam_min, lam_stuck, max_step, e_close, shrink_min = (
         params[0], params[1], params[2], params[3], params[4], params[5],
@@ -280,10 +170,19 @@ def _nb_leg_py(q, Tt, arm, tol_p2, tol_r2, max_iter, params, ws):
     progress_every, close_factor = int(params[6]), int(params[7])
     limit_atol = params[9]
     n = q.shape[0]
-    J, Jc = ws[0, :6, :n], ws[1, :6, :n]
-    e, ec = ws[4, 0, :6], ws[4, 1, :6]  # 6-vectors
-    g, h, cand = ws[4, 3, :n], ws[4, 5, :n], ws[4, 7, :n]
-    E, p2, r2 = _nb_eval(q, arm, Tt, J, e)
+    two_pi = 2.0 * np.pi
+    J, Jc, H, L = ws[0, :6, :n], ws[1, :6, :n], ws[2, :n, :n], ws[3, :n, :n]
+    e, ec, eres = ws[4, 0, :6], ws[4, 1, :6], ws[4, 2, :6]  # 6-vectors
+    g, rhs, h, dfix, cand = (
+        ws[4, 3, :n],
+        ws[4, 4, :n],
+        ws[4, 5, :n],
+        ws[4, 6, :n],
+        ws[4, 7, :n],
+    )
+    free = np.empty(n, np.bool_)
+    E, p2, r2 = _nb_eval(q, theta, d, prismatic, sign, a, ca, sa, twist, zoff,
+                         base, tool, standard, Tt, J, e)  # fmt: skip
     lam, nu, E_check, it = lam0, 2.0, E, 0
     while True:
         if p2 <= tol_p2 and r2 <= tol_r2:
@@ -297,9 +196,84 @@ def _nb_leg_py(q, Tt, arm, tol_p2, tol_r2, max_iter, params, ws):
                 return E, False, it
             E_check = E
         it += 1
-        _nb_step(q, J, e, lam, arm, ws)
-        _nb_candidate(q, h, arm, max_step, limit_atol, cand)
-        Ec, p2c, r2c = _nb_eval(cand, arm, Tt, Jc, ec)
+        for i in range(n):
+            free[i] = True
+            dfix[i] = 0.0
+        for sweep in range(2):  # 2nd sweep: blocked joints held
+            for k in range(6):
+                eres[k] = e[k]
+                for j in range(n):
+                    eres[k] -= J[k, j] * dfix[j]
+            for i in range(n):
+                acc = 0.0
+                for k in range(6):
+                    acc += J[k, i] * eres[k]
+                g[i] = acc if free[i] else 0.0
+                for j in range(n):
+                    if free[i] and free[j]:
+                        acc = 0.0
+                        for k in range(6):
+                            acc += J[k, i] * J[k, j]
+                        H[i, j] = acc
+                    else:
+                        H[i, j] = 0.0
+                H[i, i] += lam
+            # Cholesky H = L L^T, then two triangular solves
+            for j in range(n):
+                s_ = H[j, j]
+                for k in range(j):
+                    s_ -= L[j, k] * L[j, k]
+                L[j, j] = np.sqrt(max(s_, 1e-300))
+                for i in range(j + 1, n):
+                    s_ = H[i, j]
+                    for k in range(j):
+                        s_ -= L[i, k] * L[j, k]
+                    L[i, j] = s_ / L[j, j]
+            for i in range(n):
+                s_ = g[i]
+                for k in range(i):
+                    s_ -= L[i, k] * rhs[k]
+                rhs[i] = s_ / L[i, i]
+            for i in range(n - 1, -1, -1):
+                s_ = rhs[i]
+                for k in range(i + 1, n):
+                    s_ -= L[k, i] * h[k]
+                h[i] = s_ / L[i, i]
+            for i in range(n):
+                h[i] += dfix[i]
+            if sweep == 1:
+                break
+            blocked = False
+            for i in range(n):
+                tgt_i = q[i] + h[i]
+                if bounded[i] and (tgt_i < lo[i] or tgt_i > hi[i]):
+                    blocked = True
+                    free[i] = False
+                    dfix[i] = min(max(tgt_i, lo[i]), hi[i]) - q[i]
+            if not blocked:
+                break
+        big = 0.0
+        for i in range(n):
+            big = max(big, abs(h[i]))
+        if big > max_step:
+            for i in range(n):
+                h[i] *= max_step / big
+        for i in range(n):  # limits.shift_row_into_range, then clipped
+            v = q[i] + h[i]
+            if v < lo[i] or v > hi[i]:
+                if not prismatic[i]:
+                    x = v
+                    if x < lo[i] - limit_atol:
+                        x += two_pi * np.ceil((lo[i] - x) / two_pi)
+                    elif x > hi[i] + limit_atol:
+                        x -= two_pi * np.ceil((x - hi[i]) / two_pi)
+                    if lo[i] - limit_atol <= x <= hi[i] + limit_atol:
+                        v = x
+                v = min(max(v, lo[i]), hi[i])
+            cand[i] = v
+        Ec, p2c, r2c = _nb_eval(cand, theta, d, prismatic, sign, a, ca, sa,
+                                twist, zoff, base, tool, standard, Tt,
+                                Jc, ec)  # fmt: skip
         if Ec < E:
             pred = 0.0
             for i in range(n):
@@ -322,12 +296,12 @@ def _nb_leg_py(q, Tt, arm, tol_p2, tol_r2, max_iter, params, ws):
         lam = max(lam, lam_min)
 
 
-def _nb_lm_py(Tts, seeds, n_seeds, arm, tol_p2, tol_r2, max_iter, params, out_q,
-              out_conv, out_iters, out_starts):  # fmt: skip
+def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, sign, a, ca, sa, twist, zoff,
+              base, tool, standard, lo, hi, mid, bounded, tol_p2, tol_r2,
+              max_iter, params, out_q, out_conv, out_iters, out_starts):  # fmt: skip
     """``_lm_numpy._solve_one`` over every target, compiled: each start runs
     one leg, and a second from the other limit of every joint held at one
     (``_lm_one._jump_one``) if the first stalled there."""
-    prismatic, lo, hi, bounded = arm[2], arm[12], arm[13], arm[15]
     at_limit = params[8]
     m, _, n = seeds.shape
     ws = np.empty((5, max(n, 8), max(n, 8)))  # the legs' work arrays
@@ -344,7 +318,10 @@ def _nb_lm_py(Tts, seeds, n_seeds, arm, tol_p2, tol_r2, max_iter, params, out_q,
                 q[r] = seeds[t, st, r]
             done = False
             for leg in range(2):
-                E, done, it = _nb_leg(q, Tt, arm, tol_p2, tol_r2, max_iter, params, ws)
+                E, done, it = _nb_leg(q, Tt, theta, d, prismatic, sign, a, ca, sa,
+                                      twist, zoff, base, tool, standard, lo, hi,
+                                      mid, bounded, tol_p2, tol_r2, max_iter,
+                                      params, ws)  # fmt: skip
                 total += it
                 if done or E < best_E:
                     best_E = E
@@ -368,47 +345,21 @@ def _nb_lm_py(Tts, seeds, n_seeds, arm, tol_p2, tol_r2, max_iter, params, out_q,
         out_iters[t] = total
 
 
-# The module names the kernels call one another by: the plain functions until
-# _build() compiles them (so a test can run the Python source as it is).
-_nb_twist = _nb_twist_py
-_nb_chain = _nb_chain_py
-_nb_log_error = _nb_log_error_py
-_nb_eval = _nb_eval_py
-_nb_chol_solve = _nb_chol_solve_py
-_nb_step = _nb_step_py
-_nb_candidate = _nb_candidate_py
-_nb_leg = _nb_leg_py
-_NB_KERNEL = None
-
-
 def _build():
-    """Compile (or load from Numba's cache) the kernels, and warm them up.
+    """Compile (or load from Numba's cache) the kernel, and warm it up."""
+    global _NB_KERNEL, _nb_eval, _nb_leg
 
-    Callees first: a kernel binds the compiled versions of the ``_nb_*``
-    names it calls when it is compiled.
-    """
-    global _NB_KERNEL, _nb_twist, _nb_chain, _nb_log_error, _nb_eval
-    global _nb_chol_solve, _nb_step, _nb_candidate, _nb_leg
-
-    _nb_twist = njit_cached(_nb_twist_py, nogil=True)
-    _nb_chain = njit_cached(_nb_chain_py, nogil=True)
-    _nb_log_error = njit_cached(_nb_log_error_py, nogil=True)
     _nb_eval = njit_cached(_nb_eval_py, nogil=True)
-    _nb_chol_solve = njit_cached(_nb_chol_solve_py, nogil=True)
-    _nb_step = njit_cached(_nb_step_py, nogil=True)
-    _nb_candidate = njit_cached(_nb_candidate_py, nogil=True)
     _nb_leg = njit_cached(_nb_leg_py, nogil=True)
     kernel = njit_cached(_nb_lm_py, nogil=True)
-    # one target of a one-link arm: compiles them all now, so that the first
+    # one target of a one-link arm: compiles both now, so that the first
     # timing is honest (the argument types are those of every real call)
     robot = DHRobot([DHLink(a=1.0)], name="warm-up")
     Tt = robot.fkine(np.zeros((1, 1)))
     warm = _Settings(tol_pos=1e-10, tol_rot=1e-10, max_iter=5, restarts=0)
     _nb_run(kernel, _prepare(robot), Tt, np.zeros((1, 1, 1)), np.ones(1), warm)
     _NB_KERNEL = kernel
-    compiled = [_nb_twist, _nb_chain, _nb_log_error, _nb_eval, _nb_chol_solve,
-                _nb_step, _nb_candidate, _nb_leg]  # fmt: skip
-    return kernel, [kernel, *compiled]
+    return kernel, [kernel, _nb_eval, _nb_leg]
 
 
 def _nb_kernel(load: bool = True):
@@ -432,7 +383,7 @@ def _nb_run(kernel, prep, Tt, seeds, n_seeds, settings):
     out_starts = np.zeros(m, dtype=np.int64)
     kernel(
         np.ascontiguousarray(Tt), np.ascontiguousarray(seeds),
-        np.ascontiguousarray(n_seeds, dtype=np.int64), prep.nb_args,
+        np.ascontiguousarray(n_seeds, dtype=np.int64), *prep.nb_args,
         tol_p2, tol_r2, int(settings.max_iter), _NB_PARAMS,
         out_q, out_conv, out_iters, out_starts,
     )  # fmt: skip

@@ -87,12 +87,18 @@ def test_fk_and_jacobian_kernels(robot):
 def test_compiled_kernel_source_matches(robot):
     # _nb_eval_py is plain Python: check it without compiling it
     kin = kern._kin(robot)
-    arm = seeds._prepare(robot).nb_args
+    prep_args = seeds._prepare(robot).nb_args
+    theta, d, prismatic, sign, a, ca, sa, twist, zoff, base, tool, standard = prep_args[
+        :12
+    ]
     Tt = robot.fkine(random_q(robot, rng=6))
     for qi in random_q(robot, rng=5, size=3):
         J = np.empty((6, robot.n))
         e = np.empty(6)
-        E, p2, r2 = nb._nb_eval_py(qi, arm, Tt, J, e)
+        E, p2, r2 = nb._nb_eval_py(
+            qi, theta, d, prismatic, sign, a, ca, sa, twist, zoff, base, tool,
+            standard, Tt, J, e,
+        )  # fmt: skip
         T1, J1 = kone._fk_jac_one(kin, qi)
         np.testing.assert_allclose(J, J1, rtol=0, atol=KERNEL_ATOL)
         want = pose_error_vector(T1, Tt)
