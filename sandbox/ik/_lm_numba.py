@@ -28,7 +28,7 @@ from sandbox._jit import njit_cached
 from sandbox.dh import DHLink, DHRobot
 from sandbox.ik import _lm_numpy as lm
 from sandbox.ik._lm_kernels import AT_LIMIT_ATOL, _fk_jac, _log_error
-from sandbox.ik._lm_numpy import _screen, _Settings
+from sandbox.ik._lm_numpy import _Settings
 from sandbox.ik._lm_seeds import _listed_starts, _prepare, _random_starts
 from sandbox.limits import LIMIT_ATOL
 
@@ -406,41 +406,33 @@ def _solve_compiled(kernel, prep, Tt, q0, keys, settings):
     ``settings`` is the ``_lm_numpy._Settings`` of the call (its ``parallel``
     does not apply: the kernel runs each target's starts one after another).
 
-    In three passes, each for the targets the one before left unsolved: the
-    first listed start (q0, else the best-placed nearest table entry), the
-    other listed starts in their screened order (``_lm_numpy._screen``), and
-    the random ones (``_lm_seeds``).
+    First the listed starts (q0, the nearest table entries in their order),
+    then, for the targets still unsolved, the random ones (``_lm_seeds``).
     """
     kin = prep.kin
     m = Tt.shape[0]
     n_starts = 1 + settings.restarts
     near = _listed_starts(prep, Tt, q0, n_starts)
     listed = near.shape[1]
-    q, conv, iters, starts = _nb_run(
-        kernel, prep, Tt, near[:, :1], np.ones(m, dtype=np.int64), settings
-    )
-    left = np.flatnonzero(~conv)
-    if len(left) and listed > 1:
-        rest = _screen(prep, Tt[left], near[left])[:, 1:]
-        _next_pass(kernel, prep, Tt, left, rest, settings, (q, conv, iters, starts))
-    left = np.flatnonzero(~conv)
+    out = _nb_run(kernel, prep, Tt, near, np.full(m, listed), settings)
+    left = np.flatnonzero(~out[1])
     n_random = n_starts - listed
     if len(left) and n_random > 0:
         k = np.tile(np.arange(listed, n_starts), len(left))
         seeds = _random_starts(kin, np.repeat(keys[left], n_random), k)
         seeds = seeds.reshape(len(left), n_random, kin.n)
-        _next_pass(kernel, prep, Tt, left, seeds, settings, (q, conv, iters, starts))
-    return q, conv, iters, starts
+        _next_pass(kernel, prep, Tt, left, seeds, settings, out)
+    return out
 
 
 def _next_pass(kernel, prep, Tt, left, seeds, settings, out):
     """Run the targets ``left`` from ``seeds`` (r, k, n) and merge into ``out``
-    = (q, conv, iters, starts) in place, keeping each target's better q."""
+    = (q, conv, iters, starts) in place, keeping each target's better q (for
+    a target that failed both passes, the one nearer to it)."""
     q, conv, iters, starts = out
     q2, c2, i2, s2 = _nb_run(
         kernel, prep, Tt[left], seeds, np.full(len(left), seeds.shape[1]), settings
     )
-    # keep the better of the two passes for targets that failed both
     T1, _ = _fk_jac(prep.kin, q[left], want_jac=False)
     T2, _ = _fk_jac(prep.kin, q2, want_jac=False)
     e1 = _log_error(T1, Tt[left])

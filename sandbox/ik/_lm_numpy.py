@@ -1,8 +1,7 @@
 """The Levenberg-Marquardt iteration of numeric IK, on numpy (the reference).
 
-Owns the solver's tuning constants, the call's settings (:class:`_Settings`),
-the screening of a target's later starts (:func:`_screen`) and the iteration
-for one target at a time, with scalar bookkeeping (:func:`_solve_one`,
+Owns the solver's tuning constants, the call's settings (:class:`_Settings`)
+and the iteration for one target at a time, with scalar bookkeeping (:func:`_solve_one`,
 :func:`_lm_leg`); the same iteration over the (target, start) rows of a
 batch is in ``sandbox.ik._lm_numpy_batch``.  Each iteration solves the
 normal equations ``(J^T J + lambda I) dq = J^T e``, accepts the step only if
@@ -22,12 +21,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import cast
 
 import numpy as np
 import numpy.typing as npt
 
-from sandbox.ik._lm_kernels import _fk_jac, _log_error, _project
 from sandbox.ik._lm_one import (
     _error_one,
     _jac_cols,
@@ -91,44 +88,6 @@ class _Settings:
         return (0.5 * self.tol_pos) ** 2, (0.5 * self.tol_rot) ** 2
 
 
-#: A start's first step counts as taken whole when it is cut by less [rad, m].
-SCREEN_UNCUT = 1e-9
-
-
-def _screen(prep: _Prepared, Tt, listed):
-    """The listed starts (m, k, n) with entries 1.. of each target reordered.
-
-    When a target's first start fails, the rest of its nearest seeds are
-    tried in order of how much their first damped Gauss-Newton step
-    (damping :data:`LAMBDA0`) is cut, by :data:`MAX_STEP` or by the limits
-    (:func:`_project`); within :data:`SCREEN_UNCUT`, in their listed order.
-    A seed whose first step is taken whole is in the linear range of its
-    solution and clear of the limits.  Measured by running every one of the
-    16 nearest seeds of 2400 targets on 12 general arms: iterations until
-    the first start that solves, mean 28.9 / 28.2 on the two halves before
-    and 24.9 / 25.0 after, 99th percentile 185 / 213 before, 156 / 156 after.
-    One FK and Jacobian per seed, for targets that need a second start only;
-    :func:`numpy.linalg.solve` per seed, so a row's order does not depend on
-    the other rows.
-    """
-    m, k, n = listed.shape
-    if k <= 2:
-        return listed
-    kin = prep.kin
-    S = listed[:, 1:].reshape(-1, n)
-    T, J_or_none = _fk_jac(kin, S)
-    J = cast("npt.NDArray[np.float64]", J_or_none)
-    e = _log_error(T, np.repeat(Tt, k - 1, axis=0))
-    H = np.einsum("rki,rkj->rij", J, J)
-    H[:, np.arange(n), np.arange(n)] += LAMBDA0
-    h = np.linalg.solve(H, np.einsum("rki,rk->ri", J, e)[..., None])[..., 0]
-    h = h * (MAX_STEP / np.maximum(np.abs(h).max(axis=1), MAX_STEP))[:, None]
-    cut = np.abs(_project(kin, S + h) - S - h).max(axis=1).reshape(m, k - 1)
-    order = np.argsort(np.where(cut <= SCREEN_UNCUT, 0.0, cut), axis=1, kind="stable")
-    rest = np.take_along_axis(listed[:, 1:], order[:, :, None], axis=1)
-    return np.concatenate([listed[:, :1], rest], axis=1)
-
-
 # -- one target: the same method on Python floats ------------------------------
 def _solve_one(
     prep: _Prepared,
@@ -151,8 +110,6 @@ def _solve_one(
     kin = prep.kin
     n_starts = 1 + settings.restarts
     listed = _listed_starts(prep, Tt[None], None if q0 is None else q0[None], n_starts)
-    if first_start > 0:
-        listed = _screen(prep, Tt[None], listed)
     target = Tt[:3].ravel().tolist()
     tol2, max_iter = settings.tol2, settings.max_iter
     best_q = (listed[0, 0] if resume is None else resume).tolist()
@@ -160,8 +117,6 @@ def _solve_one(
     total = 0
     extra = 0 if resume is None else 1
     for start in range(first_start - extra, n_starts):
-        if start == 1 and first_start == 0:  # the first start failed
-            listed = _screen(prep, Tt[None], listed)
         if resume is not None and start < first_start:
             q = resume.tolist()
         elif start < listed.shape[1]:

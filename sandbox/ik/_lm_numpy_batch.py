@@ -32,7 +32,6 @@ from sandbox.ik._lm_numpy import (
     MAX_STEP,
     PROGRESS_EVERY,
     SHRINK_MIN,
-    _screen,
     _Settings,
     _solve_one,
 )
@@ -204,7 +203,7 @@ def _solve(
     kin = prep.kin
     m = Tt.shape[0]
     n_starts = 1 + settings.restarts
-    listed = _screen(prep, Tt, _listed_starts(prep, Tt, q0, n_starts))
+    listed = _listed_starts(prep, Tt, q0, n_starts)
     best = _Best(listed[:, 0] if resume is None else resume)
 
     def start_q(tgt, k):

@@ -137,10 +137,14 @@ def _limit_step_one(
     rows and columns zeroed (their unknowns come out 0), as the compiled
     kernel does: one LAPACK call and no index gathering.
     """
+    limits = (kin.lo_list, kin.hi_list, kin.bounded_list)
+    for qi, hi_, lo, hi, bounded in zip(q, h, *limits, strict=True):
+        if bounded and not lo <= qi + hi_ <= hi:
+            break
+    else:
+        return h  # no joint blocked (the common case): the step stands
     d, free = [], []
-    for qi, hi_, lo, hi, bounded in zip(
-        q, h, kin.lo_list, kin.hi_list, kin.bounded_list, strict=True
-    ):
+    for qi, hi_, lo, hi, bounded in zip(q, h, *limits, strict=True):
         target = qi + hi_
         if bounded and (target < lo or target > hi):
             d.append(min(max(target, lo), hi) - qi)
