@@ -41,7 +41,9 @@ from sandbox.limits import LIMIT_ATOL
 # on 400 targets x 4 starts, process time, minimum of 15: Panda 1.55-1.64 us
 # -> 2.06-2.16 us, UR5 1.08-1.13 -> 1.61-1.67 us; with Numba's
 # ``inline="always"`` still 1.87-1.99 / 1.37-1.43 us), and the numpy twin,
-# which a reader studies, is split.
+# which a reader studies, is split.  For the same reason the twist about x is
+# written out twice in _nb_eval_py: before the joint's rotation (MDH) and
+# after it (SDH).
 
 
 _nb_eval = None  # the compiled _nb_eval_py, set by _nb_kernel()
