@@ -1,17 +1,19 @@
 """The optional compiled kernel (Numba) of numeric IK, and its loading.
 
-The numpy code (``sandbox.ik._lm_numpy``) is the reference and is what a
-reader should study.  With Numba installed (``pip install dh-sandbox[fast]``;
-``SANDBOX_NUMBA=0`` switches it off, see :mod:`sandbox.accel`), the iteration
-here runs compiled: the same Levenberg-Marquardt steps, gain ratio,
-active-set limit handling, progress check and start order, written as loops
-over floats.  Seeds are computed by the numpy code (nearest table entries,
-q0, the caller's random generator) and passed in, so both paths try the
-same starts in the same order.
+The numpy code (``sandbox.ik._lm_numpy``, ``_lm_numpy_batch``) is the
+reference and is what a reader should study.  With Numba installed (``pip
+install dh-sandbox[fast]``; ``SANDBOX_NUMBA=0`` switches it off, see
+:mod:`sandbox.accel`), the iteration here runs compiled: the same
+Levenberg-Marquardt steps, gain ratio, active-set limit handling, progress
+check and start order, written as loops over floats.  Seeds are computed
+by the numpy code (nearest table entries, q0, the caller's random
+generator) and passed in, so both paths try the same starts in the same
+order.
 
-Owns the plain-Python kernels (:func:`_nb_eval_py`, :func:`_nb_lm_py`), their
-compilation on demand (:func:`_nb_kernel`), and the driver that feeds them
-the same starts as the numpy solver (:func:`_solve_compiled`).  Does not own
+Owns the plain-Python kernels (:func:`_nb_eval_py`, :func:`_nb_leg_py`,
+:func:`_nb_lm_py`), their compilation on demand (:func:`_nb_kernel`), and
+the driver that feeds them the same starts as the numpy solver
+(:func:`_solve_compiled`).  Does not own
 the solver's constants (``sandbox.ik._lm_numpy``), the seed table
 (``sandbox.ik._lm_seeds``), or the public switch
 (:func:`sandbox.ik.numerical.load_compiled`).
@@ -24,19 +26,25 @@ import numpy as np
 from sandbox import accel
 from sandbox._jit import njit_cached
 from sandbox.dh import DHLink, DHRobot
+from sandbox.ik import _lm_numpy as lm
 from sandbox.ik._lm_kernels import AT_LIMIT_ATOL, _fk_jac, _log_error
-from sandbox.ik._lm_numpy import (
-    CLOSE_ITER_FACTOR,
-    E_CLOSE,
-    LAMBDA0,
-    LAMBDA_MIN,
-    LAMBDA_STUCK,
-    MAX_STEP,
-    PROGRESS_EVERY,
-    SHRINK_MIN,
-)
+from sandbox.ik._lm_numpy import _Settings
 from sandbox.ik._lm_seeds import _listed_starts, _prepare, _random_starts
 from sandbox.limits import LIMIT_ATOL
+
+# Numba compiles functions of plain arrays and scalars, positionally (no
+# dataclass, no keyword-only parameters): so the kernels below take the arm's
+# arrays one by one (``_Prepared.nb_args``, in that order) and their outputs
+# preallocated.  They stay long on purpose: split into the chain, the log
+# error, the Cholesky solve, the active-set step and the candidate (with the
+# arm as one tuple), the compiled iteration was 20-50% slower (per iteration
+# on 400 targets x 4 starts, process time, minimum of 15: Panda 1.55-1.64 us
+# -> 2.06-2.16 us, UR5 1.08-1.13 -> 1.61-1.67 us; with Numba's
+# ``inline="always"`` still 1.87-1.99 / 1.37-1.43 us), and the numpy twin,
+# which a reader studies, is split.  For the same reason the twist about x is
+# written out twice in _nb_eval_py: before the joint's rotation (MDH) and
+# after it (SDH).
+
 
 _nb_eval = None  # the compiled _nb_eval_py, set by _nb_kernel()
 _nb_leg = None  # the compiled _nb_leg_py, set by _nb_kernel()
@@ -295,7 +303,7 @@ def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, sign, a, ca, sa, twist, 
               max_iter, params, out_q, out_conv, out_iters, out_starts):  # fmt: skip
     """``_lm_numpy._solve_one`` over every target, compiled: each start runs
     one leg, and a second from the other limit of every joint held at one
-    (``_lm_kernels._jump_one``) if the first stalled there."""
+    (``_lm_one._jump_one``) if the first stalled there."""
     at_limit = params[8]
     m, _, n = seeds.shape
     ws = np.empty((5, max(n, 8), max(n, 8)))  # the legs' work arrays
@@ -350,8 +358,8 @@ def _build():
     # timing is honest (the argument types are those of every real call)
     robot = DHRobot([DHLink(a=1.0)], name="warm-up")
     Tt = robot.fkine(np.zeros((1, 1)))
-    _nb_run(kernel, _prepare(robot), Tt, np.zeros((1, 1, 1)), np.ones(1), 1e-10,
-            1e-10, 5)  # fmt: skip
+    warm = _Settings(tol_pos=1e-10, tol_rot=1e-10, max_iter=5, restarts=0)
+    _nb_run(kernel, _prepare(robot), Tt, np.zeros((1, 1, 1)), np.ones(1), warm)
     _NB_KERNEL = kernel
     return kernel, [kernel, _nb_eval, _nb_leg]
 
@@ -366,8 +374,11 @@ def _nb_kernel(load: bool = True):
     return accel.load("ik.lm", "numeric IK", _build)
 
 
-def _nb_run(kernel, prep, Tt, seeds, n_seeds, tol_pos, tol_rot, max_iter):
+def _nb_run(kernel, prep, Tt, seeds, n_seeds, settings):
+    """Run ``kernel`` from ``seeds`` (m, k, n), the first ``n_seeds`` (m,) of
+    each target: q (m, n), converged, iterations and starts used (m,)."""
     m, n = Tt.shape[0], prep.kin.n
+    tol_p2, tol_r2 = settings.tol2
     out_q = np.empty((m, n))
     out_conv = np.zeros(m, dtype=np.bool_)
     out_iters = np.zeros(m, dtype=np.int64)
@@ -375,7 +386,7 @@ def _nb_run(kernel, prep, Tt, seeds, n_seeds, tol_pos, tol_rot, max_iter):
     kernel(
         np.ascontiguousarray(Tt), np.ascontiguousarray(seeds),
         np.ascontiguousarray(n_seeds, dtype=np.int64), *prep.nb_args,
-        (0.5 * tol_pos) ** 2, (0.5 * tol_rot) ** 2, int(max_iter), _NB_PARAMS,
+        tol_p2, tol_r2, int(settings.max_iter), _NB_PARAMS,
         out_q, out_conv, out_iters, out_starts,
     )  # fmt: skip
     return out_q, out_conv, out_iters, out_starts
@@ -383,44 +394,53 @@ def _nb_run(kernel, prep, Tt, seeds, n_seeds, tol_pos, tol_rot, max_iter):
 
 #: Solver constants in the order the compiled kernel reads them.
 _NB_PARAMS = np.array(
-    [LAMBDA0, LAMBDA_MIN, LAMBDA_STUCK, MAX_STEP, E_CLOSE, SHRINK_MIN,
-     PROGRESS_EVERY, CLOSE_ITER_FACTOR, AT_LIMIT_ATOL, LIMIT_ATOL],
+    [lm.LAMBDA0, lm.LAMBDA_MIN, lm.LAMBDA_STUCK, lm.MAX_STEP, lm.E_CLOSE,
+     lm.SHRINK_MIN, lm.PROGRESS_EVERY, lm.CLOSE_ITER_FACTOR, AT_LIMIT_ATOL,
+     LIMIT_ATOL],
     dtype=np.float64,
 )  # fmt: skip
 _NB_PARAMS.setflags(write=False)
 
 
-def _solve_compiled(kernel, prep, Tt, q0, keys, tol_pos, tol_rot, max_iter, restarts):
+def _solve_compiled(kernel, prep, Tt, q0, keys, settings):
     """The compiled iteration over the same start list as the numpy solver.
 
-    First the listed starts (q0, the nearest table entries by margin), then,
-    for the targets still unsolved, the random ones (``_lm_seeds``).
+    ``settings`` is the ``_lm_numpy._Settings`` of the call (its ``parallel``
+    does not apply: the kernel runs each target's starts one after another).
+
+    First the listed starts (q0, the nearest table entries in their order),
+    then, for the targets still unsolved, the random ones (``_lm_seeds``).
     """
     kin = prep.kin
     m = Tt.shape[0]
-    n_starts = 1 + restarts
+    n_starts = 1 + settings.restarts
     near = _listed_starts(prep, Tt, q0, n_starts)
     listed = near.shape[1]
-    q, conv, iters, starts = _nb_run(
-        kernel, prep, Tt, near, np.full(m, listed), tol_pos, tol_rot, max_iter
-    )
-    left = np.flatnonzero(~conv)
+    out = _nb_run(kernel, prep, Tt, near, np.full(m, listed), settings)
+    left = np.flatnonzero(~out[1])
     n_random = n_starts - listed
     if len(left) and n_random > 0:
         k = np.tile(np.arange(listed, n_starts), len(left))
         seeds = _random_starts(kin, np.repeat(keys[left], n_random), k)
-        q2, c2, i2, s2 = _nb_run(
-            kernel, prep, Tt[left], seeds.reshape(len(left), n_random, kin.n),
-            np.full(len(left), n_random), tol_pos, tol_rot, max_iter,
-        )  # fmt: skip
-        # keep the better of the two passes for targets that failed both
-        T1, _ = _fk_jac(kin, q[left], want_jac=False)
-        T2, _ = _fk_jac(kin, q2, want_jac=False)
-        e1 = _log_error(T1, Tt[left])
-        e2 = _log_error(T2, Tt[left])
-        better = c2 | (np.einsum("ij,ij->i", e2, e2) < np.einsum("ij,ij->i", e1, e1))
-        q[left[better]] = q2[better]
-        conv[left] = c2
-        iters[left] += i2
-        starts[left] += s2
-    return q, conv, iters, starts
+        seeds = seeds.reshape(len(left), n_random, kin.n)
+        _next_pass(kernel, prep, Tt, left, seeds, settings, out)
+    return out
+
+
+def _next_pass(kernel, prep, Tt, left, seeds, settings, out):
+    """Run the targets ``left`` from ``seeds`` (r, k, n) and merge into ``out``
+    = (q, conv, iters, starts) in place, keeping each target's better q (for
+    a target that failed both passes, the one nearer to it)."""
+    q, conv, iters, starts = out
+    q2, c2, i2, s2 = _nb_run(
+        kernel, prep, Tt[left], seeds, np.full(len(left), seeds.shape[1]), settings
+    )
+    T1, _ = _fk_jac(prep.kin, q[left], want_jac=False)
+    T2, _ = _fk_jac(prep.kin, q2, want_jac=False)
+    e1 = _log_error(T1, Tt[left])
+    e2 = _log_error(T2, Tt[left])
+    better = c2 | (np.einsum("ij,ij->i", e2, e2) < np.einsum("ij,ij->i", e1, e1))
+    q[left[better]] = q2[better]
+    conv[left] = c2
+    iters[left] += i2
+    starts[left] += s2
