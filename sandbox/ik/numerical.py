@@ -307,8 +307,11 @@ def _solve_near(prep, T, q0, keys, settings, *, one):
 
 #: [m, rad] a failed answer this close to its target gets the bounded polish.
 POLISH_FROM = 1e-6
-#: Residual evaluations the polish may spend on one target.
-POLISH_MAX_NFEV = 200
+#: Residual evaluations the polish may spend on one target.  Near a singular
+#: solution Gauss-Newton gains digits only linearly (a UR wrist at q5 = 1e-6:
+#: about a factor 4 per step), so 200 left 1 in 30 such UR targets at 1e-9 m;
+#: 5000 solved all of them.  Only a near miss pays (at most ~0.2 s).
+POLISH_MAX_NFEV = 5000
 
 
 def _polish(robot, T, q, settings: _Settings):

@@ -73,6 +73,21 @@ def test_a_singular_target_is_polished_to_the_tolerance(numba, monkeypatch):
     assert not numeric(robot, robot.fkine(q), rng=0).success
 
 
+@pytest.mark.parametrize("numba", ["0", "1"])
+def test_a_nearly_singular_ur_wrist_is_solved(numba, monkeypatch):
+    """Found by the property above: UR10 with q5 = 1e-6 (wrist axes 4 and 6
+    almost aligned), where LM and a 200-evaluation polish stopped at 1.08e-9 m;
+    the solution is approached only linearly, and the polish needs more room."""
+    monkeypatch.setenv("SANDBOX_NUMBA", numba)
+    _solved("ur10", np.array([0.0, 0.0, 0.0, 4.0, 1e-6, 0.0]))
+    from sandbox.ik import numerical
+
+    monkeypatch.setattr(numerical, "POLISH_MAX_NFEV", 200)  # the old budget
+    robot = BUILTINS["ur10"]
+    q = np.array([0.0, 0.0, 0.0, 4.0, 1e-6, 0.0])
+    assert not numeric(robot, robot.fkine(q), rng=0).success
+
+
 @settings(max_examples=25)
 @given(data=st.data(), robot=dh_robot(min_joints=1, max_joints=8))
 def test_random_arms_hold_the_contract(data, robot):
