@@ -4,8 +4,8 @@ Package-private helper of :mod:`sandbox.matlab`.  Owns turning the tokens of
 ``sandbox.matlab._lex`` into a small syntax tree of :class:`Node`; does not
 own what the tree means (``sandbox.matlab._eval`` and ``sandbox.matlab``).
 Statements and blocks are parsed here, expressions in
-``sandbox.matlab._parse_expr``.  Nothing here runs code: there is no ``eval`` or ``exec``, only a whitelist of
-syntax.
+``sandbox.matlab._parse_expr``.  Nothing here runs code: there is no ``eval``
+or ``exec``, only a whitelist of syntax.
 
 The subset: ``%`` and ``%{ ... %}`` comments, ``...`` continuations, ``;`` and
 ``,`` separators, numbers, ``'char'`` and ``"string"`` literals, matrices
