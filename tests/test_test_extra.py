@@ -21,6 +21,7 @@ PYPROJECT = Path(__file__).resolve().parents[1] / "pyproject.toml"
 MODULE_OF = {
     "pytest-timeout": "pytest_timeout",
     "pytest-cov": "pytest_cov",
+    "pytest-xdist": "xdist",
     "roboticstoolbox-python": "roboticstoolbox",
 }
 

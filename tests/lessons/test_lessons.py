@@ -62,6 +62,7 @@ def _assert_lesson_ran_well(run: dict) -> None:
     assert (run["out"] / "transcript.txt").read_text().count("Step ") >= 3
 
 
+@pytest.mark.xdist_group("every_lesson_run")  # one worker runs the lessons once
 @pytest.mark.parametrize("info", LESSONS, ids=[i.slug for i in LESSONS])
 def test_lesson_runs_and_every_claim_holds(info, every_lesson_run) -> None:
     _assert_lesson_ran_well(every_lesson_run[info.module])

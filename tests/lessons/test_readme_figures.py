@@ -79,6 +79,7 @@ def test_readme_lesson_count_is_the_discovered_lessons():
     assert rows == [info.number for info in lessons], "README lesson table"
 
 
+@pytest.mark.xdist_group("every_lesson_run")  # the lesson tests' worker and run
 def test_readme_checks_and_images_are_the_lessons_summaries(every_lesson_run):
     lessons = discover()
     runs = [every_lesson_run[info.module]["summary"] for info in lessons]
