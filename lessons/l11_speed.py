@@ -32,6 +32,7 @@ import time
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import NullFormatter
 
 import sandbox
 from sandbox import accel, bench, dh, ik
@@ -128,6 +129,7 @@ def step_2_cost_against_batch_size(nr: Narrator) -> dict[str, list[float]]:
         ax.loglog(sizes, np.array(values) * 1e9, "o-", label=label)
     ax.set_xlabel("batch size N [configurations]")
     ax.set_ylabel("time per configuration [ns]")
+    ax.yaxis.set_minor_formatter(NullFormatter())  # measured span: decades only
     ax.set_title(f"FK cost per configuration ({robot.name}, this machine)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
@@ -304,6 +306,9 @@ def _throughput_figure(robot, rows) -> Figure:
         ax.text(t * 1e6, i, f"  {rate:.0%} ok", va="center")
     ax.set_xscale("log")
     ax.set_xlim(right=4 * max(r[1] for r in rows) * 1e6)  # room for the labels
+    # Decades only: the measured times set the span, and on a short one the
+    # minor labels (3e2, 4e2) touch.  The bars span over a decade.
+    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel("time per target [us] (log scale)")
     ax.set_title(f"IK on {robot.name}: time and success at {IK_TOL:g} m / rad")
     ax.invert_yaxis()
