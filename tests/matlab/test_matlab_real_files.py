@@ -17,13 +17,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+# roboticstoolbox-python (the oracle) is in the test extra: a missing one fails
+# the run (tests/test_test_extra.py names it), never skips these checks.
+import roboticstoolbox as rtb
+import spatialmath as sm
+
 from sandbox import dh
 from sandbox.errors import MatlabError
 from sandbox.matlab import MatlabImportWarning, load, read
 from tests.tolerances import FK_ATOL_M
-
-rtb = pytest.importorskip("roboticstoolbox")
-sm = pytest.importorskip("spatialmath")
 
 FIXTURES = Path(__file__).parent / "fixtures"
 PI = math.pi

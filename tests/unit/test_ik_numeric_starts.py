@@ -56,8 +56,7 @@ def _gap_arm() -> DHRobot:
 def test_a_target_past_the_limit_gap_is_solved(numba, monkeypatch):
     monkeypatch.setenv("SANDBOX_NUMBA", numba)
     if numba == "1":
-        pytest.importorskip("numba")
-        assert load_compiled()
+        assert load_compiled()  # numba is in the test extra
     robot = _gap_arm()
     T = robot.fkine(GAP_Q)
     for rng in [None, *range(20)]:
@@ -129,7 +128,6 @@ def test_start_keys_of_a_row_do_not_depend_on_the_other_rows():
 def test_compiled_batch_rows_equal_single_calls(monkeypatch):
     """numeric_batch's Notes: with the compiled kernel and no rng, row i is
     bit for bit the one-target call."""
-    pytest.importorskip("numba")
     monkeypatch.delenv("SANDBOX_NUMBA", raising=False)
     assert load_compiled()
     robot = _gap_arm()

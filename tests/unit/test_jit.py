@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+# Numba is the optional ``fast`` extra of the package but part of the test
+# extra: without it this file fails, as tests/test_test_extra.py says.
+import numba
 import pytest
 
 from sandbox import _jit
-
-numba = pytest.importorskip("numba")  # the optional ``fast`` extra
 
 
 def _defined_without_a_file(name: str):

@@ -24,7 +24,9 @@ from pathlib import Path
 
 import pytest
 
-pytest.importorskip("ruckig")  # the optional extra "jerk"
+# Ruckig is the optional "jerk" extra of the package but part of the test
+# extra: without it this file fails, as tests/test_test_extra.py says.
+import ruckig  # noqa: F401  (imported for the failure, not used)
 
 ROOT = Path(__file__).resolve().parents[2]
 #: Fields of ruckig.InputParameter that describe intermediate waypoints.
