@@ -1,4 +1,4 @@
-"""Run one lesson in quick mode in a fresh interpreter (shared by the lesson tests).
+"""Run lessons in quick mode in a fresh interpreter (shared by the lesson tests).
 
 A fresh interpreter with ``-W error``: a lesson that warns, imports
 ``matplotlib.pyplot`` or crashes is seen as it would be by a student.  The
@@ -14,67 +14,15 @@ import sys
 from pathlib import Path
 from typing import Any
 
+#: Runs lessons one after the other in this fresh interpreter. argv: a JSON
+#: list of [module, out folder], and the folder of ``_layout``.  Each
+#: lesson's writes to file descriptor 2 (C-level ones included) are its own.
 _RUNNER = """
-import json, sys, importlib
-sys.path.insert(0, sys.argv[3])
-import _layout
-with _layout.recording() as saves:
-    _layout.name_lesson_images(saves)
-    module = importlib.import_module(sys.argv[1])
-    code = module.main(["--out", sys.argv[2], "--quick", "--quiet", "--seed", "3"])
-layout = [[name or "(unnamed)", found] for name, found in saves if found]
-print(json.dumps({"code": code, "pyplot": "matplotlib.pyplot" in sys.modules,
-                  "layout": layout, "figures": len(saves)}))
-"""
-
-
-def run_quick(module: str, out: Path, timeout: float) -> dict[str, Any]:
-    """Run ``module``'s ``main`` into ``out``; return its result and records.
-
-    Returns a dict with ``proc`` (the CompletedProcess), ``code`` (what
-    ``main`` returned), ``pyplot`` (whether pyplot got imported),
-    ``summary`` (its summary.json), ``out``, ``noise`` (stderr lines;
-    PyBullet's build-time banner counts: the sandbox imports it silenced),
-    ``layout`` (``[image, problems]`` per figure with overlapping or clipped
-    text, see ``_layout``) and ``figures`` (how many were saved).
-    """
-    proc = subprocess.run(
-        [
-            sys.executable,
-            "-W",
-            "error",
-            "-c",
-            _RUNNER,
-            module,
-            str(out),
-            str(Path(__file__).parent),
-        ],  # fmt: skip
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        cwd=out.parent,
-    )
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    result = json.loads(proc.stdout.strip().splitlines()[-1])
-    return {
-        "proc": proc,
-        "code": result["code"],
-        "pyplot": result["pyplot"],
-        "layout": result["layout"],
-        "figures": result["figures"],
-        "summary": json.loads((out / "summary.json").read_text()),
-        "out": out,
-        "noise": proc.stderr.splitlines(),
-    }
-
-
-_RUNNER_ALL = """
 import json, os, sys, importlib, tempfile, traceback
-sys.path.insert(0, sys.argv[3])
+sys.path.insert(0, sys.argv[2])
 import _layout
 results = {}
-for module_name in sys.argv[1].split(","):
-    out = os.path.join(sys.argv[2], module_name.rsplit(".", 1)[-1])
+for module_name, out in json.loads(sys.argv[1]):
     err = tempfile.TemporaryFile()
     sys.stderr.flush()
     saved = os.dup(2)
@@ -94,36 +42,39 @@ for module_name in sys.argv[1].split(","):
         os.close(saved)
     err.seek(0)
     results[module_name] = {
-        "code": code, "crash": crash, "out": out,
+        "code": code, "crash": crash,
         "pyplot": "matplotlib.pyplot" in sys.modules,
         "layout": [[name or "(unnamed)", found] for name, found in saves if found],
         "figures": len(saves), "noise": err.read().decode(errors="replace"),
     }
+    err.close()
 print(json.dumps(results))
 """
 
 
-def run_quick_all(modules: list[str], out_root: Path, timeout: float) -> dict[str, Any]:
-    """Run every module's ``main`` in ONE fresh interpreter, as ``sandbox lesson
-    all`` does; return ``{module: run}`` with the keys of :func:`run_quick`.
+def _run(jobs: list[tuple[str, Path]], timeout: float) -> dict[str, dict[str, Any]]:
+    """Run each ``(module, out)`` in order in ONE fresh interpreter.
 
-    One interpreter pays the imports once (the default run checks every
-    lesson's claims this way); ``noise`` is what each lesson wrote to file
-    descriptor 2 (C-level writes included), ``pyplot`` whether
-    ``matplotlib.pyplot`` was imported by then.
+    Returns ``{module: run}``; a run is a dict with ``proc`` (the
+    CompletedProcess), ``code`` (what ``main`` returned), ``pyplot`` (whether
+    pyplot had been imported by then), ``summary`` (its summary.json),
+    ``out``, ``noise`` (stderr lines: the lesson's own and the interpreter's;
+    PyBullet's build-time banner counts, the sandbox imports it silenced),
+    ``layout`` (``[image, problems]`` per figure with overlapping or clipped
+    text, see ``_layout``) and ``figures`` (how many were saved).
     """
-    out_root.mkdir(parents=True, exist_ok=True)
+    argv = [json.dumps([[module, str(out)] for module, out in jobs])]
+    here = str(Path(__file__).parent)
     proc = subprocess.run(
-        [sys.executable, "-W", "error", "-c", _RUNNER_ALL, ",".join(modules),
-         str(out_root), str(Path(__file__).parent)],
-        capture_output=True, text=True, timeout=timeout, cwd=out_root,
+        [sys.executable, "-W", "error", "-c", _RUNNER, *argv, here],
+        capture_output=True, text=True, timeout=timeout, cwd=jobs[0][1].parent,
     )  # fmt: skip
     assert proc.returncode == 0, proc.stdout + proc.stderr
     results = json.loads(proc.stdout.strip().splitlines()[-1])
     runs = {}
-    for module, r in results.items():
+    for module, out in jobs:
+        r = results[module]
         assert r["crash"] is None, f"{module} raised:\n{r['crash']}"
-        out = Path(r["out"])
         runs[module] = {
             "proc": proc,
             "code": r["code"],
@@ -132,9 +83,26 @@ def run_quick_all(modules: list[str], out_root: Path, timeout: float) -> dict[st
             "figures": r["figures"],
             "summary": json.loads((out / "summary.json").read_text()),
             "out": out,
-            "noise": r["noise"].splitlines(),
+            "noise": r["noise"].splitlines() + proc.stderr.splitlines(),
         }
     return runs
+
+
+def run_quick(module: str, out: Path, timeout: float) -> dict[str, Any]:
+    """Run ``module``'s ``main`` alone into ``out``; return its run (see ``_run``)."""
+    return _run([(module, out)], timeout)[module]
+
+
+def run_quick_all(modules: list[str], out_root: Path, timeout: float) -> dict[str, Any]:
+    """Run every module's ``main`` in one fresh interpreter, as ``sandbox lesson
+    all`` does, each into ``out_root/<its last name part>``: ``{module: run}``.
+
+    One interpreter pays the imports once (the default run checks every
+    lesson's claims this way).
+    """
+    out_root.mkdir(parents=True, exist_ok=True)
+    jobs = [(m, out_root / m.rsplit(".", 1)[-1]) for m in modules]
+    return _run(jobs, timeout)
 
 
 def claims(run: dict[str, Any]) -> dict[str, bool]:

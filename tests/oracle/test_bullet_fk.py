@@ -101,8 +101,13 @@ def test_float32_reading_of_a_known_offset() -> None:
 
 @given(robot=dh_robot(), data=st.data())
 def test_random_arms_exact_fields(robot: DHRobot, data: st.DataObject) -> None:
+    _assert_exact_fields_agree(robot, data, draws=3)
+
+
+def _assert_exact_fields_agree(robot: DHRobot, data: st.DataObject, draws: int) -> None:
+    """PyBullet's exact (COM) link fields equal our frames at ``draws`` drawn q."""
     with BulletArm(robot) as arm:
-        for _ in range(3):
+        for _ in range(draws):
             q = data.draw(q_within(robot))
             assert_poses(
                 _theirs(arm, q, True),
@@ -187,13 +192,4 @@ def test_iiwa_offsets_exact_reading() -> None:
 def test_flipped_joints_exact_fields(robot: DHRobot, data: st.DataObject) -> None:
     """A flipped joint is written with axis ``0 0 -1``: PyBullet moving it by
     q about -z is our joint value -q + offset (exact COM fields)."""
-    with BulletArm(robot) as arm:
-        for _ in range(2):
-            q = data.draw(q_within(robot))
-            assert_poses(
-                _theirs(arm, q, True),
-                _ours(robot, q),
-                FK_ATOL_M,
-                ROT_ATOL_RAD,
-                f"{robot} q={q}",
-            )
+    _assert_exact_fields_agree(robot, data, draws=2)

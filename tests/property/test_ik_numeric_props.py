@@ -79,12 +79,12 @@ def test_a_nearly_singular_ur_wrist_is_solved(numba, monkeypatch):
     almost aligned), where LM and a 200-evaluation polish stopped at 1.08e-9 m;
     the solution is approached only linearly, and the polish needs more room."""
     monkeypatch.setenv("SANDBOX_NUMBA", numba)
-    _solved("ur10", np.array([0.0, 0.0, 0.0, 4.0, 1e-6, 0.0]))
+    q = np.array([0.0, 0.0, 0.0, 4.0, 1e-6, 0.0])
+    _solved("ur10", q)
     from sandbox.ik import numerical
 
     monkeypatch.setattr(numerical, "POLISH_MAX_NFEV", 200)  # the old budget
     robot = BUILTINS["ur10"]
-    q = np.array([0.0, 0.0, 0.0, 4.0, 1e-6, 0.0])
     assert not numeric(robot, robot.fkine(q), rng=0).success
 
 
