@@ -310,7 +310,8 @@ POLISH_FROM = 1e-6
 #: Residual evaluations the polish may spend on one target.  Near a singular
 #: solution Gauss-Newton gains digits only linearly (a UR wrist at q5 = 1e-6:
 #: about a factor 4 per step), so 200 left 1 in 30 such UR targets at 1e-9 m;
-#: 5000 solved all of them.  Only a near miss pays (at most ~0.2 s).
+#: 5000 solved all of them.  Only a near miss pays: 30 such UR5 targets took
+#: 2.7 s in all against 0.23 s with 200 (CPU time, compiled path).
 POLISH_MAX_NFEV = 5000
 
 
