@@ -301,9 +301,10 @@ def _nb_leg_py(q, Tt, theta, d, prismatic, sign, a, ca, sa, twist, zoff, base,
 def _nb_lm_py(Tts, seeds, n_seeds, theta, d, prismatic, sign, a, ca, sa, twist, zoff,
               base, tool, standard, lo, hi, mid, bounded, tol_p2, tol_r2,
               max_iter, params, out_q, out_conv, out_iters, out_starts):  # fmt: skip
-    """``_lm_numpy._solve_one`` over every target, compiled: each start runs
-    one leg, and a second from the other limit of every joint held at one
-    (``_lm_one._jump_one``) if the first stalled there."""
+    """Every target's starts one after another, compiled: the one-target
+    schedule of ``_lm_schedule._solve_one`` without its probe.  Each start
+    runs one leg, and a second from the other limit of every joint held at
+    one (``_lm_one._jump_one``) if the first stalled there."""
     at_limit = params[8]
     m, _, n = seeds.shape
     ws = np.empty((5, max(n, 8), max(n, 8)))  # the legs' work arrays

@@ -1,9 +1,10 @@
 """The Levenberg-Marquardt iteration of numeric IK, on numpy (the reference).
 
 Owns the solver's tuning constants, the call's settings (:class:`_Settings`)
-and the iteration for one target at a time, with scalar bookkeeping (:func:`_solve_one`,
-:func:`_lm_leg`); the same iteration over the (target, start) rows of a
-batch is in ``sandbox.ik._lm_numpy_batch``.  Each iteration solves the
+and the iteration of one start of one target, with scalar bookkeeping
+(:func:`_lm_leg`); the same iteration over the (target, start) rows of a
+batch is in ``sandbox.ik._lm_numpy_batch``, and the order in which a
+target's starts run in ``sandbox.ik._lm_schedule``.  Each iteration solves the
 normal equations ``(J^T J + lambda I) dq = J^T e``, accepts the step only if
 it lowers ``E = |e|^2 / 2``, and adapts ``lambda`` with the gain ratio
 (Madsen, Nielsen & Tingleff, *Methods for Non-Linear Least Squares
@@ -19,22 +20,18 @@ constants here), or input checks and results (``sandbox.ik.numerical``).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.typing as npt
 
 from sandbox.ik._lm_one import (
     _error_one,
     _jac_cols,
-    _jump_one,
     _limit_step_one,
     _pose_one,
     _project_one,
     _spd_solve_one,
 )
-from sandbox.ik._lm_seeds import _listed_starts, _Prepared, _random_start_one
 
 #: Starting damping [m^2, i.e. units of J^T J] of every start.
 LAMBDA0 = 1e-3
@@ -88,57 +85,12 @@ class _Settings:
         return (0.5 * self.tol_pos) ** 2, (0.5 * self.tol_rot) ** 2
 
 
-# -- one target: the same method on Python floats ------------------------------
-def _solve_one(
-    prep: _Prepared,
-    Tt: npt.NDArray[np.float64],
-    q0: npt.NDArray[np.float64] | None,
-    key: np.uint64,
-    settings: _Settings,
-    *,
-    first_start: int = 0,
-    resume: npt.NDArray[np.float64] | None = None,
-) -> tuple[npt.NDArray[np.float64], bool, int, int]:
-    """One target, starts one after another; returns q, converged, iterations, starts.
-
-    The same Levenberg-Marquardt iteration as ``_lm_numpy_batch._solve``,
-    over the same start list from ``first_start`` on (``resume`` first, if
-    given: an earlier phase's best point, continued).  A start that stalls
-    with a joint held at a limit is continued once from the other limit
-    (``_jump_one``).  The starts count includes ``resume``.
-    """
-    kin = prep.kin
-    n_starts = 1 + settings.restarts
-    listed = _listed_starts(prep, Tt[None], None if q0 is None else q0[None], n_starts)
-    target = Tt[:3].ravel().tolist()
-    tol2, max_iter = settings.tol2, settings.max_iter
-    best_q = (listed[0, 0] if resume is None else resume).tolist()
-    best_E = math.inf
-    total = 0
-    extra = 0 if resume is None else 1
-    for start in range(first_start - extra, n_starts):
-        if resume is not None and start < first_start:
-            q = resume.tolist()
-        elif start < listed.shape[1]:
-            q = listed[0, start].tolist()
-        else:
-            q = _random_start_one(kin, int(key), start)
-        for leg in range(2):
-            q, E, conv, it = _lm_leg(kin, target, q, tol2, max_iter)
-            total += it
-            if conv:
-                return np.array(q), True, total, start + 1 - first_start + extra
-            if E < best_E:
-                best_q, best_E = q, E
-            jumped = _jump_one(kin, q) if leg == 0 and kin.any_bounded else None
-            if jumped is None:
-                break
-            q = jumped
-    return np.array(best_q), False, total, max(0, n_starts - first_start) + extra
-
-
-def _lm_leg(kin, target, q, tol2, max_iter):
+# -- one start of one target, on Python floats ----------------------------------
+def _lm_leg(kin, target, q, tol2, max_iter, lam=LAMBDA0):
     """LM from q until converged or spent; returns q, E, converged, iterations.
+
+    ``lam`` is the starting damping (a start continued from the probe,
+    ``sandbox.ik._lm_schedule``, keeps the damping it had reached).
 
     For one target numpy's cost per call, not the arithmetic, dominates, so
     q, e and the step are Python lists, and numpy does only the normal
@@ -153,7 +105,7 @@ def _lm_leg(kin, target, q, tol2, max_iter):
     Jcols = _jac_cols(kin, frames, tool)
     p2, r2 = _sq3(e, 0), _sq3(e, 3)
     E = 0.5 * (p2 + r2)
-    lam, nu, E_check = LAMBDA0, 2.0, E
+    nu, E_check = 2.0, E
     it = 0
     while True:
         if p2 <= tol2[0] and r2 <= tol2[1]:

@@ -2,15 +2,12 @@
 
 Owns the iteration over (target, start) rows (:func:`_solve`: every array
 with the row axis last, one numpy call per step serving every row) and the
-phased batch schedule (:func:`_solve_phased`): cheap first starts for all
-targets, the rest side by side, the last few targets in the one-target
-solver.  The method, its constants and the one-target solver are in
-``sandbox.ik._lm_numpy``; the column kernels in ``sandbox.ik._lm_columns``.
+few-step probe of one target's starts (:func:`_probe`).  The schedules that
+call them are in ``sandbox.ik._lm_schedule``; the method and its constants
+in ``sandbox.ik._lm_numpy``; the column kernels in ``sandbox.ik._lm_columns``.
 """
 
 from __future__ import annotations
-
-from dataclasses import replace
 
 import numpy as np
 import numpy.typing as npt
@@ -33,22 +30,8 @@ from sandbox.ik._lm_numpy import (
     PROGRESS_EVERY,
     SHRINK_MIN,
     _Settings,
-    _solve_one,
 )
 from sandbox.ik._lm_seeds import _listed_starts, _Prepared, _random_starts
-
-#: Starts every target gets in the first, cheap phase of the batch solver.
-FIRST_PHASE_STARTS = 2
-#: Iterations per start in that first phase: a start from a good seed
-#: converges in about 8; the rest go to the second phase.
-FIRST_PHASE_ITER = 15
-#: Rows the second phase aims at: enough to amortize numpy's per-call cost,
-#: few enough that parallel starts are not wasted work.
-TAIL_BATCH_ROWS = 1024
-#: Below this many running rows, a batch phase hands its targets on.
-TAIL_ROWS = 8
-#: Starts run side by side for the few targets left after the first phase.
-TAIL_PARALLEL = 8
 
 
 class _Rows:
@@ -286,43 +269,35 @@ def _retire(kin, rows, best, spent, finished, *, n_starts, p, start_q, stop_belo
     return True
 
 
-def _solve_phased(prep, Tt, q0, keys, settings):
-    """Cheap first starts for all targets, then many starts side by side.
+def _probe(
+    prep: _Prepared,
+    Tt: npt.NDArray[np.float64],
+    starts: npt.NDArray[np.float64],
+    settings: _Settings,
+    iters: int,
+) -> tuple[
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.bool_],
+    int,
+]:
+    """``iters`` iterations from each of ``starts`` (r, n), side by side.
 
-    Most targets are solved by one of their first starts.  The rest would run
-    their restarts one after another in a nearly empty batch, where each
-    iteration costs as much as in a full one; so the second phase runs
-    :data:`TAIL_PARALLEL` starts at a time per target, and the last
-    :data:`TAIL_ROWS` or so targets finish in the one-target solver.  Each
-    phase goes on down the same start list, first continuing from where the
-    previous phase left the target.
+    The rows of one target ``Tt`` (4, 4), run by the batch iteration for a
+    few steps only: one numpy call per step serves every row.  Returns each
+    row's q (r, n), E (r,) and damping (r,) after them, which rows converged
+    (r,), and the iterations spent over all rows.  The one-target schedule
+    (``sandbox.ik._lm_schedule``) continues the rows best first.
     """
-    first = min(settings.restarts, FIRST_PHASE_STARTS - 1)
-    cheap = replace(
-        settings, max_iter=min(settings.max_iter, FIRST_PHASE_ITER), restarts=first
-    )
-    q, E, done, iters, used = _solve(prep, Tt, q0, keys, cheap, stop_below=TAIL_ROWS)
-    left = np.flatnonzero(~done)
-    if len(left) > TAIL_ROWS and settings.restarts > first:
-        # side by side only as far as the batch stays about TAIL_BATCH_ROWS wide
-        p2 = int(np.clip(TAIL_BATCH_ROWS // len(left), 1, TAIL_PARALLEL))
-        wide = replace(settings, parallel=max(p2, settings.parallel))
-        q2, E2, d2, i2, u2 = _solve(
-            prep, Tt[left], None if q0 is None else q0[left], keys[left], wide,
-            first_start=first, stop_below=TAIL_ROWS, resume=q[left],
-        )  # fmt: skip
-        better = d2 | (E2 < E[left])
-        q[left[better]] = q2[better]
-        done[left] = d2
-        iters[left] += i2
-        used[left] = np.maximum(used[left], u2)
-        left = left[~d2]
-    for i in left:
-        qi, ok, it, starts = _solve_one(
-            prep, Tt[i], None if q0 is None else q0[i], keys[i], settings,
-            first_start=int(used[i]), resume=q[i],
-        )  # fmt: skip
-        q[i], done[i] = qi, ok
-        iters[i] += it
-        used[i] += starts
-    return q, done, iters, used
+    kin = prep.kin
+    r = len(starts)
+    Ft = np.repeat(np.ascontiguousarray(Tt[:3, :].T)[:, :, None], r, axis=2)
+    rows = _Rows(kin, np.zeros(r, dtype=np.int64), np.arange(r), starts.T.copy(), Ft)
+    tol_p2, tol_r2 = settings.tol2
+    conv = _accept(kin, rows, rows.q.copy(), tol_p2, tol_r2)
+    for _ in range(iters):
+        if conv.any():
+            break
+        conv = _accept(kin, rows, _step(kin, rows), tol_p2, tol_r2)
+    return rows.q.T, rows.E, rows.lam, conv, int(rows.it.sum())

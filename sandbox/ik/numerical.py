@@ -48,6 +48,20 @@ target, so the same call gives the same answer (docs/conventions.md,
 several starts side by side, and the very last ones finish in the
 one-target solver.
 
+Hard targets: probe, then continue the best.  A target that its first
+start does not solve (29% on random general arms, 9% on the built-ins) is
+often one where every solution has a joint near a limit; it needed 7 to 40
+starts of some 17 iterations each, which made the numpy path's 99th
+percentile ten times its median.  Whether a start will succeed shows
+early, so the numpy one-target solver runs the next 16 starts of the list
+side by side for 4 iterations (one numpy call per step for all of them)
+and then continues them one at a time, lowest error first
+(``sandbox.ik._lm_schedule``).  On the 6 x 200 general arms of ``sandbox
+bench`` this took the 99th percentile from 17-21 ms to about 10 ms, the
+median unchanged (1.5-1.8 ms) and success unchanged.  The compiled kernel
+runs every start one after another: at about 2 us an iteration, a probe
+would only cost it.
+
 Speed (measured here, 2 shared cores under a load average of 2 to 5, so
 numbers vary by about 2x; reproduce with ``sandbox.compare.ik_methods(robot,
 1000)`` or ``numeric_batch`` on ``robot.fkine(random_q(robot, size=N))``):
@@ -72,7 +86,8 @@ for batches), and are tested against :func:`sandbox.dh.fkine` and
 
 Layout: this module is the public face (input checks, the reach test,
 results and reasons).  The iteration lives in ``sandbox.ik._lm_numpy`` (one
-target) and ``sandbox.ik._lm_numpy_batch`` (rows of a batch), its kernels
+start) and ``sandbox.ik._lm_numpy_batch`` (rows of a batch), the order of a
+target's starts in ``sandbox.ik._lm_schedule``, its kernels
 in ``sandbox.ik._lm_kernels``, ``_lm_columns`` and ``_lm_one``, the per-arm
 seed table in ``sandbox.ik._lm_seeds``, the compiled copy in
 ``sandbox.ik._lm_numba``, and the naive methods in ``sandbox.ik._naive``.
@@ -90,8 +105,8 @@ from sandbox.dh import DHRobot, check_q, check_robot
 from sandbox.errors import SandboxError
 from sandbox.ik._lm_kernels import AT_LIMIT_ATOL
 from sandbox.ik._lm_numba import _nb_kernel, _solve_compiled
-from sandbox.ik._lm_numpy import _Settings, _solve_one
-from sandbox.ik._lm_numpy_batch import _solve_phased
+from sandbox.ik._lm_numpy import _Settings
+from sandbox.ik._lm_schedule import _solve_one, _solve_phased
 from sandbox.ik._lm_seeds import _prepare, _Prepared, _start_keys
 from sandbox.ik._naive import NewtonHistory, pinv_newton_steps, position_only_slsqp
 from sandbox.ik.result import IKResult

@@ -15,8 +15,13 @@ import pytest
 import sandbox
 from sandbox.dh import DHLink, DHRobot, random_q
 from sandbox.ik import _lm_kernels as kern
+from sandbox.ik import _lm_numpy as lm
+from sandbox.ik import _lm_numpy_batch as batch
 from sandbox.ik import _lm_one as kone
+from sandbox.ik import _lm_schedule as sched
 from sandbox.ik import _lm_seeds as seeds
+from sandbox.ik import judge
+from sandbox.ik._lm_numpy import _Settings
 from sandbox.ik.numerical import load_compiled, numeric, numeric_batch
 
 #: A 6-joint arm with limits +-3.1 rad and the target that found the gap:
@@ -137,3 +142,95 @@ def test_compiled_batch_rows_equal_single_calls(monkeypatch):
         one = numeric(robot, T[i])
         np.testing.assert_array_equal(one.q, batch[i].q)
         assert (one.success, one.iterations) == (batch[i].success, batch[i].iterations)
+
+
+# -- the numpy one-target schedule: probe, then best first (sandbox.ik._lm_schedule)
+def _missed_by_first_start(robot, count=40):
+    """Targets on ``robot`` that the first start of the list does not solve."""
+    prep = seeds._prepare(robot)
+    settings = _Settings(1e-10, 1e-10, 30, 40)
+    out = []
+    for T in robot.fkine(random_q(robot, rng=11, size=count)):
+        first = seeds._listed_starts(prep, T[None], None, 41)[0, 0]
+        if not sched._OneTarget(prep, T, settings, first).run(first.tolist()):
+            out.append(T)
+    return prep, settings, out
+
+
+def test_the_probe_takes_the_steps_of_the_one_start_iteration():
+    """Side by side (columns) or alone (floats), a start takes the same steps:
+    after 4 iterations q and E agree to rounding."""
+    robot = _gap_arm()
+    prep = seeds._prepare(robot)
+    settings = _Settings(1e-10, 1e-10, 30, 40)
+    T = robot.fkine(GAP_Q)
+    starts = seeds._listed_starts(prep, T[None], None, 8)[0]
+    Q, E, lam, conv, spent = batch._probe(prep, T, starts, settings, 4)
+    assert spent == 4 * len(starts) and not conv.any()
+    target = T[:3].ravel().tolist()
+    for row, start in enumerate(starts):
+        q, e, _, it = lm._lm_leg(prep.kin, target, start.tolist(), settings.tol2, 4)
+        assert it == 4
+        np.testing.assert_allclose(Q[row], q, rtol=0, atol=1e-10)
+        np.testing.assert_allclose(E[row], e, rtol=1e-8)
+
+
+def test_a_target_the_first_start_misses_is_probed_then_continued_best_first(
+    monkeypatch,
+):
+    robot = _gap_arm()
+    prep, settings, missed = _missed_by_first_start(robot)
+    assert len(missed) >= 3  # the arm has hard targets (about 3 in 10)
+    probed, continued = [], []
+    real_probe, real_run = sched._probe, sched._OneTarget.run
+
+    def probe(*args):
+        out = real_probe(*args)
+        probed.append(out)
+        return out
+
+    def run(self, q, **leg):
+        continued.append((q, leg))
+        return real_run(self, q, **leg)
+
+    monkeypatch.setattr(sched, "_probe", probe)
+    monkeypatch.setattr(sched._OneTarget, "run", run)
+    checked = ordered = 0
+    for T in missed:
+        probed.clear()
+        continued.clear()
+        key = seeds._start_keys(T[None], None, None)[0]
+        q, ok, iters, used = sched._solve_one(prep, T, None, key, settings)
+        assert ok and judge(robot, T, q).ok  # judged by the public FK
+        ((Q, E, lam, conv, spent),) = probed  # one probe, of the next 16 starts
+        assert len(Q) == sched.PROBE_STARTS and iters >= spent
+        if conv.any():
+            continue
+        # after the first start, the probed rows in order of their error,
+        # each keeping the damping the probe left it with
+        order = np.argsort(E, kind="stable")
+        after = continued[1 : 1 + len(order)]
+        for (q_run, leg), row in zip(after, order, strict=False):
+            assert q_run == Q[row].tolist()
+            assert leg == {"lam": float(lam[row])}
+        checked += len(after) >= 1
+        ordered += len(after) >= 2
+    # seen on many targets, and past the first row (mostly the best row solves)
+    assert checked >= 10 and ordered >= 1, (checked, ordered)
+
+
+def test_the_schedule_runs_every_start_of_the_list_once():
+    """However the starts are ordered, a target that nothing solves tries
+    1 + restarts of them (the reason's count): a planar arm asked for a pose
+    within its reach but tilted out of its plane."""
+    planar = DHRobot(
+        [DHLink(a=0.5, qlim=(-3.1, 3.1)), DHLink(a=0.4, qlim=(-3.1, 3.1))],
+        name="planar",
+    )
+    T = np.eye(4)
+    T[:3, :3] = [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]  # Rx(90 deg)
+    T[:3, 3] = [0.6, 0.2, 0.0]
+    for restarts in (0, 1, 2, 5, 17, 40):
+        res = numeric(planar, T, restarts=restarts)
+        assert not res.success
+        assert f"after {restarts + 1} starts" in res.reason, res.reason
