@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from sandbox import dh
-from sandbox.bench._timing import BenchCase
+from sandbox import accel, dh
+from sandbox.bench._timing import BenchCase, _numba_switched
 
 #: Limits of the symmetric arms [rad]: just under a turn, so a joint has a
 #: gap it cannot cross (the hard case for a solver that clips).
@@ -88,21 +88,20 @@ def _per_target(solve: Any, sets: list) -> dict[str, float]:
             q = solve(robot, t)
             times.append(time.process_time() - start)
             ok.append(bool(judge(robot, t, q).ok))
+    median, p99 = float(np.median(times)), float(np.percentile(times, 99))
     return {
         "success": float(np.mean(ok)),
-        "median_s": float(np.median(times)),
-        "p99_s": float(np.percentile(times, 99)),
+        "median_s": median,
+        "p99_s": p99,
+        "p99/median": round(p99 / median, 1),
     }
 
 
 def _notes(measure: Any) -> dict[str, Any]:
     """The case's notes from one measurement, made when first asked for."""
     once = functools.cache(measure)
-    return {
-        "success": lambda: once()["success"],
-        "median_s": lambda: once()["median_s"],
-        "p99_s": lambda: once()["p99_s"],
-    }
+    keys = ("success", "median_s", "p99_s", "p99/median")
+    return {key: functools.partial(lambda k: once()[k], key) for key in keys}
 
 
 def _rtb_solver() -> Any:
@@ -147,7 +146,9 @@ def general_arm_cases(arms: int = 6, targets: int = 200) -> list[Any]:
     """Numeric IK on :func:`general_arms`: ours (single, batch) and rtb ik_LM.
 
     Each case's time is per target over all arms; its notes give the success
-    rate and the median and 99th percentile of one timed pass.
+    rate and the median and 99th percentile of one timed pass (CPU time),
+    and their ratio.  With the compiled kernel in use, the numpy path's
+    one-target solver is timed too, next to it.
     """
     from sandbox import ik
 
@@ -164,9 +165,22 @@ def general_arm_cases(arms: int = 6, targets: int = 200) -> list[Any]:
         ]
         return float(np.mean(np.concatenate(ok)))
 
+    def ours_numpy(robot: dh.DHRobot, t: Any) -> Any:
+        with _numba_switched(False):
+            return ik.numeric(robot, t).q
+
     label = f"{arms} arms x {targets}"
-    cases = [
-        _one_at_a_time(f"numeric LM (single), {label}", ours, sets, reference=True),
+    compiled = accel.available()
+    single = _one_at_a_time(f"numeric LM (single), {label}", ours, sets, reference=True)
+    single.extra["path"] = "Numba" if compiled else "numpy"
+    cases = [single]
+    if compiled:  # the numpy path too: users without Numba get it
+        numpy_single = _one_at_a_time(
+            f"numeric LM (single, numpy path), {label}", ours_numpy, sets
+        )
+        numpy_single.extra["path"] = "numpy"
+        cases.append(numpy_single)
+    cases += [
         BenchCase(
             "ik general arms",
             f"numeric LM (batch per arm), {label}",

@@ -20,7 +20,7 @@ import numpy.typing as npt
 from scipy.linalg.lapack import dposv as _dposv
 
 from sandbox.dh import as_matrix, frames_single, tool_single
-from sandbox.ik._lm_kernels import AT_LIMIT_ATOL, _Kin, _log_error
+from sandbox.ik._lm_kernels import AT_LIMIT_ATOL, _Kin
 from sandbox.limits import shift_row_into_range
 
 # -- one configuration: the same kernels in Python floats ----------------------
@@ -71,25 +71,37 @@ def _error_one(tool: list[float], target: list[float]) -> list[float]:
     """:func:`_log_error` for one pose pair given as 12-float rows, a list of 6."""
     (x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2) = tool
     (a0, b0, c0, t0, a1, b1, c1, t1, a2, b2, c2, t2) = target
-    # R_t R^T: only the trace and the skew part are needed
+    # R_t R^T: only the trace and the skew part are needed (near 0)
     r00 = a0 * x0 + b0 * y0 + c0 * z0
     r11 = a1 * x1 + b1 * y1 + c1 * z1
     r22 = a2 * x2 + b2 * y2 + c2 * z2
-    c = 0.5 * (r00 + r11 + r22 - 1.0)
-    if c < 0.0:  # beyond pi/2: the careful way (rare, numpy)
-        T = np.array(tool + [0.0, 0.0, 0.0, 1.0]).reshape(1, 4, 4)
-        Tt = np.array(target + [0.0, 0.0, 0.0, 1.0]).reshape(1, 4, 4)
-        return _log_error(T, Tt)[0].tolist()
     r21 = a2 * x1 + b2 * y1 + c2 * z1
     r12 = a1 * x2 + b1 * y2 + c1 * z2
     r02 = a0 * x2 + b0 * y2 + c0 * z2
     r20 = a2 * x0 + b2 * y0 + c2 * z0
     r10 = a1 * x0 + b1 * y0 + c1 * z0
     r01 = a0 * x1 + b0 * y1 + c0 * z1
+    c = 0.5 * (r00 + r11 + r22 - 1.0)
     vx, vy, vz = 0.5 * (r21 - r12), 0.5 * (r02 - r20), 0.5 * (r10 - r01)
     s = math.sqrt(vx * vx + vy * vy + vz * vz)
-    f = math.atan2(s, c) / s if s > 0.0 else 1.0
-    return [t0 - p0, t1 - p1, t2 - p2, f * vx, f * vy, f * vz]
+    angle = math.atan2(s, c)
+    dp = [t0 - p0, t1 - p1, t2 - p2]
+    if c >= 0.0:
+        f = angle / s if s > 0.0 else 1.0
+        return dp + [f * vx, f * vy, f * vz]
+    # beyond pi/2, _far_rotation on floats: the axis from the largest column
+    # of (R + R^T)/2 - c I = (1 - c) a a^T, its sign from v = sin(angle) a.
+    # (Random starts meet this often; numpy here cost 130 us a call.)
+    cols = (
+        (r00 - c, 0.5 * (r10 + r01), 0.5 * (r20 + r02)),
+        (0.5 * (r01 + r10), r11 - c, 0.5 * (r21 + r12)),
+        (0.5 * (r02 + r20), 0.5 * (r12 + r21), r22 - c),
+    )
+    diag = (cols[0][0], cols[1][1], cols[2][2])
+    ux, uy, uz = cols[diag.index(max(diag))]
+    norm = math.sqrt(ux * ux + uy * uy + uz * uz)
+    f = (angle if ux * vx + uy * vy + uz * vz >= 0.0 else -angle) / norm
+    return dp + [f * ux, f * uy, f * uz]
 
 
 def _project_one(kin: _Kin, q: list[float]) -> list[float]:

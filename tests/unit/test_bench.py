@@ -181,3 +181,41 @@ def test_closed_form_batch_cases_time_the_path_they_name(monkeypatch):
         compiled = case.extra["path"] != "numpy"
         assert used == ([case.units] if compiled else [])
         assert case.extra.get("threads") == (1 if compiled else None)
+
+
+def test_general_arm_cases_time_both_paths_and_report_the_tail(monkeypatch):
+    """The "ik general arms" group: our single solver (the compiled path when
+    Numba is in use, and then the numpy path too), the batch, and rtb's
+    ik_LM; every target reachable (FK of in-limit joints), success by the
+    judge, and median, p99 and their ratio per target."""
+    from sandbox import accel
+    from sandbox.bench import _general
+    from sandbox.ik import numerical
+
+    for robot, T in _general.general_arms(2, 6):
+        q = dh.random_q(robot, rng=0, size=6)
+        assert np.all((q >= robot.qlim[:, 0]) & (q <= robot.qlim[:, 1]))
+        assert robot.n in (6, 7) and T.shape == (6, 4, 4)
+    compiled_on = []
+    real = numerical._solve_near
+
+    def spy(prep, T, q0, keys, settings, *, one):
+        compiled_on.append(accel.enabled())
+        return real(prep, T, q0, keys, settings, one=one)
+
+    monkeypatch.setattr(numerical, "_solve_near", spy)
+    cases = _general.general_arm_cases(2, 6)
+    single = ["numeric LM (single)"]
+    if accel.available():  # numba is in the test extra: both paths side by side
+        single.append("numeric LM (single, numpy path)")
+    names = [*single, "numeric LM (batch per arm)"]
+    names.append("roboticstoolbox ets.ik_LM (C++, slimit 100)")
+    assert [c.name for c in cases] == [f"{n}, 2 arms x 6" for n in names]
+    for case in cases[: len(single)]:
+        compiled_on.clear()
+        notes = {k: v() for k, v in case.extra.items() if callable(v)}
+        assert notes["success"] == 1.0
+        assert 0 < notes["median_s"] <= notes["p99_s"]
+        assert notes["p99/median"] == round(notes["p99_s"] / notes["median_s"], 1)
+        # each case runs the path its note names
+        assert set(compiled_on) == {case.extra["path"] == "Numba"}

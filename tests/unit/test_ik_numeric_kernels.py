@@ -119,7 +119,10 @@ def test_log_error_matches_scipy_including_large_angles():
     np.testing.assert_allclose(kern._log_error(T, Tt), want, rtol=0, atol=1e-9)
     got = kcols._log_error_cols(_as_cols(T), _as_cols(Tt))
     np.testing.assert_allclose(got.T, want, rtol=0, atol=1e-9)
-    for k in range(20):
+    # the float kernel on all of them: most are beyond pi/2, its own branch
+    angles = np.linalg.norm(want[:, 3:], axis=1)
+    assert np.mean(angles > np.pi / 2) > 0.5
+    for k in range(400):
         np.testing.assert_allclose(
             kone._log_error_one(T[k], Tt[k]), want[k], rtol=0, atol=1e-9
         )
@@ -129,6 +132,8 @@ def test_log_error_at_pi_and_zero():
     Rx_pi = np.diag([1.0, -1.0, -1.0, 1.0])
     e = kern._log_error(np.eye(4)[None], Rx_pi[None])[0]
     np.testing.assert_allclose(np.abs(e[3:]), [np.pi, 0, 0], atol=LOG_NEAR_PI_ATOL)
+    e1 = kone._log_error_one(np.eye(4), Rx_pi)
+    np.testing.assert_allclose(np.abs(e1[3:]), [np.pi, 0, 0], atol=LOG_NEAR_PI_ATOL)
     e0 = kone._log_error_one(np.eye(4), np.eye(4))
     np.testing.assert_array_equal(e0, np.zeros(6))
 
