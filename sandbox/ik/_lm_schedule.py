@@ -189,5 +189,5 @@ def _solve_phased(prep, Tt, q0, keys, settings):
         )  # fmt: skip
         q[i], done[i] = qi, ok
         iters[i] += it
-        used[i] += starts
+        used[i] += starts - 1  # the resumed start is counted in used[i] already
     return q, done, iters, used

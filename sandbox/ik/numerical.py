@@ -158,7 +158,8 @@ def _reason(
     limits = "; " + ", ".join(held) if held else ""
     return (
         f"no solution within {tol_pos:.0e} m / {tol_rot:.0e} rad after {starts} "
-        f"starts (best: {pos_err:.3g} m, {rot_err:.3g} rad{limits}); not shown "
+        f"start{'' if starts == 1 else 's'} (best: {pos_err:.3g} m, "
+        f"{rot_err:.3g} rad{limits}); not shown "
         "to be outside the workspace: more restarts= or another rng= may find it"
     )
 

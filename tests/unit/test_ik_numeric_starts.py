@@ -232,5 +232,8 @@ def test_the_schedule_runs_every_start_of_the_list_once():
     T[:3, 3] = [0.6, 0.2, 0.0]
     for restarts in (0, 1, 2, 5, 17, 40):
         res = numeric(planar, T, restarts=restarts)
-        assert not res.success
-        assert f"after {restarts + 1} starts" in res.reason, res.reason
+        batch_res = numeric_batch(planar, np.stack([T, T]), restarts=restarts)
+        for r in (res, *batch_res):
+            assert not r.success
+            starts = "1 start " if restarts == 0 else f"{restarts + 1} starts "
+            assert f"after {starts}(best" in r.reason, (restarts, r.reason)
