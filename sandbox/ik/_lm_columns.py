@@ -23,6 +23,7 @@ from sandbox.ik._lm_kernels import (
     _project,
     _spd_solve,
 )
+from sandbox.limits import LIMIT_ATOL
 
 # -- the same kernels on columns: (., m) arrays, rows m last -------------------
 # The batch iteration (sandbox.ik._lm_numpy_batch._solve) keeps every quantity with
@@ -33,12 +34,86 @@ from sandbox.ik._lm_kernels import (
 # kernels below are written for few calls.
 
 
+#: Below this many rows, :func:`_fk_jac_cols` chains 4x4 link matrices
+#: (:func:`_fk_jac_few`), from it on it updates frame columns
+#: (:func:`_fk_jac_many`).  Measured (7-joint arm): 1 row 35 us against
+#: 93 us, 16 rows 54 against 112, 64 rows about equal, 1000 rows 2.7 ms
+#: against 0.5 ms (numpy's stacked matmul calls BLAS once per matrix).
+FEW_ROWS = 64
+
+
 def _fk_jac_cols(
     kin: _Kin, q: npt.NDArray[np.float64]
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Tool frame columns F (4, 3, m) and Jacobian J (n, 6, m) at q (n, m).
 
-    :func:`_fk_jac` on columns.  A rotation about z updates the pair (x, y)
+    :func:`_fk_jac` on columns, in one of two forms that give the same
+    result to rounding: few rows cost about as much as many (numpy's cost
+    per call dominates), so few rows take the form with the fewest calls.
+    """
+    if q.shape[1] < FEW_ROWS:
+        return _fk_jac_few(kin, q)
+    return _fk_jac_many(kin, q)
+
+
+def _fk_jac_few(
+    kin: _Kin, q: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """:func:`_fk_jac_cols` as the textbook product of 4x4 link matrices.
+
+    Two numpy calls build every link matrix of every row (each is linear in
+    ``[1, cos theta, sin theta]``, ``_Kin.link_coef``) and one stacked
+    matmul per link chains them: about 20 calls in all, against about 100
+    for the frame-column updates of :func:`_fk_jac_many`, whose cost per
+    element is lower (it skips the zeros and ones of the 4x4 matrices).
+    """
+    n, m = q.shape
+    if kin.any_flip:  # the joint value is -q for a flipped joint
+        q = q * kin.sign[:, None]
+    w = np.empty((n, m, 3))  # [1, cos theta, sin theta] of each link and row
+    w[..., 0] = 1.0
+    w[..., 1], w[..., 2] = cos_sin(q + kin.theta_col)
+    for j in range(n):
+        if not kin.revolute_list[j]:  # [1, d - d0, 0]
+            w[j, :, 1] = q[j]
+            w[j, :, 2] = 0.0
+    A = (w @ kin.link_coef).reshape(n, m, 4, 4)
+    T = np.empty((n + 1, m, 4, 4))  # the frames 0..n of every row
+    T[0] = kin.base
+    for i in range(n):
+        np.matmul(T[i], A[i], out=T[i + 1])
+    tool = T[n] if kin.table.tool_is_identity else T[n] @ kin.tool
+    joints = T[:n] if kin.axis_first else T[1:]
+    Z = joints[..., :3, 2]  # (n, m, 3): joint axes and origins
+    r = tool[:, :3, 3] - joints[..., :3, 3]
+    J = np.empty((n, 6, m))
+    Jt = J.transpose(0, 2, 1)
+    np.multiply(Z.take(_CYC1, axis=2), r.take(_CYC2, axis=2), out=Jt[..., :3])
+    Jt[..., :3] -= Z.take(_CYC2, axis=2) * r.take(_CYC1, axis=2)
+    Jt[..., 3:] = Z
+    _joint_kinds(kin, J, Z.transpose(0, 2, 1))
+    return np.ascontiguousarray(tool[:, :3].transpose(2, 1, 0)), J
+
+
+def _joint_kinds(
+    kin: _Kin, J: npt.NDArray[np.float64], Z: npt.NDArray[np.float64]
+) -> None:
+    """Jacobian columns J (n, 6, m) of prismatic joints ``[z_j; 0]`` (Z: the
+    joint axes (n, 3, m)), and of flipped ones negated, in place."""
+    for j in range(kin.n):
+        if not kin.revolute_list[j]:
+            J[j, :3] = Z[j]
+            J[j, 3:] = 0.0
+    if kin.any_flip:
+        J *= kin.sign[:, None, None]
+
+
+def _fk_jac_many(
+    kin: _Kin, q: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """:func:`_fk_jac_cols` by elementary transforms on frame columns.
+
+    A rotation about z updates the pair (x, y)
     at once: ``[x; y] <- c [x; y] + [s; -s] [y; x]`` (and likewise (y, z)
     for the twist about x), three numpy calls instead of six.
     """
@@ -85,12 +160,7 @@ def _fk_jac_cols(
     np.multiply(Z.take(_CYC1, axis=1), r.take(_CYC2, axis=1), out=J[:, :3])
     J[:, :3] -= Z.take(_CYC2, axis=1) * r.take(_CYC1, axis=1)
     J[:, 3:] = Z
-    for j in range(n):
-        if not kin.revolute_list[j]:  # prismatic: [z_j; 0]
-            J[j, :3] = Z[j]
-            J[j, 3:] = 0.0
-    if kin.any_flip:
-        J *= kin.sign[:, None, None]
+    _joint_kinds(kin, J, Z)
     return F, J
 
 
@@ -102,22 +172,33 @@ _CYC2 = np.array([2, 0, 1])
 def _log_error_cols(
     F: npt.NDArray[np.float64], Ft: npt.NDArray[np.float64]
 ) -> npt.NDArray[np.float64]:
-    """:func:`_log_error` on columns: F, Ft (4, 3, m) (x, y, z, p); e (6, m)."""
+    """:func:`_log_error` on columns: F, Ft (4, 3, m) (x, y, z, p); e (6, m).
+
+    The halves of :func:`_log_error` are left out (``v = 2 sin(angle) axis``,
+    ``c = 2 cos(angle)``): scaling by 2 is exact, so the angle and the error
+    come out the same, with two numpy calls fewer.
+    """
     m = F.shape[2]
     e = np.empty((6, m))
     np.subtract(Ft[3], F[3], out=e[:3])
     # R_t R^T: entry (a, b) is sum_k R_t[a, k] R[b, k], and R[:, k] is F[k]
     Rf = np.einsum("kar,kbr->abr", Ft[:3], F[:3]).reshape(9, m)
-    v = 0.5 * (Rf.take(_VEE_PLUS, axis=0) - Rf.take(_VEE_MINUS, axis=0))
+    vee = Rf.take(_VEE_COLS, axis=0)
+    v = vee[:3] - vee[3:]
     s = np.sqrt(np.einsum("ij,ij->j", v, v))
-    c = 0.5 * (Rf[::4].sum(axis=0) - 1.0)
+    c = Rf[::4].sum(axis=0) - 1.0
     angle = np.arctan2(s, c)
     np.multiply(v, np.divide(angle, s, out=np.ones(m), where=s > 0.0), out=e[3:])
     far = np.flatnonzero(c < 0.0)
     if len(far):
         R = np.ascontiguousarray(Rf[:, far].T).reshape(-1, 3, 3)
-        e[3:, far] = _far_rotation(R, c[far], v[:, far].T, angle[far]).T
+        w = _far_rotation(R, 0.5 * c[far], 0.5 * v[:, far].T, angle[far])
+        e[3:, far] = w.T
     return e
+
+
+#: R21, R02, R10 then R12, R20, R01 (flat indices): v = vee(R - R^T).
+_VEE_COLS = np.concatenate((_VEE_PLUS, _VEE_MINUS))
 
 
 def _spd_solve_cols(
@@ -131,9 +212,8 @@ def _limit_step_cols(
     kin: _Kin,
     q: npt.NDArray[np.float64],
     h: npt.NDArray[np.float64],
-    J: npt.NDArray[np.float64],
-    e: npt.NDArray[np.float64],
-    lam: npt.NDArray[np.float64],
+    H: npt.NDArray[np.float64],
+    g: npt.NDArray[np.float64],
 ) -> npt.NDArray[np.float64]:
     """Redo LM steps that leave the limits: blocked joints stop at their limit.
 
@@ -142,30 +222,52 @@ def _limit_step_cols(
     then held, and the other joints are re-solved for the remaining error
     ``e - J_blocked dq_blocked``.  Clipping the plain step instead would
     leave the free joints doing the wrong share of the work, and a start would
-    stall against the limit.  On columns: q, h (n, m), J (n, 6, m), e (6, m),
-    lam (m,).
+    stall against the limit.  On columns: q, h (n, m), H = J^T J + lam I
+    (n, n, m) and g = J^T e (n, m), the step's normal equations.
+
+    As ``sandbox.ik._lm_one._limit_step_one``: the free joints' right-hand
+    side ``J_f^T (e - J d)`` is ``(g - H d)_f`` (d: the blocked joints'
+    steps, H's diagonal does not meet them), and their system is the full
+    one with the blocked rows and columns zeroed (those unknowns come out 0),
+    so J is not needed: 16 blocked rows of 7 joints cost about 50 us, the
+    products of J about 100 us more.
     """
     target = q + h
-    viol = kin.bounded_col & ((target < kin.lo_col) | (target > kin.hi_col))
-    cols = np.flatnonzero(viol.any(axis=0))
+    viol = (target < kin.stop_lo_col) | (target > kin.stop_hi_col)
+    blocked = viol.any(axis=0)
+    cols = np.flatnonzero(blocked)
     if not len(cols):
         return h
-    v = viol[:, cols]
-    d = np.where(v, np.clip(target[:, cols], kin.lo_col, kin.hi_col) - q[:, cols], 0.0)
-    Jf = J[..., cols]
-    e_left = e[:, cols] - np.einsum("jkr,jr->kr", Jf, d)
-    Jf *= ~v[:, None, :]  # Jf is a copy (fancy index): hold the blocked joints
-    g = np.einsum("ikr,kr->ir", Jf, e_left)
-    H = np.einsum("ikr,jkr->ijr", Jf, Jf)
-    H.reshape(kin.n * kin.n, -1)[:: kin.n + 1] += lam[cols]
+    # when most rows are blocked, solving all is cheaper than gathering them
+    few = 2 * len(cols) <= len(h[0])
+    if few:
+        viol, target, q = viol[:, cols], target[:, cols], q[:, cols]
+        H, g = H.take(cols, axis=2), g.take(cols, axis=1)
+    free = np.where(viol, 0.0, 1.0)
+    d = np.where(viol, np.clip(target, kin.lo_col, kin.hi_col) - q, 0.0)
+    rhs = (g - np.einsum("ijr,jr->ir", H, d)) * free
+    Hf = H * (free[:, None] * free[None, :])
+    Hf.reshape(kin.n * kin.n, -1)[:: kin.n + 1] += 1.0 - free  # 1 when blocked
+    step = _spd_solve_cols(Hf, rhs) + d
+    if not few:
+        return np.where(blocked, step, h)
     h = h.copy()
-    h[:, cols] = _spd_solve_cols(H, g) + d
+    h[:, cols] = step
     return h
 
 
 def _project_cols(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """:func:`_project` on columns, q (n, m)."""
+    """:func:`_project` on columns, q (n, m).
+
+    A joint that a blocked step put on its limit may land a rounding error
+    past it; :func:`_project` clips such a value (it is within
+    ``LIMIT_ATOL``), and so does the shortcut here, at 4 numpy calls instead
+    of about 30.
+    """
     outside = (q < kin.lo_col) | (q > kin.hi_col)
     if not outside.any():
         return q
+    clipped = np.clip(q, kin.lo_col, kin.hi_col)
+    if np.abs(q - clipped).max() <= LIMIT_ATOL:
+        return clipped
     return _project(kin, q.T).T

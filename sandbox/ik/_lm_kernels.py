@@ -26,7 +26,7 @@ from typing import cast
 import numpy as np
 import numpy.typing as npt
 
-from sandbox.dh import DHRobot, LinkTable
+from sandbox.dh import DHRobot, LinkTable, cos_sin
 from sandbox.limits import shift_into_range
 
 #: From this many rows on, :func:`_spd_solve` uses its vectorized Cholesky.
@@ -80,6 +80,10 @@ class _Kin:
     bounded_col: npt.NDArray[np.bool_]
     base_cols: npt.NDArray[np.float64]  # columns x, y, z, p of the base
     twist_pm: npt.NDArray[np.float64]  # [sin alpha, -sin alpha] per link
+    # the limits a step stops at (n, 1): -inf, inf for a joint that wraps around
+    stop_lo_col: npt.NDArray[np.float64]
+    stop_hi_col: npt.NDArray[np.float64]
+    link_coef: npt.NDArray[np.float64]  # (n, 3, 16), see _link_coefficients
 
 
 def _kin(robot: DHRobot) -> _Kin:
@@ -125,7 +129,50 @@ def _kin(robot: DHRobot) -> _Kin:
         twist_pm=np.array([[sa, -sa] for sa in table.sin_alpha]).reshape(
             robot.n, 2, 1, 1
         ),
+        stop_lo_col=np.where(bounded, qlim[:, 0], -np.inf)[:, None],
+        stop_hi_col=np.where(bounded, qlim[:, 1], np.inf)[:, None],
+        link_coef=_link_coefficients(table),
     )
+
+
+def _link_coefficients(table: LinkTable) -> npt.NDArray[np.float64]:
+    """Link matrices as linear maps of ``w = [1, cos theta, sin theta]``, (n, 3, 16).
+
+    Link i's 4x4 transform, flattened, is ``w @ K[i]``: theta enters it only
+    through ``Rz(theta)``, linearly in its cosine and sine.  A prismatic
+    link's theta is fixed and d = q + d0 enters linearly through ``Tz(d)``,
+    so its ``w`` is ``[1, q, 0]``.  Every entry of K is exact (products of
+    ``a``, ``d``, ``cos alpha``, ``sin alpha`` with 0 and +-1).
+    """
+    out = np.zeros((table.n, 3, 16))
+    c_fixed, s_fixed = cos_sin(table.theta)
+    for i in range(table.n):
+        d = table.d_list[i]
+        if table.prismatic_list[i]:
+            c, s = float(c_fixed[i]), float(s_fixed[i])
+            out[i, 0] = _link_matrix(table, i, c, s, d)
+            out[i, 1] = _link_matrix(table, i, c, s, 1.0) - _link_matrix(
+                table, i, c, s, 0.0
+            )
+        else:
+            out[i, 0] = _link_matrix(table, i, 0.0, 0.0, d)
+            out[i, 1] = _link_matrix(table, i, 1.0, 0.0, d) - out[i, 0]
+            out[i, 2] = _link_matrix(table, i, 0.0, 1.0, d) - out[i, 0]
+    return out
+
+
+def _link_matrix(
+    table: LinkTable, i: int, c: float, s: float, d: float
+) -> npt.NDArray[np.float64]:
+    """Link i's transform (16,) with ``cos theta, sin theta = c, s`` and offset d:
+    ``Rz Tz Tx Rx`` (SDH) or ``Rx Tx Rz Tz`` (MDH)."""
+    a, ca, sa, _, _ = table.constants[i]
+    Rz = np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+    Rx = np.array([[1, 0, 0, 0], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1]])
+    Tz, Tx = np.eye(4), np.eye(4)
+    Tz[2, 3], Tx[0, 3] = d, a
+    A = Rz @ Tz @ Tx @ Rx if table.standard else Rx @ Tx @ Rz @ Tz
+    return A.ravel()
 
 
 def _fk_jac(

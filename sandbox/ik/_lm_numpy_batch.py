@@ -72,29 +72,33 @@ def _accept(kin, rows, cand, tol_p2, tol_r2):
     Returns the rows that converged.  Fresh starts (E = inf) are always
     accepted and get the starting damping.
     """
-    fresh = np.isinf(rows.E)
     Fc, Jc = _fk_jac_cols(kin, cand)
     ec = _log_error_cols(Fc, rows.Ft)
-    p2 = np.einsum("ij,ij->j", ec[:3], ec[:3])
-    r2 = np.einsum("ij,ij->j", ec[3:], ec[3:])
+    halves = ec.reshape(2, 3, -1)
+    p2, r2 = np.einsum("kij,kij->kj", halves, halves)  # |e_p|^2 and |e_r|^2
     Ec = 0.5 * (p2 + r2)
     accept = Ec < rows.E
     # gain ratio: actual / predicted decrease (Madsen et al. eq. 2.21)
     h = cand - rows.q
     pred = 0.5 * np.einsum("ij,ij->j", h, rows.lam * h + rows.g)
-    ok = (pred > 0) & ~fresh
+    fresh = np.isinf(rows.E)
+    any_fresh = fresh.any()  # only on a restart: skip its updates otherwise
+    ok = (pred > 0) & ~fresh if any_fresh else pred > 0
     rho = np.divide(rows.E - Ec, pred, out=np.zeros(len(Ec)), where=ok)
     shrink = np.maximum(SHRINK_MIN, 1.0 - (2.0 * rho - 1.0) ** 3)
     lam = np.where(accept, rows.lam * shrink, rows.lam * rows.nu)
-    rows.lam = np.where(fresh, LAMBDA0, np.maximum(lam, LAMBDA_MIN))
+    rows.lam = np.maximum(lam, LAMBDA_MIN)
     rows.nu = np.where(accept, 2.0, 2.0 * rows.nu)
     rows.q = np.where(accept, cand, rows.q)
     rows.e = np.where(accept, ec, rows.e)
     rows.J = np.where(accept, Jc, rows.J)
     rows.E = np.where(accept, Ec, rows.E)
-    rows.it += ~fresh
-    if fresh.any():
+    if any_fresh:
+        rows.lam[fresh] = LAMBDA0
+        rows.it += ~fresh
         rows.E_check = np.where(fresh, rows.E, rows.E_check)
+    else:
+        rows.it += 1
     # a rejected row kept its old, unconverged error
     return accept & (p2 <= tol_p2) & (r2 <= tol_r2)
 
@@ -120,7 +124,7 @@ def _step(kin, rows):
     H.reshape(n * n, -1)[:: n + 1] += rows.lam  # the diagonal, as a view
     h = _spd_solve_cols(H, rows.g)
     if kin.any_bounded:
-        h = _limit_step_cols(kin, q, h, J, e, rows.lam)
+        h = _limit_step_cols(kin, q, h, H, rows.g)
     big = np.abs(h).max(axis=0)
     h = h * (MAX_STEP / np.maximum(big, MAX_STEP))  # at most MAX_STEP
     cand = _project_cols(kin, q + h)

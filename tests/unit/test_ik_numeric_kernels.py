@@ -150,10 +150,13 @@ def _as_cols(T):
     return np.ascontiguousarray(T[:, :3, :].transpose(2, 1, 0))
 
 
+@pytest.mark.parametrize("rows", [12, kcols.FEW_ROWS], ids=["few", "many"])
 @pytest.mark.parametrize("robot", _arms(), ids=lambda r: r.name or "random")
-def test_column_kernels_match_public_fk_and_jacobian(robot):
+def test_column_kernels_match_public_fk_and_jacobian(robot, rows):
+    """Both forms of the column FK (4x4 link products for few rows, frame
+    column updates for many)."""
     kin = kern._kin(robot)
-    Q = random_q(robot, rng=4, size=12)
+    Q = random_q(robot, rng=4, size=rows)
     F, J = kcols._fk_jac_cols(kin, np.ascontiguousarray(Q.T))
     np.testing.assert_allclose(F, _as_cols(robot.fkine(Q)), rtol=0, atol=KERNEL_ATOL)
     np.testing.assert_allclose(
@@ -182,7 +185,10 @@ def test_limit_step_holds_blocked_joints_and_solves_for_the_free_ones(name):
     J = robot.jacobian(q)
     e = rng.standard_normal((50, 6))
     lam = rng.uniform(1e-6, 1e-1, 50)
-    got = kcols._limit_step_cols(kin, q.T, h.T, J.transpose(2, 1, 0), e.T, lam).T
+    JtJ = np.swapaxes(J, 1, 2) @ J
+    H = JtJ + lam[:, None, None] * np.eye(robot.n)
+    g = np.einsum("rkj,rk->rj", J, e)
+    got = kcols._limit_step_cols(kin, q.T, h.T, H.transpose(1, 2, 0), g.T).T
     lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
     # a joint that cannot wrap around its limits: prismatic, or under a turn
     bounded = robot.is_prismatic | (hi - lo < 2 * np.pi)
@@ -201,7 +207,7 @@ def test_limit_step_holds_blocked_joints_and_solves_for_the_free_ones(name):
         lhs = (Jf.T @ Jf + lam[r] * np.eye(f.sum())) @ got[r][f]
         np.testing.assert_allclose(lhs, rhs, rtol=0, atol=1e-9)
         one = kone._limit_step_one(
-            kin, q[r].tolist(), h[r].tolist(), J[r].T @ J[r], J[r].T @ e[r], lam[r]
+            kin, q[r].tolist(), h[r].tolist(), JtJ[r], g[r], lam[r]
         )
         np.testing.assert_allclose(one, got[r], rtol=0, atol=1e-9)
     far = q + 3.0 * h
