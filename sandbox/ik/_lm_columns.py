@@ -20,10 +20,9 @@ from sandbox.ik._lm_kernels import (
     _VEE_PLUS,
     _far_rotation,
     _Kin,
-    _project,
     _spd_solve,
 )
-from sandbox.limits import LIMIT_ATOL
+from sandbox.limits import LIMIT_ATOL, shift_into_range
 
 # -- the same kernels on columns: (., m) arrays, rows m last -------------------
 # The batch iteration (sandbox.ik._lm_numpy_batch._solve) keeps every quantity with
@@ -257,10 +256,10 @@ def _limit_step_cols(
 
 
 def _project_cols(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """:func:`_project` on columns, q (n, m).
+    """``sandbox.ik._lm_kernels._project`` on columns, q (n, m).
 
     A joint that a blocked step put on its limit may land a rounding error
-    past it; :func:`_project` clips such a value (it is within
+    past it; ``_project`` clips such a value (it is within
     ``LIMIT_ATOL``), and so does the shortcut here, at 4 numpy calls instead
     of about 30.
     """
@@ -270,4 +269,9 @@ def _project_cols(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float
     clipped = np.clip(q, kin.lo_col, kin.hi_col)
     if np.abs(q - clipped).max() <= LIMIT_ATOL:
         return clipped
-    return _project(kin, q.T).T
+    if not kin.revolute.any():
+        return clipped
+    shifted, _ = shift_into_range(q, kin.lo_col, kin.hi_col)
+    if kin.any_prismatic:
+        shifted = np.where(kin.revolute_col, shifted, q)
+    return np.clip(shifted, kin.lo_col, kin.hi_col)

@@ -126,7 +126,8 @@ def _step(kin, rows):
     if kin.any_bounded:
         h = _limit_step_cols(kin, q, h, H, rows.g)
     big = np.abs(h).max(axis=0)
-    h = h * (MAX_STEP / np.maximum(big, MAX_STEP))  # at most MAX_STEP
+    if big.max() > MAX_STEP:  # else the scaling below is by 1.0, exactly
+        h = h * (MAX_STEP / np.maximum(big, MAX_STEP))  # at most MAX_STEP
     cand = _project_cols(kin, q + h)
     fresh = np.isinf(rows.E)
     if fresh.any():
