@@ -62,7 +62,7 @@ def _fk_jac_few(
 
     Two numpy calls build every link matrix of every row (each is linear in
     ``[1, cos theta, sin theta]``, ``_Kin.link_coef``) and one stacked
-    matmul per link chains them: about 20 calls in all, against about 100
+    matmul per link chains them: about 25 + n calls in all, against about 100
     for the frame-column updates of :func:`_fk_jac_many`, whose cost per
     element is lower (it skips the zeros and ones of the 4x4 matrices).
     """
@@ -87,8 +87,9 @@ def _fk_jac_few(
     r = tool[:, :3, 3] - joints[..., :3, 3]
     J = np.empty((n, 6, m))
     Jt = J.transpose(0, 2, 1)
-    np.multiply(Z.take(_CYC1, axis=2), r.take(_CYC2, axis=2), out=Jt[..., :3])
-    Jt[..., :3] -= Z.take(_CYC2, axis=2) * r.take(_CYC1, axis=2)
+    # z x r = eps : (z r^T), one product and one matmul (2 calls, not 8)
+    zr = (Z[..., :, None] * r[..., None, :]).reshape(n, m, 9)
+    np.matmul(zr, _LEVI_CIVITA, out=Jt[..., :3])
     Jt[..., 3:] = Z
     _joint_kinds(kin, J, Z.transpose(0, 2, 1))
     return np.ascontiguousarray(tool[:, :3].transpose(2, 1, 0)), J
@@ -163,6 +164,14 @@ def _fk_jac_many(
     return F, J
 
 
+#: The Levi-Civita symbol as a (9, 3) matrix: (a x b)_i = sum_jk eps_ijk a_j b_k
+#: is ``(a b^T).ravel() @ _LEVI_CIVITA``; its entries are 0 and +-1, so the
+#: result has the bits of ``a1 b2 - a2 b1``.
+_EPS = np.zeros((3, 3, 3))
+for _i, _j, _k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+    _EPS[_i, _j, _k], _EPS[_i, _k, _j] = 1.0, -1.0
+_LEVI_CIVITA = _EPS.transpose(1, 2, 0).reshape(9, 3)
+
 #: Cyclic index shifts (1, 2, 0) and (2, 0, 1): a x b = a1 b2 - a2 b1.
 _CYC1 = np.array([1, 2, 0])
 _CYC2 = np.array([2, 0, 1])
@@ -187,7 +196,9 @@ def _log_error_cols(
     s = np.sqrt(np.einsum("ij,ij->j", v, v))
     c = Rf[::4].sum(axis=0) - 1.0
     angle = np.arctan2(s, c)
-    np.multiply(v, np.divide(angle, s, out=np.ones(m), where=s > 0.0), out=e[3:])
+    # angle / s with s floored: at s = 0 the angle is 0 (or pi, taken below)
+    # and so is v, as with a masked divide, which costs two calls more
+    np.multiply(v, angle / np.maximum(s, _SIN_FLOOR), out=e[3:])
     far = np.flatnonzero(c < 0.0)
     if len(far):
         R = np.ascontiguousarray(Rf[:, far].T).reshape(-1, 3, 3)
@@ -196,6 +207,8 @@ def _log_error_cols(
     return e
 
 
+#: Floor of ``2 sin(angle)`` in the division by it (below it, v is as small).
+_SIN_FLOOR = 1e-300
 #: R21, R02, R10 then R12, R20, R01 (flat indices): v = vee(R - R^T).
 _VEE_COLS = np.concatenate((_VEE_PLUS, _VEE_MINUS))
 
