@@ -256,10 +256,10 @@ def _limit_step_cols(
         viol, target, q = viol[:, cols], target[:, cols], q[:, cols]
         H, g = H.take(cols, axis=2), g.take(cols, axis=1)
     free = np.where(viol, 0.0, 1.0)
-    d = np.where(viol, np.clip(target, kin.lo_col, kin.hi_col) - q, 0.0)
+    d = np.where(viol, _clip_cols(kin, target) - q, 0.0)
     rhs = (g - np.einsum("ijr,jr->ir", H, d)) * free
     Hf = H * (free[:, None] * free[None, :])
-    Hf.reshape(kin.n * kin.n, -1)[:: kin.n + 1] += 1.0 - free  # 1 when blocked
+    Hf.reshape(kin.n * kin.n, -1)[:: kin.n + 1] += viol  # 1 when blocked
     step = _spd_solve_cols(Hf, rhs) + d
     if not few:
         return np.where(blocked, step, h)
@@ -279,7 +279,7 @@ def _project_cols(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float
     outside = (q < kin.lo_col) | (q > kin.hi_col)
     if not outside.any():
         return q
-    clipped = np.clip(q, kin.lo_col, kin.hi_col)
+    clipped = _clip_cols(kin, q)
     if np.abs(q - clipped).max() <= LIMIT_ATOL:
         return clipped
     if not kin.revolute.any():
@@ -287,4 +287,10 @@ def _project_cols(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float
     shifted, _ = shift_into_range(q, kin.lo_col, kin.hi_col)
     if kin.any_prismatic:
         shifted = np.where(kin.revolute_col, shifted, q)
-    return np.clip(shifted, kin.lo_col, kin.hi_col)
+    return _clip_cols(kin, shifted)
+
+
+def _clip_cols(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """q (n, m) clipped onto the limits: ``np.clip``'s result through two
+    ufunc calls, 4.5 us on 16 rows against 6 us (its Python layers)."""
+    return np.minimum(np.maximum(q, kin.lo_col), kin.hi_col)
