@@ -22,7 +22,7 @@ from sandbox.ik._lm_kernels import (
     _Kin,
     _spd_solve,
 )
-from sandbox.limits import LIMIT_ATOL, shift_into_range
+from sandbox.limits import LIMIT_ATOL, TWO_PI, shift_into_range
 
 # -- the same kernels on columns: (., m) arrays, rows m last -------------------
 # The batch iteration (sandbox.ik._lm_numpy_batch._solve) keeps every quantity with
@@ -268,13 +268,23 @@ def _limit_step_cols(
     return h
 
 
+#: [rad] Margin of :func:`_project_cols`'s test for values that may have a
+#: 2*pi-equivalent within the limits (wider than LIMIT_ATOL and rounding).
+_WRAP_MARGIN = 1e-9
+
+
 def _project_cols(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """``sandbox.ik._lm_kernels._project`` on columns, q (n, m).
 
-    A joint that a blocked step put on its limit may land a rounding error
-    past it; ``_project`` clips such a value (it is within
-    ``LIMIT_ATOL``), and so does the shortcut here, at 4 numpy calls instead
-    of about 30.
+    Two shortcuts give ``_project``'s result with fewer numpy calls (6 to 10
+    against about 35).  A joint that a blocked step put on its limit may
+    land a rounding error past it, which ``_project`` clips (it is within
+    ``LIMIT_ATOL``).  And a value past ``hi`` has its 2*pi-equivalent inside
+    only if it is above ``lo + 2 pi`` (past ``lo``: below ``hi - 2 pi``), up
+    to ``LIMIT_ATOL``; a value short of that (by a far wider margin) is
+    clipped too.  Free joints re-solved after a blocked one often land a
+    little past their limits, so this is common (about 4 steps in 10 of the
+    one-target probe).
     """
     outside = (q < kin.lo_col) | (q > kin.hi_col)
     if not outside.any():
@@ -282,7 +292,8 @@ def _project_cols(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float
     clipped = _clip_cols(kin, q)
     if np.abs(q - clipped).max() <= LIMIT_ATOL:
         return clipped
-    if not kin.revolute.any():
+    reach = TWO_PI - _WRAP_MARGIN
+    if not ((q >= kin.lo_col + reach) | (q <= kin.hi_col - reach)).any():
         return clipped
     shifted, _ = shift_into_range(q, kin.lo_col, kin.hi_col)
     if kin.any_prismatic:

@@ -215,6 +215,28 @@ def test_limit_step_holds_blocked_joints_and_solves_for_the_free_ones(name):
     np.testing.assert_array_equal(projected, kern._project(kin, far))
 
 
+def test_column_projection_wraps_only_where_an_equivalent_fits():
+    """Past hi, a joint has a 2*pi-equivalent inside only from lo + 2 pi on:
+    on either side of that edge (and of hi - 2 pi, and just past a limit by
+    rounding) the column projection's shortcuts agree with the row one."""
+    robot = DHRobot([DHLink(a=0.3, qlim=(-3.1, 3.0)), DHLink(a=0.2, qlim=(-1, 2))])
+    kin = kern._kin(robot)
+    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
+    offsets = np.array([-1e-6, -1e-11, 0.0, 1e-11, 1e-6, 0.05])
+    q = np.concatenate(
+        [
+            np.stack([lo[0] + 2 * np.pi + offsets, np.full(6, 0.5)], axis=1),
+            np.stack([hi[0] - 2 * np.pi - offsets, np.full(6, 0.5)], axis=1),
+            np.stack([np.full(6, 0.1), hi[1] + np.abs(offsets) * 1e-4], axis=1),
+        ]
+    )
+    for row in range(len(q)):  # one row at a time: each shortcut is per call
+        got = kcols._project_cols(kin, q[row : row + 1].T.copy()).T
+        np.testing.assert_array_equal(got, kern._project(kin, q[row : row + 1]))
+    shifted = kcols._project_cols(kin, q[4:5].T.copy())[0, 0]
+    assert shifted == pytest.approx(q[4, 0] - 2 * np.pi)  # the equivalent fits
+
+
 def test_column_spd_solve_matches_lapack():
     rng = np.random.default_rng(8)
     for m in (5, kern.SPD_VECTOR_ROWS + 10):
