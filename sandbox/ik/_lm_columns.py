@@ -289,12 +289,13 @@ def _project_cols(kin: _Kin, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float
     outside = (q < kin.lo_col) | (q > kin.hi_col)
     if not outside.any():
         return q
-    clipped = _clip_cols(kin, q)
-    if np.abs(q - clipped).max() <= LIMIT_ATOL:
-        return clipped
-    reach = TWO_PI - _WRAP_MARGIN
-    if not ((q >= kin.lo_col + reach) | (q <= kin.hi_col - reach)).any():
-        return clipped
+    if not kin.any_wraps:  # a joint with over a turn of range defeats both
+        clipped = _clip_cols(kin, q)
+        if np.abs(q - clipped).max() <= LIMIT_ATOL:
+            return clipped
+        reach = TWO_PI - _WRAP_MARGIN
+        if not ((q >= kin.lo_col + reach) | (q <= kin.hi_col - reach)).any():
+            return clipped
     shifted, _ = shift_into_range(q, kin.lo_col, kin.hi_col)
     if kin.any_prismatic:
         shifted = np.where(kin.revolute_col, shifted, q)

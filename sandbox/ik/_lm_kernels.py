@@ -65,6 +65,7 @@ class _Kin:
     bounded: npt.NDArray[np.bool_]  # joints whose limits cannot be wrapped around
     any_bounded: bool
     wraps: npt.NDArray[np.bool_]  # revolute joints with more than a turn of range
+    any_wraps: bool
     # lo, hi, mid and bounded as floats and bools, for the one-configuration path
     lo_list: tuple[float, ...]
     hi_list: tuple[float, ...]
@@ -114,6 +115,7 @@ def _kin(robot: DHRobot) -> _Kin:
         bounded=bounded,
         any_bounded=bool(bounded.any()),
         wraps=revolute & (qlim[:, 1] - qlim[:, 0] > 2 * math.pi),
+        any_wraps=bool(np.any(revolute & (qlim[:, 1] - qlim[:, 0] > 2 * math.pi))),
         lo_list=tuple(qlim[:, 0].tolist()),
         hi_list=tuple(qlim[:, 1].tolist()),
         mid_list=tuple(qlim.mean(axis=1).tolist()),
