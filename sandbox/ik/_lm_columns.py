@@ -35,9 +35,10 @@ from sandbox.limits import LIMIT_ATOL, TWO_PI, shift_into_range
 
 #: Below this many rows, :func:`_fk_jac_cols` chains 4x4 link matrices
 #: (:func:`_fk_jac_few`), from it on it updates frame columns
-#: (:func:`_fk_jac_many`).  Measured (7-joint arm): 1 row 35 us against
-#: 93 us, 16 rows 54 against 112, 64 rows about equal, 1000 rows 2.7 ms
-#: against 0.5 ms (numpy's stacked matmul calls BLAS once per matrix).
+#: (:func:`_fk_jac_many`).  Measured (7-joint arm, medians): 1 row 34 us
+#: against 96 us, 16 rows 52 against 106, 64 rows 148 against 184, about
+#: equal near 128, 1000 rows 3.4 ms against 0.6 ms (numpy's stacked matmul
+#: calls BLAS once per 4x4 matrix).
 FEW_ROWS = 64
 
 
@@ -241,8 +242,9 @@ def _limit_step_cols(
     side ``J_f^T (e - J d)`` is ``(g - H d)_f`` (d: the blocked joints'
     steps, H's diagonal does not meet them), and their system is the full
     one with the blocked rows and columns zeroed (those unknowns come out 0),
-    so J is not needed: 16 blocked rows of 7 joints cost about 50 us, the
-    products of J about 100 us more.
+    so J is not needed.  Measured (7 joints, 8 in 10 rows blocked) against
+    the re-solve from J's products: 16 rows 87 us against 127 us, 1000 rows
+    1.0 ms against 2.8 ms, 10000 rows 11 ms against 31 ms.
     """
     target = q + h
     viol = (target < kin.stop_lo_col) | (target > kin.stop_hi_col)
