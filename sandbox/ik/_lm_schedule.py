@@ -20,9 +20,15 @@ succeed shows early: over the 81 first starts of each of the 160 hardest
 of those targets, the start with the lowest error after 4 iterations
 succeeded in 86% of targets, a random start in 21%.  So when the first
 start fails, the next :data:`PROBE_STARTS` starts run :data:`PROBE_ITER`
-iterations side by side (one numpy call per step for all of them, about
-0.8 ms a step for 16), and then continue one at a time on floats, lowest
-error first.
+iterations side by side (one numpy call per step for all of them: the
+probe costs about 2.3 ms, a start on floats 1-2 ms), and then continue one
+at a time on floats, lowest error first.  Measured on six sets of 6
+general arms x 200 targets, the code before and after in turns: p99/median
+10.3-14.8 before, 5.7-6.1 after, the median and the success rate unchanged.
+Probing the first start too would lower that ratio further by raising the
+median, which is not the point; starting the probe after 2 starts, probing
+8, 12, 24 or 32, or ranking after 3, 5 or 6 iterations did worse in a
+replay of every start of 2400 targets.
 """
 
 from __future__ import annotations
