@@ -56,9 +56,10 @@ percentile ten times its median.  Whether a start will succeed shows
 early, so the numpy one-target solver runs the next 16 starts of the list
 side by side for 4 iterations (one numpy call per step for all of them)
 and then continues them one at a time, lowest error first
-(``sandbox.ik._lm_schedule``).  On the 6 x 200 general arms of ``sandbox
-bench`` this took the 99th percentile from 17-21 ms to about 10 ms, the
-median unchanged (1.5-1.8 ms) and success unchanged.  The compiled kernel
+(``sandbox.ik._lm_schedule``).  On six sets of 6 general arms x 200
+targets like those of ``sandbox bench`` this took the 99th percentile from
+11.4-19.3 ms to 7.7-9.9 ms (p99/median from 10.3-14.8 to 5.7-6.1), the
+median (1.3-1.7 ms) and the success rate unchanged.  The compiled kernel
 runs every start one after another: at about 2 us an iteration, a probe
 would only cost it.
 
