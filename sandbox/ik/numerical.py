@@ -63,15 +63,18 @@ median (1.3-1.7 ms) and the success rate unchanged.  The compiled kernel
 runs every start one after another: at about 2 us an iteration, a probe
 would only cost it.
 
-Speed (measured here, 2 shared cores under a load average of 2 to 5, so
-numbers vary by about 2x; reproduce with ``sandbox.compare.ik_methods(robot,
-1000)`` or ``numeric_batch`` on ``robot.fkine(random_q(robot, size=N))``):
-with the optional compiled kernel (Numba, see :func:`load_compiled`) a single
-solve takes a median of 0.2-0.4 ms and batches of 1000-10000 targets 22-55 us
-per target; the numpy path alone 0.45-0.65 ms single (Python floats, one
-small numpy solve per iteration) and 70-110 us per target in batches of 200
-(about 60 iterations, each some 150 numpy calls on (., rows) columns: the
-cost per call, not per row, dominates once few rows are left).
+Speed (measured here, 2 shared cores whose speed drifts by up to 1.8x, so
+compare within one run; reproduce with ``sandbox bench --only ik``, and
+``SANDBOX_NUMBA=0`` for the numpy path): on UR5 targets, with the optional
+compiled kernel (Numba, see :func:`load_compiled`) a single solve took a
+median of 0.48 ms and batches of 200 40 us per target; the numpy path
+alone 0.94 ms single (Python floats, one small LAPACK solve per iteration)
+and 167 us per target in batches of 200 (one numpy call per step serves
+every row; the cost per call, not per row, dominates once few rows are
+left).  A single solve has a fixed cost of about 0.5 ms (the checks, the
+seed look-up, the answer's FK: a UR5 target given its own solution as q0
+took a median of 0.56 ms on the numpy path); each iteration adds about
+2 us compiled and 0.1-0.15 ms on the numpy path (7 for the median target).
 Success on random reachable targets at 1e-10 m / 1e-10 rad: >= 99.9% for
 every built-in arm (the slow tests run 5000 targets per arm on both paths)
 and on hypothesis-generated general arms
