@@ -21,6 +21,7 @@ constants here), or input checks and results (``sandbox.ik.numerical``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -86,11 +87,24 @@ class _Settings:
 
 
 # -- one start of one target, on Python floats ----------------------------------
-def _lm_leg(kin, target, q, tol2, max_iter, lam=LAMBDA0):
+class _LegState(NamedTuple):
+    """Where a start stands: damping, its factor, iterations so far, and E
+    at the last progress check (a start the probe ran, continued here)."""
+
+    lam: float
+    nu: float
+    it: int
+    E_check: float
+
+
+def _lm_leg(kin, target, q, tol2, max_iter, state: _LegState | None = None):
     """LM from q until converged or spent; returns q, E, converged, iterations.
 
-    ``lam`` is the starting damping (a start continued from the probe,
-    ``sandbox.ik._lm_schedule``, keeps the damping it had reached).
+    ``state`` continues a start that already ran (the probe of
+    ``sandbox.ik._lm_schedule``): its damping, its iteration count (the
+    budget ``max_iter`` and the progress checks count from the start, not
+    from here) and its last checked E.  The iterations returned are those of
+    this call.
 
     For one target numpy's cost per call, not the arithmetic, dominates, so
     q, e and the step are Python lists, and numpy does only the normal
@@ -105,11 +119,11 @@ def _lm_leg(kin, target, q, tol2, max_iter, lam=LAMBDA0):
     Jcols = _jac_cols(kin, frames, tool)
     p2, r2 = _sq3(e, 0), _sq3(e, 3)
     E = 0.5 * (p2 + r2)
-    nu, E_check = 2.0, E
-    it = 0
+    lam, nu, it0, E_check = (LAMBDA0, 2.0, 0, E) if state is None else state
+    it = it0
     while True:
         if p2 <= tol2[0] and r2 <= tol2[1]:
-            return q, E, True, it
+            return q, E, True, it - it0
         if it >= CLOSE_ITER_FACTOR * max_iter or (it >= max_iter and E > E_CLOSE):
             break
         if lam > LAMBDA_STUCK:
@@ -147,7 +161,7 @@ def _lm_leg(kin, target, q, tol2, max_iter, lam=LAMBDA0):
             lam *= nu
             nu *= 2.0
         lam = max(lam, LAMBDA_MIN)
-    return q, E, False, it
+    return q, E, False, it - it0
 
 
 def _sq3(v: list[float], i: int) -> float:

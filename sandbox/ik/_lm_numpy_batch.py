@@ -29,6 +29,7 @@ from sandbox.ik._lm_numpy import (
     MAX_STEP,
     PROGRESS_EVERY,
     SHRINK_MIN,
+    _LegState,
     _Settings,
 )
 from sandbox.ik._lm_seeds import _listed_starts, _Prepared, _random_starts
@@ -283,7 +284,7 @@ def _probe(
 ) -> tuple[
     npt.NDArray[np.float64],
     npt.NDArray[np.float64],
-    npt.NDArray[np.float64],
+    list[_LegState],
     npt.NDArray[np.bool_],
     int,
 ]:
@@ -291,8 +292,11 @@ def _probe(
 
     The rows of one target ``Tt`` (4, 4), run by the batch iteration for a
     few steps only: one numpy call per step serves every row.  Returns each
-    row's q (r, n), E (r,) and damping (r,) after them, which rows converged
-    (r,), and the iterations spent over all rows.  The one-target schedule
+    row's q (r, n), E (r,) and state (damping, iterations, last checked E:
+    what ``_lm_numpy._lm_leg`` needs to continue it), which rows converged
+    (r,), and the iterations spent over all rows.  ``iters`` must be below
+    ``PROGRESS_EVERY`` (no progress check falls inside the probe) and at
+    most ``settings.max_iter``.  The one-target schedule
     (``sandbox.ik._lm_schedule``) continues the rows best first.
     """
     kin = prep.kin
@@ -305,4 +309,11 @@ def _probe(
         if conv.any():
             break
         conv = _accept(kin, rows, _step(kin, rows), tol_p2, tol_r2)
-    return rows.q.T, rows.E, rows.lam, conv, int(rows.it.sum())
+    states = [
+        _LegState(lam, nu, it, E_check)
+        for lam, nu, it, E_check in zip(
+            rows.lam.tolist(), rows.nu.tolist(), rows.it.tolist(),
+            rows.E_check.tolist(), strict=True,
+        )
+    ]  # fmt: skip
+    return rows.q.T, rows.E, states, conv, int(rows.it.sum())

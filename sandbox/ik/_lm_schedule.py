@@ -39,7 +39,7 @@ from dataclasses import replace
 import numpy as np
 import numpy.typing as npt
 
-from sandbox.ik._lm_numpy import _lm_leg, _Settings
+from sandbox.ik._lm_numpy import _LegState, _lm_leg, _Settings
 from sandbox.ik._lm_numpy_batch import _probe, _solve
 from sandbox.ik._lm_one import _jump_one
 from sandbox.ik._lm_seeds import _listed_starts, _Prepared, _random_start_one
@@ -48,7 +48,8 @@ from sandbox.ik._lm_seeds import _listed_starts, _Prepared, _random_start_one
 PROBE_AFTER = 1
 #: Starts the probe runs side by side.
 PROBE_STARTS = 16
-#: Iterations of each probed start before they are ranked by their error.
+#: Iterations of each probed start before they are ranked by their error
+#: (below PROGRESS_EVERY: no progress check falls inside the probe).
 PROBE_ITER = 4
 
 #: Starts every target gets in the first, cheap phase of the batch solver.
@@ -80,11 +81,12 @@ class _OneTarget:
         self.q, self.E = list(first_q), math.inf
         self.iterations = 0
 
-    def run(self, q: list[float], **leg) -> bool:
+    def run(self, q: list[float], state: _LegState | None = None) -> bool:
+        """Run a start from q (continued from ``state``, if it already ran)."""
         kin = self.kin
         for first_leg in (True, False):
             q, E, conv, it = _lm_leg(kin, self.target, q, self.tol2, self.max_iter,
-                                     **leg)  # fmt: skip
+                                     state)  # fmt: skip
             self.iterations += it
             if conv or E < self.E:
                 self.q, self.E = q, E
@@ -93,7 +95,7 @@ class _OneTarget:
             jumped = _jump_one(kin, q) if first_leg and kin.any_bounded else None
             if jumped is None:
                 return False
-            q, leg = jumped, {}
+            q, state = jumped, None
         return False
 
 
@@ -143,16 +145,19 @@ def _probe_block(prep, Tt, one: _OneTarget, settings, starts) -> bool:
     """Probe ``starts`` side by side, then run them on from there, best first.
 
     True when one of them converged (``one.q`` is then the answer).  A
-    probed start keeps the damping the probe left it with.
+    probed start goes on where the probe left it (its damping, iteration
+    count and progress check): the same start as run alone, in another
+    order.
     """
-    Q, E, lam, conv, spent = _probe(prep, Tt, np.array(starts), settings, PROBE_ITER)
+    iters = min(PROBE_ITER, settings.max_iter)
+    Q, E, states, conv, spent = _probe(prep, Tt, np.array(starts), settings, iters)
     one.iterations += spent
     if conv.any():
         j = int(np.flatnonzero(conv)[0])
         one.q, one.E = Q[j].tolist(), float(E[j])
         return True
     for j in np.argsort(E, kind="stable"):
-        if one.run(Q[j].tolist(), lam=float(lam[j])):
+        if one.run(Q[j].tolist(), states[j]):
             return True
     return False
 

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import sandbox
+from sandbox.bench._timing import _numba_switched
 from sandbox.dh import DHLink, DHRobot, random_q
 from sandbox.ik import _lm_kernels as kern
 from sandbox.ik import _lm_numpy as lm
@@ -145,6 +146,22 @@ def test_compiled_batch_rows_equal_single_calls(monkeypatch):
 
 
 # -- the numpy one-target schedule: probe, then best first (sandbox.ik._lm_schedule)
+def _planar() -> DHRobot:
+    """A 2R planar arm: it reaches points of its plane, never a tilted pose."""
+    return DHRobot(
+        [DHLink(a=0.5, qlim=(-3.1, 3.1)), DHLink(a=0.4, qlim=(-3.1, 3.1))],
+        name="planar",
+    )
+
+
+def _tilted_out_of_plane() -> np.ndarray:
+    """A pose within the planar arm's reach, rotated 90 deg out of its plane."""
+    T = np.eye(4)
+    T[:3, :3] = [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]  # Rx(90 deg)
+    T[:3, 3] = [0.6, 0.2, 0.0]
+    return T
+
+
 def _missed_by_first_start(robot, count=40):
     """Targets on ``robot`` that the first start of the list does not solve."""
     prep = seeds._prepare(robot)
@@ -159,28 +176,51 @@ def _missed_by_first_start(robot, count=40):
 
 def test_the_probe_takes_the_steps_of_the_one_start_iteration():
     """Side by side (columns) or alone (floats), a start takes the same steps:
-    after 4 iterations q and E agree to rounding."""
+    after 4 iterations q and E agree to rounding, and a probed start continued
+    on floats ends as the same start run alone does (same iterations, same
+    verdict, the same q to rounding)."""
     robot = _gap_arm()
     prep = seeds._prepare(robot)
     settings = _Settings(1e-10, 1e-10, 30, 40)
     T = robot.fkine(GAP_Q)
     starts = seeds._listed_starts(prep, T[None], None, 8)[0]
-    Q, E, lam, conv, spent = batch._probe(prep, T, starts, settings, 4)
+    Q, E, states, conv, spent = batch._probe(prep, T, starts, settings, 4)
     assert spent == 4 * len(starts) and not conv.any()
     target = T[:3].ravel().tolist()
     for row, start in enumerate(starts):
-        q, e, _, it = lm._lm_leg(prep.kin, target, start.tolist(), settings.tol2, 4)
-        assert it == 4
+        q, E_row, _, it = lm._lm_leg(prep.kin, target, start.tolist(), settings.tol2, 4)
+        assert it == 4 and states[row].it == 4
         np.testing.assert_allclose(Q[row], q, rtol=0, atol=1e-10)
-        np.testing.assert_allclose(E[row], e, rtol=1e-8)
+        np.testing.assert_allclose(E[row], E_row, rtol=1e-8)
+        tol2 = settings.tol2
+        alone = lm._lm_leg(prep.kin, target, start.tolist(), tol2, 30)
+        on = lm._lm_leg(prep.kin, target, Q[row].tolist(), tol2, 30, states[row])
+        assert (on[2], on[3] + 4) == (alone[2], alone[3])
+        np.testing.assert_allclose(on[0], alone[0], rtol=0, atol=1e-8)
+
+
+def test_the_probe_keeps_to_max_iter():
+    """A start probed for 4 iterations has max_iter - 4 left, and with
+    max_iter below 4 the probe is that short: the numpy path spends what the
+    compiled one does on a target no start solves."""
+    planar, T = _planar(), _tilted_out_of_plane()
+    for max_iter in (1, 2, 3, 5, 30):
+        res = {}
+        for numba in ("0", "1"):
+            with _numba_switched(numba == "1"):
+                res[numba] = numeric(planar, T, restarts=16, max_iter=max_iter)
+        assert not res["0"].success and not res["1"].success
+        assert res["0"].iterations <= 17 * 2 * 16 * max_iter  # 17 starts, 2 legs
+        if max_iter <= 3:  # every start spends max_iter exactly on both paths
+            assert res["0"].iterations == res["1"].iterations, max_iter
 
 
 def test_a_target_the_first_start_misses_is_probed_then_continued_best_first(
     monkeypatch,
 ):
     robot = _gap_arm()
-    prep, settings, missed = _missed_by_first_start(robot)
-    assert len(missed) >= 3  # the arm has hard targets (about 3 in 10)
+    prep, settings, missed = _missed_by_first_start(robot, count=120)
+    assert len(missed) >= 30  # the arm has hard targets (about 4 in 10)
     probed, continued = [], []
     real_probe, real_run = sched._probe, sched._OneTarget.run
 
@@ -189,9 +229,9 @@ def test_a_target_the_first_start_misses_is_probed_then_continued_best_first(
         probed.append(out)
         return out
 
-    def run(self, q, **leg):
-        continued.append((q, leg))
-        return real_run(self, q, **leg)
+    def run(self, q, state=None):
+        continued.append((q, state))
+        return real_run(self, q, state)
 
     monkeypatch.setattr(sched, "_probe", probe)
     monkeypatch.setattr(sched._OneTarget, "run", run)
@@ -202,38 +242,37 @@ def test_a_target_the_first_start_misses_is_probed_then_continued_best_first(
         key = seeds._start_keys(T[None], None, None)[0]
         q, ok, iters, used = sched._solve_one(prep, T, None, key, settings)
         assert ok and judge(robot, T, q).ok  # judged by the public FK
-        ((Q, E, lam, conv, spent),) = probed  # one probe, of the next 16 starts
+        ((Q, E, states, conv, spent),) = probed  # one probe, of the next 16 starts
         assert len(Q) == sched.PROBE_STARTS and iters >= spent
         if conv.any():
             continue
         # after the first start, the probed rows in order of their error,
-        # each keeping the damping the probe left it with
+        # each going on from where the probe left it
         order = np.argsort(E, kind="stable")
         after = continued[1 : 1 + len(order)]
-        for (q_run, leg), row in zip(after, order, strict=False):
+        for (q_run, state), row in zip(after, order, strict=False):
             assert q_run == Q[row].tolist()
-            assert leg == {"lam": float(lam[row])}
+            assert state == states[row]
         checked += len(after) >= 1
         ordered += len(after) >= 2
     # seen on many targets, and past the first row (mostly the best row solves)
     assert checked >= 10 and ordered >= 1, (checked, ordered)
 
 
-def test_the_schedule_runs_every_start_of_the_list_once():
+@pytest.mark.parametrize("numba", ["0", "1"])
+def test_the_schedule_runs_every_start_of_the_list_once(numba, monkeypatch):
     """However the starts are ordered, a target that nothing solves tries
-    1 + restarts of them (the reason's count): a planar arm asked for a pose
-    within its reach but tilted out of its plane."""
-    planar = DHRobot(
-        [DHLink(a=0.5, qlim=(-3.1, 3.1)), DHLink(a=0.4, qlim=(-3.1, 3.1))],
-        name="planar",
-    )
-    T = np.eye(4)
-    T[:3, :3] = [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]  # Rx(90 deg)
-    T[:3, 3] = [0.6, 0.2, 0.0]
+    1 + restarts of them (the reason's count), alone and in batches of 2 and
+    of 12 (past TAIL_ROWS: the batch's second phase, then the one-target
+    solver resuming each target)."""
+    monkeypatch.setenv("SANDBOX_NUMBA", numba)
+    planar, T = _planar(), _tilted_out_of_plane()
+    assert 12 > sched.TAIL_ROWS
     for restarts in (0, 1, 2, 5, 17, 40):
-        res = numeric(planar, T, restarts=restarts)
-        batch_res = numeric_batch(planar, np.stack([T, T]), restarts=restarts)
-        for r in (res, *batch_res):
+        results = [numeric(planar, T, restarts=restarts)]
+        for m in (2, 12):
+            results += numeric_batch(planar, np.stack([T] * m), restarts=restarts)
+        for r in results:
             assert not r.success
             starts = "1 start " if restarts == 0 else f"{restarts + 1} starts "
             assert f"after {starts}(best" in r.reason, (restarts, r.reason)
