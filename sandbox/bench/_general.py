@@ -93,7 +93,8 @@ def _per_target(solve: Any, sets: list) -> dict[str, float]:
         "success": float(np.mean(ok)),
         "median_s": median,
         "p99_s": p99,
-        "p99/median": round(p99 / median, 1),
+        # a coarse clock (15.6 ms on Windows) can give a median of 0
+        "p99/median": round(p99 / median, 1) if median > 0 else float("nan"),
     }
 
 

@@ -35,10 +35,12 @@ from sandbox.limits import LIMIT_ATOL, TWO_PI, shift_into_range
 
 #: Below this many rows, :func:`_fk_jac_cols` chains 4x4 link matrices
 #: (:func:`_fk_jac_few`), from it on it updates frame columns
-#: (:func:`_fk_jac_many`).  Measured (7-joint arm, medians): 1 row 34 us
-#: against 96 us, 16 rows 52 against 106, 64 rows 148 against 184, about
-#: equal near 128, 1000 rows 3.4 ms against 0.6 ms (numpy's stacked matmul
-#: calls BLAS once per 4x4 matrix).
+#: (:func:`_fk_jac_many`).  Measured (7-joint arm, median of timeit runs of
+#: both forms in turns in one process): 1 row 34 us against 96 us, 16 rows
+#: 52 against 106, 64 rows 148 against 184, about equal near 128 (a Panda:
+#: 185 against 244 us at 64, 290 against 284 at 128), 1000 rows 3.4 ms
+#: against 0.6 ms (numpy's stacked matmul calls BLAS once per 4x4 matrix).
+#: 64 keeps the few-row form where it wins on every arm measured.
 FEW_ROWS = 64
 
 
@@ -261,13 +263,20 @@ def _limit_step_cols(
     d = np.where(viol, _clip_cols(kin, target) - q, 0.0)
     rhs = (g - np.einsum("ijr,jr->ir", H, d)) * free
     Hf = H * (free[:, None] * free[None, :])
-    Hf.reshape(kin.n * kin.n, -1)[:: kin.n + 1] += viol  # 1 when blocked
+    _diagonal(Hf)[...] += viol  # 1 when blocked: those unknowns come out 0
     step = _spd_solve_cols(Hf, rhs) + d
     if not few:
         return np.where(blocked, step, h)
     h = h.copy()
     h[:, cols] = step
     return h
+
+
+def _diagonal(H: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """The diagonals of H (n, n, m) as a writable (n, m) view, whatever H's
+    memory layout (a reshape would copy a non-contiguous H, and a write into
+    the copy would be lost)."""
+    return np.einsum("iir->ir", H)
 
 
 #: [rad] Margin of :func:`_project_cols`'s test for values that may have a

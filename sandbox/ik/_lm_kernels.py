@@ -93,6 +93,7 @@ def _kin(robot: DHRobot) -> _Kin:
     revolute = ~table.prismatic
     qlim = robot.qlim
     bounded = ~revolute | (qlim[:, 1] - qlim[:, 0] < 2 * math.pi)
+    wraps = revolute & (qlim[:, 1] - qlim[:, 0] > 2 * math.pi)
     return _Kin(
         n=robot.n,
         table=table,
@@ -114,8 +115,8 @@ def _kin(robot: DHRobot) -> _Kin:
         mid=qlim.mean(axis=1),
         bounded=bounded,
         any_bounded=bool(bounded.any()),
-        wraps=revolute & (qlim[:, 1] - qlim[:, 0] > 2 * math.pi),
-        any_wraps=bool(np.any(revolute & (qlim[:, 1] - qlim[:, 0] > 2 * math.pi))),
+        wraps=wraps,
+        any_wraps=bool(wraps.any()),
         lo_list=tuple(qlim[:, 0].tolist()),
         hi_list=tuple(qlim[:, 1].tolist()),
         mid_list=tuple(qlim.mean(axis=1).tolist()),

@@ -1,14 +1,15 @@
 """The optional compiled kernel (Numba) of numeric IK, and its loading.
 
 The numpy code (``sandbox.ik._lm_numpy``, ``_lm_numpy_batch``) is the
-reference and is what a reader should study.  With Numba installed (``pip
-install dh-sandbox[fast]``; ``SANDBOX_NUMBA=0`` switches it off, see
-:mod:`sandbox.accel`), the iteration here runs compiled: the same
-Levenberg-Marquardt steps, gain ratio, active-set limit handling, progress
-check and start order, written as loops over floats.  Seeds are computed
-by the numpy code (nearest table entries, q0, the caller's random
-generator) and passed in, so both paths try the same starts in the same
-order.
+reference iteration and is what a reader should study.  With Numba
+installed (``pip install dh-sandbox[fast]``; ``SANDBOX_NUMBA=0`` switches
+it off, see :mod:`sandbox.accel`), the iteration here runs compiled: the
+same Levenberg-Marquardt steps, gain ratio, active-set limit handling and
+progress check, written as loops over floats.  Seeds are computed by the
+numpy code (nearest table entries, q0, the caller's random generator) and
+passed in, so both paths try the same starts; this kernel runs them in list
+order, one after another, where the numpy one-target schedule
+(``sandbox.ik._lm_schedule``) probes some side by side first.
 
 Owns the plain-Python kernels (:func:`_nb_eval_py`, :func:`_nb_leg_py`,
 :func:`_nb_lm_py`), their compilation on demand (:func:`_nb_kernel`), and

@@ -13,6 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from sandbox.ik._lm_columns import (
+    _diagonal,
     _fk_jac_cols,
     _limit_step_cols,
     _log_error_cols,
@@ -119,10 +120,10 @@ def _spent(rows, max_iter):
 def _step(kin, rows):
     """The damped, limit-respecting LM candidate of every row (fresh rows:
     their start as it is)."""
-    J, e, q, n = rows.J, rows.e, rows.q, kin.n
+    J, e, q = rows.J, rows.e, rows.q
     rows.g = np.einsum("ikj,kj->ij", J, e)
     H = np.einsum("ikj,lkj->ilj", J, J)
-    H.reshape(n * n, -1)[:: n + 1] += rows.lam  # the diagonal, as a view
+    _diagonal(H)[...] += rows.lam
     h = _spd_solve_cols(H, rows.g)
     if kin.any_bounded:
         h = _limit_step_cols(kin, q, h, H, rows.g)

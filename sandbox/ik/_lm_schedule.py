@@ -13,18 +13,21 @@ starts would only cost it.
 Why the one-target schedule probes.  Most targets are solved by their first
 start (the nearest seed): 71% of 2400 on the general arms of ``sandbox
 bench``, 91% on the built-ins.  The hard ones, where a joint of every
-solution sits near its limit, need 7 to 40 starts, and each start that
-fails costs some 17 iterations of about 0.1 ms on floats: that is the 99th
-percentile (18 ms against a median of 1.8 ms).  But whether a start will
-succeed shows early: over the 81 first starts of each of the 160 hardest
-of those targets, the start with the lowest error after 4 iterations
-succeeded in 86% of targets, a random start in 21%.  So when the first
+solution sits near its limit, needed 7 to 40 starts one after another, and
+each start that fails costs some 17 iterations of about 0.1 ms on floats:
+that was the 99th percentile (18 ms against a median of 1.8 ms).  But
+whether a start will succeed shows early: running each of the 160 hardest
+of those targets from the first 81 starts of its list (``restarts=80``),
+the start with the lowest error after 4 iterations succeeded in 86% of
+targets, a random start in 21%.  So when the first
 start fails, the next :data:`PROBE_STARTS` starts run :data:`PROBE_ITER`
 iterations side by side (one numpy call per step for all of them: the
 probe costs about 2.3 ms, a start on floats 1-2 ms), and then continue one
 at a time on floats, lowest error first.  Measured on six sets of 6
 general arms x 200 targets, the code before and after in turns: p99/median
-10.3-14.8 before, 5.7-6.1 after, the median and the success rate unchanged.
+10.3-14.8 before, 5.7-6.1 after; the median target is still solved by its
+first start in the same iterations (7.5-11 on the six sets), and the
+success rate is unchanged.
 Probing the first start too would lower that ratio further by raising the
 median, which is not the point; starting the probe after 2 starts, probing
 8, 12, 24 or 32, or ranking after 3, 5 or 6 iterations did worse in a
@@ -74,7 +77,13 @@ class _OneTarget:
     (``_jump_one``).  True when it converged (``q`` is then the answer).
     """
 
-    def __init__(self, prep: _Prepared, Tt, settings: _Settings, first_q):
+    def __init__(
+        self,
+        prep: _Prepared,
+        Tt: npt.NDArray[np.float64],
+        settings: _Settings,
+        first_q: npt.NDArray[np.float64],
+    ):
         self.kin = prep.kin
         self.target = Tt[:3].ravel().tolist()
         self.tol2, self.max_iter = settings.tol2, settings.max_iter
@@ -111,6 +120,8 @@ def _solve_one(
 ) -> tuple[npt.NDArray[np.float64], bool, int, int]:
     """One target; returns q, converged, iterations, starts used.
 
+    The starts used are those begun: all of a probe's, when one of them
+    solves the target.
     Runs starts ``first_start ..`` of the start list (``resume`` first, if
     given: an earlier phase's best point, continued): the first
     :data:`PROBE_AFTER` alone, then :data:`PROBE_STARTS` probed side by
@@ -141,7 +152,13 @@ def _solve_one(
     return np.array(one.q), solved, one.iterations, used
 
 
-def _probe_block(prep, Tt, one: _OneTarget, settings, starts) -> bool:
+def _probe_block(
+    prep: _Prepared,
+    Tt: npt.NDArray[np.float64],
+    one: _OneTarget,
+    settings: _Settings,
+    starts: list[list[float]],
+) -> bool:
     """Probe ``starts`` side by side, then run them on from there, best first.
 
     True when one of them converged (``one.q`` is then the answer).  A
@@ -181,8 +198,8 @@ def _solve_phased(prep, Tt, q0, keys, settings):
     left = np.flatnonzero(~done)
     if len(left) > TAIL_ROWS and settings.restarts > first:
         # side by side only as far as the batch stays about TAIL_BATCH_ROWS wide
-        p2 = int(np.clip(TAIL_BATCH_ROWS // len(left), 1, TAIL_PARALLEL))
-        wide = replace(settings, parallel=max(p2, settings.parallel))
+        side_by_side = int(np.clip(TAIL_BATCH_ROWS // len(left), 1, TAIL_PARALLEL))
+        wide = replace(settings, parallel=max(side_by_side, settings.parallel))
         q2, E2, d2, i2, u2 = _solve(
             prep, Tt[left], None if q0 is None else q0[left], keys[left], wide,
             first_start=first, stop_below=TAIL_ROWS, resume=q[left],

@@ -38,7 +38,7 @@ to 223.
 
 Initial guesses matter more than anything else for speed.  For each arm a
 table of random configurations and their poses is built once (and cached).
-Every target tries one list of starts, in order, on every path: q0, then
+Every target tries one list of starts on every path: q0, then
 the table entries whose poses are nearest to the target (a k-d tree over
 position and rotation), then uniformly random ones, drawn from a per-target
 key by a counter-based generator.  With no ``rng`` the key is a hash of the
@@ -58,8 +58,9 @@ side by side for 4 iterations (one numpy call per step for all of them)
 and then continues them one at a time, lowest error first
 (``sandbox.ik._lm_schedule``).  On six sets of 6 general arms x 200
 targets like those of ``sandbox bench`` this took the 99th percentile from
-11.4-19.3 ms to 7.7-9.9 ms (p99/median from 10.3-14.8 to 5.7-6.1), the
-median (1.3-1.7 ms) and the success rate unchanged.  The compiled kernel
+11.4-19.3 ms to 7.7-9.9 ms (p99/median from 10.3-14.8 to 5.7-6.1); the
+median target is still solved by its first start in the same iterations,
+and the success rate is unchanged.  The compiled kernel
 runs every start one after another: at about 2 us an iteration, a probe
 would only cost it.
 
@@ -214,10 +215,12 @@ def numeric_batch(
     rng : Generator, int or None
         Source of the random restarts.  None (the default): each target's
         restarts follow from a hash of its bytes (and of q0's), so a row's
-        answer depends only on that target, not on the other rows, on
-        earlier calls or on the process (docs/conventions.md, "Randomness
-        and reproducibility").  A seed or Generator gives one key per row,
-        in order.
+        starts depend only on that target, not on the other rows, on
+        earlier calls or on the process, and the same call gives the same
+        answer (docs/conventions.md, "Randomness and reproducibility").  On
+        the numpy path a row's last digits may differ with the other rows:
+        the rows run side by side, and numpy's rounding depends on how many
+        there are.  A seed or Generator gives one key per row, in order.
     tol_pos, tol_rot : float
         Success tolerances [m] and [rad] on the position distance and the
         rotation angle.
@@ -460,7 +463,9 @@ def numeric(
         slowly).
     restarts : int
         Further starts after the first (nearest seed-table entries, then
-        uniformly random within the limits), run one after another.
+        uniformly random within the limits): run one after another with the
+        compiled kernel; on the numpy path the next 16 after a failed first
+        start are probed side by side first (see the module docstring).
 
     Returns
     -------

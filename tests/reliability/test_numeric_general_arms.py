@@ -12,15 +12,13 @@ batch path; the default run a small representative.
 
 from __future__ import annotations
 
-import os
-from contextlib import contextmanager
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sandbox import accel
+from sandbox.bench._timing import _numba_switched
 from sandbox.dh import random_q
 from sandbox.ik import judge, numeric, numeric_batch
 from tests.reliability._tally import tally
@@ -67,20 +65,6 @@ def test_general_arms_solved(arms, seed, batch):
     assert solved >= total - 1, failures  # 99.9% of 50 allows no real slack
 
 
-@contextmanager
-def _compiled(on: bool):
-    """The compiled kernel on or off (``SANDBOX_NUMBA``) for the block."""
-    old = os.environ.get(accel.ENV_VAR)
-    os.environ[accel.ENV_VAR] = "1" if on else "0"
-    try:
-        yield
-    finally:
-        if old is None:
-            del os.environ[accel.ENV_VAR]
-        else:
-            os.environ[accel.ENV_VAR] = old
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("compiled", [True, False], ids=["numba", "numpy"])
 @pytest.mark.parametrize("batch", [False, True], ids=["single", "batch"])
@@ -89,7 +73,7 @@ def _compiled(on: bool):
 def test_general_arms_solved_thousands(arms, batch, compiled):
     """20 arms x 200 targets: at least 99.9% solved, on both paths (the
     numpy path is what a plain install runs)."""
-    with _compiled(compiled):
+    with _numba_switched(compiled):
         assert accel.available() == compiled  # numba is in the test extra
         solved, total, failures = _solve_all(arms, 200, 7, batch)
     assert solved >= SOLVED_SHARE * total, failures

@@ -192,10 +192,12 @@ def test_general_arm_cases_time_both_paths_and_report_the_tail(monkeypatch):
     from sandbox.bench import _general
     from sandbox.ik import numerical
 
-    for robot, T in _general.general_arms(2, 6):
-        q = dh.random_q(robot, rng=0, size=6)
+    for k, (robot, T) in enumerate(_general.general_arms(2, 6, seed=100)):
+        # the targets are the FK of joint vectors inside the limits
+        q = dh.random_q(robot, rng=100 + 1000 + k, size=6)
         assert np.all((q >= robot.qlim[:, 0]) & (q <= robot.qlim[:, 1]))
-        assert robot.n in (6, 7) and T.shape == (6, 4, 4)
+        np.testing.assert_array_equal(T, robot.fkine(q))
+        assert robot.n == 6 + k % 2
     compiled_on = []
     real = numerical._solve_near
 

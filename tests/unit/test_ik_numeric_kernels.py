@@ -186,35 +186,41 @@ def test_limit_step_holds_blocked_joints_and_solves_for_the_free_ones(name):
     kin = kern._kin(robot)
     rng = np.random.default_rng(9)
     q = random_q(robot, rng=10, size=50)
-    h = rng.uniform(-1.5, 1.5, q.shape)  # many steps leave the limits
+    big = rng.uniform(-1.5, 1.5, q.shape)  # many steps leave the limits
     J = robot.jacobian(q)
     e = rng.standard_normal((50, 6))
     lam = rng.uniform(1e-6, 1e-1, 50)
     JtJ = np.swapaxes(J, 1, 2) @ J
     H = JtJ + lam[:, None, None] * np.eye(robot.n)
     g = np.einsum("rkj,rk->rj", J, e)
-    got = kcols._limit_step_cols(kin, q.T, h.T, H.transpose(1, 2, 0), g.T).T
     lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
     # a joint that cannot wrap around its limits: prismatic, or under a turn
     bounded = robot.is_prismatic | (hi - lo < 2 * np.pi)
-    blocked = bounded & ((q + h < lo) | (q + h > hi))
-    assert 0 < blocked.any(axis=1).sum() < len(q)  # both kinds of rows occur
-    for r in range(len(q)):
-        b, f = blocked[r], ~blocked[r]
-        if not b.any():
-            np.testing.assert_array_equal(got[r], h[r])
-            continue
-        np.testing.assert_allclose(
-            (q[r] + got[r])[b], np.clip(q[r] + h[r], lo, hi)[b], rtol=0, atol=1e-12
-        )
-        Jf = J[r][:, f]
-        rhs = Jf.T @ (e[r] - J[r][:, b] @ got[r][b])
-        lhs = (Jf.T @ Jf + lam[r] * np.eye(f.sum())) @ got[r][f]
-        np.testing.assert_allclose(lhs, rhs, rtol=0, atol=1e-9)
-        one = kone._limit_step_one(
-            kin, q[r].tolist(), h[r].tolist(), JtJ[r], g[r], lam[r]
-        )
-        np.testing.assert_allclose(one, got[r], rtol=0, atol=1e-9)
+    # most rows blocked (all rows solved), then few (the blocked ones gathered)
+    mixed = np.where(np.arange(50)[:, None] < 12, big, 0.02 * big)
+    for h, most in ((big, True), (mixed, False)):
+        got = kcols._limit_step_cols(kin, q.T, h.T, H.transpose(1, 2, 0), g.T).T
+        blocked = bounded & ((q + h < lo) | (q + h > hi))
+        rows = blocked.any(axis=1).sum()
+        assert 0 < rows < len(q)  # both kinds of rows occur
+        assert (2 * rows > len(q)) == most, rows  # the branch this h is for
+        for r in range(len(q)):
+            b, f = blocked[r], ~blocked[r]
+            if not b.any():
+                np.testing.assert_array_equal(got[r], h[r])
+                continue
+            np.testing.assert_allclose(
+                (q[r] + got[r])[b], np.clip(q[r] + h[r], lo, hi)[b], rtol=0, atol=1e-12
+            )
+            Jf = J[r][:, f]
+            rhs = Jf.T @ (e[r] - J[r][:, b] @ got[r][b])
+            lhs = (Jf.T @ Jf + lam[r] * np.eye(f.sum())) @ got[r][f]
+            np.testing.assert_allclose(lhs, rhs, rtol=0, atol=1e-9)
+            one = kone._limit_step_one(
+                kin, q[r].tolist(), h[r].tolist(), JtJ[r], g[r], lam[r]
+            )
+            np.testing.assert_allclose(one, got[r], rtol=0, atol=1e-9)
+    h = big
     far = q + 3.0 * h
     projected = kcols._project_cols(kin, far.T).T
     np.testing.assert_array_equal(projected, kern._project(kin, far))
