@@ -24,10 +24,10 @@ start fails, the next :data:`PROBE_STARTS` starts run :data:`PROBE_ITER`
 iterations side by side (one numpy call per step for all of them: the
 probe costs about 2.3 ms, a start on floats 1-2 ms), and then continue one
 at a time on floats, lowest error first.  Measured on six sets of 6
-general arms x 200 targets, the code before and after in turns: p99/median
-10.3-14.8 before, 5.7-6.1 after; the median target is still solved by its
-first start in the same iterations (7.5-11 on the six sets), and the
-success rate is unchanged.
+general arms x 200 targets, the code before and after run at the same time
+on the two cores: p99/median 11.3-14.5 before, 5.8-7.1 after; the median
+target is still solved by its first start in the same iterations (7.5-11
+on the six sets), and the success rate is unchanged.
 Probing the first start too would lower that ratio further by raising the
 median, which is not the point; starting the probe after 2 starts, probing
 8, 12, 24 or 32, or ranking after 3, 5 or 6 iterations did worse in a

@@ -57,10 +57,11 @@ early, so the numpy one-target solver runs the next 16 starts of the list
 side by side for 4 iterations (one numpy call per step for all of them)
 and then continues them one at a time, lowest error first
 (``sandbox.ik._lm_schedule``).  On six sets of 6 general arms x 200
-targets like those of ``sandbox bench`` this took the 99th percentile from
-11.4-19.3 ms to 7.7-9.9 ms (p99/median from 10.3-14.8 to 5.7-6.1); the
-median target is still solved by its first start in the same iterations,
-and the success rate is unchanged.  The compiled kernel
+targets like those of ``sandbox bench`` (before and after run at the same
+time, one per core) this took the 99th percentile from 9.1-10.7 ms to
+4.9-6.6 ms (p99/median from 11.3-14.5 to 5.8-7.1); the median target is
+still solved by its first start in the same iterations, and the success
+rate is unchanged.  The compiled kernel
 runs every start one after another: at about 2 us an iteration, a probe
 would only cost it.
 
