@@ -168,7 +168,12 @@ def _link_matrix(
     table: LinkTable, i: int, c: float, s: float, d: float
 ) -> npt.NDArray[np.float64]:
     """Link i's transform (16,) with ``cos theta, sin theta = c, s`` and offset d:
-    ``Rz Tz Tx Rx`` (SDH) or ``Rx Tx Rz Tz`` (MDH)."""
+    ``Rz Tz Tx Rx`` (SDH) or ``Rx Tx Rz Tz`` (MDH).
+
+    :func:`sandbox.dh.sdh_transform` and ``mdh_transform`` take theta; the
+    coefficients need the pairs (c, s) = (0, 0), (1, 0) and (0, 1) exactly,
+    and the table's own cos/sin alpha, so the product is written here.
+    """
     a, ca, sa, _, _ = table.constants[i]
     Rz = np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
     Rx = np.array([[1, 0, 0, 0], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1]])

@@ -92,20 +92,22 @@ class _OneTarget:
 
     def run(self, q: list[float], state: _LegState | None = None) -> bool:
         """Run a start from q (continued from ``state``, if it already ran)."""
-        kin = self.kin
-        for first_leg in (True, False):
-            q, E, conv, it = _lm_leg(kin, self.target, q, self.tol2, self.max_iter,
-                                     state)  # fmt: skip
-            self.iterations += it
-            if conv or E < self.E:
-                self.q, self.E = q, E
-            if conv:
-                return True
-            jumped = _jump_one(kin, q) if first_leg and kin.any_bounded else None
-            if jumped is None:
-                return False
-            q, state = jumped, None
-        return False
+        q, converged = self._leg(q, state)
+        if converged or not self.kin.any_bounded:
+            return converged
+        jumped = _jump_one(self.kin, q)
+        return jumped is not None and self._leg(jumped, None)[1]
+
+    def _leg(self, q: list[float], state: _LegState | None) -> tuple[list[float], bool]:
+        """One leg of LM from q; keeps the best point; returns its end and
+        whether it converged."""
+        q, E, converged, it = _lm_leg(
+            self.kin, self.target, q, self.tol2, self.max_iter, state
+        )
+        self.iterations += it
+        if converged or E < self.E:
+            self.q, self.E = q, E
+        return q, converged
 
 
 def _solve_one(
@@ -120,13 +122,12 @@ def _solve_one(
 ) -> tuple[npt.NDArray[np.float64], bool, int, int]:
     """One target; returns q, converged, iterations, starts used.
 
-    The starts used are those begun: all of a probe's, when one of them
-    solves the target.
     Runs starts ``first_start ..`` of the start list (``resume`` first, if
     given: an earlier phase's best point, continued): the first
     :data:`PROBE_AFTER` alone, then :data:`PROBE_STARTS` probed side by
     side (:func:`_probe`) and continued best first, then the rest alone.
-    The starts count includes ``resume``.
+    The starts used are those begun (all of a probe's, when one of them
+    solves the target), ``resume`` included.
     """
     kin = prep.kin
     n_starts = 1 + settings.restarts

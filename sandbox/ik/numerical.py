@@ -65,7 +65,7 @@ rate is unchanged.  The compiled kernel
 runs every start one after another: at about 2 us an iteration, a probe
 would only cost it.
 
-Speed (measured here, 2 shared cores whose speed drifts by up to 1.8x, so
+Speed (measured here, 2 shared cores whose speed drifts by up to 2x, so
 compare within one run; reproduce with ``sandbox bench --only ik``, and
 ``SANDBOX_NUMBA=0`` for the numpy path): on UR5 targets, with the optional
 compiled kernel (Numba, see :func:`load_compiled`) a single solve took a

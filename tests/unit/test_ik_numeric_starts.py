@@ -203,6 +203,8 @@ def test_the_probe_keeps_to_max_iter():
     """A start probed for 4 iterations has max_iter - 4 left, and with
     max_iter below 4 the probe is that short: the numpy path spends what the
     compiled one does on a target no start solves."""
+    # the probe skips the progress check, so none may fall inside it
+    assert sched.PROBE_ITER < lm.PROGRESS_EVERY
     planar, T = _planar(), _tilted_out_of_plane()
     for max_iter in (1, 2, 3, 5, 30):
         res = {}
